@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Reading and writing image files. Reading chooses the format by content (magic bytes);
+// writing chooses it by the file name's extension or by an explicit format name.
+//
+//   hdrtone::Image img = hdrtone::read_image("scene.ppm").image;
+//   hdrtone::write_image("scene_out.ppm", img);                       // HDR PPM, #MAX=, c = 2^30
+//   hdrtone::write_image("display.ppm", img, {.range = hdrtone::Range::ldr});  // c = 255
+//
+// Errors are reported as hdrtone::Error naming the file and the byte (and line, for text).
+// Writes are atomic: a temporary file in the target folder is renamed over the target only
+// when everything was written, so a failure never leaves a partial or clobbered file.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "hdrtone/image.hpp"
+
+namespace hdrtone {
+
+struct ReadOptions {
+    // Files claiming more pixels than this are rejected before anything is allocated.
+    std::uint64_t max_pixels = std::uint64_t{1} << 28;
+};
+
+// What a reader found in the file besides the pixels, for `hdrtone info`.
+struct FileInfo {
+    std::string format;  // name in the format table, e.g. "ppm"
+    std::vector<std::pair<std::string, std::string>> fields;  // header fields as read, in order
+};
+
+struct LoadedImage {
+    Image image;
+    FileInfo info;
+    std::vector<std::string> warnings;
+};
+
+// Whether the values written are scene values (kept, for HDR formats) or display values
+// (clamped to [0, 1] and quantised, for LDR outputs).
+enum class Range { hdr, ldr };
+
+struct WriteOptions {
+    Range range = Range::hdr;
+    std::string format;                              // empty: from the file name's extension
+    // HDR PPM colour resolution c, 1 .. 2^63 - 1; 0 means the default: 2^30 for P3, 65535 for P6.
+    std::uint64_t resolution = 0;
+    bool binary = false;  // PPM: P6 instead of P3
+};
+
+struct WriteReport {
+    std::uint64_t clipped = 0;  // values outside [0, 1] clamped for an LDR output
+    std::vector<std::string> warnings;
+};
+
+// Receives the bytes of a file being written.
+class ByteSink {
+public:
+    virtual ~ByteSink() = default;
+    virtual void write(std::span<const unsigned char> bytes) = 0;
+};
+
+// One entry of the format table.
+struct Format {
+    std::string_view name;
+    std::string_view description;
+    std::span<const std::string_view> extensions;  // lower case, with the dot: ".ppm"
+    // True when the first bytes of a file (all of it when shorter than 64 bytes) are this format.
+    bool (*sniff)(std::span<const unsigned char> head);
+    LoadedImage (*read)(std::span<const unsigned char> bytes, const std::string& path,
+                        const ReadOptions& options);
+    WriteReport (*write)(const Image& image, const WriteOptions& options, ByteSink& out);
+};
+
+std::span<const Format> formats();
+const Format* find_format(std::string_view name);
+// The format that writes files with this name's extension; throws UsageError naming the
+// supported extensions when there is none.
+const Format& format_for_path(const std::filesystem::path& path);
+
+// Files. "path" in errors is the path as given.
+LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options = {});
+WriteReport write_image(const std::filesystem::path& path, const Image& image,
+                        const WriteOptions& options = {});
+
+// In memory. `name` is what errors call the data (a file name, or "<stdin>").
+LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string& name,
+                         const ReadOptions& options = {});
+std::vector<unsigned char> encode_image(const Image& image, const Format& format,
+                                        const WriteOptions& options = {},
+                                        WriteReport* report = nullptr);
+
+// The whole content of a file, read with one read of its known size.
+std::vector<unsigned char> read_file(const std::filesystem::path& path);
+
+}  // namespace hdrtone

@@ -1,0 +1,10 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string_view>
+
+namespace hdrtone {
+
+std::string_view version();
+
+}  // namespace hdrtone

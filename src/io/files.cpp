@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: MIT
+// Reading whole files, and writing them atomically (temporary file in the target folder,
+// renamed over the target once everything was written).
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <system_error>
+
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+
+namespace hdrtone {
+
+namespace {
+
+std::string errno_text(int e) { return std::strerror(e); }
+
+class VectorSink final : public ByteSink {
+public:
+    explicit VectorSink(std::vector<unsigned char>& bytes) : bytes_(bytes) {}
+    void write(std::span<const unsigned char> b) override { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
+
+private:
+    std::vector<unsigned char>& bytes_;
+};
+
+// A file written under a temporary name next to the target; commit() renames it over the
+// target. Destroyed without commit(), it removes the temporary file.
+class AtomicFileSink final : public ByteSink {
+public:
+    explicit AtomicFileSink(const std::filesystem::path& target) : target_(target) {
+        std::filesystem::path dir = target.parent_path();
+        std::random_device rd;
+        for (int attempt = 0; attempt < 16 && !file_; ++attempt) {
+            char name[64];
+            std::snprintf(name, sizeof name, ".%08x%08x.hdrtone-tmp", rd(), rd());
+            temp_ = dir / (target.filename().string() + name);
+            file_ = std::fopen(temp_.c_str(), "wbx");
+            if (!file_ && errno != EEXIST) break;
+        }
+        if (!file_) {
+            throw Error(target.string(), "cannot create the output file: " + errno_text(errno));
+        }
+        std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
+    }
+    ~AtomicFileSink() override {
+        if (file_) std::fclose(file_);
+        if (!committed_) {
+            std::error_code ec;
+            std::filesystem::remove(temp_, ec);
+        }
+    }
+    void write(std::span<const unsigned char> b) override {
+        if (b.empty()) return;
+        if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) {
+            throw Error(target_.string(), "cannot write the output file: " + errno_text(errno));
+        }
+    }
+    void commit() {
+        int failed = std::fflush(file_) != 0 || std::ferror(file_);
+        int e = errno;
+        failed |= std::fclose(file_) != 0;
+        if (failed && !e) e = errno;
+        file_ = nullptr;
+        if (failed) throw Error(target_.string(), "cannot write the output file: " + errno_text(e));
+        std::error_code ec;
+        std::filesystem::rename(temp_, target_, ec);
+        if (ec) throw Error(target_.string(), "cannot replace the output file: " + ec.message());
+        committed_ = true;
+    }
+
+private:
+    std::filesystem::path target_, temp_;
+    std::FILE* file_ = nullptr;
+    bool committed_ = false;
+};
+
+}  // namespace
+
+std::vector<unsigned char> read_file(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    std::error_code ec;
+    auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) {
+        throw Error(name, "cannot open: " + (ec ? ec.message() : std::string("no such file")));
+    }
+    if (std::filesystem::is_directory(status)) throw Error(name, "cannot read: it is a directory");
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw Error(name, "cannot open: " + errno_text(errno));
+    std::vector<unsigned char> bytes;
+    auto size = std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
+    if (!ec && size > 0) {
+        bytes.resize(size);
+        std::size_t got = std::fread(bytes.data(), 1, size, f);
+        bytes.resize(got);
+    }
+    // Files of unknown size (pipes, devices) or that grew: read the rest in blocks.
+    unsigned char block[65536];
+    for (std::size_t n; (n = std::fread(block, 1, sizeof block, f)) > 0;) bytes.insert(bytes.end(), block, block + n);
+    bool failed = std::ferror(f);
+    int e = errno;
+    std::fclose(f);
+    if (failed) throw Error(name, "cannot read: " + errno_text(e));
+    return bytes;
+}
+
+LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string& name,
+                         const ReadOptions& options) {
+    if (bytes.empty()) throw Error(name, FilePosition{0, 0}, "the file is empty");
+    auto head = bytes.first(std::min<std::size_t>(bytes.size(), 64));
+    for (const Format& f : formats())
+        if (f.sniff(head)) return f.read(bytes, name, options);
+    std::string known;
+    for (const Format& f : formats()) known += (known.empty() ? "" : ", ") + std::string(f.name);
+    throw Error(name, FilePosition{0, 0}, "not an image in a known format (" + known + ")");
+}
+
+LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options) {
+    return decode_image(read_file(path), path.string(), options);
+}
+
+std::vector<unsigned char> encode_image(const Image& image, const Format& format,
+                                        const WriteOptions& options, WriteReport* report) {
+    std::vector<unsigned char> bytes;
+    VectorSink sink(bytes);
+    WriteReport r = format.write(image, options, sink);
+    if (report) *report = std::move(r);
+    return bytes;
+}
+
+WriteReport write_image(const std::filesystem::path& path, const Image& image,
+                        const WriteOptions& options) {
+    const Format* format = options.format.empty() ? &format_for_path(path) : find_format(options.format);
+    if (!format) throw UsageError("unknown output format \"" + options.format + "\"");
+    AtomicFileSink sink(path);
+    WriteReport report = format->write(image, options, sink);
+    sink.commit();
+    return report;
+}
+
+}  // namespace hdrtone

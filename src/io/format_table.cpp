@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: MIT
+// The one table of formats: name, extensions, sniffer, reader, writer.
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+
+#include "hdrtone/error.hpp"
+#include "io/formats.hpp"
+
+namespace hdrtone {
+
+namespace {
+
+constexpr std::array<std::string_view, 2> netpbm_extensions{".ppm", ".pnm"};
+
+const std::array<Format, 1> table{{
+    {"ppm", "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
+     netpbm_extensions, io::sniff_netpbm, io::read_netpbm, io::write_netpbm},
+}};
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+}  // namespace
+
+std::span<const Format> formats() { return table; }
+
+const Format* find_format(std::string_view name) {
+    for (const Format& f : table)
+        if (f.name == name) return &f;
+    return nullptr;
+}
+
+const Format& format_for_path(const std::filesystem::path& path) {
+    const std::string ext = lower(path.extension().string());
+    for (const Format& f : table)
+        for (std::string_view e : f.extensions)
+            if (e == ext) return f;
+    std::string supported;
+    for (const Format& f : table)
+        for (std::string_view e : f.extensions) supported += (supported.empty() ? "" : ", ") + std::string(e);
+    throw UsageError(path.string() + ": cannot tell the output format from the extension " +
+                     (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
+                     "; supported: " + supported);
+}
+
+}  // namespace hdrtone

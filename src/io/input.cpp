@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+#include "io/input.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace hdrtone::io {
+
+void Input::fail_text(std::size_t offset, const std::string& message) const {
+    offset = std::min(offset, bytes_.size());
+    std::uint64_t line =
+        1 + std::count(bytes_.begin(), bytes_.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
+    throw Error(path_, FilePosition{offset, line}, message);
+}
+
+void Input::fail_binary(std::size_t offset, const std::string& message) const {
+    throw Error(path_, FilePosition{std::min(offset, bytes_.size()), 0}, message);
+}
+
+void Input::check_size(std::uint64_t width, std::uint64_t height, std::size_t offset,
+                       bool text) const {
+    auto fail = [&](const std::string& m) {
+        if (text) fail_text(offset, m);
+        fail_binary(offset, m);
+    };
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    if (width == 0 || height == 0) fail("image size " + size + " is empty");
+    if (width > 0x7fffffff || height > 0x7fffffff) fail("image size " + size + " is too large");
+    if (width * height > options_.max_pixels) {
+        fail("image size " + size + " has " + std::to_string(width * height) +
+             " pixels, more than the limit of " + std::to_string(options_.max_pixels));
+    }
+}
+
+std::string quote(std::string_view text) {
+    std::string out = "\"";
+    std::size_t n = 0;
+    for (unsigned char c : text) {
+        if (++n > 24) {
+            out += "...";
+            break;
+        }
+        if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+            out += static_cast<char>(c);
+        } else {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\x%02x", c);
+            out += buf;
+        }
+    }
+    return out + "\"";
+}
+
+}  // namespace hdrtone::io

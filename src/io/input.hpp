@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Internal helpers shared by the format readers: the bytes of one file and how to report a
+// problem at a place in it.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+
+namespace hdrtone::io {
+
+class Input {
+public:
+    Input(std::span<const unsigned char> bytes, const std::string& path,
+          const ReadOptions& options)
+        : bytes_(bytes), path_(path), options_(options) {}
+
+    std::span<const unsigned char> bytes() const { return bytes_; }
+    std::size_t size() const { return bytes_.size(); }
+    const unsigned char* data() const { return bytes_.data(); }
+    const std::string& path() const { return path_; }
+    const ReadOptions& options() const { return options_; }
+
+    // Throws Error at `offset`; text formats also get the line number (counted only here, on
+    // the error path, so readers need not track lines).
+    [[noreturn]] void fail_text(std::size_t offset, const std::string& message) const;
+    [[noreturn]] void fail_binary(std::size_t offset, const std::string& message) const;
+
+    // Rejects images that are empty, larger than max_pixels, or whose width * height overflows,
+    // before anything is allocated.
+    void check_size(std::uint64_t width, std::uint64_t height, std::size_t offset,
+                    bool text) const;
+
+private:
+    std::span<const unsigned char> bytes_;
+    const std::string& path_;
+    const ReadOptions& options_;
+};
+
+// `text` quoted for an error message: at most 24 characters, control bytes escaped.
+std::string quote(std::string_view text);
+
+}  // namespace hdrtone::io

@@ -1,0 +1,358 @@
+// SPDX-License-Identifier: MIT
+// Netpbm reader: P1-P6, with the assignment's extensions (a `#MAX=<real>` header comment and
+// colour resolutions up to 2^63 - 1). On load v = s * MAX / c, computed in double.
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <optional>
+#include <string>
+
+#include "hdrtone/parallel.hpp"
+#include "io/formats.hpp"
+#include "io/input.hpp"
+
+namespace hdrtone::io {
+
+namespace {
+
+constexpr bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
+struct Header {
+    char kind = 0;        // '1' .. '6'
+    std::uint64_t width = 0, height = 0;
+    std::uint64_t maxval = 1;  // colour resolution c
+    std::optional<double> max;  // #MAX=
+    std::string max_text;
+    std::size_t raster = 0;     // offset of the first raster byte
+};
+
+// Walks the header: tokens separated by whitespace, comments anywhere between and right after
+// tokens. Collects #MAX= from the comments.
+class HeaderParser {
+public:
+    HeaderParser(const Input& in, Header& header) : in_(in), h_(header) {}
+
+    void skip_space_and_comments() {
+        const auto* d = in_.data();
+        while (pos_ < in_.size()) {
+            if (is_space(d[pos_])) {
+                ++pos_;
+            } else if (d[pos_] == '#') {
+                std::size_t start = pos_;
+                while (pos_ < in_.size() && d[pos_] != '\n' && d[pos_] != '\r') ++pos_;
+                comment(start, std::string_view(reinterpret_cast<const char*>(d) + start + 1,
+                                                pos_ - start - 1));
+            } else {
+                return;
+            }
+        }
+    }
+
+    // Reads the next unsigned integer token. `what` names it in errors.
+    std::uint64_t number(const char* what, std::uint64_t max_allowed) {
+        skip_space_and_comments();
+        const auto* d = in_.data();
+        std::size_t start = pos_;
+        while (pos_ < in_.size() && !is_space(d[pos_]) && d[pos_] != '#') ++pos_;
+        std::string_view token(reinterpret_cast<const char*>(d) + start, pos_ - start);
+        if (token.empty()) in_.fail_text(start, std::string("expected ") + what + ", got end of file");
+        std::uint64_t value = 0;
+        auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (ec == std::errc::result_out_of_range ||
+            (ec == std::errc() && end == token.data() + token.size() && value > max_allowed)) {
+            in_.fail_text(start, std::string(what) + " " + quote(token) + " is too large (at most " +
+                                     std::to_string(max_allowed) + ")");
+        }
+        if (ec != std::errc() || end != token.data() + token.size()) {
+            in_.fail_text(start, std::string("expected ") + what + " (a non-negative integer), got " +
+                                     quote(token));
+        }
+        last_token_ = start;
+        return value;
+    }
+
+    std::size_t pos() const { return pos_; }
+    void set_pos(std::size_t p) { pos_ = p; }
+    std::size_t last_token() const { return last_token_; }
+
+private:
+    void comment(std::size_t offset, std::string_view text) {
+        std::size_t i = 0;
+        while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) ++i;
+        text.remove_prefix(i);
+        if (text.substr(0, 4) != "MAX=") return;
+        std::string_view value = text.substr(4);
+        while (!value.empty() && is_space(static_cast<unsigned char>(value.back())))
+            value.remove_suffix(1);
+        if (h_.max) in_.fail_text(offset, "a second #MAX comment " + quote(text));
+        double m = 0;
+        auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), m);
+        if (ec != std::errc() || end != value.data() + value.size() || !std::isfinite(m) ||
+            !(m > 0)) {
+            in_.fail_text(offset, "expected #MAX=<a finite positive number>, got " +
+                                      quote(std::string("#") + std::string(text)));
+        }
+        h_.max = m;
+        h_.max_text = std::string(value);
+    }
+
+    const Input& in_;
+    Header& h_;
+    std::size_t pos_ = 2;
+    std::size_t last_token_ = 0;
+};
+
+Header parse_header(const Input& in) {
+    Header h;
+    const auto* d = in.data();
+    if (in.size() < 2 || d[0] != 'P' || d[1] < '1' || d[1] > '6') {
+        std::string_view head(reinterpret_cast<const char*>(d), std::min<std::size_t>(in.size(), 2));
+        in.fail_text(0, "expected a netpbm magic number P1-P6, got " + quote(head));
+    }
+    h.kind = static_cast<char>(d[1]);
+    HeaderParser p(in, h);
+    if (in.size() > 2 && !is_space(d[2]) && d[2] != '#')
+        in.fail_text(2, "expected whitespace after the magic number P" + std::string(1, h.kind));
+    constexpr std::uint64_t int_max = 0x7fffffff;
+    h.width = p.number("width", int_max);
+    std::size_t size_at = p.last_token();
+    h.height = p.number("height", int_max);
+    in.check_size(h.width, h.height, size_at, true);
+    const bool bitmap = h.kind == '1' || h.kind == '4';
+    if (!bitmap) {
+        const bool binary = h.kind == '5' || h.kind == '6';
+        const std::uint64_t limit = binary ? 65535 : std::uint64_t(std::numeric_limits<std::int64_t>::max());
+        h.maxval = p.number("colour resolution", limit);
+        if (h.maxval == 0) in.fail_text(p.last_token(), "colour resolution must be at least 1, got 0");
+    }
+    // After the last header token exactly one whitespace byte precedes the raster (netpbm);
+    // plain formats allow more whitespace, but no comment any more.
+    std::size_t after = p.pos();
+    if (bitmap) {
+        // P1/P4: comments may still follow the height.
+        if (h.kind == '1') {
+            p.skip_space_and_comments();
+            after = p.pos();
+        } else {
+            // one whitespace byte, comments allowed before it as in the header.
+            p.set_pos(after);
+            if (after < in.size() && d[after] == '#') {
+                p.skip_space_and_comments();
+                after = p.pos();
+            } else if (after < in.size()) {
+                ++after;
+            }
+        }
+        h.raster = after;
+        return h;
+    }
+    if (after < in.size() && d[after] == '#')
+        in.fail_text(after, "a comment after the colour resolution, where the raster begins");
+    if (after >= in.size()) in.fail_text(after, "expected the raster after the colour resolution, got end of file");
+    h.raster = after + 1;
+    return h;
+}
+
+// The plain (ASCII) raster: `count` unsigned integers <= maxval separated by whitespace.
+// Each value is converted by `scale` as it is read; the raster is split into row chunks parsed
+// in order.
+class PlainRaster {
+public:
+    PlainRaster(const Input& in, const Header& h, std::size_t pos) : in_(in), h_(h), pos_(pos) {}
+
+    void read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
+        const auto* d = in_.data();
+        const std::size_t n = in_.size();
+        for (std::uint64_t i = 0; i < count; ++i) {
+            while (pos_ < n && is_space(d[pos_])) ++pos_;
+            if (pos_ >= n) fail_short(i, count, channels_per_sample);
+            std::size_t start = pos_;
+            std::uint64_t s = 0;
+            bool overflow = false;
+            while (pos_ < n && static_cast<unsigned>(d[pos_] - '0') < 10u) {
+                unsigned digit = d[pos_] - '0';
+                if (s > (std::numeric_limits<std::uint64_t>::max() - digit) / 10) overflow = true;
+                s = s * 10 + digit;
+                ++pos_;
+            }
+            if (pos_ == start || (pos_ < n && !is_space(d[pos_]))) {
+                while (pos_ < n && !is_space(d[pos_])) ++pos_;
+                std::string_view token(reinterpret_cast<const char*>(d) + start, pos_ - start);
+                if (token[0] == '#') {
+                    in_.fail_text(start, "a comment inside the raster (comments are allowed only in "
+                                         "the header)");
+                }
+                in_.fail_text(start, "expected a sample (a non-negative integer) for " +
+                                         where(i, channels_per_sample) + ", got " + quote(token));
+            }
+            if (overflow || s > h_.maxval) {
+                std::string_view token(reinterpret_cast<const char*>(d) + start, pos_ - start);
+                in_.fail_text(start, "sample " + std::string(token) + " for " +
+                                         where(i, channels_per_sample) +
+                                         " is above the colour resolution " + std::to_string(h_.maxval));
+            }
+            const float v = static_cast<float>(static_cast<double>(s) * scale);
+            for (int c = 0; c < channels_per_sample; ++c) *out++ = v;
+        }
+        while (pos_ < n && is_space(d[pos_])) ++pos_;
+        if (pos_ < n) {
+            in_.fail_text(pos_, "too many samples: the image has " + std::to_string(count) +
+                                    " but more follow");
+        }
+    }
+
+private:
+    std::string where(std::uint64_t i, int channels_per_sample) const {
+        const int per_pixel = channels_per_sample == 3 ? 1 : 3;
+        std::uint64_t pixel = i / per_pixel;
+        std::string s = "pixel (" + std::to_string(pixel % h_.width) + ", " +
+                        std::to_string(pixel / h_.width) + ")";
+        if (per_pixel == 3) s += " channel " + std::string(1, "RGB"[i % 3]);
+        return s;
+    }
+    [[noreturn]] void fail_short(std::uint64_t i, std::uint64_t count, int channels_per_sample) const {
+        in_.fail_text(pos_, "too few samples: expected " + std::to_string(count) + ", found " +
+                                std::to_string(i) + " (end of file at " +
+                                where(i, channels_per_sample) + ")");
+    }
+
+    const Input& in_;
+    const Header& h_;
+    std::size_t pos_;
+};
+
+void read_plain_bits(const Input& in, const Header& h, Image& img) {
+    const auto* d = in.data();
+    std::size_t pos = h.raster;
+    float* out = img.values().data();
+    const std::uint64_t count = h.width * h.height;
+    for (std::uint64_t i = 0; i < count; ++i) {
+        while (pos < in.size() && is_space(d[pos])) ++pos;
+        if (pos >= in.size()) {
+            in.fail_text(pos, "too few bits: expected " + std::to_string(count) + ", found " +
+                                  std::to_string(i));
+        }
+        if (d[pos] != '0' && d[pos] != '1') {
+            in.fail_text(pos, "expected a bit 0 or 1, got " +
+                                  quote(std::string_view(reinterpret_cast<const char*>(d) + pos, 1)));
+        }
+        const float v = d[pos] == '1' ? 0.0f : 1.0f;  // 1 is black
+        out[0] = out[1] = out[2] = v;
+        out += 3;
+        ++pos;
+    }
+}
+
+void read_binary(const Input& in, const Header& h, Image& img, double scale) {
+    const bool bitmap = h.kind == '4';
+    const int samples_per_pixel = h.kind == '6' ? 3 : 1;
+    const std::uint64_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
+    const std::uint64_t row_bytes = bitmap ? (h.width + 7) / 8 : h.width * samples_per_pixel * bytes_per_sample;
+    const std::uint64_t needed = row_bytes * h.height;
+    const std::uint64_t have = in.size() - std::min<std::size_t>(h.raster, in.size());
+    if (have < needed) {
+        in.fail_binary(in.size(), "truncated raster: expected " + std::to_string(needed) +
+                                      " bytes, found " + std::to_string(have));
+    }
+    const unsigned char* base = in.data() + h.raster;
+    const int w = img.width();
+    parallel_for_rows(img.height(), w, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const unsigned char* src = base + row_bytes * y;
+            float* out = img.row(y).data();
+            for (int x = 0; x < w; ++x) {
+                if (bitmap) {
+                    float v = (src[x >> 3] >> (7 - (x & 7)) & 1) ? 0.0f : 1.0f;
+                    out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = v;
+                    continue;
+                }
+                for (int k = 0; k < samples_per_pixel; ++k) {
+                    std::uint64_t i = static_cast<std::uint64_t>(x) * samples_per_pixel + k;
+                    unsigned s = bytes_per_sample == 2 ? (src[2 * i] << 8 | src[2 * i + 1]) : src[i];
+                    if (s > h.maxval) {
+                        in.fail_binary(h.raster + row_bytes * y + i * bytes_per_sample,
+                                       "sample " + std::to_string(s) + " for pixel (" +
+                                           std::to_string(x) + ", " + std::to_string(y) +
+                                           ") is above the colour resolution " +
+                                           std::to_string(h.maxval));
+                    }
+                    float v = static_cast<float>(s * scale);
+                    if (samples_per_pixel == 3) {
+                        out[3 * x + k] = v;
+                    } else {
+                        out[3 * x] = out[3 * x + 1] = out[3 * x + 2] = v;
+                    }
+                }
+            }
+        }
+    });
+}
+
+std::string_view variant_name(char kind) {
+    switch (kind) {
+        case '1': return "P1 (plain bitmap)";
+        case '2': return "P2 (plain greyscale)";
+        case '3': return "P3 (plain RGB)";
+        case '4': return "P4 (binary bitmap)";
+        case '5': return "P5 (binary greyscale)";
+        default: return "P6 (binary RGB)";
+    }
+}
+
+}  // namespace
+
+bool sniff_netpbm(std::span<const unsigned char> head) {
+    return head.size() >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6' &&
+           (head.size() == 2 || is_space(head[2]) || head[2] == '#');
+}
+
+LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string& path,
+                        const ReadOptions& options) {
+    Input in(bytes, path, options);
+    Header h = parse_header(in);
+
+    // Check that the file can hold the claimed raster before allocating it.
+    const std::uint64_t pixels = h.width * h.height;
+    const std::uint64_t have = in.size() - std::min(h.raster, in.size());
+    const bool plain = h.kind <= '3';
+    if (plain) {
+        const std::uint64_t samples = pixels * (h.kind == '3' ? 3 : 1);
+        // A plain sample takes a digit, and all but the last a separator (P1: one digit).
+        const std::uint64_t min_bytes = h.kind == '1' ? samples : 2 * samples - 1;
+        const bool too_short = h.kind == '1' ? samples > have : samples > (have + 1) / 2;
+        if (too_short) {
+            in.fail_text(in.size(), "too few samples: " + std::to_string(h.width) + "x" +
+                                        std::to_string(h.height) + " needs " + std::to_string(samples) +
+                                        " samples, at least " + std::to_string(min_bytes) +
+                                        " bytes, but only " + std::to_string(have) + " remain");
+        }
+    }
+
+    LoadedImage result;
+    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height));
+    const double m = h.max.value_or(1.0);
+    const double scale = m / static_cast<double>(h.maxval);
+    switch (h.kind) {
+        case '1': read_plain_bits(in, h, result.image); break;
+        case '2':
+        case '3':
+            PlainRaster(in, h, h.raster)
+                .read(result.image.values().data(), pixels * (h.kind == '3' ? 3 : 1), scale,
+                      h.kind == '3' ? 1 : 3);
+            break;
+        default: read_binary(in, h, result.image, scale); break;
+    }
+
+    result.info.format = "ppm";
+    auto& f = result.info.fields;
+    f.emplace_back("variant", variant_name(h.kind));
+    f.emplace_back("width", std::to_string(h.width));
+    f.emplace_back("height", std::to_string(h.height));
+    if (h.kind != '1' && h.kind != '4') f.emplace_back("colour resolution", std::to_string(h.maxval));
+    f.emplace_back("MAX", h.max ? h.max_text : std::string("absent (1)"));
+    return result;
+}
+
+}  // namespace hdrtone::io

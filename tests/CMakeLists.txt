@@ -1,0 +1,40 @@
+# SPDX-License-Identifier: MIT
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(hdrtone_test_support STATIC support/test_support.cpp)
+target_link_libraries(hdrtone_test_support PUBLIC hdrtone::hdrtone GTest::gtest)
+target_include_directories(hdrtone_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(hdrtone_test_support PRIVATE
+    HDRTONE_DEFAULT_DATA="${HDRTONE_DATA}"
+    HDRTONE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+
+# One test program per *_test.cpp under tests/ (mirroring src/ and tools/): test_<dir>_<name>.
+include(${PROJECT_SOURCE_DIR}/tools/operators.cmake)
+file(GLOB_RECURSE HDRTONE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
+foreach(source IN LISTS HDRTONE_TEST_SOURCES)
+    file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${source}")
+    string(REGEX REPLACE "_test\\.cpp$" "" name "${rel}")
+    string(REPLACE "/" "_" name "test_${name}")
+    add_executable(${name} ${source})
+    target_link_libraries(${name} PRIVATE hdrtone_test_support GTest::gtest_main)
+    target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
+    target_compile_definitions(${name} PRIVATE HDRTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(HDRTONE_BUILD_TOOLS AND rel MATCHES "^tools/")
+        # The tool tests run the executables: build them first.
+        add_dependencies(${name} hdrtone)
+        foreach(op IN LISTS HDRTONE_OPERATOR_NAMES)
+            add_dependencies(${name} hdrtone-${op})
+        endforeach()
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()
+
+# The library as a user's renderer sees it: installed, then found with find_package.
+add_test(NAME package.find_package_consumer
+    COMMAND ${CMAKE_COMMAND}
+        -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+        -DBUILD_DIR=${PROJECT_BINARY_DIR}
+        -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
+set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600)

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The commands of the hdrtone tools. Each returns the process exit status:
+// 0 success, 1 a file or runtime error, 2 a usage error.
+
+#include <span>
+#include <string_view>
+
+#include "hdrtone/registry.hpp"
+
+namespace hdrtone::cli {
+
+int hdrtone_main(int argc, char** argv);
+int operator_main(std::string_view op_name, int argc, char** argv);
+
+// `program` is what messages and help call the tool ("hdrtone clamp", "hdrtone-clamp").
+int run_operator(const OperatorSpec& op, std::string_view program, std::span<char* const> args);
+int run_list(std::span<char* const> args);
+int run_help(std::span<char* const> args);
+int run_info(std::span<char* const> args);
+int run_convert(std::span<char* const> args);
+int run_scene(std::span<char* const> args);
+
+}  // namespace hdrtone::cli

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Shared pieces of the commands: the options every file command takes, loading and saving
+// with "-" for stdin/stdout, warnings, and turning exceptions into exit statuses.
+
+#include <functional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "hdrtone/io.hpp"
+#include "hdrtone/registry.hpp"
+
+namespace hdrtone::cli {
+
+// --threads, --max-pixels, --force, --format, --binary, --resolution (as each command needs).
+std::span<const ParamSpec> input_options();   // --threads --max-pixels
+std::span<const ParamSpec> output_options();  // --force --format --binary
+const ParamSpec& resolution_option();
+
+// Applies --threads and returns the ReadOptions of --max-pixels.
+ReadOptions read_options(const ParamValues& values);
+WriteOptions write_options(const ParamValues& values, Range range);
+
+LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program);
+// Refuses to write over the input (unless --force) and writes atomically; "-" is stdout.
+void save(const std::string& path, const Image& image, const WriteOptions& options,
+          const ParamValues& values, const std::string& input_path, std::string_view program);
+
+void warn(std::string_view program, std::string_view message);
+
+// Runs body, printing any error prefixed with `program`; returns the exit status.
+int guarded(std::string_view program, const std::function<int()>& body);
+
+// Checks the number of positional arguments; throws UsageError with the usage line.
+void expect_positional(std::string_view program, std::span<const std::string> positional,
+                       std::size_t count, std::string_view usage);
+
+}  // namespace hdrtone::cli

@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: MIT
+#include "cli/help.hpp"
+
+#include <iostream>
+#include <sstream>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+#include "hdrtone/version.hpp"
+
+namespace hdrtone::cli {
+
+namespace {
+
+std::string param_usage(const ParamSpec& p) {
+    std::string s = "--" + std::string(p.name);
+    if (p.type == ParamType::flag) return s;
+    if (p.type == ParamType::choice) return s + " " + describe_range(p);
+    return s + (p.type == ParamType::integer ? " N" : " X");
+}
+
+}  // namespace
+
+std::string version_text() { return "hdrtone " + std::string(version()); }
+
+std::string options_help(std::span<const ParamSpec> options) {
+    std::ostringstream out;
+    for (const ParamSpec& p : options) {
+        std::string usage = "  " + param_usage(p);
+        out << usage;
+        out << std::string(usage.size() < 26 ? 26 - usage.size() : 1, ' ') << p.help;
+        if (!p.unit.empty()) out << " [" << p.unit << "]";
+        if (p.type != ParamType::flag) {
+            out << " (default " << describe_default(p);
+            if (p.type != ParamType::choice) out << "; range " << describe_range(p);
+            out << ")";
+        }
+        out << '\n';
+    }
+    return out.str();
+}
+
+std::string operator_help(const OperatorSpec& op, std::string_view program) {
+    std::ostringstream out;
+    out << "usage: " << program << " IN OUT";
+    for (const ParamSpec& p : op.params) out << " [" << param_usage(p) << "]";
+    out << "\n\n" << op.name << ": " << op.summary << "\n" << op.description << "\n";
+    out << "reference: " << op.reference << "\n";
+    out << "output: " << output_kind_name(op.output)
+        << (op.output == OutputKind::display_encoded
+                ? " (written to the file as it is, no further transfer curve)\n"
+                : " (encoded for the display before it is written)\n");
+    if (!op.params.empty()) out << "\noperator options:\n" << options_help(op.params);
+    out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options());
+    out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
+           "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1].\n";
+    return out.str();
+}
+
+std::string main_help() {
+    std::ostringstream out;
+    out << version_text() << ": HDR image I/O and tone mapping\n\n"
+        << "usage:\n"
+        << "  hdrtone <operator> IN OUT [--name value | --name=value]...   tone-map IN into LDR OUT\n"
+        << "  hdrtone convert IN OUT [--resolution c] [--binary]          convert, keeping HDR values\n"
+        << "  hdrtone info IN                                             size, format, statistics\n"
+        << "  hdrtone scene OUT [--width W] [--height H]                  write the sample HDR scene\n"
+        << "  hdrtone list                                                operators and parameters\n"
+        << "  hdrtone help <operator|command>                             help on one of them\n"
+        << "  hdrtone --version\n\noperators:\n";
+    for (const OperatorSpec* op : operators()) {
+        std::string name = "  " + std::string(op->name);
+        out << name << std::string(name.size() < 20 ? 20 - name.size() : 1, ' ') << op->summary << '\n';
+    }
+    out << "\nformats (read by content, written by extension):\n";
+    for (const Format& f : formats()) {
+        std::string exts;
+        for (auto e : f.extensions) exts += (exts.empty() ? "" : " ") + std::string(e);
+        out << "  " << f.name << " (" << exts << "): " << f.description << '\n';
+    }
+    out << "\nexit status: 0 success, 1 file or runtime error, 2 usage error\n";
+    return out.str();
+}
+
+int run_list(std::span<char* const> args) {
+    return guarded("hdrtone list", [&] {
+        bool names_only = args.size() == 1 && std::string_view(args[0]) == "--names";
+        if (!args.empty() && !names_only) throw UsageError("usage: hdrtone list [--names]");
+        for (const OperatorSpec* op : operators()) {
+            if (names_only) {
+                std::cout << op->name << '\n';
+                continue;
+            }
+            std::cout << op->name << "  (" << output_kind_name(op->output) << ")  " << op->summary << '\n';
+            if (op->params.empty()) std::cout << "  (no parameters)\n";
+            std::cout << options_help(op->params) << '\n';
+        }
+        return 0;
+    });
+}
+
+int run_help(std::span<char* const> args) {
+    return guarded("hdrtone help", [&] {
+        if (args.empty()) {
+            std::cout << main_help();
+            return 0;
+        }
+        if (args.size() != 1) throw UsageError("usage: hdrtone help <operator|command>");
+        std::string_view name = args[0];
+        if (const OperatorSpec* op = find_operator(name)) {
+            std::cout << operator_help(*op, "hdrtone " + std::string(name));
+            return 0;
+        }
+        char help_flag[] = "--help";
+        char* help_args[] = {help_flag};
+        if (name == "info") return run_info(help_args);
+        if (name == "convert") return run_convert(help_args);
+        if (name == "scene") return run_scene(help_args);
+        if (name == "list" || name == "help") {
+            std::cout << main_help();
+            return 0;
+        }
+        throw UsageError("no operator or command named \"" + std::string(name) + "\" (see hdrtone list)");
+    });
+}
+
+}  // namespace hdrtone::cli

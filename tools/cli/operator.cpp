@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// hdrtone <operator> IN OUT [options], and hdrtone-<operator> IN OUT [options].
+
+#include <array>
+#include <iostream>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "cli/help.hpp"
+
+namespace hdrtone::cli {
+
+int run_operator(const OperatorSpec& op, std::string_view program, std::span<char* const> args) {
+    return guarded(program, [&] {
+        if (wants_help(args)) {
+            std::cout << operator_help(op, program);
+            return 0;
+        }
+        ParamValues params = default_values(op);
+        ParamValues in_values = default_values(input_options());
+        ParamValues out_values = default_values(output_options());
+        std::array<OptionGroup, 3> groups{{{op.name, op.params, &params},
+                                           {program, input_options(), &in_values},
+                                           {program, output_options(), &out_values}}};
+        auto positional = parse_args(program, args, groups);
+        expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
+        const WriteOptions out_options = write_options(out_values, Range::ldr);
+        LoadedImage in = load(positional[0], read_options(in_values), program);
+        Image result = tone_map(op, in.image, params);
+        save(positional[1], result, out_options, out_values, positional[0], program);
+        return 0;
+    });
+}
+
+int operator_main(std::string_view op_name, int argc, char** argv) {
+    const OperatorSpec* op = find_operator(op_name);
+    const std::string program = "hdrtone-" + std::string(op_name);
+    if (!op) {
+        std::cerr << program << ": this build has no operator " << op_name << '\n';
+        return 2;
+    }
+    std::span<char* const> args(argv + 1, argc - 1);
+    if (args.size() == 1 && std::string_view(args[0]) == "--version") {
+        std::cout << program << ' ' << version_text() << '\n';
+        return 0;
+    }
+    return run_operator(*op, program, args);
+}
+
+}  // namespace hdrtone::cli

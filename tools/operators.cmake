@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: MIT
+# The operators that get their own executable. Must name exactly the operators of the registry
+# (src/tmo/registry.cpp); the test "tools.per_operator_executables" fails when they differ.
+set(HDRTONE_OPERATOR_NAMES
+    clamp equalize equalize-clamp gamma clamp-gamma
+)
