@@ -10,6 +10,7 @@
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
+#include "io/input.hpp"
 
 namespace hdrtone {
 
@@ -114,7 +115,9 @@ LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string
         if (f.sniff(head)) return f.read(bytes, name, options);
     std::string known;
     for (const Format& f : formats()) known += (known.empty() ? "" : ", ") + std::string(f.name);
-    throw Error(name, FilePosition{0, 0}, "not an image in a known format (" + known + ")");
+    std::string_view start(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 8));
+    throw Error(name, FilePosition{0, 0},
+                "not an image in a known format (" + known + "); it starts with " + io::quote(start));
 }
 
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options) {

@@ -24,7 +24,8 @@ std::string number_text(double v) {
 
 [[noreturn]] void bad_value(std::string_view owner, const ParamSpec& p, std::string_view text,
                             const std::string& expected) {
-    throw UsageError(std::string(owner) + ": --" + std::string(p.name) + " expects " + expected +
+    const std::string prefix = owner.empty() ? "" : std::string(owner) + ": ";
+    throw UsageError(prefix + "--" + std::string(p.name) + " expects " + expected +
                      ", got \"" + std::string(text) + "\"");
 }
 
@@ -168,7 +169,10 @@ void set_param(std::string_view owner, const ParamSpec& param, ParamValues& valu
     }
     const bool below = p->min_exclusive ? !(v > p->min) : !(v >= p->min);
     const bool above = p->max_exclusive ? !(v < p->max) : !(v <= p->max);
-    if (below || above) bad_value(owner, *p, text, "a value " + describe_range(*p));
+    if (below || above) {
+        const std::string range = describe_range(*p);
+        bad_value(owner, *p, text, (range[0] == '[' || range[0] == '(' ? "a value in " : "a value ") + range);
+    }
     values.set_number(name, v);
     values.set_text(name, std::string(text));
 }

@@ -13,15 +13,14 @@ bool wants_help(std::span<char* const> args) {
     return false;
 }
 
-std::vector<std::string> parse_args(std::string_view command, std::span<char* const> args,
-                                    std::span<OptionGroup> groups) {
+std::vector<std::string> parse_args(std::span<char* const> args, std::span<OptionGroup> groups) {
     std::vector<std::string> positional;
     bool options_done = false;
     for (std::size_t i = 0; i < args.size(); ++i) {
         std::string_view a = args[i];
         if (options_done || a == "-" || a.substr(0, 2) != "--") {
             if (!options_done && a.size() > 1 && a[0] == '-' && !(a[1] >= '0' && a[1] <= '9')) {
-                throw UsageError(std::string(command) + ": unknown option " + std::string(a) +
+                throw UsageError("unknown option " + std::string(a) +
                                  " (options are written --name)");
             }
             positional.emplace_back(a);
@@ -54,12 +53,12 @@ std::vector<std::string> parse_args(std::string_view command, std::span<char* co
             std::string known;
             for (const OptionGroup& g : groups)
                 for (const ParamSpec& p : g.specs) known += (known.empty() ? "" : ", ") + ("--" + std::string(p.name));
-            throw UsageError(std::string(command) + ": unknown option --" + std::string(name) +
+            throw UsageError("unknown option --" + std::string(name) +
                              (known.empty() ? "" : " (options: " + known + ")"));
         }
         if (spec->type != ParamType::flag && !has_value) {
             if (i + 1 >= args.size()) {
-                throw UsageError(std::string(command) + ": --" + std::string(name) + " needs a value");
+                throw UsageError("--" + std::string(name) + " needs a value");
             }
             value = args[++i];
         }

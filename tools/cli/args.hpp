@@ -12,15 +12,15 @@
 namespace hdrtone::cli {
 
 struct OptionGroup {
-    std::string_view owner;  // what errors name: "hdrtone convert", "clamp-gamma"
+    std::string_view owner;  // what errors name before the option; "" when the caller prefixes
     std::span<const ParamSpec> specs;
     ParamValues* values;
 };
 
 // Fills the groups' values from args; returns the positional arguments. "--" ends options; "-"
 // is positional (stdin or stdout). Throws UsageError.
-std::vector<std::string> parse_args(std::string_view command, std::span<char* const> args,
-                                    std::span<OptionGroup> groups);
+// Messages do not name the command: the caller's error handler prefixes it.
+std::vector<std::string> parse_args(std::span<char* const> args, std::span<OptionGroup> groups);
 
 // True when args contain --help or -h before "--".
 bool wants_help(std::span<char* const> args);

@@ -70,6 +70,11 @@ WriteOptions write_options(const ParamValues& values, Range range) {
     return w;
 }
 
+void check_output(const std::string& path, const WriteOptions& options) {
+    if (path == "-" && options.format.empty()) throw UsageError("writing to stdout (-) needs --format");
+    if (options.format.empty()) format_for_path(path);
+}
+
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program) {
     LoadedImage loaded;
     if (path == "-") {
@@ -87,13 +92,12 @@ LoadedImage load(const std::string& path, const ReadOptions& options, std::strin
 void save(const std::string& path, const Image& image, const WriteOptions& options,
           const ParamValues& values, const std::string& input_path, std::string_view program) {
     WriteReport report;
+    check_output(path, options);
     if (path == "-") {
-        if (options.format.empty()) throw UsageError("writing to stdout (-) needs --format");
         std::vector<unsigned char> bytes = encode_image(image, *find_format(options.format), options, &report);
         if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
             throw Error("<stdout>", "cannot write");
     } else {
-        if (options.format.empty()) format_for_path(path);  // unknown extension: usage error first
         std::error_code ec;
         if (input_path != "-" && !values.flag("force") && std::filesystem::equivalent(input_path, path, ec)) {
             throw UsageError("output " + path + " is the input file; refusing to overwrite it (use --force)");

@@ -22,6 +22,9 @@ const ParamSpec& resolution_option();
 ReadOptions read_options(const ParamValues& values);
 WriteOptions write_options(const ParamValues& values, Range range);
 
+// Usage errors about OUT (unknown extension, --format needed for stdout) before any work.
+void check_output(const std::string& path, const WriteOptions& options);
+
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program);
 // Refuses to write over the input (unless --force) and writes atomically; "-" is stdout.
 void save(const std::string& path, const Image& image, const WriteOptions& options,

@@ -52,13 +52,14 @@ int run_convert(std::span<char* const> args) {
         ParamValues res_values = default_values(res);
         ParamValues in_values = default_values(input_options());
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{program, res, &res_values},
-                                           {program, input_options(), &in_values},
-                                           {program, output_options(), &out_values}}};
-        auto positional = parse_args(program, args, groups);
+        std::array<OptionGroup, 3> groups{{{"", res, &res_values},
+                                           {"", input_options(), &in_values},
+                                           {"", output_options(), &out_values}}};
+        auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "IN OUT [--resolution c] [--binary]");
         WriteOptions out_options = write_options(out_values, Range::hdr);
         apply_resolution(res_values, out_options);
+        check_output(positional[1], out_options);
         LoadedImage in = load(positional[0], read_options(in_values), program);
         save(positional[1], in.image, out_options, out_values, positional[0], program);
         return 0;
@@ -79,10 +80,10 @@ int run_scene(std::span<char* const> args) {
         ParamValues scene_values = default_values(scene_specs);
         ParamValues res_values = default_values(res);
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{program, scene_specs, &scene_values},
-                                           {program, res, &res_values},
-                                           {program, output_options(), &out_values}}};
-        auto positional = parse_args(program, args, groups);
+        std::array<OptionGroup, 3> groups{{{"", scene_specs, &scene_values},
+                                           {"", res, &res_values},
+                                           {"", output_options(), &out_values}}};
+        auto positional = parse_args(args, groups);
         expect_positional(program, positional, 1, "OUT [--width W] [--height H]");
         WriteOptions out_options = write_options(out_values, Range::hdr);
         apply_resolution(res_values, out_options);

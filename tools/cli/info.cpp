@@ -34,8 +34,8 @@ int run_info(std::span<char* const> args) {
             return 0;
         }
         ParamValues in_values = default_values(input_options());
-        std::array<OptionGroup, 1> groups{{{program, input_options(), &in_values}}};
-        auto positional = parse_args(program, args, groups);
+        std::array<OptionGroup, 1> groups{{{"", input_options(), &in_values}}};
+        auto positional = parse_args(args, groups);
         expect_positional(program, positional, 1, "IN");
         LoadedImage in = load(positional[0], read_options(in_values), program);
         const Image& img = in.image;

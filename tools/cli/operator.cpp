@@ -20,12 +20,13 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         ParamValues params = default_values(op);
         ParamValues in_values = default_values(input_options());
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{op.name, op.params, &params},
-                                           {program, input_options(), &in_values},
-                                           {program, output_options(), &out_values}}};
-        auto positional = parse_args(program, args, groups);
+        std::array<OptionGroup, 3> groups{{{"", op.params, &params},
+                                           {"", input_options(), &in_values},
+                                           {"", output_options(), &out_values}}};
+        auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
         const WriteOptions out_options = write_options(out_values, Range::ldr);
+        check_output(positional[1], out_options);
         LoadedImage in = load(positional[0], read_options(in_values), program);
         Image result = tone_map(op, in.image, params);
         save(positional[1], result, out_options, out_values, positional[0], program);

@@ -2,7 +2,7 @@
 #pragma once
 // The five operators of the assignment (section 2), per channel. max is the largest channel
 // value of the image. Results are display values: they are written to LDR files as they are.
-// Non-finite and negative inputs count as 0 in the gamma curves.
+// NaN and negative inputs count as 0, +inf as the largest value: outputs are always finite.
 
 #include "hdrtone/image.hpp"
 
