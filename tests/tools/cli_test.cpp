@@ -9,6 +9,7 @@
 #include <functional>
 #include <sstream>
 
+#include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
 #include "support/test_support.hpp"
 
@@ -293,6 +294,32 @@ TEST(Cli, SceneIsHdr) {
     for (double s : p.samples)
         if (s > 0) lo = std::min(lo, s * p.max / p.c);
     EXPECT_GT(p.max / lo, 1e4) << "the scene should span more than four decades";
+}
+
+}  // namespace
+}  // namespace hdrtone
+
+namespace hdrtone {
+namespace {
+
+TEST(Readme, TablesNameEveryOperatorAndFormat) {
+    const std::string readme = test::read_bytes(std::filesystem::path(HDRTONE_SOURCE_DIR) / "README.md");
+    ASSERT_FALSE(readme.empty());
+    for (const OperatorSpec* op : operators()) {
+        EXPECT_NE(readme.find("| `" + std::string(op->name) + "` |"), std::string::npos)
+            << op->name << " is missing from the README's operator table";
+    }
+    for (const Format& f : formats()) {
+        for (std::string_view ext : f.extensions) {
+            EXPECT_NE(readme.find("`" + std::string(ext) + "`"), std::string::npos)
+                << ext << " is missing from the README's format table";
+        }
+    }
+    // The README opens with the two commands.
+    const auto first_block = readme.find("```sh\n");
+    ASSERT_NE(first_block, std::string::npos);
+    EXPECT_EQ(readme.find("bash scripts/demo.sh", first_block), first_block + 6);
+    EXPECT_NE(readme.find("bash scripts/test.sh"), std::string::npos);
 }
 
 }  // namespace
