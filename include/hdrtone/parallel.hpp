@@ -24,6 +24,10 @@ struct RowChunk {
 int row_chunk_count(int height, int width);
 RowChunk row_chunk(int index, int height, int width);
 
+// Calls fn(i) for every i in [0, count), spread over up to thread_limit() threads, in no
+// particular order. The first exception thrown by fn is re-thrown after every thread joined.
+void parallel_for(int count, const std::function<void(int)>& fn);
+
 // Calls fn(chunk) for every chunk of rows, spread over up to thread_limit() threads. The first
 // exception thrown by fn is re-thrown after every thread has joined.
 void parallel_for_rows(int height, int width, const std::function<void(const RowChunk&)>& fn);

@@ -40,11 +40,10 @@ RowChunk row_chunk(int index, int height, int width) {
     return {index, y0, y1};
 }
 
-void parallel_for_rows(int height, int width, const std::function<void(const RowChunk&)>& fn) {
-    const int chunks = row_chunk_count(height, width);
-    const int threads = std::min(thread_limit(), chunks);
+void parallel_for(int count, const std::function<void(int)>& fn) {
+    const int threads = std::min(thread_limit(), count);
     if (threads <= 1) {
-        for (int i = 0; i < chunks; ++i) fn(row_chunk(i, height, width));
+        for (int i = 0; i < count; ++i) fn(i);
         return;
     }
     std::atomic<int> next{0};
@@ -54,9 +53,9 @@ void parallel_for_rows(int height, int width, const std::function<void(const Row
     auto worker = [&] {
         for (;;) {
             int i = next.fetch_add(1);
-            if (i >= chunks || failed.load()) return;
+            if (i >= count || failed.load()) return;
             try {
-                fn(row_chunk(i, height, width));
+                fn(i);
             } catch (...) {
                 std::lock_guard lock(error_mutex);
                 if (!first_error) first_error = std::current_exception();
@@ -71,6 +70,10 @@ void parallel_for_rows(int height, int width, const std::function<void(const Row
         worker();
     }
     if (first_error) std::rethrow_exception(first_error);
+}
+
+void parallel_for_rows(int height, int width, const std::function<void(const RowChunk&)>& fn) {
+    parallel_for(row_chunk_count(height, width), [&](int i) { fn(row_chunk(i, height, width)); });
 }
 
 }  // namespace hdrtone

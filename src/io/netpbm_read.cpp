@@ -2,12 +2,15 @@
 // Netpbm reader: P1-P6, with the assignment's extensions (a `#MAX=<real>` header comment and
 // colour resolutions up to 2^63 - 1). On load v = s * MAX / c, computed in double.
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "hdrtone/parallel.hpp"
 #include "io/formats.hpp"
@@ -17,7 +20,13 @@ namespace hdrtone::io {
 
 namespace {
 
-constexpr bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+// Netpbm whitespace: space, tab, CR, LF, VT, FF; a table because the raster loops ask per byte.
+constexpr std::array<bool, 256> space_table = [] {
+    std::array<bool, 256> t{};
+    for (unsigned char c : {' ', '\t', '\r', '\n', '\v', '\f'}) t[c] = true;
+    return t;
+}();
+constexpr bool is_space(unsigned char c) { return space_table[c]; }
 
 struct Header {
     char kind = 0;        // '1' .. '6'
@@ -155,55 +164,123 @@ Header parse_header(const Input& in) {
     return h;
 }
 
-// The plain (ASCII) raster: `count` unsigned integers <= maxval separated by whitespace.
-// Each value is converted by `scale` as it is read; the raster is split into row chunks parsed
-// in order.
+// The plain (ASCII) raster: `count` unsigned integers <= maxval separated by whitespace,
+// each converted by `scale` as it is read. The raster is cut into pieces at whitespace; a first
+// parallel pass counts the samples of each piece, a second parses every piece into its place.
+// Errors are reported for the earliest piece that has one, so they do not depend on threads.
 class PlainRaster {
 public:
-    PlainRaster(const Input& in, const Header& h, std::size_t pos) : in_(in), h_(h), pos_(pos) {}
+    PlainRaster(const Input& in, const Header& h) : in_(in), h_(h) {}
 
+    // channels_per_sample: 1 for P3 (each sample is a channel), 3 for P2 (grey to RGB).
     void read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
-        const auto* d = in_.data();
-        const std::size_t n = in_.size();
-        for (std::uint64_t i = 0; i < count; ++i) {
-            while (pos_ < n && is_space(d[pos_])) ++pos_;
-            if (pos_ >= n) fail_short(i, count, channels_per_sample);
-            std::size_t start = pos_;
-            std::uint64_t s = 0;
-            bool overflow = false;
-            while (pos_ < n && static_cast<unsigned>(d[pos_] - '0') < 10u) {
-                unsigned digit = d[pos_] - '0';
-                if (s > (std::numeric_limits<std::uint64_t>::max() - digit) / 10) overflow = true;
-                s = s * 10 + digit;
-                ++pos_;
-            }
-            if (pos_ == start || (pos_ < n && !is_space(d[pos_]))) {
-                while (pos_ < n && !is_space(d[pos_])) ++pos_;
-                std::string_view token(reinterpret_cast<const char*>(d) + start, pos_ - start);
-                if (token[0] == '#') {
-                    in_.fail_text(start, "a comment inside the raster (comments are allowed only in "
-                                         "the header)");
-                }
-                in_.fail_text(start, "expected a sample (a non-negative integer) for " +
-                                         where(i, channels_per_sample) + ", got " + quote(token));
-            }
-            if (overflow || s > h_.maxval) {
-                std::string_view token(reinterpret_cast<const char*>(d) + start, pos_ - start);
-                in_.fail_text(start, "sample " + std::string(token) + " for " +
-                                         where(i, channels_per_sample) +
-                                         " is above the colour resolution " + std::to_string(h_.maxval));
-            }
-            const float v = static_cast<float>(static_cast<double>(s) * scale);
-            for (int c = 0; c < channels_per_sample; ++c) *out++ = v;
+        const std::size_t begin = h_.raster, end = in_.size();
+        const std::size_t piece_bytes = std::size_t{1} << 20;
+        const int pieces = static_cast<int>(std::min<std::size_t>(4096, (end - begin) / piece_bytes + 1));
+        std::vector<std::size_t> bounds(pieces + 1, end);
+        bounds[0] = begin;
+        for (int k = 1; k < pieces; ++k) {
+            std::size_t b = std::max(bounds[k - 1], begin + (end - begin) / pieces * k);
+            while (b < end && !is_space(in_.data()[b])) ++b;
+            bounds[k] = b;
         }
-        while (pos_ < n && is_space(d[pos_])) ++pos_;
-        if (pos_ < n) {
-            in_.fail_text(pos_, "too many samples: the image has " + std::to_string(count) +
-                                    " but more follow");
+        std::vector<std::uint64_t> first(pieces + 1, 0);
+        parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
+        for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
+        const std::uint64_t found = first[pieces];
+        if (found < count) {
+            in_.fail_text(end, "too few samples: expected " + std::to_string(count) + ", found " +
+                                   std::to_string(found) + " (end of file at " +
+                                   where(found, channels_per_sample) + ")");
+        }
+        std::vector<std::optional<std::pair<std::size_t, std::string>>> errors(pieces);
+        parallel_for(pieces, [&](int k) {
+            if (first[k] >= count) return;
+            errors[k] = parse(bounds[k], bounds[k + 1], first[k], std::min(count, first[k + 1]), out,
+                              scale, channels_per_sample);
+        });
+        for (const auto& e : errors)
+            if (e) in_.fail_text(e->first, e->second);
+        if (found > count) {
+            in_.fail_text(token_offset(bounds, first, count), "too many samples: the image has " +
+                                                                  std::to_string(count) + " but more follow");
         }
     }
 
 private:
+    std::uint64_t count_tokens(std::size_t from, std::size_t to) const {
+        const unsigned char* d = in_.data();
+        std::uint64_t n = 0;
+        bool in_token = false;
+        for (std::size_t i = from; i < to; ++i) {
+            const bool space = is_space(d[i]);
+            n += !space && !in_token;
+            in_token = !space;
+        }
+        return n;
+    }
+
+    // The byte offset of sample number `index` (it exists).
+    std::size_t token_offset(const std::vector<std::size_t>& bounds, const std::vector<std::uint64_t>& first,
+                             std::uint64_t index) const {
+        std::size_t k = 0;
+        while (first[k + 1] <= index) ++k;
+        const unsigned char* d = in_.data();
+        std::uint64_t n = first[k];
+        for (std::size_t i = bounds[k]; i < bounds[k + 1]; ++i) {
+            if (!is_space(d[i]) && (i == bounds[k] || is_space(d[i - 1]))) {
+                if (n == index) return i;
+                ++n;
+            }
+        }
+        return bounds[k + 1];
+    }
+
+    // Parses samples [index, last) from bytes [from, to); returns the first problem, if any.
+    std::optional<std::pair<std::size_t, std::string>> parse(std::size_t from, std::size_t to,
+                                                             std::uint64_t index, std::uint64_t last,
+                                                             float* out, double scale,
+                                                             int channels_per_sample) const {
+        const unsigned char* d = in_.data();
+        const std::uint64_t maxval = h_.maxval;
+        std::size_t pos = from;
+        float* dst = out + index * channels_per_sample;
+        for (; index < last; ++index) {
+            while (is_space(d[pos])) ++pos;  // a token follows: the counts say so
+            const std::size_t start = pos;
+            // Up to 19 digits cannot overflow 64 bits; longer numbers are checked digit by digit.
+            std::uint64_t s = 0;
+            bool overflow = false;
+            const std::size_t fast_end = std::min(to, start + 19);
+            while (pos < fast_end && static_cast<unsigned>(d[pos] - '0') < 10u) s = s * 10 + (d[pos++] - '0');
+            while (pos < to && static_cast<unsigned>(d[pos] - '0') < 10u) {
+                const unsigned digit = d[pos] - '0';
+                overflow |= s > (std::numeric_limits<std::uint64_t>::max() - digit) / 10;
+                s = s * 10 + digit;
+                ++pos;
+            }
+            if (pos == start || (pos < to && !is_space(d[pos]))) {
+                while (pos < to && !is_space(d[pos])) ++pos;
+                const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
+                if (token[0] == '#') {
+                    return std::pair{start, std::string("a comment inside the raster (comments are "
+                                                        "allowed only in the header)")};
+                }
+                return std::pair{start, "expected a sample (a non-negative integer) for " +
+                                            where(index, channels_per_sample) + ", got " + quote(token)};
+            }
+            if (overflow || s > maxval) {
+                const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
+                return std::pair{start, "sample " + std::string(token) + " for " +
+                                            where(index, channels_per_sample) +
+                                            " is above the colour resolution " + std::to_string(maxval)};
+            }
+            const float v = static_cast<float>(static_cast<double>(s) * scale);
+            for (int c = 0; c < channels_per_sample; ++c) *dst++ = v;
+        }
+        return std::nullopt;
+    }
+
     std::string where(std::uint64_t i, int channels_per_sample) const {
         const int per_pixel = channels_per_sample == 3 ? 1 : 3;
         std::uint64_t pixel = i / per_pixel;
@@ -212,15 +289,9 @@ private:
         if (per_pixel == 3) s += " channel " + std::string(1, "RGB"[i % 3]);
         return s;
     }
-    [[noreturn]] void fail_short(std::uint64_t i, std::uint64_t count, int channels_per_sample) const {
-        in_.fail_text(pos_, "too few samples: expected " + std::to_string(count) + ", found " +
-                                std::to_string(i) + " (end of file at " +
-                                where(i, channels_per_sample) + ")");
-    }
 
     const Input& in_;
     const Header& h_;
-    std::size_t pos_;
 };
 
 void read_plain_bits(const Input& in, const Header& h, Image& img) {
@@ -338,7 +409,7 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
         case '1': read_plain_bits(in, h, result.image); break;
         case '2':
         case '3':
-            PlainRaster(in, h, h.raster)
+            PlainRaster(in, h)
                 .read(result.image.values().data(), pixels * (h.kind == '3' ? 3 : 1), scale,
                       h.kind == '3' ? 1 : 3);
             break;

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -20,27 +21,38 @@ namespace {
 constexpr std::uint64_t default_p3_resolution = std::uint64_t{1} << 30;
 constexpr std::size_t max_line = 70;  // netpbm: plain lines should not exceed 70 characters
 
-// Appends the samples of rows [y0, y1), one image row per group of lines.
+// Appends the samples of rows [y0, y1), each image row starting a new line, lines wrapped
+// before 70 characters. Written through a raw pointer into space reserved for the worst case.
 template <typename Code>
 void format_plain_rows(const Image& image, int y0, int y1, std::string& text, Code code) {
-    char buf[24];
+    const std::size_t row_values = 3 * static_cast<std::size_t>(image.width());
+    const std::size_t worst = (y1 - y0) * (row_values * 21 + 1);  // 20 digits and a separator each
+    const std::size_t old_size = text.size();
+    text.resize(old_size + worst);
+    char* const base = text.data() + old_size;
+    char* p = base;
     for (int y = y0; y < y1; ++y) {
-        std::size_t line = 0;
+        char* line_start = p;
+        bool first = true;
         for (float v : image.row(y)) {
-            auto [end, ec] = std::to_chars(buf, buf + sizeof buf, code(v));
-            std::size_t len = static_cast<std::size_t>(end - buf);
-            if (line > 0 && line + 1 + len > max_line) {
-                text += '\n';
-                line = 0;
-            } else if (line > 0) {
-                text += ' ';
-                ++line;
+            char digits[24];
+            char* end = std::to_chars(digits, digits + sizeof digits, code(v)).ptr;
+            const std::size_t len = static_cast<std::size_t>(end - digits);
+            if (!first) {
+                if (static_cast<std::size_t>(p - line_start) + 1 + len > max_line) {
+                    *p++ = '\n';
+                    line_start = p;
+                } else {
+                    *p++ = ' ';
+                }
             }
-            text.append(buf, len);
-            line += len;
+            first = false;
+            std::memcpy(p, digits, len);
+            p += len;
         }
-        text += '\n';
+        *p++ = '\n';
     }
+    text.resize(old_size + static_cast<std::size_t>(p - base));
 }
 
 template <typename Code>
