@@ -11,6 +11,11 @@ endif()
 
 option(HDRTONE_BUILD_TOOLS "Build the hdrtone command-line tools" ${PROJECT_IS_TOP_LEVEL})
 option(HDRTONE_BUILD_TESTS "Build the test suite (needs GoogleTest)" ${PROJECT_IS_TOP_LEVEL})
+option(HDRTONE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(HDRTONE_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 set(HDRTONE_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real HDR test images (hdr/, pfm/, ppm/)")
 
