@@ -23,15 +23,25 @@
 
 namespace hdrtone {
 
+// How the code values of LDR files (8/16-bit netpbm without #MAX, BMP, PNG) are turned into
+// linear values: taken as they are (value / max), or decoded with the sRGB EOTF.
+enum class InputEncoding { linear, srgb };
+
 struct ReadOptions {
     // Files claiming more pixels than this are rejected before anything is allocated.
     std::uint64_t max_pixels = std::uint64_t{1} << 28;
+    InputEncoding input_encoding = InputEncoding::linear;
 };
 
 // What a reader found in the file besides the pixels, for `hdrtone info`.
 struct FileInfo {
     std::string format;  // name in the format table, e.g. "ppm"
     std::vector<std::pair<std::string, std::string>> fields;  // header fields as read, in order
+    // Set by readers of LDR files: values are stored code / max, and decode_image applies
+    // ReadOptions::input_encoding to them (in one place for every LDR format).
+    bool ldr = false;
+    // PFM: |scale| from the header (its sign gave the byte order); 0 for other formats.
+    double pfm_scale = 0;
 };
 
 struct LoadedImage {

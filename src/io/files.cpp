@@ -8,8 +8,10 @@
 #include <random>
 #include <system_error>
 
+#include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
 
 namespace hdrtone {
 
@@ -77,6 +79,17 @@ private:
     bool committed_ = false;
 };
 
+// The one place where LDR inputs are decoded to linear: every LDR reader only sets info.ldr.
+void apply_input_encoding(LoadedImage& loaded, const ReadOptions& options) {
+    if (!loaded.info.ldr || options.input_encoding != InputEncoding::srgb) return;
+    Image& img = loaded.image;
+    parallel_for_rows(img.height(), img.width(), [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y)
+            for (float& v : img.row(y)) v = decode_srgb(v);
+    });
+    loaded.info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
+}
+
 }  // namespace
 
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
@@ -110,8 +123,12 @@ LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string
                          const ReadOptions& options) {
     if (bytes.empty()) throw Error(name, FilePosition{0, 0}, "the file is empty");
     auto head = bytes.first(std::min<std::size_t>(bytes.size(), 64));
-    for (const Format& f : formats())
-        if (f.sniff(head)) return f.read(bytes, name, options);
+    for (const Format& f : formats()) {
+        if (!f.sniff(head)) continue;
+        LoadedImage loaded = f.read(bytes, name, options);
+        apply_input_encoding(loaded, options);
+        return loaded;
+    }
     std::string known;
     for (const Format& f : formats()) known += (known.empty() ? "" : ", ") + std::string(f.name);
     throw Error(name, FilePosition{0, 0}, "not an image in a known format (" + known + ")");

@@ -13,10 +13,19 @@ namespace hdrtone {
 namespace {
 
 constexpr std::array<std::string_view, 2> netpbm_extensions{".ppm", ".pnm"};
+constexpr std::array<std::string_view, 2> rgbe_extensions{".hdr", ".pic"};
+constexpr std::array<std::string_view, 1> pfm_extensions{".pfm"};
+constexpr std::array<std::string_view, 1> bmp_extensions{".bmp"};
 
-const std::array<Format, 1> table{{
+const std::array<Format, 4> table{{
     {"ppm", "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
      netpbm_extensions, io::sniff_netpbm, io::read_netpbm, io::write_netpbm},
+    {"rgbe", "Radiance RGBE (HDR); writes new-style RLE, -Y N +X M", rgbe_extensions,
+     io::sniff_rgbe, io::read_rgbe, io::write_rgbe},
+    {"pfm", "Portable Float Map (HDR, bit-exact floats); writes little-endian RGB",
+     pfm_extensions, io::sniff_pfm, io::read_pfm, io::write_pfm},
+    {"bmp", "Windows BMP (LDR); writes 24-bit uncompressed", bmp_extensions, io::sniff_bmp,
+     io::read_bmp, io::write_bmp},
 }};
 
 std::string lower(std::string s) {

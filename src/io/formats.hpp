@@ -16,4 +16,22 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
                         const ReadOptions& options);
 WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out);
 
+// rgbe_read.cpp, rgbe_write.cpp: Radiance RGBE (.hdr, .pic).
+bool sniff_rgbe(std::span<const unsigned char> head);
+LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& path,
+                      const ReadOptions& options);
+WriteReport write_rgbe(const Image& image, const WriteOptions& options, ByteSink& out);
+
+// pfm.cpp: Portable Float Map.
+bool sniff_pfm(std::span<const unsigned char> head);
+LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& path,
+                     const ReadOptions& options);
+WriteReport write_pfm(const Image& image, const WriteOptions& options, ByteSink& out);
+
+// bmp.cpp: Windows BMP (LDR).
+bool sniff_bmp(std::span<const unsigned char> head);
+LoadedImage read_bmp(std::span<const unsigned char> bytes, const std::string& path,
+                     const ReadOptions& options);
+WriteReport write_bmp(const Image& image, const WriteOptions& options, ByteSink& out);
+
 }  // namespace hdrtone::io

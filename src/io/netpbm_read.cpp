@@ -346,6 +346,8 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
     }
 
     result.info.format = "ppm";
+    // Without #MAX, an ordinary netpbm file holds display code values (LDR).
+    result.info.ldr = !h.max && h.maxval <= 65535;
     auto& f = result.info.fields;
     f.emplace_back("variant", variant_name(h.kind));
     f.emplace_back("width", std::to_string(h.width));

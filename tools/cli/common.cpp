@@ -14,13 +14,19 @@ namespace hdrtone::cli {
 
 namespace {
 
-constexpr std::array<ParamSpec, 2> input_specs{{
+constexpr std::array<std::string_view, 2> input_encodings{"linear", "srgb"};
+
+constexpr std::array<ParamSpec, 3> input_specs{{
     {.name = "threads", .type = ParamType::integer,
      .help = "worker threads (results do not depend on it)", .auto_default = "all cores",
      .min = 1, .max = 1024},
     {.name = "max-pixels", .type = ParamType::integer,
      .help = "refuse input images with more pixels than this", .default_value = 268435456.0,
      .min = 1, .max = 9.2e18},
+    {.name = "input-encoding", .type = ParamType::choice,
+     .help = "how LDR inputs (BMP, PNG, netpbm without #MAX) are decoded: as stored (value / max) "
+             "or with the sRGB EOTF",
+     .choices = input_encodings, .default_choice = "linear"},
 }};
 
 // The names of the format table, for --format.
@@ -59,6 +65,7 @@ ReadOptions read_options(const ParamValues& values) {
     if (auto t = values.optional_number("threads")) set_thread_limit(static_cast<int>(*t));
     ReadOptions r;
     r.max_pixels = static_cast<std::uint64_t>(values.number("max-pixels"));
+    if (values.choice("input-encoding") == "srgb") r.input_encoding = InputEncoding::srgb;
     return r;
 }
 

@@ -14,7 +14,7 @@
 namespace hdrtone::cli {
 
 // --threads, --max-pixels, --force, --format, --binary, --resolution (as each command needs).
-std::span<const ParamSpec> input_options();   // --threads --max-pixels
+std::span<const ParamSpec> input_options();   // --threads --max-pixels --input-encoding
 std::span<const ParamSpec> output_options();  // --force --format --binary
 const ParamSpec& resolution_option();
 

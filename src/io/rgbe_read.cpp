@@ -1,0 +1,389 @@
+// SPDX-License-Identifier: MIT
+// Radiance RGBE reader (.hdr, .pic), after Greg Ward's "The RADIANCE Picture File Format" and
+// the behaviour of Radiance's header.c, resolu.c and color.c:
+//   - a text header of lines up to a blank line, the first "#?RADIANCE" (or "#?RGBE");
+//     FORMAT=32-bit_rle_rgbe or 32-bit_rle_xyze; EXPOSURE= and COLORCORR= multiply (several
+//     lines accumulate), and are divided out so that the values loaded are radiance;
+//   - a resolution string, "-Y N +X M" for the usual top-to-bottom, left-to-right order, or
+//     any of the eight orientations;
+//   - scanlines, each new-style RLE, flat, or old-style RLE, decided per scanline.
+// Every scanline is first walked without storing anything, so a broken or lying file is
+// rejected before the image is allocated; the checked scanlines are then decoded in parallel.
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "hdrtone/parallel.hpp"
+#include "io/formats.hpp"
+#include "io/input.hpp"
+#include "io/rgbe.hpp"
+
+namespace hdrtone::io {
+
+namespace {
+
+struct Header {
+    bool xyze = false;
+    double exposure = 1.0;                    // product of the usable EXPOSURE values
+    std::array<double, 3> colorcorr{1, 1, 1};  // product of the usable COLORCORR values
+    bool has_exposure = false, has_colorcorr = false;
+    std::string format = "absent (32-bit_rle_rgbe assumed)";
+    std::vector<std::pair<std::string, std::string>> others;  // other variables and lines
+    // Orientation (Radiance resolu.h): the first axis is the slow one, scanlines run along the
+    // second; "-Y" means top row first, "-X" right column first.
+    bool y_major = true, x_decreasing = false, y_decreasing = true;
+    std::uint64_t width = 0, height = 0;
+    std::string resolution;
+    std::size_t resolution_at = 0;
+    std::size_t data = 0;  // offset of the first scanline
+};
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    return s;
+}
+
+// Whitespace-separated decimal numbers, all of the text; false when any is not a number.
+template <std::size_t N>
+bool parse_numbers(std::string_view text, std::array<double, N>& out) {
+    for (std::size_t i = 0; i < N; ++i) {
+        text = trim(text);
+        std::size_t end = 0;
+        while (end < text.size() && text[end] != ' ' && text[end] != '\t') ++end;
+        if (end == 0) return false;
+        auto [p, ec] = std::from_chars(text.data(), text.data() + end, out[i]);
+        if (ec != std::errc() || p != text.data() + end) return false;
+        text.remove_prefix(end);
+    }
+    return trim(text).empty();
+}
+
+// Reads the header variables up to the blank line; warnings for values Radiance would misuse.
+void parse_variables(const Input& in, Header& h, std::vector<std::string>& warnings) {
+    const auto* d = reinterpret_cast<const char*>(in.data());
+    std::size_t pos = 0;
+    bool first = true;
+    for (;;) {
+        std::size_t end = pos;
+        while (end < in.size() && d[end] != '\n') ++end;
+        if (end >= in.size()) {
+            in.fail_text(in.size(), "the header does not end: no blank line before the resolution "
+                                    "string");
+        }
+        const std::size_t at = pos;
+        std::string_view line = trim(std::string_view(d + pos, end - pos));
+        pos = end + 1;
+        if (first) {  // the magic line, checked by the sniffer
+            first = false;
+            continue;
+        }
+        if (line.empty()) break;
+        if (line.front() == '#') continue;  // comments, and repeated magic lines
+        const std::size_t eq = line.find('=');
+        if (eq == std::string_view::npos || line.substr(0, eq).find(' ') != std::string_view::npos) {
+            h.others.emplace_back("header line", std::string(line));  // e.g. a command history line
+            continue;
+        }
+        const std::string_view name = line.substr(0, eq), value = trim(line.substr(eq + 1));
+        if (name == "FORMAT") {
+            if (value == "32-bit_rle_xyze") {
+                h.xyze = true;
+            } else if (value != "32-bit_rle_rgbe") {
+                in.fail_text(at, "unsupported FORMAT " + quote(value) +
+                                     " (expected 32-bit_rle_rgbe or 32-bit_rle_xyze)");
+            }
+            h.format = std::string(value);
+        } else if (name == "EXPOSURE") {
+            std::array<double, 1> e{};
+            if (!parse_numbers(value, e) || !std::isfinite(e[0]) || !(e[0] > 0)) {
+                warnings.push_back(in.path() + ": EXPOSURE=" + std::string(value) +
+                                   " is not a positive number; ignored");
+            } else {
+                h.exposure *= e[0];
+                h.has_exposure = true;
+            }
+        } else if (name == "COLORCORR") {
+            std::array<double, 3> c{};
+            if (!parse_numbers(value, c) || !(c[0] > 0 && c[1] > 0 && c[2] > 0) ||
+                !std::isfinite(c[0] * c[1] * c[2])) {
+                warnings.push_back(in.path() + ": COLORCORR=" + std::string(value) +
+                                   " is not three positive numbers; ignored");
+            } else {
+                for (int k = 0; k < 3; ++k) h.colorcorr[k] *= c[k];
+                h.has_colorcorr = true;
+            }
+        } else if (name == "PRIMARIES") {
+            std::array<double, 8> p{};
+            bool zero = parse_numbers(value, p);
+            for (double v : p) zero = zero && v == 0.0;
+            if (zero) {
+                warnings.push_back(in.path() + ": PRIMARIES=" + std::string(value) +
+                                   " are all zero; ignored (Rec. 709 primaries assumed)");
+            }
+            h.others.emplace_back(std::string(name), std::string(value));
+        } else {
+            h.others.emplace_back(std::string(name), std::string(value));
+        }
+    }
+    h.resolution_at = pos;
+}
+
+// The resolution string: "[+-][XY] N [+-][XY] M" with two different axes.
+void parse_resolution(const Input& in, Header& h) {
+    const auto* d = reinterpret_cast<const char*>(in.data());
+    std::size_t end = h.resolution_at;
+    while (end < in.size() && d[end] != '\n') ++end;
+    std::string_view line(d + h.resolution_at, end - h.resolution_at);
+    h.resolution = std::string(trim(line));
+    auto fail = [&] {
+        in.fail_text(h.resolution_at, "expected a resolution string such as \"-Y 512 +X 1024\", got " +
+                                          quote(line));
+    };
+    if (end >= in.size()) fail();
+    std::array<std::string_view, 4> tokens;
+    std::string_view rest = line;
+    for (auto& t : tokens) {
+        rest = trim(rest);
+        std::size_t n = 0;
+        while (n < rest.size() && rest[n] != ' ' && rest[n] != '\t') ++n;
+        t = rest.substr(0, n);
+        rest.remove_prefix(n);
+    }
+    if (!trim(rest).empty()) fail();
+    auto axis = [&](std::string_view t) {
+        if (t.size() != 2 || (t[0] != '+' && t[0] != '-') || (t[1] != 'X' && t[1] != 'Y')) fail();
+        return t[1];
+    };
+    auto size = [&](std::string_view t) {
+        std::uint64_t v = 0;
+        auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+        if (ec == std::errc::result_out_of_range) return std::uint64_t{0xffffffffffffffff};
+        if (ec != std::errc() || p != t.data() + t.size()) fail();
+        return v;
+    };
+    const char a0 = axis(tokens[0]), a1 = axis(tokens[2]);
+    if (a0 == a1) fail();
+    const std::uint64_t n0 = size(tokens[1]), n1 = size(tokens[3]);
+    h.y_major = a0 == 'Y';
+    const std::string_view xt = h.y_major ? tokens[2] : tokens[0];
+    const std::string_view yt = h.y_major ? tokens[0] : tokens[2];
+    h.x_decreasing = xt[0] == '-';
+    h.y_decreasing = yt[0] == '-';
+    h.height = h.y_major ? n0 : n1;
+    h.width = h.y_major ? n1 : n0;
+    in.check_size(h.width, h.height, h.resolution_at, true);
+    h.data = end + 1;
+}
+
+enum class Encoding { new_rle, flat, old_rle };
+
+// The fewest bytes a scanline of `length` pixels can take: one flat pixel followed by chained
+// old-style runs, each of which repeats up to 255 << (8 * k) pixels (Radiance oldreadcolrs).
+std::uint64_t min_scanline_bytes(std::uint64_t length) {
+    std::uint64_t bytes = 4, rest = length - 1;
+    for (int k = 0; rest > 0; ++k) {
+        bytes += 4;
+        const std::uint64_t cover = k < 7 ? std::uint64_t{255} << (8 * k) : rest;
+        rest -= std::min(rest, cover);
+    }
+    return bytes;
+}
+
+// Walks one scanline starting at `pos`, leaving `pos` after it. With `out` (4 * length bytes)
+// it also stores the RGBE (or XYZE) bytes; without, it only checks. `index` names the scanline.
+Encoding read_scanline(const Input& in, std::size_t& pos, std::uint64_t length, std::uint64_t index,
+                       unsigned char* out) {
+    const unsigned char* d = in.data();
+    const std::size_t size = in.size();
+    const std::string which = "scanline " + std::to_string(index);
+    auto truncated = [&](std::uint64_t done) {
+        in.fail_binary(size, "truncated " + which + ": the file ends after " + std::to_string(done) +
+                                 " of its " + std::to_string(length) + " pixels");
+    };
+    if (length >= rgbe::min_rle_length && length <= rgbe::max_rle_length && size - pos >= 4 &&
+        d[pos] == 2 && d[pos + 1] == 2 && !(d[pos + 2] & 0x80)) {
+        // New-style: 2, 2, then the length big-endian; each channel run-length encoded apart.
+        const std::uint64_t declared = std::uint64_t{d[pos + 2]} << 8 | d[pos + 3];
+        if (declared != length) {
+            in.fail_binary(pos, which + " says it has " + std::to_string(declared) +
+                                    " pixels, but the resolution string says " + std::to_string(length));
+        }
+        pos += 4;
+        for (int c = 0; c < 4; ++c) {
+            std::uint64_t i = 0;
+            while (i < length) {
+                if (pos >= size) truncated(i);
+                const std::size_t code_at = pos;
+                const unsigned code = d[pos++];
+                const bool run = code > 128;
+                const std::uint64_t n = run ? code - 128 : code;
+                if (i + n > length) {
+                    in.fail_binary(code_at, std::string(run ? "a run" : "a literal") + " of " +
+                                                std::to_string(n) + " at pixel " + std::to_string(i) +
+                                                " runs past the end of " + which + " (" +
+                                                std::to_string(length) + " pixels), channel " +
+                                                std::to_string(c));
+                }
+                const std::uint64_t stored = run ? 1 : n;
+                if (size - pos < stored) truncated(i);
+                if (out) {
+                    for (std::uint64_t k = 0; k < n; ++k) out[4 * (i + k) + c] = d[pos + (run ? 0 : k)];
+                }
+                pos += stored;
+                i += n;
+            }
+        }
+        return Encoding::new_rle;
+    }
+    // Flat pixels, where (1, 1, 1, n) repeats the previous pixel n << shift times, the shift
+    // growing by 8 for each consecutive repeat (old-style RLE).
+    bool any_run = false;
+    int shift = 0;
+    for (std::uint64_t i = 0; i < length;) {
+        if (size - pos < 4) truncated(i);
+        const unsigned char* p = d + pos;
+        if (p[0] == 1 && p[1] == 1 && p[2] == 1) {
+            if (i == 0) in.fail_binary(pos, which + " begins with a repeat, with no pixel before it");
+            const std::uint64_t n = shift < 56 ? std::uint64_t{p[3]} << shift : length + 1;
+            if (i + n > length) {
+                in.fail_binary(pos, "a repeat of " + std::to_string(n) + " at pixel " + std::to_string(i) +
+                                        " runs past the end of " + which + " (" +
+                                        std::to_string(length) + " pixels)");
+            }
+            if (out)
+                for (std::uint64_t k = 0; k < n; ++k)
+                    for (int c = 0; c < 4; ++c) out[4 * (i + k) + c] = out[4 * (i - 1) + c];
+            i += n;
+            shift += 8;
+            any_run = true;
+        } else {
+            if (out)
+                for (int c = 0; c < 4; ++c) out[4 * i + c] = p[c];
+            ++i;
+            shift = 0;
+        }
+        pos += 4;
+    }
+    return any_run ? Encoding::old_rle : Encoding::flat;
+}
+
+std::string orientation_text(const Header& h) {
+    std::string s = h.resolution;
+    if (h.y_major && h.y_decreasing && !h.x_decreasing) return s + " (standard)";
+    s += h.y_major ? " (rows" : " (columns";
+    s += h.y_major ? (h.y_decreasing ? " top to bottom" : " bottom to top")
+                   : (h.x_decreasing ? " right to left" : " left to right");
+    s += h.y_major ? (h.x_decreasing ? ", each right to left)" : ", each left to right)")
+                   : (h.y_decreasing ? ", each top to bottom)" : ", each bottom to top)");
+    return s;
+}
+
+std::string number_text(double v) {
+    char buf[32];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, end);
+}
+
+// CIE XYZ to linear Rec. 709 RGB (D65), the RGB of hdrtone images.
+constexpr double xyz_to_rgb[3][3] = {{3.2404542, -1.5371385, -0.4985314},
+                                     {-0.9692660, 1.8760108, 0.0415560},
+                                     {0.0556434, -0.2040259, 1.0572252}};
+
+}  // namespace
+
+bool sniff_rgbe(std::span<const unsigned char> head) {
+    auto starts = [&](std::string_view magic) {
+        return head.size() >= magic.size() &&
+               std::string_view(reinterpret_cast<const char*>(head.data()), magic.size()) == magic;
+    };
+    return starts("#?RADIANCE") || starts("#?RGBE");
+}
+
+LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& path,
+                      const ReadOptions& options) {
+    Input in(bytes, path, options);
+    LoadedImage result;
+    Header h;
+    parse_variables(in, h, result.warnings);
+    parse_resolution(in, h);
+
+    const std::uint64_t length = h.y_major ? h.width : h.height;   // pixels per scanline
+    const std::uint64_t count = h.y_major ? h.height : h.width;    // scanlines
+    const std::uint64_t have = in.size() - std::min(h.data, in.size());
+    const std::uint64_t min_bytes = min_scanline_bytes(length);
+    if (count > have / min_bytes) {
+        in.fail_binary(in.size(), "the file is too short for " + std::to_string(h.width) + "x" +
+                                      std::to_string(h.height) + ": " + std::to_string(count) +
+                                      " scanlines need at least " + std::to_string(min_bytes) +
+                                      " bytes each, but only " + std::to_string(have) + " bytes follow");
+    }
+
+    // Check every scanline and remember where each starts.
+    std::vector<std::size_t> starts(count + 1);
+    std::array<std::uint64_t, 3> encodings{};
+    std::size_t pos = h.data;
+    for (std::uint64_t s = 0; s < count; ++s) {
+        starts[s] = pos;
+        ++encodings[static_cast<int>(read_scanline(in, pos, length, s, nullptr))];
+    }
+    starts[count] = pos;
+    if (pos < in.size()) {
+        result.warnings.push_back(path + ": " + std::to_string(in.size() - pos) +
+                                  " bytes after the last scanline ignored");
+    }
+
+    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height));
+    Image& img = result.image;
+    std::array<double, 3> scale;
+    for (int c = 0; c < 3; ++c) scale[c] = 1.0 / (h.exposure * h.colorcorr[c]);
+    const int w = img.width(), ht = img.height();
+    parallel_for_rows(static_cast<int>(count), static_cast<int>(length), [&](const RowChunk& chunk) {
+        std::vector<unsigned char> buf(4 * length);
+        for (int s = chunk.y0; s < chunk.y1; ++s) {
+            std::size_t p = starts[s];
+            read_scanline(in, p, length, s, buf.data());
+            for (std::uint64_t i = 0; i < length; ++i) {
+                const unsigned char* px = &buf[4 * i];
+                double v[3];
+                for (int c = 0; c < 3; ++c) v[c] = rgbe::decode_channel(px[c], px[3]) * scale[c];
+                if (h.xyze) {
+                    const double x = v[0], y = v[1], z = v[2];
+                    for (int c = 0; c < 3; ++c)
+                        v[c] = xyz_to_rgb[c][0] * x + xyz_to_rgb[c][1] * y + xyz_to_rgb[c][2] * z;
+                }
+                const int a = static_cast<int>(i);
+                const int xi = h.y_major ? (h.x_decreasing ? w - 1 - a : a) : (h.x_decreasing ? w - 1 - s : s);
+                const int yi = h.y_major ? (h.y_decreasing ? s : ht - 1 - s) : (h.y_decreasing ? a : ht - 1 - a);
+                auto dst = img.at(xi, yi);
+                for (int c = 0; c < 3; ++c) dst[c] = static_cast<float>(v[c]);
+            }
+        }
+    });
+
+    result.info.format = "rgbe";
+    auto& f = result.info.fields;
+    f.emplace_back("FORMAT", h.format);
+    f.emplace_back("EXPOSURE", h.has_exposure ? number_text(h.exposure) + " (divided out)"
+                                              : std::string("absent (1)"));
+    if (h.has_colorcorr) {
+        f.emplace_back("COLORCORR", number_text(h.colorcorr[0]) + " " + number_text(h.colorcorr[1]) +
+                                        " " + number_text(h.colorcorr[2]) + " (divided out)");
+    }
+    f.emplace_back("orientation", orientation_text(h));
+    std::string enc;
+    constexpr std::array<const char*, 3> names{"new-style RLE", "flat", "old-style RLE"};
+    for (int k = 0; k < 3; ++k) {
+        if (encodings[k] == 0) continue;
+        if (!enc.empty()) enc += ", ";
+        enc += std::string(names[k]) + " (" + std::to_string(encodings[k]) + " scanlines)";
+    }
+    f.emplace_back("scanline encoding", enc);
+    for (auto& kv : h.others) f.push_back(std::move(kv));
+    return result;
+}
+
+}  // namespace hdrtone::io
