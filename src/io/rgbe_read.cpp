@@ -161,7 +161,8 @@ void parse_resolution(const Input& in, Header& h) {
     auto size = [&](std::string_view t) {
         std::uint64_t v = 0;
         auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec == std::errc::result_out_of_range) return std::uint64_t{0xffffffffffffffff};
+        if (ec == std::errc::result_out_of_range)
+            in.fail_text(h.resolution_at, "image size " + quote(t) + " is too large");
         if (ec != std::errc() || p != t.data() + t.size()) fail();
         return v;
     };

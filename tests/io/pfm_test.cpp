@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// PFM: bit-exact round trips, both byte orders, greyscale, bottom-to-top rows, the scale as
+// metadata, and broken files. Uses ../shared/data/pfm.
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+
+#include "format_bytes.hpp"
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+#include "support/test_support.hpp"
+
+namespace hdrtone {
+namespace {
+
+std::span<const unsigned char> span_of(const std::string& s) {
+    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
+}
+
+std::string field(const LoadedImage& img, const std::string& key) {
+    for (const auto& [k, v] : img.info.fields)
+        if (k == key) return v;
+    return "(missing)";
+}
+
+void expect_bit_identical(const Image& a, const Image& b) {
+    ASSERT_EQ(a.width(), b.width());
+    ASSERT_EQ(a.height(), b.height());
+    int failures = 0;
+    for (int y = 0; y < a.height() && failures < 5; ++y)
+        for (int x = 0; x < a.width() && failures < 5; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const auto wa = std::bit_cast<std::uint32_t>(a.at(x, y)[c]);
+                const auto wb = std::bit_cast<std::uint32_t>(b.at(x, y)[c]);
+                if (wa != wb) {
+                    ADD_FAILURE() << "pixel (" << x << ", " << y << ") channel " << "RGB"[c] << ": wrote "
+                                  << a.at(x, y)[c] << ", read " << b.at(x, y)[c];
+                    ++failures;
+                }
+            }
+}
+
+TEST(Pfm, RoundTripIsBitExactIncludingSpecialValues) {
+    std::mt19937 rng(7);
+    Image img(37, 11);
+    for (float& v : img.values()) v = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+    img.at(0, 0)[0] = -0.0f;
+    img.at(1, 0)[0] = -std::numeric_limits<float>::infinity();
+    img.at(2, 0)[0] = std::numeric_limits<float>::denorm_min();
+    img.at(3, 0)[0] = -123.5f;
+    auto bytes = encode_image(img, *find_format("pfm"));
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 12), "PF\n37 11\n-1\n");
+    EXPECT_EQ(bytes.size(), 12 + 37 * 11 * 12u);
+    LoadedImage back = decode_image(bytes, "rt.pfm");
+    expect_bit_identical(img, back.image);
+    EXPECT_EQ(field(back, "byte order"), "little-endian");
+    EXPECT_EQ(back.info.pfm_scale, 1.0);
+    EXPECT_FALSE(back.info.ldr);
+}
+
+TEST(Pfm, RowsAreStoredBottomToTopAndTheScaleSignGivesTheByteOrder) {
+    // 1x2 RGB big-endian, scale 2.5: the first stored row is the bottom one.
+    std::string be = "PF\n1 2\n2.5\n";
+    for (float v : {1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f}) {
+        const auto w = std::bit_cast<std::uint32_t>(v);
+        for (int k = 3; k >= 0; --k) be += static_cast<char>((w >> (8 * k)) & 0xff);
+    }
+    LoadedImage img = decode_image(span_of(be), "be.pfm");
+    EXPECT_EQ(img.image.at(0, 1)[0], 1.0f);
+    EXPECT_EQ(img.image.at(0, 0)[2], 6.0f);
+    EXPECT_EQ(img.info.pfm_scale, 2.5);
+    EXPECT_EQ(field(img, "byte order"), "big-endian");
+    EXPECT_EQ(field(img, "scale"), "2.5 (as written: 2.5)");
+}
+
+TEST(Pfm, GreyscaleFillsAllThreeChannels) {
+    std::string pf = "Pf\n2 1\n-1.0\n";
+    for (float v : {0.5f, -7.0f}) test::put_le32(pf, std::bit_cast<std::uint32_t>(v));
+    LoadedImage img = decode_image(span_of(pf), "g.pfm");
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(img.image.at(0, 0)[c], 0.5f);
+        EXPECT_EQ(img.image.at(1, 0)[c], -7.0f);
+    }
+    EXPECT_EQ(field(img, "variant"), "Pf (greyscale)");
+}
+
+TEST(Pfm, RealFilesInBothByteOrdersAgree) {
+    LoadedImage le = read_image(test::data_file("pfm/reference_le.pfm"));
+    LoadedImage be = read_image(test::data_file("pfm/reference_be.pfm"));
+    EXPECT_EQ(le.image.width(), 3);
+    EXPECT_EQ(le.image.height(), 2);
+    expect_bit_identical(le.image, be.image);
+    LoadedImage grey = read_image(test::data_file("pfm/rstats-gray.pfm"));
+    EXPECT_EQ(grey.image.width(), 420);
+    for (int y = 0; y < grey.image.height(); y += 7)
+        for (int x = 0; x < grey.image.width(); x += 5) {
+            auto p = grey.image.at(x, y);
+            ASSERT_EQ(p[0], p[1]);
+            ASSERT_EQ(p[1], p[2]);
+        }
+    LoadedImage rgb = read_image(test::data_file("pfm/rstats.pfm"));
+    auto bytes = encode_image(rgb.image, *find_format("pfm"));
+    expect_bit_identical(rgb.image, decode_image(bytes, "rt.pfm").image);
+}
+
+TEST(Pfm, BrokenFilesFailWithTheirPlace) {
+    int checked = 0;
+    for (const auto& broken : test::broken_files()) {
+        if (broken.name.rfind("pfm/", 0) != 0) continue;
+        SCOPED_TRACE(broken.name);
+        ++checked;
+        try {
+            decode_image(span_of(broken.bytes), broken.name);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_TRUE(e.has_position());
+            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_GE(checked, 5);
+}
+
+}  // namespace
+}  // namespace hdrtone
