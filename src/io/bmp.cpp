@@ -6,6 +6,7 @@
 // Read: 1/4/8-bit palettised, 16/24/32-bit BI_RGB, 16/32-bit BI_BITFIELDS (any contiguous
 // masks; alpha ignored). Write: 24-bit BI_RGB, bottom-up. Values are code / max (LDR).
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdio>
@@ -128,15 +129,23 @@ Header parse_header(const Input& in) {
         h.channels = {Channel{0xff0000, 16, 1.0f / 255}, Channel{0xff00, 8, 1.0f / 255}, Channel{0xff, 0, 1.0f / 255}};
     }
 
+    if (h.offset < file_header_size + hs || h.offset > size) {
+        in.fail_binary(10, "pixel data offset " + std::to_string(h.offset) + " is outside the file (" +
+                               std::to_string(size) + " bytes) or inside its headers");
+    }
     if (palettised) {
         const std::uint64_t most = std::uint64_t{1} << h.bpp;
-        const std::uint64_t count = colours_used == 0 ? most : colours_used;
+        std::uint64_t count = colours_used == 0 ? most : colours_used;
+        const std::size_t entry = hs == 12 ? 3 : 4;  // core palettes are BGR, others BGRX
+        // Writers often store fewer colours than 2^bpp without saying so (OS/2 headers cannot):
+        // the palette then ends where the pixel data begins.
+        if (colours_used == 0 && h.offset > after) count = std::min<std::uint64_t>(count, (h.offset - after) / entry);
         if (count > most) {
             in.fail_binary(file_header_size + 32, "palette of " + std::to_string(count) + " colours for " +
                                                       std::to_string(h.bpp) + "-bit pixels (at most " +
                                                       std::to_string(most) + ")");
         }
-        const std::size_t entry = hs == 12 ? 3 : 4;  // core palettes are BGR, others BGRX
+        if (count == 0) in.fail_binary(after, "empty palette for " + std::to_string(h.bpp) + "-bit pixels");
         if ((size - after) / entry < count) {
             in.fail_binary(size, "truncated palette: " + std::to_string(count) + " colours declared at byte " +
                                      std::to_string(after));
@@ -146,10 +155,6 @@ Header parse_header(const Input& in) {
             const unsigned char* p = d + after + entry * i;
             h.palette[i] = {p[2] / 255.0f, p[1] / 255.0f, p[0] / 255.0f};
         }
-    }
-    if (h.offset < file_header_size + hs || h.offset > size) {
-        in.fail_binary(10, "pixel data offset " + std::to_string(h.offset) + " is outside the file (" +
-                               std::to_string(size) + " bytes) or inside its headers");
     }
     return h;
 }

@@ -245,17 +245,27 @@ void read_plain_bits(const Input& in, const Header& h, Image& img) {
     }
 }
 
-void read_binary(const Input& in, const Header& h, Image& img, double scale) {
-    const bool bitmap = h.kind == '4';
+std::uint64_t binary_row_bytes(const Header& h) {
     const int samples_per_pixel = h.kind == '6' ? 3 : 1;
     const std::uint64_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
-    const std::uint64_t row_bytes = bitmap ? (h.width + 7) / 8 : h.width * samples_per_pixel * bytes_per_sample;
-    const std::uint64_t needed = row_bytes * h.height;
+    return h.kind == '4' ? (h.width + 7) / 8 : h.width * samples_per_pixel * bytes_per_sample;
+}
+
+// Called before the image is allocated, so a small file claiming a huge raster costs nothing.
+void check_binary_raster(const Input& in, const Header& h) {
+    const std::uint64_t needed = binary_row_bytes(h) * h.height;
     const std::uint64_t have = in.size() - std::min<std::size_t>(h.raster, in.size());
     if (have < needed) {
         in.fail_binary(in.size(), "truncated raster: expected " + std::to_string(needed) +
                                       " bytes, found " + std::to_string(have));
     }
+}
+
+void read_binary(const Input& in, const Header& h, Image& img, double scale) {
+    const bool bitmap = h.kind == '4';
+    const int samples_per_pixel = h.kind == '6' ? 3 : 1;
+    const std::uint64_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
+    const std::uint64_t row_bytes = binary_row_bytes(h);
     const unsigned char* base = in.data() + h.raster;
     const int w = img.width();
     parallel_for_rows(img.height(), w, [&](const RowChunk& c) {
@@ -329,6 +339,8 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
                                         " bytes, but only " + std::to_string(have) + " remain");
         }
     }
+
+    if (!plain) check_binary_raster(in, h);
 
     LoadedImage result;
     result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height));
