@@ -7,6 +7,9 @@ command -v cmake >/dev/null || need+=(cmake)
 command -v g++ >/dev/null || need+=(g++)
 [ -f /usr/include/gtest/gtest.h ] || need+=(libgtest-dev)
 [ -f /usr/lib/x86_64-linux-gnu/libgtest.a ] || [ -f /usr/lib/libgtest.a ] || need+=(libgtest-dev)
+# Independent decoders the format tests compare against (they fail, not skip, without them).
+command -v pfsin >/dev/null || need+=(pfstools)
+command -v ppmtobmp >/dev/null || need+=(netpbm)
 if [ ${#need[@]} -gt 0 ]; then
     echo "installing: ${need[*]}"
     sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
