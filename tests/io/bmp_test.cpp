@@ -18,12 +18,10 @@
 namespace hdrtone {
 namespace {
 
+using test::span_of;
+
 using test::BmpSpec;
 using test::make_bmp;
-
-std::span<const unsigned char> span_of(const std::string& s) {
-    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
-}
 
 LoadedImage decode(const std::string& bytes, const ReadOptions& options = {}) {
     return decode_image(span_of(bytes), "test.bmp", options);
@@ -194,22 +192,7 @@ TEST(Bmp, NetpbmPpmtobmpFilesReadLikeTheSourcePpm) {
     EXPECT_EQ(read_image(tmp / "back.ppm").image, ppm);
 }
 
-TEST(Bmp, BrokenFilesFailWithTheirPlace) {
-    int checked = 0;
-    for (const auto& broken : test::broken_files()) {
-        if (broken.name.rfind("bmp/", 0) != 0) continue;
-        SCOPED_TRACE(broken.name);
-        ++checked;
-        try {
-            decode_image(span_of(broken.bytes), broken.name);
-            ADD_FAILURE() << "no error";
-        } catch (const Error& e) {
-            EXPECT_TRUE(e.has_position());
-            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
-        }
-    }
-    EXPECT_GE(checked, 10);
-}
+TEST(Bmp, BrokenFilesFailWithTheirPlace) { EXPECT_GE(test::expect_broken_files_fail("bmp/"), 10); }
 
 }  // namespace
 }  // namespace hdrtone

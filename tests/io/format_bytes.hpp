@@ -3,11 +3,28 @@
 // Builders of small files in the formats hdrtone reads, for the format tests, and the corpus of
 // broken files (each named after what it breaks) shared by the unit tests and the CLI test.
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+
 namespace hdrtone::test {
+
+inline std::span<const unsigned char> span_of(const std::string& s) {
+    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
+}
+
+// A header field as the reader reported it, "(missing)" when absent.
+inline std::string field(const LoadedImage& img, const std::string& key) {
+    for (const auto& [k, v] : img.info.fields)
+        if (k == key) return v;
+    return "(missing)";
+}
 
 inline void put_le16(std::string& s, std::uint32_t v) {
     s += static_cast<char>(v & 0xff);
@@ -158,6 +175,27 @@ inline std::vector<BrokenFile> broken_files() {
     v.push_back({"ppm/bomb-16000x16000.ppm", "P6\n16000 16000\n255\n" + std::string(10, '\0'),
                  "truncated raster"});
     return v;
+}
+
+// Every broken file whose name starts with `prefix` fails to decode with a one-line Error that
+// names the file, has a byte position and contains the expected message. Returns how many.
+inline int expect_broken_files_fail(const std::string& prefix) {
+    int checked = 0;
+    for (const auto& broken : broken_files()) {
+        if (broken.name.rfind(prefix, 0) != 0) continue;
+        SCOPED_TRACE(broken.name);
+        ++checked;
+        try {
+            decode_image(span_of(broken.bytes), broken.name);
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_TRUE(e.has_position());
+            EXPECT_EQ(e.path(), broken.name);
+            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
+    }
+    return checked;
 }
 
 }  // namespace hdrtone::test

@@ -18,9 +18,7 @@
 namespace hdrtone {
 namespace {
 
-std::span<const unsigned char> span_of(const std::string& s) {
-    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
-}
+using test::span_of;
 
 LoadedImage decode(const std::string& bytes, const ReadOptions& options = {}) {
     return decode_image(span_of(bytes), "test.ppm", options);
@@ -98,19 +96,7 @@ TEST(NetpbmFull, LdrRoundTripWithinHalfACodeStep) {
     }
 }
 
-TEST(NetpbmFull, BrokenFilesFailWithTheirPlace) {
-    for (const auto& broken : test::broken_files()) {
-        if (broken.name.rfind("ppm/", 0) != 0) continue;
-        SCOPED_TRACE(broken.name);
-        try {
-            decode_image(span_of(broken.bytes), broken.name);
-            ADD_FAILURE() << "no error";
-        } catch (const Error& e) {
-            EXPECT_TRUE(e.has_position());
-            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
-        }
-    }
-}
+TEST(NetpbmFull, BrokenFilesFailWithTheirPlace) { EXPECT_GE(test::expect_broken_files_fail("ppm/"), 2); }
 
 }  // namespace
 }  // namespace hdrtone

@@ -18,15 +18,8 @@
 namespace hdrtone {
 namespace {
 
-std::span<const unsigned char> span_of(const std::string& s) {
-    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
-}
-
-std::string field(const LoadedImage& img, const std::string& key) {
-    for (const auto& [k, v] : img.info.fields)
-        if (k == key) return v;
-    return "(missing)";
-}
+using test::field;
+using test::span_of;
 
 void expect_bit_identical(const Image& a, const Image& b) {
     ASSERT_EQ(a.width(), b.width());
@@ -108,22 +101,7 @@ TEST(Pfm, RealFilesInBothByteOrdersAgree) {
     expect_bit_identical(rgb.image, decode_image(bytes, "rt.pfm").image);
 }
 
-TEST(Pfm, BrokenFilesFailWithTheirPlace) {
-    int checked = 0;
-    for (const auto& broken : test::broken_files()) {
-        if (broken.name.rfind("pfm/", 0) != 0) continue;
-        SCOPED_TRACE(broken.name);
-        ++checked;
-        try {
-            decode_image(span_of(broken.bytes), broken.name);
-            ADD_FAILURE() << "no error";
-        } catch (const Error& e) {
-            EXPECT_TRUE(e.has_position());
-            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
-        }
-    }
-    EXPECT_GE(checked, 5);
-}
+TEST(Pfm, BrokenFilesFailWithTheirPlace) { EXPECT_GE(test::expect_broken_files_fail("pfm/"), 5); }
 
 }  // namespace
 }  // namespace hdrtone

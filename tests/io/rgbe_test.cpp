@@ -16,21 +16,14 @@
 namespace hdrtone {
 namespace {
 
+using test::field;
+using test::span_of;
+
 using test::rgbe_header;
 using test::rle_scanline;
 
-std::span<const unsigned char> span_of(const std::string& s) {
-    return {reinterpret_cast<const unsigned char*>(s.data()), s.size()};
-}
-
 LoadedImage decode(const std::string& bytes, const ReadOptions& options = {}) {
     return decode_image(span_of(bytes), "test.hdr", options);
-}
-
-std::string field(const LoadedImage& img, const std::string& key) {
-    for (const auto& [k, v] : img.info.fields)
-        if (k == key) return v;
-    return "(missing)";
 }
 
 // Values over many decades, zeros, and pixels with one dominant channel.
@@ -254,21 +247,7 @@ TEST(Rgbe, EveryRealFileDecodesAndRoundTrips) {
     }
 }
 
-TEST(Rgbe, BrokenFilesFailWithTheirPlace) {
-    for (const auto& broken : test::broken_files()) {
-        if (broken.name.rfind("rgbe/", 0) != 0) continue;
-        SCOPED_TRACE(broken.name);
-        try {
-            decode_image(span_of(broken.bytes), broken.name);
-            ADD_FAILURE() << "no error";
-        } catch (const Error& e) {
-            EXPECT_TRUE(e.has_position());
-            EXPECT_EQ(e.path(), broken.name);
-            EXPECT_NE(std::string(e.what()).find(broken.message), std::string::npos) << e.what();
-            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-        }
-    }
-}
+TEST(Rgbe, BrokenFilesFailWithTheirPlace) { EXPECT_GE(test::expect_broken_files_fail("rgbe/"), 10); }
 
 }  // namespace
 }  // namespace hdrtone
