@@ -3,4 +3,6 @@
 # (src/tmo/registry.cpp); the test "tools.per_operator_executables" fails when they differ.
 set(HDRTONE_OPERATOR_NAMES
     clamp equalize equalize-clamp gamma clamp-gamma
+    reinhard02 drago03 reinhard05
+    aces aces-hill hable agx pbr-neutral lottes reinhard-extended
 )

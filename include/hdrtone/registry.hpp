@@ -19,7 +19,8 @@ namespace hdrtone {
 // already the value to put in the file (display_encoded).
 enum class OutputKind { display_linear, display_encoded };
 
-enum class ParamType { real, integer, flag, choice };
+// text: a value with its own syntax (e.g. --encode gamma:2.2), checked by ParamSpec::check_text.
+enum class ParamType { real, integer, flag, choice, text };
 
 struct ParamSpec {
     std::string_view name;  // command-line name, without the leading "--"
@@ -35,7 +36,11 @@ struct ParamSpec {
     bool max_exclusive = false;
     bool allow_infinity = false;  // also accept "inf" (e.g. an infinite white point)
     std::span<const std::string_view> choices;  // for ParamType::choice
-    std::string_view default_choice;
+    std::string_view default_choice;            // for ParamType::choice and ParamType::text
+    // For ParamType::text: the accepted syntax for help and errors ("srgb|gamma:G|linear"), and
+    // a check returning an empty string for a valid value, otherwise what was expected.
+    std::string_view text_syntax;
+    std::string (*check_text)(std::string_view text) = nullptr;
 };
 
 // Parameter values for one run of an operator, by name. Filled with the defaults by
@@ -74,12 +79,28 @@ struct OperatorSpec {
     Image (*apply)(const Image& image, const ParamValues& values) = nullptr;
 };
 
+// The common pipeline around every operator, declared once: --exposure EV (the input is
+// multiplied by 2^EV before the operator) for all of them, and --encode srgb|gamma:G|linear
+// for display-linear operators only (display-encoded results are written as they are).
+// tone_map() applies exposure -> op.apply -> encoding.
+std::span<const ParamSpec> pipeline_params(const OperatorSpec& op);
+
+// The display transfer of a display-linear result, parsed from --encode.
+struct Encoding {
+    enum class Kind { srgb, gamma, linear } kind = Kind::srgb;
+    double gamma = 2.2;  // for Kind::gamma: v' = v^(1/gamma)
+};
+// Throws UsageError for a text check_text would reject.
+Encoding parse_encoding(std::string_view text);
+
 // Every operator, in the order `hdrtone list` shows them.
 std::span<const OperatorSpec* const> operators();
 const OperatorSpec* find_operator(std::string_view name);
+// Looks in the operator's own parameters, then in its pipeline parameters.
 const ParamSpec* find_param(const OperatorSpec& op, std::string_view name);
 
 ParamValues default_values(std::span<const ParamSpec> params);
+// The defaults of the operator's own parameters and of its pipeline parameters.
 ParamValues default_values(const OperatorSpec& op);
 // Parses `text` as the value of `param`, checking its type and range. Throws UsageError with a
 // message naming `owner` (an operator or command), the parameter and the accepted range.
@@ -93,7 +114,9 @@ std::string describe_range(const ParamSpec& param);
 std::string describe_default(const ParamSpec& param);
 std::string_view output_kind_name(OutputKind kind);
 
-// Runs `op` on `image` with `values`: the one entry point the tools use.
+// Runs `op` on `image` with `values`: the one entry point the tools use. Applies the common
+// pipeline: exposure, the operator, then (display-linear operators) the encoding; srgb and
+// gamma results are clamped to [0, 1], linear results are left as the operator made them.
 Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values);
 
 }  // namespace hdrtone

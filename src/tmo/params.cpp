@@ -60,17 +60,31 @@ void ParamValues::set_choice(std::string_view name, std::string value) { find_or
 const ParamSpec* find_param(const OperatorSpec& op, std::string_view name) {
     for (const ParamSpec& p : op.params)
         if (p.name == name) return &p;
+    for (const ParamSpec& p : pipeline_params(op))
+        if (p.name == name) return &p;
     return nullptr;
 }
 
-ParamValues default_values(const OperatorSpec& op) { return default_values(op.params); }
+ParamValues default_values(const OperatorSpec& op) {
+    ParamValues values = default_values(op.params);
+    for (const ParamSpec& p : pipeline_params(op)) {
+        ParamValues one = default_values(std::span(&p, 1));
+        if (p.type == ParamType::choice || p.type == ParamType::text) {
+            values.set_text(p.name, one.text(p.name));
+        } else {
+            values.set_number(p.name, one.optional_number(p.name));
+        }
+    }
+    return values;
+}
 
 ParamValues default_values(std::span<const ParamSpec> params) {
     ParamValues values;
     for (const ParamSpec& p : params) {
         switch (p.type) {
             case ParamType::flag: values.set_number(p.name, 0.0); break;
-            case ParamType::choice: values.set_choice(p.name, std::string(p.default_choice)); break;
+            case ParamType::choice:
+            case ParamType::text: values.set_choice(p.name, std::string(p.default_choice)); break;
             default:
                 values.set_number(p.name, p.auto_default.empty() ? std::optional(p.default_value)
                                                                  : std::nullopt);
@@ -81,6 +95,7 @@ ParamValues default_values(std::span<const ParamSpec> params) {
 
 std::string describe_range(const ParamSpec& p) {
     if (p.type == ParamType::flag) return "on/off";
+    if (p.type == ParamType::text) return std::string(p.text_syntax);
     if (p.type == ParamType::choice) {
         std::string s;
         for (auto c : p.choices) s += (s.empty() ? "" : "|") + std::string(c);
@@ -105,7 +120,8 @@ std::string describe_default(const ParamSpec& p) {
     if (!p.auto_default.empty()) return std::string(p.auto_default);
     switch (p.type) {
         case ParamType::flag: return "off";
-        case ParamType::choice: return std::string(p.default_choice);
+        case ParamType::choice:
+        case ParamType::text: return std::string(p.default_choice);
         default: return number_text(p.default_value);
     }
 }
@@ -119,6 +135,7 @@ void set_param(const OperatorSpec& op, ParamValues& values, std::string_view nam
     if (!p) {
         std::string known;
         for (const ParamSpec& q : op.params) known += (known.empty() ? "" : ", ") + ("--" + std::string(q.name));
+        for (const ParamSpec& q : pipeline_params(op)) known += (known.empty() ? "" : ", ") + ("--" + std::string(q.name));
         throw UsageError(std::string(op.name) + ": unknown option --" + std::string(name) +
                          (known.empty() ? " (it takes no options)" : " (options: " + known + ")"));
     }
@@ -146,6 +163,12 @@ void set_param(std::string_view owner, const ParamSpec& param, ParamValues& valu
                 }
             }
             bad_value(owner, *p, text, "one of " + describe_range(*p));
+        case ParamType::text:
+            if (p->check_text) {
+                if (std::string expected = p->check_text(text); !expected.empty()) bad_value(owner, *p, text, expected);
+            }
+            values.set_text(name, std::string(text));
+            return;
         default: break;
     }
     double v = 0;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The list of every operator, in the order `hdrtone list` shows them, and the one entry point
-// that runs an operator.
+// that runs an operator (tone_map, in pipeline.cpp).
 
 #include <array>
 
@@ -11,8 +11,11 @@ namespace hdrtone {
 
 namespace {
 
-const std::array<const OperatorSpec*, 5> all{
+const std::array all{
     &specs::clamp, &specs::equalize, &specs::equalize_clamp, &specs::gamma, &specs::clamp_gamma,
+    &specs::reinhard02, &specs::drago03, &specs::reinhard05,
+    &specs::aces, &specs::aces_hill, &specs::hable, &specs::agx, &specs::pbr_neutral, &specs::lottes,
+    &specs::reinhard_extended,
 };
 
 }  // namespace
@@ -23,10 +26,6 @@ const OperatorSpec* find_operator(std::string_view name) {
     for (const OperatorSpec* op : all)
         if (op->name == name) return op;
     return nullptr;
-}
-
-Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values) {
-    return op.apply(image, values);
 }
 
 }  // namespace hdrtone

@@ -7,5 +7,7 @@
 namespace hdrtone::specs {
 
 extern const OperatorSpec clamp, equalize, equalize_clamp, gamma, clamp_gamma;  // basic_specs.cpp
+extern const OperatorSpec reinhard02, drago03, reinhard05;  // photographic_specs.cpp
+extern const OperatorSpec aces, aces_hill, hable, agx, pbr_neutral, lottes, reinhard_extended;  // display_specs.cpp
 
 }  // namespace hdrtone::specs

@@ -17,6 +17,7 @@ namespace hdrtone::cli {
 std::span<const ParamSpec> input_options();   // --threads --max-pixels
 std::span<const ParamSpec> output_options();  // --force --format --binary
 const ParamSpec& resolution_option();
+std::span<const ParamSpec> operator_output_options();  // --hdr-output (operator.cpp)
 
 // Applies --threads and returns the ReadOptions of --max-pixels.
 ReadOptions read_options(const ParamValues& values);

@@ -18,7 +18,7 @@ namespace {
 std::string param_usage(const ParamSpec& p) {
     std::string s = "--" + std::string(p.name);
     if (p.type == ParamType::flag) return s;
-    if (p.type == ParamType::choice) return s + " " + describe_range(p);
+    if (p.type == ParamType::choice || p.type == ParamType::text) return s + " " + describe_range(p);
     return s + (p.type == ParamType::integer ? " N" : " X");
 }
 
@@ -35,7 +35,7 @@ std::string options_help(std::span<const ParamSpec> options) {
         if (!p.unit.empty()) out << " [" << p.unit << "]";
         if (p.type != ParamType::flag) {
             out << " (default " << describe_default(p);
-            if (p.type != ParamType::choice) out << "; range " << describe_range(p);
+            if (p.type != ParamType::choice && p.type != ParamType::text) out << "; range " << describe_range(p);
             out << ")";
         }
         out << '\n';
@@ -47,14 +47,17 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     std::ostringstream out;
     out << "usage: " << program << " IN OUT";
     for (const ParamSpec& p : op.params) out << " [" << param_usage(p) << "]";
+    for (const ParamSpec& p : pipeline_params(op)) out << " [" << param_usage(p) << "]";
     out << "\n\n" << op.name << ": " << op.summary << "\n" << op.description << "\n";
     out << "reference: " << op.reference << "\n";
     out << "output: " << output_kind_name(op.output)
         << (op.output == OutputKind::display_encoded
                 ? " (written to the file as it is, no further transfer curve)\n"
-                : " (encoded for the display before it is written)\n");
+                : " (encoded for the display by --encode before it is written)\n");
     if (!op.params.empty()) out << "\noperator options:\n" << options_help(op.params);
-    out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options());
+    out << "\npipeline options (every operator):\n" << options_help(pipeline_params(op));
+    out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options())
+        << options_help(operator_output_options());
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
            "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1].\n";
     return out.str();
@@ -95,8 +98,7 @@ int run_list(std::span<char* const> args) {
                 continue;
             }
             std::cout << op->name << "  (" << output_kind_name(op->output) << ")  " << op->summary << '\n';
-            if (op->params.empty()) std::cout << "  (no parameters)\n";
-            std::cout << options_help(op->params) << '\n';
+            std::cout << options_help(op->params) << options_help(pipeline_params(*op)) << '\n';
         }
         return 0;
     });

@@ -11,6 +11,19 @@
 
 namespace hdrtone::cli {
 
+namespace {
+
+// For checking results against other tools: keep the values as they are (--encode linear
+// gives the operator's own values) and write them with the format's HDR range.
+constexpr std::array<ParamSpec, 1> hdr_output_specs{{
+    {.name = "hdr-output", .type = ParamType::flag,
+     .help = "write unclamped values with the format's HDR range (HDR PPM #MAX=), for validation"},
+}};
+
+}  // namespace
+
+std::span<const ParamSpec> operator_output_options() { return hdr_output_specs; }
+
 int run_operator(const OperatorSpec& op, std::string_view program, std::span<char* const> args) {
     return guarded(program, [&] {
         if (wants_help(args)) {
@@ -20,12 +33,16 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         ParamValues params = default_values(op);
         ParamValues in_values = default_values(input_options());
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{op.name, op.params, &params},
+        ParamValues hdr_values = default_values(hdr_output_specs);
+        std::array<OptionGroup, 5> groups{{{op.name, op.params, &params},
+                                           {op.name, pipeline_params(op), &params},
                                            {program, input_options(), &in_values},
-                                           {program, output_options(), &out_values}}};
+                                           {program, output_options(), &out_values},
+                                           {program, hdr_output_specs, &hdr_values}}};
         auto positional = parse_args(program, args, groups);
         expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
-        const WriteOptions out_options = write_options(out_values, Range::ldr);
+        const WriteOptions out_options =
+            write_options(out_values, hdr_values.flag("hdr-output") ? Range::hdr : Range::ldr);
         LoadedImage in = load(positional[0], read_options(in_values), program);
         Image result = tone_map(op, in.image, params);
         save(positional[1], result, out_options, out_values, positional[0], program);

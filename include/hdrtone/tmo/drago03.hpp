@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Drago, Myszkowski, Annen, Chiba, "Adaptive Logarithmic Mapping for Displaying High Contrast
+// Scenes", Computer Graphics Forum 22(3), 2003 (Eurographics). operators.md section 2.3.
+// Output: display-linear; the brightest pixel maps to 1 (L_dmax = 100 cd/m^2).
+
+#include <span>
+#include <vector>
+
+#include "hdrtone/color_transfer.hpp"
+#include "hdrtone/image.hpp"
+
+namespace hdrtone::tmo {
+
+struct Drago03Params {
+    float bias = 0.85f;  // b of the bias power function; lower is brighter
+    ColorParams color{};
+};
+
+// The luminance kernel on a luminance plane (non-negative, true Rec.709 luminance).
+// `contrast`, when not null, receives the log-log slope of the curve at each pixel.
+std::vector<float> drago03_luminance(std::span<const float> lum, int width, int height,
+                                     const Drago03Params& params,
+                                     std::vector<float>* contrast = nullptr);
+
+Image drago03(const Image& image, const Drago03Params& params = {});
+
+}  // namespace hdrtone::tmo

@@ -1,0 +1,48 @@
+// SPDX-License-Identifier: MIT
+#include "tmo/luminance_stats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hdrtone/parallel.hpp"
+
+namespace hdrtone::tmo {
+
+LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta) {
+    struct Partial {
+        double log_sum = 0, sum = 0, max = 0;
+        double min_pos = std::numeric_limits<double>::infinity();
+    };
+    std::vector<Partial> partial(row_chunk_count(height, width));
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        Partial p;
+        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
+            const double l = lum[i];
+            p.log_sum += std::log(delta + l);
+            p.sum += l;
+            p.max = std::max(p.max, l);
+            if (l > 0) p.min_pos = std::min(p.min_pos, l);
+        }
+        partial[c.index] = p;
+    });
+    Partial total;
+    for (const Partial& p : partial) {
+        total.log_sum += p.log_sum;
+        total.sum += p.sum;
+        total.max = std::max(total.max, p.max);
+        total.min_pos = std::min(total.min_pos, p.min_pos);
+    }
+    const double n = static_cast<double>(lum.size());
+    LuminanceStats s;
+    if (lum.empty()) return s;
+    s.log_average = std::exp(total.log_sum / n);
+    s.max = total.max;
+    s.min_positive = std::isfinite(total.min_pos) ? total.min_pos : 0.0;
+    s.mean = total.sum / n;
+    return s;
+}
+
+}  // namespace hdrtone::tmo

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Deterministic reductions over a luminance plane, shared by the luminance operators.
+
+#include <span>
+
+namespace hdrtone::tmo {
+
+struct LuminanceStats {
+    double log_average = 0;  // exp(mean(ln(delta + L)))
+    double max = 0;
+    double min_positive = 0;  // 0 when no value is positive
+    double mean = 0;
+};
+
+// Over a width x height plane; chunk partials combined in order, identical for every thread
+// count. `delta` is the operator's own log-average offset (operators.md section 0.4).
+LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta);
+
+}  // namespace hdrtone::tmo

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: MIT
+// The common pipeline around every operator: --exposure before it, --encode after it (for
+// display-linear operators). Declared once here, so the CLI's parsing, help and `list` and
+// the tests all see the same parameters for every operator.
+
+#include <array>
+#include <charconv>
+#include <cmath>
+
+#include "core/map.hpp"
+#include "hdrtone/color.hpp"
+#include "hdrtone/error.hpp"
+#include "hdrtone/registry.hpp"
+
+namespace hdrtone {
+
+namespace {
+
+constexpr std::string_view encode_syntax = "srgb|gamma:G|linear";
+
+// "" when `text` is an encoding, else what was expected.
+std::string check_encoding(std::string_view text) {
+    if (text == "srgb" || text == "linear") return {};
+    if (text.substr(0, 6) == "gamma:") {
+        const std::string_view g = text.substr(6);
+        double v = 0;
+        auto [end, ec] = std::from_chars(g.data(), g.data() + g.size(), v);
+        if (!g.empty() && ec == std::errc() && end == g.data() + g.size() && std::isfinite(v) && v > 0)
+            return {};
+        return "gamma:G with a number G > 0 (e.g. gamma:2.2)";
+    }
+    return "srgb, gamma:G (G > 0) or linear";
+}
+
+constexpr ParamSpec exposure_param{
+    .name = "exposure",
+    .help = "exposure: the input is multiplied by 2^EV before the operator",
+    .unit = "EV",
+    .default_value = 0,
+    .min = -64,
+    .max = 64,
+};
+constexpr ParamSpec encode_param{
+    .name = "encode",
+    .type = ParamType::text,
+    .help = "display transfer of the result: the sRGB curve, v^(1/G), or none",
+    .default_choice = "srgb",
+    .text_syntax = encode_syntax,
+    .check_text = check_encoding,
+};
+constexpr std::array<ParamSpec, 2> linear_pipeline{exposure_param, encode_param};
+constexpr std::array<ParamSpec, 1> encoded_pipeline{exposure_param};
+
+inline float unit_clamp(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
+
+}  // namespace
+
+std::span<const ParamSpec> pipeline_params(const OperatorSpec& op) {
+    if (op.output == OutputKind::display_linear) return linear_pipeline;
+    return encoded_pipeline;
+}
+
+Encoding parse_encoding(std::string_view text) {
+    if (std::string expected = check_encoding(text); !expected.empty())
+        throw UsageError("--encode expects " + expected + ", got \"" + std::string(text) + "\"");
+    if (text == "srgb") return {.kind = Encoding::Kind::srgb};
+    if (text == "linear") return {.kind = Encoding::Kind::linear};
+    double g = 0;
+    std::from_chars(text.data() + 6, text.data() + text.size(), g);
+    return {.kind = Encoding::Kind::gamma, .gamma = g};
+}
+
+Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values) {
+    const double ev = values.number("exposure");
+    Image result;
+    if (ev != 0.0) {
+        const float scale = static_cast<float>(std::exp2(ev));
+        result = op.apply(map_values(image, [=](float v) { return v * scale; }), values);
+    } else {
+        result = op.apply(image, values);
+    }
+    if (op.output == OutputKind::display_encoded) return result;
+    const Encoding e = parse_encoding(values.text("encode"));
+    switch (e.kind) {
+        case Encoding::Kind::linear: return result;
+        case Encoding::Kind::srgb:
+            return map_values(result, [](float v) { return unit_clamp(encode_srgb(v)); });
+        case Encoding::Kind::gamma: {
+            const float inv = static_cast<float>(1.0 / e.gamma);
+            return map_values(result, [=](float v) { return unit_clamp(v > 0.0f ? std::pow(v, inv) : 0.0f); });
+        }
+    }
+    return result;
+}
+
+}  // namespace hdrtone

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: MIT
+// Reinhard et al. 2002, photographic tone reproduction (operators.md section 2.1).
+// Equation numbers are those of the SIGGRAPH paper unless marked JGT.
+
+#include "hdrtone/tmo/reinhard02.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/gaussian.hpp"
+#include "hdrtone/tmo/display_curves.hpp"
+#include "hdrtone/parallel.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double log_delta = 1e-5;   // eq. 1: the delta of the log-average
+constexpr double scale_ratio = 1.6;  // section 3: successive scales differ by 1.6
+// eq. 5: R_i(x, y) = exp(-(x^2 + y^2) / (alpha s)^2) / (pi (alpha s)^2) with alpha = 1/(2 sqrt 2):
+// a Gaussian of standard deviation sigma = alpha s / sqrt 2 = s / 4 pixels.
+constexpr double sigma_per_scale = 0.25;
+
+// The authors' code integrates the profile over each pixel (erf differences); over a unit
+// pixel that adds the variance of a unit box, 1/12, which matters only at the finest scales.
+double scale_sigma(double s) {
+    const double sigma = sigma_per_scale * s;
+    return std::sqrt(sigma * sigma + 1.0 / 12.0);
+}
+
+// Parallel per-pixel pass over a plane.
+template <typename F>
+void for_each_pixel(int width, int height, F f) {
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) f(i);
+    });
+}
+
+// Automatic dodging and burning (section 3.2): V_i = L_s (*) R_i for s_i = 1.6^i; per pixel,
+// the first scale whose activity |V_i - V_{i+1}| / (2^phi a / s_i^2 + V_i) (eq. 7) exceeds
+// epsilon (eq. 8) gives the adaptation V_{i*}; none: the last scale. As in the authors' code
+// the pixel takes V of that first scale, and the result is L_s / (1 + V_{i*}) (eq. 9).
+std::vector<float> local_adaptation(std::span<const float> scaled, int width, int height,
+                                    const Reinhard02Params& p, float key) {
+    const std::size_t n = scaled.size();
+    const int scales = std::max(1, p.scales);
+    std::vector<float> adapt(n, 0.0f);
+    std::vector<unsigned char> decided(n, 0);
+    std::vector<float> centre = gaussian_blur(scaled, width, height, scale_sigma(1.0));
+    const double two_phi_a = std::exp2(static_cast<double>(p.phi)) * key;
+    double s = 1.0;
+    for (int i = 0; i + 1 < scales; ++i, s *= scale_ratio) {
+        std::vector<float> surround = gaussian_blur(scaled, width, height, scale_sigma(s * scale_ratio));
+        const float norm = static_cast<float>(two_phi_a / (s * s));
+        const float eps = p.epsilon;
+        for_each_pixel(width, height, [&](std::size_t k) {
+            if (decided[k]) return;
+            const float activity = (centre[k] - surround[k]) / (norm + centre[k]);
+            if (std::abs(activity) > eps) {
+                adapt[k] = centre[k];
+                decided[k] = 1;
+            }
+        });
+        centre = std::move(surround);
+    }
+    for_each_pixel(width, height, [&](std::size_t k) {
+        if (!decided[k]) adapt[k] = centre[k];
+    });
+    return adapt;
+}
+
+}  // namespace
+
+float reinhard02_estimate_key(std::span<const float> lum, double log_average) {
+    std::vector<float> positive;
+    positive.reserve(lum.size());
+    for (float l : lum)
+        if (l > 0.0f) positive.push_back(l);
+    if (positive.empty() || !(log_average > 0.0)) return 0.18f;
+    auto percentile = [&](double q) {
+        const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(positive.size() - 1));
+        std::nth_element(positive.begin(), positive.begin() + static_cast<long>(k), positive.end());
+        return static_cast<double>(positive[k]);
+    };
+    const double lo = std::log2(percentile(0.01));
+    const double hi = std::log2(percentile(0.99));
+    if (!(hi > lo)) return 0.18f;
+    // JGT eq. 6 (the key of a scene from where its log-average sits in its range).
+    const double f = (2.0 * std::log2(log_average) - lo - hi) / (hi - lo);
+    return static_cast<float>(0.18 * std::pow(4.0, f));
+}
+
+std::vector<float> reinhard02_luminance(std::span<const float> lum, int width, int height,
+                                        const Reinhard02Params& p, std::vector<float>* contrast) {
+    const std::size_t n = lum.size();
+    std::vector<float> out(n, 0.0f);
+    if (n == 0) return out;
+    const LuminanceStats stats = luminance_stats(lum, width, height, log_delta);
+    const float key = p.auto_key ? reinhard02_estimate_key(lum, stats.log_average) : p.key;
+    // eq. 2: L_s = a / L_av * L
+    const float scale = static_cast<float>(key / stats.log_average);
+    std::vector<float> scaled(n);
+    for_each_pixel(width, height, [&](std::size_t k) { scaled[k] = scale * lum[k]; });
+    if (contrast) contrast->assign(n, 1.0f);
+
+    if (p.local) {
+        const std::vector<float> adapt = local_adaptation(scaled, width, height, p, key);
+        for_each_pixel(width, height, [&](std::size_t k) {
+            const float v = std::max(adapt[k], 0.0f);
+            out[k] = scaled[k] / (1.0f + v);
+            // The base layer is compressed like x / (1 + x) at x = V: slope 1 / (1 + V).
+            if (contrast) (*contrast)[k] = 1.0f / (1.0f + v);
+        });
+        return out;
+    }
+    // eq. 4: L_d = L_s (1 + L_s / L_white^2) / (1 + L_s)
+    const float white = p.white ? *p.white : static_cast<float>(scale * stats.max);
+    for_each_pixel(width, height, [&](std::size_t k) {
+        out[k] = reinhard_extended(scaled[k], white);
+        if (contrast) (*contrast)[k] = reinhard_extended_slope(scaled[k], white);
+    });
+    return out;
+}
+
+Image reinhard02(const Image& image, const Reinhard02Params& params) {
+    const std::vector<float> lum = luminance_plane(image);
+    const bool m09 = params.color.mode == ColorMode::mantiuk09;
+    std::vector<float> contrast;
+    const std::vector<float> mapped =
+        reinhard02_luminance(lum, image.width(), image.height(), params, m09 ? &contrast : nullptr);
+    return apply_color(image, lum, mapped, params.color, contrast);
+}
+
+}  // namespace hdrtone::tmo

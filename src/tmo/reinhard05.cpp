@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// Reinhard & Devlin 2005, photoreceptor-inspired dynamic range reduction (operators.md
+// section 2.4).
+
+#include "hdrtone/tmo/reinhard05.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hdrtone/color.hpp"
+#include "hdrtone/color_transfer.hpp"
+#include "hdrtone/parallel.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double log_delta = 2.3e-5;  // offset of the log-average in the reference code
+
+inline float non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; }
+
+}  // namespace
+
+Image reinhard05(const Image& image, const Reinhard05Params& p) {
+    const int w = image.width(), h = image.height();
+    Image out(w, h);
+    if (image.pixel_count() == 0) return out;
+    const std::vector<float> lum = luminance_plane(image);
+    const LuminanceStats stats = luminance_stats(lum, w, h, log_delta);
+
+    // Channel means, deterministic per-chunk partials.
+    std::vector<std::array<double, 3>> partial(row_chunk_count(h, w));
+    parallel_for_rows(h, w, [&](const RowChunk& c) {
+        std::array<double, 3> sum{};
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float* px = image.row(y).data();
+            for (int x = 0; x < 3 * w; ++x) sum[x % 3] += non_negative(px[x]);
+        }
+        partial[c.index] = sum;
+    });
+    std::array<double, 3> c_av{};
+    for (const auto& s : partial)
+        for (int ch = 0; ch < 3; ++ch) c_av[ch] += s[ch];
+    for (double& v : c_av) v /= static_cast<double>(image.pixel_count());
+
+    // Key k = (ln L_max - L_log) / (ln L_max - ln L_min), contrast m = 0.3 + 0.7 k^1.4.
+    // L_min is the smallest positive luminance (a zero would make k = 0).
+    double m = p.contrast ? *p.contrast : 0.3;
+    if (!p.contrast && stats.max > 0.0 && stats.min_positive < stats.max) {
+        const double ln_max = std::log(stats.max), ln_min = std::log(stats.min_positive);
+        const double k = std::clamp((ln_max - std::log(stats.log_average)) / (ln_max - ln_min), 0.0, 1.0);
+        m = 0.3 + 0.7 * std::pow(k, 1.4);
+    }
+    const double f = std::exp(-static_cast<double>(p.brightness));
+    const double c = p.chromatic, l = p.light;
+    std::array<double, 3> global{};  // The global part of I_a per channel
+    for (int ch = 0; ch < 3; ++ch) global[ch] = c * c_av[ch] + (1.0 - c) * stats.mean;
+
+    // Adaptation I_a = l (c C + (1 - c) L) + (1 - l) I_global; response C / (C + (f I_a)^m).
+    std::vector<std::array<float, 2>> range(row_chunk_count(h, w));
+    parallel_for_rows(h, w, [&](const RowChunk& rc) {
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int y = rc.y0; y < rc.y1; ++y) {
+            const float* src = image.row(y).data();
+            float* dst = out.row(y).data();
+            const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
+            for (int x = 0; x < w; ++x) {
+                for (int ch = 0; ch < 3; ++ch) {
+                    const double col = non_negative(src[3 * x + ch]);
+                    double r = 0.0;
+                    if (col > 0.0) {
+                        const double ia = l * (c * col + (1.0 - c) * ly[x]) + (1.0 - l) * global[ch];
+                        r = col / (col + std::pow(f * ia, m));
+                    }
+                    const float rf = static_cast<float>(r);
+                    dst[3 * x + ch] = rf;
+                    lo = std::min(lo, rf);
+                    hi = std::max(hi, rf);
+                }
+            }
+        }
+        range[rc.index] = {lo, hi};
+    });
+    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    for (const auto& r : range) {
+        lo = std::min(lo, r[0]);
+        hi = std::max(hi, r[1]);
+    }
+    // Normalise the responses of all three channels together to [0, 1].
+    if (!(hi > lo)) return out;
+    const float inv = 1.0f / (hi - lo);
+    for (float& v : out.values()) v = std::clamp((v - lo) * inv, 0.0f, 1.0f);
+    return out;
+}
+
+}  // namespace hdrtone::tmo
