@@ -10,22 +10,39 @@ namespace hdrtone {
 
 namespace {
 
-// Young & van Vliet 1995: coefficients of the recursive filter for a given sigma.
+// Deriche 1993: the Gaussian fitted as a sum of two damped cosines and sines,
+//   h(n) = (a0 cos(w0 n/s) + a1 sin(w0 n/s)) e^(-b0 n/s) + (c0 cos(w1 n/s) + c1 sin(w1 n/s)) e^(-b1 n/s),
+// run as a causal and an anticausal fourth-order recursion whose outputs are added.
 struct Recursive {
-    double B, b1, b2, b3;  // b1..b3 already divided by b0
+    double n[4];  // causal numerator n00..n33
+    double m[4];  // anticausal numerator m11..m44
+    double d[4];  // common denominator d11..d44
+    double causal_gain, anticausal_gain;  // responses to a constant 1 (steady states)
+    double scale;                         // 1 / total gain, so the filter preserves the mean
 };
 
 Recursive recursive_coefficients(double sigma) {
-    // eq. 11b: q as a function of sigma (two branches, from the paper's fit).
-    const double q = sigma >= 2.5 ? 0.98711 * sigma - 0.96330
-                                  : 3.97156 - 4.14554 * std::sqrt(1.0 - 0.26891 * sigma);
-    const double q2 = q * q, q3 = q2 * q;
-    // eq. 8c
-    const double b0 = 1.57825 + 2.44413 * q + 1.4281 * q2 + 0.422205 * q3;
-    const double b1 = 2.44413 * q + 2.85619 * q2 + 1.26661 * q3;
-    const double b2 = -(1.4281 * q2 + 1.26661 * q3);
-    const double b3 = 0.422205 * q3;
-    return {1.0 - (b1 + b2 + b3) / b0, b1 / b0, b2 / b0, b3 / b0};
+    constexpr double a0 = 1.680, a1 = 3.735, b0 = 1.783, b1 = 1.723;
+    constexpr double w0 = 0.6318, w1 = 1.997, c0 = -0.6803, c1 = -0.2598;
+    const double e0 = std::exp(-b0 / sigma), e1 = std::exp(-b1 / sigma);
+    const double cw0 = std::cos(w0 / sigma), sw0 = std::sin(w0 / sigma);
+    const double cw1 = std::cos(w1 / sigma), sw1 = std::sin(w1 / sigma);
+    Recursive r{};
+    r.n[0] = a0 + c0;
+    r.n[1] = e1 * (c1 * sw1 - (c0 + 2 * a0) * cw1) + e0 * (a1 * sw0 - (2 * c0 + a0) * cw0);
+    r.n[2] = 2 * e0 * e1 * ((a0 + c0) * cw1 * cw0 - a1 * cw1 * sw0 - c1 * cw0 * sw1) + c0 * e0 * e0 + a0 * e1 * e1;
+    r.n[3] = e1 * e0 * e0 * (c1 * sw1 - c0 * cw1) + e0 * e1 * e1 * (a1 * sw0 - a0 * cw0);
+    r.d[0] = -2 * e1 * cw1 - 2 * e0 * cw0;
+    r.d[1] = 4 * cw1 * cw0 * e0 * e1 + e1 * e1 + e0 * e0;
+    r.d[2] = -2 * cw0 * e0 * e1 * e1 - 2 * cw1 * e1 * e0 * e0;
+    r.d[3] = e0 * e0 * e1 * e1;
+    for (int i = 0; i < 3; ++i) r.m[i] = r.n[i + 1] - r.d[i] * r.n[0];
+    r.m[3] = -r.d[3] * r.n[0];
+    const double den = 1 + r.d[0] + r.d[1] + r.d[2] + r.d[3];
+    r.causal_gain = (r.n[0] + r.n[1] + r.n[2] + r.n[3]) / den;
+    r.anticausal_gain = (r.m[0] + r.m[1] + r.m[2] + r.m[3]) / den;
+    r.scale = 1.0 / (r.causal_gain + r.anticausal_gain);
+    return r;
 }
 
 std::vector<float> sampled_kernel(double sigma) {
@@ -44,7 +61,7 @@ public:
     explicit LineFilter(double sigma) : sigma_(sigma) {
         if (sigma >= recursive_sigma_min) {
             rec_ = recursive_coefficients(sigma);
-            // The recursive impulse response is below 1e-7 of its peak past ~6 sigma.
+            // Mirrored padding of 6 sigma: the Gaussian is below 1e-7 of its peak beyond it.
             pad_ = static_cast<int>(std::ceil(6.0 * sigma)) + 4;
         } else {
             kernel_ = sampled_kernel(sigma);
@@ -71,31 +88,38 @@ private:
 
     void run_recursive(const float* in, float* out, int n) {
         const int total = n + 2 * pad_;
-        buf_.resize(total);
-        for (int i = 0; i < total; ++i) buf_[i] = in[mirror_index(static_cast<long>(i) - pad_, n)];
-        const auto [B, b1, b2, b3] = rec_;
-        // eq. 9a, forward; the state before the padded line is its first value (steady state).
-        double w1 = buf_[0], w2 = w1, w3 = w1;
+        x_.resize(total);
+        y_.resize(total);
+        for (int i = 0; i < total; ++i) x_[i] = in[mirror_index(static_cast<long>(i) - pad_, n)];
+        const Recursive& r = rec_;
+        // Causal pass; before the padded line the input is its first value, in steady state.
+        double xp[4], yp[4];  // x(i-1..i-4) / y(i-1..i-4)
+        for (int k = 0; k < 4; ++k) xp[k] = x_[0], yp[k] = x_[0] * r.causal_gain;
         for (int i = 0; i < total; ++i) {
-            const double w0 = B * buf_[i] + b1 * w1 + b2 * w2 + b3 * w3;
-            buf_[i] = w0;
-            w3 = w2; w2 = w1; w1 = w0;
+            const double x0 = x_[i];
+            const double y0 = r.n[0] * x0 + r.n[1] * xp[0] + r.n[2] * xp[1] + r.n[3] * xp[2] -
+                              r.d[0] * yp[0] - r.d[1] * yp[1] - r.d[2] * yp[2] - r.d[3] * yp[3];
+            y_[i] = y0;
+            xp[3] = xp[2]; xp[2] = xp[1]; xp[1] = xp[0]; xp[0] = x0;
+            yp[3] = yp[2]; yp[2] = yp[1]; yp[1] = yp[0]; yp[0] = y0;
         }
-        // eq. 9b, backward.
-        double y1 = buf_[total - 1], y2 = y1, y3 = y1;
+        // Anticausal pass (x(i+1..i+4), y(i+1..i+4)), added to the causal one.
+        for (int k = 0; k < 4; ++k) xp[k] = x_[total - 1], yp[k] = x_[total - 1] * r.anticausal_gain;
         for (int i = total - 1; i >= 0; --i) {
-            const double y0 = B * buf_[i] + b1 * y1 + b2 * y2 + b3 * y3;
-            buf_[i] = y0;
-            y3 = y2; y2 = y1; y1 = y0;
+            const double y0 = r.m[0] * xp[0] + r.m[1] * xp[1] + r.m[2] * xp[2] + r.m[3] * xp[3] -
+                              r.d[0] * yp[0] - r.d[1] * yp[1] - r.d[2] * yp[2] - r.d[3] * yp[3];
+            xp[3] = xp[2]; xp[2] = xp[1]; xp[1] = xp[0]; xp[0] = x_[i];
+            yp[3] = yp[2]; yp[2] = yp[1]; yp[1] = yp[0]; yp[0] = y0;
+            y_[i] += y0;
         }
-        for (int x = 0; x < n; ++x) out[x] = static_cast<float>(buf_[x + pad_]);
+        for (int x = 0; x < n; ++x) out[x] = static_cast<float>(y_[x + pad_] * r.scale);
     }
 
     double sigma_;
     Recursive rec_{};
     int pad_ = 0;
     std::vector<float> kernel_;
-    std::vector<double> buf_;
+    std::vector<double> x_, y_;
 };
 
 // Filters every row of a width x height plane.

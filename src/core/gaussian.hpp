@@ -3,13 +3,15 @@
 // Separable Gaussian blur of a float plane with mirrored borders (half-sample symmetric:
 // the pixel at x = -1 is the pixel at x = 0), O(N) per blur whatever sigma is.
 //
-// sigma >= recursive_sigma_min: the third-order recursive filter of I. T. Young and
-// L. J. van Vliet, "Recursive implementation of the Gaussian filter", Signal Processing 44
-// (1995) 139-151 (eqs. 9a/9b for the forward and backward passes, eq. 11b for q(sigma),
-// eq. 8c for b0..b3), run on each line padded with its own mirror image so the borders see
-// mirrored data. Smaller sigma: a direct convolution with the sampled, normalised Gaussian
-// truncated at 4 sigma (the recursive filter's q(sigma) fit is poor there, and the kernel is
-// only a few taps).
+// sigma >= recursive_sigma_min: the fourth-order recursive filter of R. Deriche, "Recursively
+// implementing the Gaussian and its derivatives", INRIA RR-1893 (1993) / ICIP 1992: a causal
+// and an anticausal recursion (coefficients n_ii, m_ii, d_ii of section 2 from the fitted
+// a0, a1, b0, b1, w0, w1, c0, c1) whose sum is normalised to unit gain. Each line is padded
+// with its own mirror image so the borders see mirrored data. (We first tried Young and
+// van Vliet 1995's third-order filter; measured here its impulse response is 3-5 % of the
+// peak off and its sigma about 10 % too large, so it was replaced.) Smaller sigma: a direct
+// convolution with the sampled, normalised Gaussian truncated at 4 sigma (the recursive fit
+// degrades there, and the kernel is only a few taps).
 
 #include <span>
 #include <vector>
