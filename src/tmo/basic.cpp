@@ -19,20 +19,20 @@ inline float non_negative(float v) { return v > 0.0f ? v : 0.0f; }
 }  // namespace
 
 Image clamp(const Image& image) {
-    return map_values(image, [](float v) { return std::isnan(v) ? 0.0f : std::min(v, 1.0f); });
+    return map_values(image, [](float v) { return std::min(non_negative(v), 1.0f); });
 }
 
 Image equalize(const Image& image, const EqualizeParams& params) {
     const float hi = max_value(image);
-    const float lo = params.from_min ? min_value(image) : 0.0f;
+    const float lo = params.from_min ? std::max(min_value(image), 0.0f) : 0.0f;
     if (!(hi > lo)) return Image(image.width(), image.height());
     const float range = hi - lo;
-    return map_values(image, [=](float v) { return std::isnan(v) ? 0.0f : (v - lo) / range; });
+    return map_values(image, [=](float v) { return (std::clamp(non_negative(v), lo, hi) - lo) / range; });
 }
 
 Image equalize_clamp(const Image& image, const EqualizeClampParams& params) {
     const float value = params.value;
-    return map_values(image, [=](float v) { return std::isnan(v) ? 0.0f : std::min(v, value) / value; });
+    return map_values(image, [=](float v) { return std::min(non_negative(v), value) / value; });
 }
 
 Image gamma(const Image& image, const GammaParams& params) {
