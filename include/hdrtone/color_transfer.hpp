@@ -38,4 +38,17 @@ float mantiuk09_saturation(float contrast);
 Image apply_color(const Image& in, std::span<const float> lum_in, std::span<const float> lum_out,
                   const ColorParams& params, std::span<const float> contrast = {});
 
+// The whole colour adapter of a luminance operator: the luminance plane of `image`, the
+// operator's kernel on it, then apply_color. `kernel(lum, width, height, contrast)` returns the
+// mapped luminance and fills *contrast (the log-log slope) when contrast is not null; it is
+// asked for only with ColorMode::mantiuk09.
+template <typename Kernel>
+Image map_luminance(const Image& image, const ColorParams& color, Kernel kernel) {
+    const std::vector<float> lum = luminance_plane(image);
+    std::vector<float> contrast;
+    std::vector<float>* want = color.mode == ColorMode::mantiuk09 ? &contrast : nullptr;
+    const std::vector<float> mapped = kernel(std::span<const float>(lum), image.width(), image.height(), want);
+    return apply_color(image, lum, mapped, color, contrast);
+}
+
 }  // namespace hdrtone

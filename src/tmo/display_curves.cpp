@@ -173,17 +173,17 @@ Image lottes(const Image& image, const LottesParams& p) {
 }
 
 Image reinhard_extended(const Image& image, const ReinhardExtendedParams& p) {
-    const std::vector<float> lum = luminance_plane(image);
-    float white = p.white;
-    if (std::isnan(white)) white = lum.empty() ? 1.0f : *std::max_element(lum.begin(), lum.end());
-    std::vector<float> out(lum.size());
-    std::vector<float> contrast;
-    if (p.color.mode == ColorMode::mantiuk09) contrast.resize(lum.size());
-    for (std::size_t k = 0; k < lum.size(); ++k) {
-        out[k] = reinhard_extended(lum[k], white);
-        if (!contrast.empty()) contrast[k] = reinhard_extended_slope(lum[k], white);
-    }
-    Image result = apply_color(image, lum, out, p.color, contrast);
+    Image result = map_luminance(image, p.color, [&](std::span<const float> lum, int, int, std::vector<float>* slope) {
+        float white = p.white;
+        if (std::isnan(white)) white = lum.empty() ? 1.0f : *std::max_element(lum.begin(), lum.end());
+        std::vector<float> out(lum.size());
+        if (slope) slope->resize(lum.size());
+        for (std::size_t k = 0; k < lum.size(); ++k) {
+            out[k] = reinhard_extended(lum[k], white);
+            if (slope) (*slope)[k] = reinhard_extended_slope(lum[k], white);
+        }
+        return out;
+    });
     for (float& v : result.values()) v = unit(v);
     return result;
 }

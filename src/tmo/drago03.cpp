@@ -51,12 +51,9 @@ std::vector<float> drago03_luminance(std::span<const float> lum, int width, int 
 }
 
 Image drago03(const Image& image, const Drago03Params& params) {
-    const std::vector<float> lum = luminance_plane(image);
-    const bool m09 = params.color.mode == ColorMode::mantiuk09;
-    std::vector<float> contrast;
-    const std::vector<float> mapped =
-        drago03_luminance(lum, image.width(), image.height(), params, m09 ? &contrast : nullptr);
-    return apply_color(image, lum, mapped, params.color, contrast);
+    return map_luminance(image, params.color, [&](std::span<const float> lum, int w, int h, std::vector<float>* c) {
+        return drago03_luminance(lum, w, h, params, c);
+    });
 }
 
 }  // namespace hdrtone::tmo

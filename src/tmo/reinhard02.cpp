@@ -125,12 +125,9 @@ std::vector<float> reinhard02_luminance(std::span<const float> lum, int width, i
 }
 
 Image reinhard02(const Image& image, const Reinhard02Params& params) {
-    const std::vector<float> lum = luminance_plane(image);
-    const bool m09 = params.color.mode == ColorMode::mantiuk09;
-    std::vector<float> contrast;
-    const std::vector<float> mapped =
-        reinhard02_luminance(lum, image.width(), image.height(), params, m09 ? &contrast : nullptr);
-    return apply_color(image, lum, mapped, params.color, contrast);
+    return map_luminance(image, params.color, [&](std::span<const float> lum, int w, int h, std::vector<float>* c) {
+        return reinhard02_luminance(lum, w, h, params, c);
+    });
 }
 
 }  // namespace hdrtone::tmo
