@@ -53,10 +53,10 @@ for image in mpi_atrium_3 kiara_1_dawn_1k; do
     "$hdrtone" reinhard05 "$ppm" "$work/r05d.ppm" --hdr-output --chromatic 0.5 --light 0.75
     printf '  reinhard05 (c 0.5, l 0.75, pfstmo defaults): '
     $compare "$work/ref_r05d.pfm" "$work/r05d.ppm" --ref-transform srgb-encode --affine
-    # pfstmo's key uses ln(min L) with zero pixels included, so an image with a black pixel gets
-    # k = 0, m = 0.3 (ours takes the smallest positive L); and its normalisation leaves the
-    # zero-luminance pixels out of the minimum (ours includes their response, 0). With the
-    # same m, what remains is that offset and scale (the --affine line).
+    # pfstmo's key uses ln(min L) with zero pixels included, so an image with a black pixel
+    # (mpi_atrium_3 has 6 zero values) gets k = 0 and m = 0.3; ours takes the smallest positive
+    # L. With m forced to 0.3 the two agree on that image (and, as expected, no longer on the
+    # images without black pixels).
     "$hdrtone" reinhard05 "$ppm" "$work/r05m.ppm" --hdr-output --contrast 0.3
     printf '  reinhard05 (c 0, l 1) --contrast 0.3: '
     $compare "$work/ref_r05.pfm" "$work/r05m.ppm" --ref-transform srgb-encode --affine
