@@ -59,7 +59,8 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options())
         << options_help(operator_output_options());
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
-           "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1].\n";
+           "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1], unless\n"
+           "--hdr-output keeps them (with --encode linear: the operator's own values).\n";
     return out.str();
 }
 
