@@ -70,7 +70,7 @@ TEST(Registry, HelpSaysTheOutputKind) {
         const test::RunResult r = test::run_tool("hdrtone", {"help", std::string(op->name)});
         ASSERT_EQ(r.status, 0) << op->name;
         EXPECT_NE(r.out.find("output: " + std::string(output_kind_name(op->output))), std::string::npos) << op->name;
-        EXPECT_EQ(r.out.find("--encode") != std::string::npos, op->output == OutputKind::display_linear) << op->name;
+        EXPECT_EQ(r.out.find("\n  --encode ") != std::string::npos, op->output == OutputKind::display_linear) << op->name;
     }
 }
 
