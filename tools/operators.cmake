@@ -3,4 +3,5 @@
 # (src/tmo/registry.cpp); the test "tools.per_operator_executables" fails when they differ.
 set(HDRTONE_OPERATOR_NAMES
     clamp equalize equalize-clamp gamma clamp-gamma
+    mantiuk08
 )

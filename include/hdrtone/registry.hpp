@@ -19,7 +19,8 @@ namespace hdrtone {
 // already the value to put in the file (display_encoded).
 enum class OutputKind { display_linear, display_encoded };
 
-enum class ParamType { real, integer, flag, choice };
+// text: any string, kept as given (a file name); read with ParamValues::text, "" when unset.
+enum class ParamType { real, integer, flag, choice, text };
 
 struct ParamSpec {
     std::string_view name;  // command-line name, without the leading "--"

@@ -71,6 +71,7 @@ ParamValues default_values(std::span<const ParamSpec> params) {
         switch (p.type) {
             case ParamType::flag: values.set_number(p.name, 0.0); break;
             case ParamType::choice: values.set_choice(p.name, std::string(p.default_choice)); break;
+            case ParamType::text: values.set_text(p.name, ""); break;
             default:
                 values.set_number(p.name, p.auto_default.empty() ? std::optional(p.default_value)
                                                                  : std::nullopt);
@@ -81,6 +82,7 @@ ParamValues default_values(std::span<const ParamSpec> params) {
 
 std::string describe_range(const ParamSpec& p) {
     if (p.type == ParamType::flag) return "on/off";
+    if (p.type == ParamType::text) return "any text";
     if (p.type == ParamType::choice) {
         std::string s;
         for (auto c : p.choices) s += (s.empty() ? "" : "|") + std::string(c);
@@ -106,6 +108,7 @@ std::string describe_default(const ParamSpec& p) {
     switch (p.type) {
         case ParamType::flag: return "off";
         case ParamType::choice: return std::string(p.default_choice);
+        case ParamType::text: return "none";
         default: return number_text(p.default_value);
     }
 }
@@ -146,6 +149,10 @@ void set_param(std::string_view owner, const ParamSpec& param, ParamValues& valu
                 }
             }
             bad_value(owner, *p, text, "one of " + describe_range(*p));
+        case ParamType::text:
+            if (text.empty()) bad_value(owner, *p, text, "a value");
+            values.set_text(name, std::string(text));
+            return;
         default: break;
     }
     double v = 0;

@@ -11,8 +11,9 @@ namespace hdrtone {
 
 namespace {
 
-const std::array<const OperatorSpec*, 5> all{
+const std::array<const OperatorSpec*, 6> all{
     &specs::clamp, &specs::equalize, &specs::equalize_clamp, &specs::gamma, &specs::clamp_gamma,
+    &specs::mantiuk08,
 };
 
 }  // namespace

@@ -7,5 +7,6 @@
 namespace hdrtone::specs {
 
 extern const OperatorSpec clamp, equalize, equalize_clamp, gamma, clamp_gamma;  // basic_specs.cpp
+extern const OperatorSpec mantiuk08;  // mantiuk08_specs.cpp
 
 }  // namespace hdrtone::specs

@@ -19,6 +19,7 @@ std::string param_usage(const ParamSpec& p) {
     std::string s = "--" + std::string(p.name);
     if (p.type == ParamType::flag) return s;
     if (p.type == ParamType::choice) return s + " " + describe_range(p);
+    if (p.type == ParamType::text) return s + " " + std::string(p.unit.empty() ? "TEXT" : p.unit);
     return s + (p.type == ParamType::integer ? " N" : " X");
 }
 
@@ -32,10 +33,11 @@ std::string options_help(std::span<const ParamSpec> options) {
         std::string usage = "  " + param_usage(p);
         out << usage;
         out << std::string(usage.size() < 26 ? 26 - usage.size() : 1, ' ') << p.help;
-        if (!p.unit.empty()) out << " [" << p.unit << "]";
+        if (!p.unit.empty() && p.type != ParamType::text) out << " [" << p.unit << "]";
         if (p.type != ParamType::flag) {
             out << " (default " << describe_default(p);
-            if (p.type != ParamType::choice) out << "; range " << describe_range(p);
+            if (p.type != ParamType::choice && p.type != ParamType::text)
+                out << "; range " << describe_range(p);
             out << ")";
         }
         out << '\n';

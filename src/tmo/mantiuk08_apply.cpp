@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// Mantiuk 2008, applying the tone curve: luminance through the curve (paper section 5, the
+// curve is piecewise linear in log-log), colour by the Mantiuk 2009 correction
+// C_out = (C / L)^s L_out with the exponent s of the local slope of the curve, then the inverse
+// display model turns display luminance into pixel values (section 4).
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/map.hpp"
+#include "hdrtone/color.hpp"
+#include "tmo/mantiuk08_model.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+// Position of log10 luminance x between nodes: index and fraction, clamped to the node range.
+struct NodePosition {
+    int index;
+    double fraction;
+};
+
+NodePosition node_position(double x) {
+    const double f = (x - m08::log_min) / m08::node_step;
+    if (!(f > 0)) return {0, 0};
+    if (f >= m08::node_count - 1) return {m08::node_count - 2, 1};
+    const int i = static_cast<int>(f);
+    return {i, f - i};
+}
+
+double interpolate(const std::vector<double>& v, double x) {
+    const NodePosition p = node_position(x);
+    return v[p.index] + (v[p.index + 1] - v[p.index]) * p.fraction;
+}
+
+}  // namespace
+
+double ToneCurve::log_display_at(double x) const { return interpolate(log_display, x); }
+double ToneCurve::saturation_at(double x) const { return interpolate(saturation, x); }
+
+namespace m08 {
+
+Image apply_tone_curve(const Image& image, const ToneCurve& curve, const DisplayModel& display) {
+    // A fine table of log10 luminance -> (L_out, s) so the per-pixel work is one log10 and the
+    // colour powers; 32 entries per node keeps the error far below one 16-bit code value.
+    constexpr int per_node = 32;
+    constexpr int size = (node_count - 1) * per_node + 1;
+    std::vector<float> table_l(size), table_s(size);
+    for (int i = 0; i < size; ++i) {
+        const double x = log_min + node_step * i / per_node;
+        table_l[i] = static_cast<float>(std::pow(10.0, curve.log_display_at(x)));
+        table_s[i] = static_cast<float>(curve.saturation_at(x));
+    }
+    const float offset = static_cast<float>(display.black + display.reflected());
+    const float gain = static_cast<float>(1 / (display.peak - display.black));
+    const float inv_gamma = static_cast<float>(1 / display.gamma);
+    auto encode = [&](float l) {  // DisplayModel::pixel_value in float
+        const float v = (l - offset) * gain;
+        if (!(v > 0)) return 0.0f;
+        if (v >= 1) return 1.0f;
+        return std::pow(v, inv_gamma);
+    };
+    constexpr float floor_value = static_cast<float>(luminance_floor);
+    return map_pixels(image, [&](const float* in, float* out) {
+        const float l = std::max(luminance(in[0], in[1], in[2]), floor_value);  // NaN -> floor
+        const float t = (std::log10(l) - static_cast<float>(log_min)) * (per_node / static_cast<float>(node_step));
+        float l_out, s;
+        if (!(t > 0)) {
+            l_out = table_l.front();
+            s = table_s.front();
+        } else if (t >= size - 1) {
+            l_out = table_l.back();
+            s = table_s.back();
+        } else {
+            const int i = static_cast<int>(t);
+            const float a = t - i;
+            l_out = table_l[i] + (table_l[i + 1] - table_l[i]) * a;
+            s = table_s[i] + (table_s[i + 1] - table_s[i]) * a;
+        }
+        for (int ch = 0; ch < 3; ++ch) {
+            const float ratio = std::max(in[ch] / l, floor_value);  // also NaN, negative
+            out[ch] = encode(std::pow(ratio, s) * l_out);
+        }
+    });
+}
+
+}  // namespace m08
+
+Mantiuk08Result mantiuk08_with_curve(const Image& image, const Mantiuk08Params& params) {
+    const m08::ConditionalDensity density =
+        m08::conditional_density(image, params.pixels_per_degree, params.pfstmo_statistics);
+    Mantiuk08Result result;
+    result.curve = m08::optimise_tone_curve(density, params);
+    result.image = m08::apply_tone_curve(image, result.curve, params.display);
+    return result;
+}
+
+Image mantiuk08(const Image& image, const Mantiuk08Params& params) {
+    return mantiuk08_with_curve(image, params).image;
+}
+
+}  // namespace hdrtone::tmo

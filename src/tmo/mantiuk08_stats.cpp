@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+// Mantiuk 2008, image statistics (paper section 5, eq. 9): the conditional density of band-pass
+// contrast given the background luminance, over a stack of low-pass images made with an a-trous
+// ("with holes") 5-tap kernel whose taps are 2^f pixels apart for band f, no decimation.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "hdrtone/color.hpp"
+#include "hdrtone/parallel.hpp"
+#include "tmo/mantiuk08_model.hpp"
+
+namespace hdrtone::tmo::m08 {
+
+namespace {
+
+// The 5-tap binomial-like kernel (Burt & Adelson's with a = 0.4).
+constexpr float kernel[5] = {0.05f, 0.25f, 0.4f, 0.25f, 0.05f};
+
+// Mirror boundary without repeating the edge pixel: -1 -> 1, n -> n - 2. Loops for taps
+// further than the image is wide (small images, coarse bands).
+int mirror(int i, int n) {
+    if (n == 1) return 0;
+    const int period = 2 * (n - 1);
+    i %= period;
+    if (i < 0) i += period;
+    return i < n ? i : period - i;
+}
+
+// out = in filtered along rows then columns with the kernel at tap spacing `step`.
+void atrous_filter(const std::vector<float>& in, std::vector<float>& temp, std::vector<float>& out,
+                   int width, int height, int step) {
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float* src = in.data() + static_cast<std::size_t>(y) * width;
+            float* dst = temp.data() + static_cast<std::size_t>(y) * width;
+            const int inner0 = 2 * step, inner1 = width - 2 * step;  // taps inside the row
+            for (int x = 0; x < width; ++x) {
+                float sum = 0;
+                if (x >= inner0 && x < inner1) {
+                    for (int k = 0; k < 5; ++k) sum += src[x + (k - 2) * step] * kernel[k];
+                } else {
+                    for (int k = 0; k < 5; ++k) sum += src[mirror(x + (k - 2) * step, width)] * kernel[k];
+                }
+                dst[x] = sum;
+            }
+        }
+    });
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float* rows[5];
+            for (int k = 0; k < 5; ++k)
+                rows[k] = temp.data() + static_cast<std::size_t>(mirror(y + (k - 2) * step, height)) * width;
+            float* dst = out.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) {
+                float sum = 0;
+                for (int k = 0; k < 5; ++k) sum += rows[k][x] * kernel[k];
+                dst[x] = sum;
+            }
+        }
+    });
+}
+
+// Round half up, or pfstmo's (int)(v + 0.5), which truncates towards zero below -0.5.
+int round_bin(double v, bool pfstmo) {
+    return pfstmo ? static_cast<int>(v + 0.5) : static_cast<int>(std::floor(v + 0.5));
+}
+
+}  // namespace
+
+int band_count(double pixels_per_degree) {
+    int f = 0;
+    while (f < 8 && band_frequency(f, pixels_per_degree) > 3) ++f;
+    return f + 1;
+}
+
+double band_frequency(int band, double pixels_per_degree) {
+    return 0.5 * pixels_per_degree / static_cast<double>(1 << band);
+}
+
+ConditionalDensity conditional_density(const Image& image, double pixels_per_degree,
+                                       bool pfstmo_statistics) {
+    const int width = image.width(), height = image.height();
+    const std::size_t pixels = image.pixel_count();
+    ConditionalDensity density;
+    density.bands = band_count(pixels_per_degree);
+    density.pixels_per_degree = pixels_per_degree;
+    density.skip_top_contrast_bin = pfstmo_statistics;
+    density.counts.assign(static_cast<std::size_t>(density.bands) * contrast_bins * node_count, 0.0);
+    if (pixels == 0) return density;
+
+    // l = log10 Y, with Y below the smallest positive luminance (or 1e-8) raised to it.
+    const int chunks = row_chunk_count(height, width);
+    std::vector<float> chunk_min(chunks, static_cast<float>(luminance_ceiling));
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        float m = chunk_min[c.index];
+        for (int y = c.y0; y < c.y1; ++y) {
+            auto row = image.row(y);
+            for (int x = 0; x < width; ++x) {
+                const float l = luminance(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+                if (l > 0 && l < m) m = l;
+            }
+        }
+        chunk_min[c.index] = m;
+    });
+    const float floor_value = std::max(*std::min_element(chunk_min.begin(), chunk_min.end()),
+                                       static_cast<float>(luminance_floor));
+    std::vector<float> high(pixels), low(pixels), temp(pixels);
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            auto row = image.row(y);
+            float* dst = high.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) {
+                float l = luminance(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+                if (!(l >= floor_value)) l = floor_value;  // also NaN
+                l = std::min(l, static_cast<float>(luminance_ceiling));
+                dst[x] = std::log10(l);
+            }
+        }
+    });
+
+    // Per chunk and band: integer counts, combined in chunk order (exact, thread independent).
+    const std::size_t band_size = static_cast<std::size_t>(contrast_bins) * node_count;
+    std::vector<std::uint32_t> partial(static_cast<std::size_t>(chunks) * band_size);
+    for (int f = 0; f < density.bands; ++f) {
+        atrous_filter(high, temp, low, width, height, 1 << f);
+        std::fill(partial.begin(), partial.end(), 0u);
+        parallel_for_rows(height, width, [&](const RowChunk& c) {
+            std::uint32_t* counts = partial.data() + static_cast<std::size_t>(c.index) * band_size;
+            for (int y = c.y0; y < c.y1; ++y) {
+                const std::size_t o = static_cast<std::size_t>(y) * width;
+                for (int x = 0; x < width; ++x) {
+                    const float background = low[o + x];
+                    const float g = high[o + x] - background;  // band-pass contrast, log10
+                    const int xi = round_bin((background - log_min) / node_step, pfstmo_statistics);
+                    if (xi < 0 || xi >= node_count) continue;
+                    int gi = round_bin((g + contrast_max) / node_step, pfstmo_statistics);
+                    if (gi < 0 || gi >= contrast_bins) continue;
+                    // Sub-bin but supra-threshold contrasts count as the smallest contrast.
+                    if (g > discrimination_threshold && g < node_step / 2) {
+                        gi = contrast_centre + 1;
+                    } else if (g < -discrimination_threshold && g > -node_step / 2) {
+                        gi = contrast_centre - 1;
+                    }
+                    ++counts[static_cast<std::size_t>(gi) * node_count + xi];
+                }
+            }
+        });
+        for (int c = 0; c < chunks; ++c) {
+            const std::uint32_t* counts = partial.data() + static_cast<std::size_t>(c) * band_size;
+            for (int g = 0; g < contrast_bins; ++g)
+                for (int x = 0; x < node_count; ++x) density.at(x, g, f) += counts[g * node_count + x];
+        }
+        for (int x = 0; x < node_count; ++x) {
+            if (density.at(x, contrast_centre, f) == 0) continue;
+            bool gradient_exists = false;
+            for (int g = 0; g < contrast_bins; ++g)
+                if (g != contrast_centre && density.at(x, g, f) != 0) gradient_exists = true;
+            // A flat background with no contrast at all would leave its nodes unconstrained:
+            // give it the smallest contrast in both directions. pfstmo does this everywhere.
+            if (!gradient_exists || pfstmo_statistics) {
+                density.at(x, contrast_centre + 1, f) += 1;
+                density.at(x, contrast_centre - 1, f) += 1;
+            }
+            for (int g = 0; g < contrast_bins; ++g)
+                if (g != contrast_centre) density.total += density.at(x, g, f);
+        }
+        std::swap(high, low);  // the next band filters this low-pass image
+    }
+    return density;
+}
+
+}  // namespace hdrtone::tmo::m08
