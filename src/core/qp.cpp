@@ -127,8 +127,10 @@ double objective(const Problem& p, std::span<const double> x) {
 Result solve(const Problem& p, const Options& options, std::span<const double> start) {
     const int n = p.n;
     const int m = p.constraint_count();
-    if (n <= 0 || p.Q.size() != static_cast<std::size_t>(n) * n || p.q.size() != static_cast<std::size_t>(n) ||
-        p.C.size() != static_cast<std::size_t>(m) * n || (!start.empty() && start.size() != static_cast<std::size_t>(n)))
+    if (n <= 0 || p.Q.size() != static_cast<std::size_t>(n) * n ||
+        p.q.size() != static_cast<std::size_t>(n) ||
+        p.C.size() != static_cast<std::size_t>(m) * n ||
+        (!start.empty() && start.size() != static_cast<std::size_t>(n)))
         throw std::invalid_argument("qp::solve: inconsistent problem sizes");
 
     const SparseRows c = sparse_rows(p);
@@ -144,7 +146,8 @@ Result solve(const Problem& p, const Options& options, std::span<const double> s
     const double scale_q = 1 + norm_inf(p.q);
     const double scale_d = 1 + norm_inf(p.d);
 
-    Vec r_d(n), r_p(m), qx(n), ctz(n), cx(m), rhs(n), dx(n), ds(m), dz(m), dx_aff(n), ds_aff(m), dz_aff(m);
+    Vec r_d(n), r_p(m), qx(n), ctz(n), cx(m), rhs(n), dx(n), ds(m), dz(m), dx_aff(n), ds_aff(m),
+        dz_aff(m);
     Vec w(m), tmp(m), tmp_n(n);
     std::vector<double> k(static_cast<std::size_t>(n) * n);
 
@@ -157,8 +160,8 @@ Result solve(const Problem& p, const Options& options, std::span<const double> s
         cholesky_solve(k, n, out_dx);
         multiply(c, out_dx, out_ds);
         for (int i = 0; i < m; ++i) {
-            out_ds[i] += r_p[i];                                  // ds = C dx + r_p
-            out_dz[i] = (-r_c[i] - z[i] * out_ds[i]) / s[i];      // Z ds + S dz = -r_c
+            out_ds[i] += r_p[i];                              // ds = C dx + r_p
+            out_dz[i] = (-r_c[i] - z[i] * out_ds[i]) / s[i];  // Z ds + S dz = -r_c
         }
     };
 
@@ -186,10 +189,12 @@ Result solve(const Problem& p, const Options& options, std::span<const double> s
                 const double wi = z[i] / s[i];
                 for (int a = c.start[i]; a < c.start[i + 1]; ++a)
                     for (int b = c.start[i]; b < c.start[i + 1]; ++b)
-                        k[static_cast<std::size_t>(c.col[a]) * n + c.col[b]] += wi * c.value[a] * c.value[b];
+                        k[static_cast<std::size_t>(c.col[a]) * n + c.col[b]] +=
+                            wi * c.value[a] * c.value[b];
             }
             const double diag_scale = 1 + norm_inf(k);
-            for (int j = 0; j < n; ++j) k[static_cast<std::size_t>(j) * n + j] += regularisation * diag_scale;
+            for (int j = 0; j < n; ++j)
+                k[static_cast<std::size_t>(j) * n + j] += regularisation * diag_scale;
             if (cholesky(k, n)) break;
             if (regularisation > 1) return r;  // hopeless: not convex
         }
@@ -199,7 +204,8 @@ Result solve(const Problem& p, const Options& options, std::span<const double> s
         direction(w, dx_aff, ds_aff, dz_aff);
         const double step_aff = std::min(max_step(s, ds_aff), max_step(z, dz_aff));
         double mu_aff = 0;
-        for (int i = 0; i < m; ++i) mu_aff += (s[i] + step_aff * ds_aff[i]) * (z[i] + step_aff * dz_aff[i]);
+        for (int i = 0; i < m; ++i)
+            mu_aff += (s[i] + step_aff * ds_aff[i]) * (z[i] + step_aff * dz_aff[i]);
         mu_aff = m > 0 ? mu_aff / m : 0.0;
         const double sigma = mu > 0 ? std::pow(mu_aff / mu, 3) : 0.0;
 

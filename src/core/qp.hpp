@@ -40,7 +40,8 @@ struct Result {
 
 // Solves the problem from the starting point `start` (size n; empty: the origin). The start need
 // not be feasible. Deterministic: the same input gives the same bits.
-Result solve(const Problem& problem, const Options& options = {}, std::span<const double> start = {});
+Result solve(const Problem& problem, const Options& options = {},
+             std::span<const double> start = {});
 
 // The objective 1/2 x'Qx + q'x.
 double objective(const Problem& problem, std::span<const double> x);

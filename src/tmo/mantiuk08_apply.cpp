@@ -64,7 +64,8 @@ Image apply_tone_curve(const Image& image, const ToneCurve& curve, const Display
     constexpr float floor_value = static_cast<float>(luminance_floor);
     return map_pixels(image, [&](const float* in, float* out) {
         const float l = std::max(luminance(in[0], in[1], in[2]), floor_value);  // NaN -> floor
-        const float t = (std::log10(l) - static_cast<float>(log_min)) * (per_node / static_cast<float>(node_step));
+        const float t = (std::log10(l) - static_cast<float>(log_min)) *
+                        (per_node / static_cast<float>(node_step));
         float l_out, s;
         if (!(t > 0)) {
             l_out = table_l.front();

@@ -28,9 +28,9 @@ constexpr double anchor_weight = 0.1;  // strength of white and framework rows, 
 struct Row {
     int first_var, last_var;  // the unknowns it sums (contiguous after removing unused ones)
     int band;
-    int background;           // node whose display luminance sets the display-side CSF
-    double weight;            // N, relative to the total count
-    double target;            // T(e (x_to - x_from), S_scene)
+    int background;  // node whose display luminance sets the display-side CSF
+    double weight;   // N, relative to the total count
+    double target;   // T(e (x_to - x_from), S_scene)
 };
 
 // Which intervals are unknowns: those some row uses, plus one for each run of unused intervals
@@ -118,7 +118,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
     auto for_each_cell = [&](auto&& fn) {
         for (int f = 0; f < c.bands; ++f)
             for (int i = 0; i < node_count; ++i)
-                for (int j = std::max(0, i - max_offset); j <= std::min(last_node, i + top_offset); ++j)
+                for (int j = std::max(0, i - max_offset); j <= std::min(last_node, i + top_offset);
+                     ++j)
                     if (j != i && c.at(i, j - i + max_offset, f) != 0) fn(f, i, j);
     };
     for_each_cell([&](int, int i, int j) {
@@ -164,7 +165,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
         r.band = f;
         r.background = i;
         r.weight = c.at(i, j - i + max_offset, f) / total;
-        r.target = transducer(e * (node_log_luminance(to) - node_log_luminance(from)), scene_sensitivity[f]);
+        r.target = transducer(e * (node_log_luminance(to) - node_log_luminance(from)),
+                              scene_sensitivity[f]);
         rows.push_back(r);
     });
     if (white_node >= 0) {  // everything above white collapses onto the peak: sum d = 0 there
@@ -201,7 +203,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
     std::vector<double> d(n, range / n), y, prefix(n + 1);
     std::vector<double> display_sensitivity(static_cast<std::size_t>(c.bands) * node_count);
     // Per pair of (first, last) unknown: the summed weights N K^2 and N K B of its rows.
-    std::vector<double> pair_h(static_cast<std::size_t>(n) * n), pair_f(static_cast<std::size_t>(n) * n);
+    std::vector<double> pair_h(static_cast<std::size_t>(n) * n),
+        pair_f(static_cast<std::size_t>(n) * n);
     for (curve.iterations = 1; curve.iterations <= max_iterations; ++curve.iterations) {
         curve_from(d, vars, log_black, range, y);
         for (int f = 0; f < c.bands; ++f)
@@ -214,7 +217,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
         for (const Row& r : rows) {
             // K: the secant slope of the display transducer at the current contrast (eq. 14).
             const double contrast = prefix[r.last_var + 1] - prefix[r.first_var];
-            const double s = display_sensitivity[static_cast<std::size_t>(r.band) * node_count + r.background];
+            const double s =
+                display_sensitivity[static_cast<std::size_t>(r.band) * node_count + r.background];
             const double k = transducer(contrast, s) / (std::abs(contrast) < 1e-4 ? 1.0 : contrast);
             const std::size_t p = static_cast<std::size_t>(r.first_var) * n + r.last_var;
             pair_h[p] += r.weight * k * k;
@@ -230,7 +234,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
                 if (h == 0 && g == 0) continue;
                 for (int i = a; i <= b; ++i) {
                     problem.q[i] -= g;
-                    for (int j = a; j <= b; ++j) problem.Q[static_cast<std::size_t>(i) * n + j] += h;
+                    for (int j = a; j <= b; ++j)
+                        problem.Q[static_cast<std::size_t>(i) * n + j] += h;
                 }
             }
         const qp::Result solution = qp::solve(problem, {}, d);

@@ -59,7 +59,8 @@ DisplayModel display_preset(std::string_view name) {
     if (auto m = find_display_preset(name)) return *m;
     std::string known;
     for (auto n : preset_names) known += (known.empty() ? "" : ", ") + std::string(n);
-    throw std::invalid_argument("unknown display \"" + std::string(name) + "\" (known: " + known + ")");
+    throw std::invalid_argument("unknown display \"" + std::string(name) + "\" (known: " + known +
+                                ")");
 }
 
 double pixels_per_degree(double vertical_pixels, double screen_height, double distance) {

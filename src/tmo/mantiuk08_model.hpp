@@ -39,13 +39,17 @@ double band_frequency(int band, double pixels_per_degree);
 // as counts C(x, g, f): x the background node, g the contrast bin, f the band.
 struct ConditionalDensity {
     int bands = 0;
-    std::vector<double> counts;  // bands * contrast_bins * node_count, x fastest
-    double total = 0;            // sum of every count outside the centre (G = 0) bin
+    std::vector<double> counts;          // bands * contrast_bins * node_count, x fastest
+    double total = 0;                    // sum of every count outside the centre (G = 0) bin
     bool skip_top_contrast_bin = false;  // pfstmo's neighbour range (see Mantiuk08Params)
     double pixels_per_degree = 30;
 
-    double at(int x, int g, int f) const { return counts[(static_cast<std::size_t>(f) * contrast_bins + g) * node_count + x]; }
-    double& at(int x, int g, int f) { return counts[(static_cast<std::size_t>(f) * contrast_bins + g) * node_count + x]; }
+    double at(int x, int g, int f) const {
+        return counts[(static_cast<std::size_t>(f) * contrast_bins + g) * node_count + x];
+    }
+    double& at(int x, int g, int f) {
+        return counts[(static_cast<std::size_t>(f) * contrast_bins + g) * node_count + x];
+    }
 };
 
 // Statistics of the luminance of `image` over an a-trous stack of low-pass images.

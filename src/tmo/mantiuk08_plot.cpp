@@ -15,13 +15,16 @@
 namespace hdrtone::tmo {
 
 std::string tone_curve_table(const ToneCurve& curve, const DisplayModel& display) {
-    std::string out = "# Mantiuk08 tone curve: " + std::to_string(curve.iterations) + " iterations\n";
+    std::string out =
+        "# Mantiuk08 tone curve: " + std::to_string(curve.iterations) + " iterations\n";
     out += "# log10_scene  log10_display  display_cd_m2  pixel_value  colour_exponent\n";
     char line[128];
-    for (int i = curve.first_used; i <= curve.last_used && i < static_cast<int>(curve.log_scene.size()); ++i) {
+    for (int i = curve.first_used;
+         i <= curve.last_used && i < static_cast<int>(curve.log_scene.size()); ++i) {
         const double l = std::pow(10.0, curve.log_display[i]);
-        std::snprintf(line, sizeof line, "%12.2f  %13.5f  %13.5g  %11.6f  %15.5f\n", curve.log_scene[i],
-                      curve.log_display[i], l, display.pixel_value(l), curve.saturation[i]);
+        std::snprintf(line, sizeof line, "%12.2f  %13.5f  %13.5g  %11.6f  %15.5f\n",
+                      curve.log_scene[i], curve.log_display[i], l, display.pixel_value(l),
+                      curve.saturation[i]);
         out += line;
     }
     return out;
@@ -35,12 +38,21 @@ constexpr Colour white{1, 1, 1}, grid_colour{0.85f, 0.85f, 0.85f}, axis_colour{0
 
 // 3x5 glyphs for "0123456789-", one row of 3 bits per entry, top row first.
 constexpr std::array<std::array<unsigned char, 5>, 11> glyphs{{
-    {7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7},
-    {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}, {0, 0, 7, 0, 0},
+    {7, 5, 5, 5, 7},
+    {2, 6, 2, 2, 7},
+    {7, 1, 7, 4, 7},
+    {7, 1, 7, 1, 7},
+    {5, 5, 7, 1, 1},
+    {7, 4, 7, 1, 7},
+    {7, 4, 7, 5, 7},
+    {7, 1, 1, 1, 1},
+    {7, 5, 7, 5, 7},
+    {7, 5, 7, 1, 7},
+    {0, 0, 7, 0, 0},
 }};
 
 class Canvas {
-public:
+  public:
     explicit Canvas(Image& image) : image_(image) {}
 
     // Blends `colour` into pixel (x, y) with coverage a.
@@ -66,7 +78,8 @@ public:
         const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
         for (int y = ya; y <= yb; ++y)
             for (int x = xa; x <= xb; ++x) {
-                const double t = len2 > 0 ? std::clamp(((x - x0) * dx + (y - y0) * dy) / len2, 0.0, 1.0) : 0.0;
+                const double t =
+                    len2 > 0 ? std::clamp(((x - x0) * dx + (y - y0) * dy) / len2, 0.0, 1.0) : 0.0;
                 const double ex = x - (x0 + t * dx), ey = y - (y0 + t * dy);
                 const double dist = std::sqrt(ex * ex + ey * ey);
                 const float cover = static_cast<float>(std::clamp(r + 0.5 - dist, 0.0, 1.0));
@@ -87,9 +100,11 @@ public:
             x += 4 * scale;
         }
     }
-    static int text_width(const std::string& s, int scale) { return static_cast<int>(s.size()) * 4 * scale - scale; }
+    static int text_width(const std::string& s, int scale) {
+        return static_cast<int>(s.size()) * 4 * scale - scale;
+    }
 
-private:
+  private:
     Image& image_;
 };
 
@@ -107,7 +122,8 @@ Image plot_tone_curve(const ToneCurve& curve, const DisplayModel& display, int w
     const int last = std::min(curve.last_used, static_cast<int>(curve.log_scene.size()) - 1);
     const double log_black = std::log10(display.min_luminance());
     const double log_peak = std::log10(display.max_luminance());
-    const double x_lo = std::floor(curve.log_scene[first]), x_hi = std::max(std::ceil(curve.log_scene[last]), x_lo + 1);
+    const double x_lo = std::floor(curve.log_scene[first]),
+                 x_hi = std::max(std::ceil(curve.log_scene[last]), x_lo + 1);
     const double y_lo = std::floor(log_black), y_hi = std::max(std::ceil(log_peak), y_lo + 1);
 
     const int scale = height >= 360 ? 2 : 1;
@@ -126,7 +142,8 @@ Image plot_tone_curve(const ToneCurve& curve, const DisplayModel& display, int w
         const int py = static_cast<int>(std::lround(to_y(y)));
         canvas.hline(px0, px1, py, grid_colour);
         const std::string label = std::to_string(static_cast<int>(y));
-        canvas.text(px0 - 6 - Canvas::text_width(label, scale), py - 5 * scale / 2, label, scale, axis_colour);
+        canvas.text(px0 - 6 - Canvas::text_width(label, scale), py - 5 * scale / 2, label, scale,
+                    axis_colour);
     }
     // The display's range: the curve must stay between these two lines.
     for (double y : {log_black, log_peak}) {
@@ -138,8 +155,9 @@ Image plot_tone_curve(const ToneCurve& curve, const DisplayModel& display, int w
 
     const double line_width = 1.5 * scale;
     for (int i = first; i < last; ++i)
-        canvas.line(to_x(curve.log_scene[i]), to_y(curve.log_display[i]), to_x(curve.log_scene[i + 1]),
-                    to_y(curve.log_display[i + 1]), line_width, curve_colour);
+        canvas.line(to_x(curve.log_scene[i]), to_y(curve.log_display[i]),
+                    to_x(curve.log_scene[i + 1]), to_y(curve.log_display[i + 1]), line_width,
+                    curve_colour);
     return image;
 }
 

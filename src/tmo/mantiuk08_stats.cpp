@@ -41,7 +41,8 @@ void atrous_filter(const std::vector<float>& in, std::vector<float>& temp, std::
                 if (x >= inner0 && x < inner1) {
                     for (int k = 0; k < 5; ++k) sum += src[x + (k - 2) * step] * kernel[k];
                 } else {
-                    for (int k = 0; k < 5; ++k) sum += src[mirror(x + (k - 2) * step, width)] * kernel[k];
+                    for (int k = 0; k < 5; ++k)
+                        sum += src[mirror(x + (k - 2) * step, width)] * kernel[k];
                 }
                 dst[x] = sum;
             }
@@ -51,7 +52,8 @@ void atrous_filter(const std::vector<float>& in, std::vector<float>& temp, std::
         for (int y = c.y0; y < c.y1; ++y) {
             const float* rows[5];
             for (int k = 0; k < 5; ++k)
-                rows[k] = temp.data() + static_cast<std::size_t>(mirror(y + (k - 2) * step, height)) * width;
+                rows[k] = temp.data() +
+                          static_cast<std::size_t>(mirror(y + (k - 2) * step, height)) * width;
             float* dst = out.data() + static_cast<std::size_t>(y) * width;
             for (int x = 0; x < width; ++x) {
                 float sum = 0;
@@ -87,7 +89,8 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
     density.bands = band_count(pixels_per_degree);
     density.pixels_per_degree = pixels_per_degree;
     density.skip_top_contrast_bin = pfstmo_statistics;
-    density.counts.assign(static_cast<std::size_t>(density.bands) * contrast_bins * node_count, 0.0);
+    density.counts.assign(static_cast<std::size_t>(density.bands) * contrast_bins * node_count,
+                          0.0);
     if (pixels == 0) return density;
 
     // l = log10 Y, with Y below the smallest positive luminance (or 1e-8) raised to it.
@@ -150,7 +153,8 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
         for (int c = 0; c < chunks; ++c) {
             const std::uint32_t* counts = partial.data() + static_cast<std::size_t>(c) * band_size;
             for (int g = 0; g < contrast_bins; ++g)
-                for (int x = 0; x < node_count; ++x) density.at(x, g, f) += counts[g * node_count + x];
+                for (int x = 0; x < node_count; ++x)
+                    density.at(x, g, f) += counts[g * node_count + x];
         }
         for (int x = 0; x < node_count; ++x) {
             if (density.at(x, contrast_centre, f) == 0) continue;

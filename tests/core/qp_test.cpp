@@ -88,7 +88,8 @@ TEST(Qp, WaterFillingWith160Variables) {
     add_curve_constraints(p, range);
     Result r = solve(p);
     ASSERT_TRUE(r.converged);
-    for (int i = 0; i < 160; ++i) EXPECT_NEAR(r.x[i], std::max(t[i] - lambda, 0.0), 1e-6) << "i = " << i;
+    for (int i = 0; i < 160; ++i)
+        EXPECT_NEAR(r.x[i], std::max(t[i] - lambda, 0.0), 1e-6) << "i = " << i;
 }
 
 // Solves min 1/2 x'Qx + q'x with the rows of `active` as equalities (KKT system by Gaussian
@@ -97,7 +98,9 @@ bool solve_equality(const Problem& p, const std::vector<int>& active, std::vecto
                     std::vector<double>& lambda) {
     const int n = p.n, a = static_cast<int>(active.size()), size = n + a;
     std::vector<double> m(static_cast<std::size_t>(size) * (size + 1), 0.0);
-    auto at = [&](int i, int j) -> double& { return m[static_cast<std::size_t>(i) * (size + 1) + j]; };
+    auto at = [&](int i, int j) -> double& {
+        return m[static_cast<std::size_t>(i) * (size + 1) + j];
+    };
     for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) at(i, j) = p.Q[static_cast<std::size_t>(i) * n + j];
         at(i, size) = -p.q[i];
@@ -161,7 +164,8 @@ TEST(Qp, MatchesActiveSetEnumerationOnRandomProblems) {
             if (static_cast<int>(active.size()) > n) continue;
             std::vector<double> x, lambda;
             if (!solve_equality(p, active, x, lambda)) continue;
-            bool ok = std::all_of(lambda.begin(), lambda.end(), [](double l) { return l >= -1e-9; });
+            bool ok =
+                std::all_of(lambda.begin(), lambda.end(), [](double l) { return l >= -1e-9; });
             for (int i = 0; i < m && ok; ++i) {
                 double cx = 0;
                 for (int j = 0; j < n; ++j) cx += p.C[i * n + j] * x[j];
@@ -175,7 +179,8 @@ TEST(Qp, MatchesActiveSetEnumerationOnRandomProblems) {
         ASSERT_FALSE(best_x.empty());
         Result r = solve(p);
         ASSERT_TRUE(r.converged) << "trial " << trial;
-        for (int j = 0; j < n; ++j) EXPECT_NEAR(r.x[j], best_x[j], 1e-6) << "trial " << trial << " x" << j;
+        for (int j = 0; j < n; ++j)
+            EXPECT_NEAR(r.x[j], best_x[j], 1e-6) << "trial " << trial << " x" << j;
     }
 }
 

@@ -2,13 +2,14 @@
 // Mantiuk 2008 building blocks: display model, viewing geometry, bands, transducer, CSF and
 // the contrast statistics.
 
+#include "tmo/mantiuk08_model.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
 #include "hdrtone/tmo/mantiuk08.hpp"
-#include "tmo/mantiuk08_model.hpp"
 
 namespace hdrtone::tmo {
 namespace {
@@ -28,9 +29,11 @@ TEST(Mantiuk08Display, PresetsFollowThePaperTable) {
 }
 
 TEST(Mantiuk08Display, PixelValueInvertsLuminanceAndClamps) {
-    const DisplayModel d{.gamma = 2.4, .peak = 300, .black = 0.3, .reflectivity = 0.02, .ambient = 100};
-    for (double v = 0; v <= 1.0001; v += 0.05) EXPECT_NEAR(d.pixel_value(d.luminance(v)), v, 1e-12) << v;
-    EXPECT_EQ(d.pixel_value(0.01), 0);       // below the black level with reflections
+    const DisplayModel d{
+        .gamma = 2.4, .peak = 300, .black = 0.3, .reflectivity = 0.02, .ambient = 100};
+    for (double v = 0; v <= 1.0001; v += 0.05)
+        EXPECT_NEAR(d.pixel_value(d.luminance(v)), v, 1e-12) << v;
+    EXPECT_EQ(d.pixel_value(0.01), 0);  // below the black level with reflections
     EXPECT_EQ(d.pixel_value(1e6), 1);
     EXPECT_NEAR(d.luminance(0.5), 299.7 * std::pow(0.5, 2.4) + 0.3 + 2 / std::numbers::pi, 1e-9);
 }
@@ -104,13 +107,15 @@ TEST(Mantiuk08Statistics, FlatImageGetsTheSmallestContrastBothWays) {
 TEST(Mantiuk08Statistics, SupraThresholdSubBinContrastCountsAsTheSmallestBin) {
     // Columns alternating between 1 and 10^0.04: band-pass contrasts of about +-0.02 log10,
     // above the 0.0043 threshold but below half a bin: they must land in the +-1 bins.
-    const Image visible = grey_image(64, 64, [](int x, int) { return x % 2 ? std::pow(10.0, 0.04) : 1.0; });
+    const Image visible =
+        grey_image(64, 64, [](int x, int) { return x % 2 ? std::pow(10.0, 0.04) : 1.0; });
     const m08::ConditionalDensity a = m08::conditional_density(visible, 30, false);
     EXPECT_GT(a.at(80, m08::contrast_centre + 1, 0), 1000);
     EXPECT_GT(a.at(80, m08::contrast_centre - 1, 0), 1000);
     EXPECT_LT(a.at(80, m08::contrast_centre, 0), 200);  // only the border columns
     // 10^0.004: contrasts of about 0.002, below threshold: the centre bin.
-    const Image invisible = grey_image(64, 64, [](int x, int) { return x % 2 ? std::pow(10.0, 0.004) : 1.0; });
+    const Image invisible =
+        grey_image(64, 64, [](int x, int) { return x % 2 ? std::pow(10.0, 0.004) : 1.0; });
     const m08::ConditionalDensity b = m08::conditional_density(invisible, 30, false);
     EXPECT_EQ(b.at(80, m08::contrast_centre, 0), 64 * 64);
 }
@@ -130,13 +135,14 @@ TEST(Mantiuk08Statistics, PfstmoBugAddsFakeGradientsWhereContrastExists) {
             if (paper.at(x, m08::contrast_centre, f) == 0) continue;
             bool contrast = false;
             for (int g = 0; g < m08::contrast_bins; ++g)
-                if (g != m08::contrast_centre && g != m08::contrast_centre + 1 && g != m08::contrast_centre - 1 &&
-                    paper.at(x, g, f) != 0)
+                if (g != m08::contrast_centre && g != m08::contrast_centre + 1 &&
+                    g != m08::contrast_centre - 1 && paper.at(x, g, f) != 0)
                     contrast = true;
             ++(contrast ? bins_with_flat_and_contrast : flat_only);
         }
     ASSERT_GT(bins_with_flat_and_contrast, 0);
-    EXPECT_EQ(bug.at(82, m08::contrast_centre + 1, 0), paper.at(82, m08::contrast_centre + 1, 0) + 1);
+    EXPECT_EQ(bug.at(82, m08::contrast_centre + 1, 0),
+              paper.at(82, m08::contrast_centre + 1, 0) + 1);
     EXPECT_GT(bug.total, paper.total);
     EXPECT_GE(bug.total - paper.total, 2 * bins_with_flat_and_contrast);
     EXPECT_LE(bug.total - paper.total, 2 * (bins_with_flat_and_contrast + flat_only));

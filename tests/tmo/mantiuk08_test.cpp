@@ -59,7 +59,8 @@ TEST(Mantiuk08, CurveIsMonotoneAndUsesTheWholeDisplayRangeOnRealImages) {
         for (const Image* img : {&atrium(), &kiara()}) {
             const Mantiuk08Result r = mantiuk08_with_curve(*img, {.display = d});
             expect_curve_fills_the_display(r.curve, d, preset);
-            const auto [lo, hi] = std::minmax_element(r.image.values().begin(), r.image.values().end());
+            const auto [lo, hi] =
+                std::minmax_element(r.image.values().begin(), r.image.values().end());
             EXPECT_EQ(*lo, 0.0f) << preset;  // black is used ...
             EXPECT_EQ(*hi, 1.0f) << preset;  // ... and so is white
             EXPECT_LT(r.curve.iterations, 200) << preset << ": the iteration did not settle";
@@ -94,10 +95,13 @@ TEST(Mantiuk08, LowRangeSceneKeepsItsContrastAndEnhancementAddsMore) {
     // seen at, so it needs more contrast for the same response); with e = 2 it is about twice
     // as steep, still within the display.
     const Image img = textured_ramp(0.5);
-    const ToneCurve plain = mantiuk08_with_curve(img, {.display = display_preset("lcd_bright")}).curve;
-    const ToneCurve enhanced = mantiuk08_with_curve(img, {.display = display_preset("lcd_bright"), .contrast = 2}).curve;
+    const ToneCurve plain =
+        mantiuk08_with_curve(img, {.display = display_preset("lcd_bright")}).curve;
+    const ToneCurve enhanced =
+        mantiuk08_with_curve(img, {.display = display_preset("lcd_bright"), .contrast = 2}).curve;
     const double span = plain.log_display[plain.last_used] - plain.log_display[plain.first_used];
-    const double span_e = enhanced.log_display[enhanced.last_used] - enhanced.log_display[enhanced.first_used];
+    const double span_e =
+        enhanced.log_display[enhanced.last_used] - enhanced.log_display[enhanced.first_used];
     EXPECT_GT(span, 0.6);
     EXPECT_LT(span, 1.5);
     EXPECT_GT(span_e, 1.5 * span);

@@ -12,7 +12,8 @@ namespace {
 
 TEST(Mantiuk08Cli, PrintCurveGoesToStderrWhenTheImageGoesToStdout) {
     const std::string in = data_file("ppm/kiara_1_dawn_1k.ppm").string();
-    RunResult r = run_tool("hdrtone", {"mantiuk08", in, "-", "--format", "ppm", "--binary", "--print-curve"});
+    RunResult r =
+        run_tool("hdrtone", {"mantiuk08", in, "-", "--format", "ppm", "--binary", "--print-curve"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.out.substr(0, 2), "P6");
     EXPECT_NE(r.err.find("# Mantiuk08 tone curve"), std::string::npos);
@@ -22,8 +23,9 @@ TEST(Mantiuk08Cli, PrintCurveGoesToStderrWhenTheImageGoesToStdout) {
 TEST(Mantiuk08Cli, OwnExecutableWritesImageAndPlot) {
     TempDir dir;
     const std::string in = data_file("ppm/mpi_atrium_3.ppm").string();
-    RunResult r = run_tool("hdrtone-mantiuk08", {in, (dir / "out.ppm").string(), "--display", "lcd_bright",
-                                                 "--plot-curve", (dir / "curve.ppm").string()});
+    RunResult r =
+        run_tool("hdrtone-mantiuk08", {in, (dir / "out.ppm").string(), "--display", "lcd_bright",
+                                       "--plot-curve", (dir / "curve.ppm").string()});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(read_image(dir / "out.ppm").image.width(), 1024);
     EXPECT_EQ(read_image(dir / "curve.ppm").image.height(), 480);
@@ -32,7 +34,8 @@ TEST(Mantiuk08Cli, OwnExecutableWritesImageAndPlot) {
 TEST(Mantiuk08Cli, UsageErrorsExitWithTwo) {
     TempDir dir;
     const std::string in = data_file("ppm/mpi_atrium_3.ppm").string();
-    RunResult r = run_tool("hdrtone", {"mantiuk08", in, (dir / "o.ppm").string(), "--viewing-distance", "2"});
+    RunResult r =
+        run_tool("hdrtone", {"mantiuk08", in, (dir / "o.ppm").string(), "--viewing-distance", "2"});
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("--screen-height"), std::string::npos) << r.err;
     r = run_tool("hdrtone", {"mantiuk08", in, (dir / "o.ppm").string(), "--display", "oled"});

@@ -7,7 +7,8 @@
 // Colour: Mantiuk, Mantiuk, Tomaszewska, Heidrich 2009, "Color Correction for Tone Mapping".
 // The result is display-encoded: pixel values for the display model, no further curve.
 //
-//   auto out = hdrtone::tmo::mantiuk08(img, {.display = hdrtone::tmo::display_preset("lcd_bright")});
+//   auto out = hdrtone::tmo::mantiuk08(img, {.display =
+//   hdrtone::tmo::display_preset("lcd_bright")});
 
 #include <optional>
 #include <span>
@@ -28,9 +29,9 @@ struct DisplayModel {
     double reflectivity = 0.01;  // k, fraction of the ambient light the screen reflects
     double ambient = 60;         // E_amb, lux, illuminance on the screen
 
-    double reflected() const;                      // k / pi * E_amb, cd/m^2
-    double luminance(double pixel_value) const;    // L_d(v), v clamped to [0, 1]
-    double pixel_value(double luminance) const;    // inverse of L_d, clamped to [0, 1]
+    double reflected() const;                    // k / pi * E_amb, cd/m^2
+    double luminance(double pixel_value) const;  // L_d(v), v clamped to [0, 1]
+    double pixel_value(double luminance) const;  // inverse of L_d, clamped to [0, 1]
     double min_luminance() const { return luminance(0); }
     double max_luminance() const { return luminance(1); }
 };
@@ -48,11 +49,11 @@ double pixels_per_degree(double vertical_pixels, double screen_height, double di
 
 struct Mantiuk08Params {
     DisplayModel display{};
-    double pixels_per_degree = 30;  // viewing geometry: sets the bands and their frequencies
-    double contrast = 1;            // e: scene contrasts are multiplied by it (1.15 = +15 %)
-    double saturation = 1;          // multiplies the Mantiuk09 colour exponent; 0 = grey
-    double white_y = 0;             // scene luminance shown as display white; <= 0: none
-    double scene_adaptation = 1000; // cd/m^2, adaptation luminance of the scene-side CSF
+    double pixels_per_degree = 30;   // viewing geometry: sets the bands and their frequencies
+    double contrast = 1;             // e: scene contrasts are multiplied by it (1.15 = +15 %)
+    double saturation = 1;           // multiplies the Mantiuk09 colour exponent; 0 = grey
+    double white_y = 0;              // scene luminance shown as display white; <= 0: none
+    double scene_adaptation = 1000;  // cd/m^2, adaptation luminance of the scene-side CSF
     // Reproduces pfstmo 2.2.0's statistics: its `if (~gradient_exist)` adds the +-1 "fake
     // gradient" counts to every background bin (the paper: only to bins without contrast),
     // and its neighbour loop skips the +0.7 contrast bin. For validation against pfstmo.
