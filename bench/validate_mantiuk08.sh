@@ -8,12 +8,13 @@
 # Needs root or sudo for apt-get (pfstools, pfstmo) and python3 (PSNR, no numpy needed).
 # Exit status 1 when an image falls below 32 dB.
 #
-# How the reference is made: `pfsin x.hdr | pfstmo_mantiuk08 -d pd=lcd -s ppd=30 | pfsout ref.ppm`.
+# How the reference is made: `pfsin x.hdr | pfstmo_mantiuk08 -d pd=lcd -s ppd=30 | pfsout ref.pfm`.
 # pfstmo_mantiuk08 applies the inverse display model itself and stores the resulting pixel
 # values as if they were linear RGB (it converts them RGB -> XYZ into the pfs stream and tags
-# LUMINANCE=DISPLAY). pfsout without --srgb/--gamma converts XYZ -> RGB and quantises the
-# values as they are, so ref.ppm holds exactly the display-encoded values, with no further
-# gamma (pfstmo's man page: "the output ... should not be gamma corrected").
+# LUMINANCE=DISPLAY). pfsout without --srgb/--gamma converts XYZ -> RGB and writes the
+# values as they are, so ref.pfm holds exactly the display-encoded values, with no further
+# gamma (pfstmo's man page: "the output ... should not be gamma corrected"); they are
+# quantised to 8 bits below with hdrtone's rounding (pfsout's PPM writer truncates instead).
 #
 # Inputs: pfstools reads the Radiance originals (hdr/), hdrtone the PPM copies (ppm/) of the
 # same radiance values (EXPOSURE divided out, as pfsin does), so both see the same numbers.
@@ -53,10 +54,13 @@ hdrtone=$build/bin/hdrtone
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-psnr() {  # psnr A.ppm B.ppm -> "PSNR_dB max_abs_diff mean_abs_diff" over 8-bit P6 files
+psnr() {  # psnr OURS.ppm REF.pfm -> "PSNR_dB max_abs_diff mean_abs_diff" in 8-bit code values
+    # The reference is kept as floats (PFM) and quantised here with the same rounding as
+    # hdrtone's LDR writer, round(clamp(v, 0, 1) * 255): pfsout's own PPM writer truncates
+    # (pixval)(v * 255), which alone would cost ~4 dB.
     python3 - "$1" "$2" <<'EOF'
-import math, sys
-def read(path):
+import math, struct, sys
+def read_ppm(path):
     data = open(path, 'rb').read()
     fields, i = [], 0
     while len(fields) < 4:
@@ -69,7 +73,18 @@ def read(path):
         fields.append(data[i:j]); i = j
     if fields[0] != b'P6' or fields[3] != b'255': sys.exit('%s: not an 8-bit P6 file' % path)
     return int(fields[1]), int(fields[2]), data[i + 1:]
-wa, ha, a = read(sys.argv[1]); wb, hb, b = read(sys.argv[2])
+def read_pfm(path):
+    data = open(path, 'rb').read()
+    lines, i = [], 0
+    while len(lines) < 3:
+        j = data.index(b'\n', i); lines.append(data[i:j].strip()); i = j + 1
+    if lines[0] != b'PF': sys.exit('%s: not a colour PFM' % path)
+    w, h = map(int, lines[1].split()); scale = float(lines[2])
+    values = struct.unpack(('<' if scale < 0 else '>') + '%df' % (3 * w * h), data[i:i + 12 * w * h])
+    rows = [values[3 * w * y:3 * w * (y + 1)] for y in range(h)][::-1]  # PFM is bottom row first
+    code = lambda v: int(min(max(v, 0.0), 1.0) * 255 + 0.5)
+    return w, h, bytes(code(v) for row in rows for v in row)
+wa, ha, a = read_ppm(sys.argv[1]); wb, hb, b = read_pfm(sys.argv[2])
 if (wa, ha) != (wb, hb): sys.exit('sizes differ: %dx%d vs %dx%d' % (wa, ha, wb, hb))
 diffs = [abs(x - y) for x, y in zip(a, b)]
 mse = sum(d * d for d in diffs) / len(diffs)
@@ -86,7 +101,14 @@ print('%.5f' % max(abs(float(f[1]) - ref[round(float(f[0]), 2)]) for f in ours))
 EOF
 }
 
-seconds() { /usr/bin/time -f %e -o "$work/time" "$@" >/dev/null 2>&1; cat "$work/time"; }
+seconds() {  # the shortest of three runs (the machine is shared)
+    local best=
+    for _ in 1 2 3; do
+        /usr/bin/time -f %e -o "$work/time" "$@" >/dev/null 2>&1
+        best=$(python3 -c "print(min(float('$(cat "$work/time")'), float('${best:-inf}')))")
+    done
+    echo "$best"
+}
 
 status=0
 echo "PSNR of the 8-bit results against pfstmo (max and mean |difference| in code values);"
@@ -98,18 +120,18 @@ for name in "${images[@]}"; do
     ppm=$data/ppm/$name.ppm
     pfsin "$hdr" >"$work/$name.pfs"
     pfstmo_mantiuk08 -q -d "pd=$display" -s "ppd=$ppd" -o "$work/${name}_ref.csv" <"$work/$name.pfs" 2>/dev/null |
-        pfsout "$work/${name}_ref.ppm"
+        pfsout "$work/${name}_ref.pfm" 2>/dev/null  # it warns that display values go to an HDR file
     "$hdrtone" mantiuk08 "$ppm" "$work/${name}_ours.ppm" --binary --display "$display" --ppd "$ppd" \
         --print-curve 2>"$work/${name}_ours.txt"
     "$hdrtone" mantiuk08 "$ppm" "$work/${name}_bug.ppm" --binary --display "$display" --ppd "$ppd" \
         --pfstmo-statistics --print-curve 2>"$work/${name}_bug.txt"
     c_paper=$(curve_diff "$work/${name}_ref.csv" "$work/${name}_ours.txt")
     c_bug=$(curve_diff "$work/${name}_ref.csv" "$work/${name}_bug.txt")
-    read -r p_paper max_paper mean_paper < <(psnr "$work/${name}_ours.ppm" "$work/${name}_ref.ppm")
-    read -r p_bug max_bug mean_bug < <(psnr "$work/${name}_bug.ppm" "$work/${name}_ref.ppm")
+    read -r p_paper max_paper mean_paper < <(psnr "$work/${name}_ours.ppm" "$work/${name}_ref.pfm")
+    read -r p_bug max_bug mean_bug < <(psnr "$work/${name}_bug.ppm" "$work/${name}_ref.pfm")
     # Operator times: pfstmo on a decoded pfs stream; hdrtone's whole run minus a plain
     # read-and-write of the same file (its P3 parsing is most of the I/O).
-    t_ref=$(seconds pfstmo_mantiuk08 -q -d "pd=$display" <"$work/$name.pfs")
+    t_ref=$(seconds sh -c 'pfstmo_mantiuk08 -q -d "pd=$1" <"$2"' sh "$display" "$work/$name.pfs")
     t_all=$(seconds "$hdrtone" mantiuk08 "$ppm" "$work/t.ppm" --binary --display "$display")
     t_io=$(seconds "$hdrtone" convert "$ppm" "$work/t.ppm" --binary --force)
     t_ours=$(python3 -c "print('%.2f' % max(0.0, $t_all - $t_io))")
