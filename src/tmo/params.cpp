@@ -165,6 +165,7 @@ void set_param(std::string_view owner, const ParamSpec& param, ParamValues& valu
             }
             bad_value(owner, *p, text, "one of " + describe_range(*p));
         case ParamType::text:
+            if (text.empty() && !p->check_text) bad_value(owner, *p, text, "a value");
             if (p->check_text) {
                 if (std::string expected = p->check_text(text); !expected.empty()) bad_value(owner, *p, text, expected);
             }

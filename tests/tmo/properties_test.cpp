@@ -76,6 +76,12 @@ TEST(OperatorProperties, GlobalOperatorsAreMonotoneInLuminance) {
             for (int c = 0; c < 3; ++c) ramp.at(i, 0)[c] = tint[c] * std::pow(10.0f, -3.0f + 6.0f * i / (n - 1));
         for (const Config& c : configs()) {
             if (!c.global) continue;
+            // Mantiuk 2009 colour correction: with sum_c w_c r_c = 1 for the channel ratios r_c,
+            // the output luminance is L_out * sum_c w_c r_c^s, a convex function of s that is 1
+            // at s = 0 and s = 1 and below 1 between. Where the curve's slope (and so s) rises
+            // from the flat black end, a tinted colour's luminance dips: a property of the
+            // model. Its tone curve itself is checked for monotonicity in mantiuk08_test.cpp.
+            if (c.op->name == "mantiuk08" && tint[1] != 1.0f) continue;
             const Image out = tone_map(*c.op, ramp, values_of(c));
             // AgX minimal's outset matrix has negative entries: once the brightest channel of a
             // tinted colour reaches the top of the log window, the others still rise and pull

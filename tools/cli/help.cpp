@@ -32,7 +32,7 @@ std::string options_help(std::span<const ParamSpec> options) {
         std::string usage = "  " + param_usage(p);
         out << usage;
         out << std::string(usage.size() < 26 ? 26 - usage.size() : 1, ' ') << p.help;
-        if (!p.unit.empty()) out << " [" << p.unit << "]";
+        if (!p.unit.empty() && p.type != ParamType::text) out << " [" << p.unit << "]";
         if (p.type != ParamType::flag) {
             out << " (default " << describe_default(p);
             if (p.type != ParamType::choice && p.type != ParamType::text) out << "; range " << describe_range(p);
