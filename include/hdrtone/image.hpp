@@ -3,10 +3,36 @@
 // The one image type of hdrtone: linear float RGB, interleaved, row-major, top row first.
 
 #include <cstddef>
+#include <memory>
 #include <span>
 #include <vector>
 
 namespace hdrtone {
+
+namespace detail {
+
+// std::allocator, except that value-initialisation (vector::resize) leaves floats
+// uninitialised: readers and operators that write every value then skip a zero-fill pass.
+template <typename T>
+struct DefaultInitAllocator : std::allocator<T> {
+    template <typename U>
+    struct rebind {
+        using other = DefaultInitAllocator<U>;
+    };
+    DefaultInitAllocator() = default;
+    template <typename U>
+    DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+    template <typename U>
+    void construct(U* p) noexcept {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <typename U, typename... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+
+}  // namespace detail
 
 class Image {
 public:
@@ -15,6 +41,10 @@ public:
     Image() = default;
     // A width x height image with every value 0. Throws std::invalid_argument for negative sizes.
     Image(int width, int height);
+    // The same with indeterminate values, for code that writes every value before any is read
+    // (readers, per-value maps): it saves a zero-fill pass over the whole image.
+    struct Uninitialized {};
+    Image(int width, int height, Uninitialized);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -45,7 +75,7 @@ private:
 
     int width_ = 0;
     int height_ = 0;
-    std::vector<float> data_;
+    std::vector<float, detail::DefaultInitAllocator<float>> data_;
 };
 
 }  // namespace hdrtone

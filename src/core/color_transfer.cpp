@@ -49,7 +49,7 @@ Image apply_color(const Image& in, std::span<const float> lum_in, std::span<cons
     const bool m09 = params.mode == ColorMode::mantiuk09;
     if (m09 && contrast.size() != in.pixel_count())
         throw std::logic_error("apply_color: mantiuk09 needs the contrast plane");
-    Image out(in.width(), in.height());
+    Image out(in.width(), in.height(), Image::Uninitialized{});
     const int w = in.width();
     const float s_user = params.saturation;
     const bool plain = !m09 && s_user == 1.0f;

@@ -10,7 +10,7 @@ namespace hdrtone {
 // out = f(v) for every channel value.
 template <typename F>
 Image map_values(const Image& in, F f) {
-    Image out(in.width(), in.height());
+    Image out(in.width(), in.height(), Image::Uninitialized{});
     parallel_for_rows(in.height(), in.width(), [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             auto src = in.row(y);
@@ -24,7 +24,7 @@ Image map_values(const Image& in, F f) {
 // f(const float* rgb_in, float* rgb_out) for every pixel.
 template <typename F>
 Image map_pixels(const Image& in, F f) {
-    Image out(in.width(), in.height());
+    Image out(in.width(), in.height(), Image::Uninitialized{});
     const int w = in.width();
     parallel_for_rows(in.height(), w, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
@@ -34,6 +34,15 @@ Image map_pixels(const Image& in, F f) {
         }
     });
     return out;
+}
+
+// v = f(v) for every channel value, in place (no new image: fresh memory costs page faults).
+template <typename F>
+void map_values_in_place(Image& image, F f) {
+    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y)
+            for (float& v : image.row(y)) v = f(v);
+    });
 }
 
 }  // namespace hdrtone

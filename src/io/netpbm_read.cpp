@@ -414,7 +414,7 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
     if (!plain) check_binary_raster(in, h);
 
     LoadedImage result;
-    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height));
+    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
     const double m = h.max.value_or(1.0);
     const double scale = m / static_cast<double>(h.maxval);
     switch (h.kind) {

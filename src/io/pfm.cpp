@@ -111,7 +111,7 @@ LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& pa
         result.warnings.push_back(path + ": " + std::to_string(have - needed) +
                                   " bytes after the raster ignored");
     }
-    result.image = Image(static_cast<int>(width), static_cast<int>(height));
+    result.image = Image(static_cast<int>(width), static_cast<int>(height), Image::Uninitialized{});
     Image& img = result.image;
     const int w = img.width(), h = img.height();
     const unsigned char* base = in.data() + raster;

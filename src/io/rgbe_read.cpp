@@ -337,7 +337,7 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
                                   " bytes after the last scanline ignored");
     }
 
-    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height));
+    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
     Image& img = result.image;
     std::array<double, 3> scale;
     for (int c = 0; c < 3; ++c) scale[c] = 1.0 / (h.exposure * h.colorcorr[c]);

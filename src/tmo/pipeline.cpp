@@ -81,13 +81,16 @@ Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& va
     }
     if (op.output == OutputKind::display_encoded) return result;
     const Encoding e = parse_encoding(values.text("encode"));
+    // The result is ours: encode it in place.
     switch (e.kind) {
-        case Encoding::Kind::linear: return result;
+        case Encoding::Kind::linear: break;
         case Encoding::Kind::srgb:
-            return map_values(result, [](float v) { return unit_clamp(encode_srgb(v)); });
+            map_values_in_place(result, [](float v) { return unit_clamp(encode_srgb(v)); });
+            break;
         case Encoding::Kind::gamma: {
             const float inv = static_cast<float>(1.0 / e.gamma);
-            return map_values(result, [=](float v) { return unit_clamp(v > 0.0f ? std::pow(v, inv) : 0.0f); });
+            map_values_in_place(result, [=](float v) { return unit_clamp(v > 0.0f ? std::pow(v, inv) : 0.0f); });
+            break;
         }
     }
     return result;

@@ -20,5 +20,7 @@ int run_help(std::span<char* const> args);
 int run_info(std::span<char* const> args);
 int run_convert(std::span<char* const> args);
 int run_scene(std::span<char* const> args);
+// Hidden (not in help): tiles an image to a given size, for the benchmarks.
+int run_tile(std::span<char* const> args);
 
 }  // namespace hdrtone::cli

@@ -26,6 +26,7 @@ int hdrtone_main(int argc, char** argv) {
     if (command == "info") return run_info(args);
     if (command == "convert") return run_convert(args);
     if (command == "scene") return run_scene(args);
+    if (command == "tile") return run_tile(args);
     if (const OperatorSpec* op = find_operator(command)) {
         return run_operator(*op, "hdrtone " + std::string(command), args);
     }

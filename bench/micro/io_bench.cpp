@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+// hdrtone_io_bench IMAGE DIR [RUNS]: decode and encode IMAGE in every HDR format in memory and
+// through files in DIR, next to a plain memory copy of the same bytes. Prints one Markdown
+// table row per measurement: throughput in GB/s of file bytes (10^9 bytes per second).
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "bench_util.hpp"
+#include "hdrtone/io.hpp"
+
+using namespace hdrtone;
+
+namespace {
+
+void row(const char* what, const char* format, std::size_t bytes, std::size_t pixels, double s) {
+    std::printf("| %s | %s | %.1f | %.1f | %.2f | %.2f |\n", what, format, bytes / 1e6, pixels / 1e6,
+                s * 1e3, bytes / s / 1e9);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 3) {
+        std::fprintf(stderr, "usage: %s IMAGE DIR [RUNS]\n", argv[0]);
+        return 2;
+    }
+    const std::filesystem::path dir = argv[2];
+    const int runs = argc > 3 ? std::stoi(argv[3]) : 5;
+    try {
+        const Image image = read_image(argv[1]).image;
+        const std::size_t pixels = image.pixel_count();
+        std::printf("| step | format | MB of file | MP | median ms | GB/s of file |\n|---|---|---|---|---|---|\n");
+        struct Case {
+            const char* name;
+            const char* ext;
+            WriteOptions options;
+        };
+        const Case cases[] = {{"ppm-p3-hdr", "ppm", {}},
+                              {"pfm", "pfm", {}},
+                              {"rgbe", "hdr", {}}};
+        for (const Case& c : cases) {
+            const Format& format = *find_format(c.name == std::string("ppm-p3-hdr") ? "ppm" : c.ext);
+            const std::filesystem::path path = dir / (std::string("io_bench.") + c.ext);
+            write_image(path, image, c.options);
+            const std::vector<unsigned char> bytes = read_file(path);
+            const std::size_t n = bytes.size();
+            std::vector<unsigned char> copy(n);
+            // The yardstick: a memory copy of the file's bytes into a buffer already touched.
+            row("memcpy", c.name, n, pixels, bench::median_seconds(runs, [&] { std::memcpy(copy.data(), bytes.data(), n); }));
+            row("decode (in memory)", c.name, n, pixels,
+                bench::median_seconds(runs, [&] { (void)decode_image(bytes, "bench", {}); }));
+            row("read_image (file)", c.name, n, pixels,
+                bench::median_seconds(runs, [&] { (void)read_image(path); }));
+            row("encode (in memory)", c.name, n, pixels,
+                bench::median_seconds(runs, [&] { (void)encode_image(image, format, c.options); }));
+            row("write_image (file)", c.name, n, pixels,
+                bench::median_seconds(runs, [&] { write_image(path, image, c.options); }));
+            std::filesystem::remove(path);
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
