@@ -12,6 +12,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
+#include "io/formats.hpp"
 #include "io/input.hpp"
 
 namespace hdrtone {
@@ -138,6 +139,12 @@ LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string
 }
 
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options) {
+    // PFM: the raster goes straight from the file into the image. Fresh memory costs a page
+    // fault per 4 KiB, so not holding a copy of the file halves the cost of reading one.
+    if (auto loaded = io::read_pfm_file(path, options)) {
+        apply_input_encoding(*loaded, options);
+        return std::move(*loaded);
+    }
     return decode_image(read_file(path), path.string(), options);
 }
 

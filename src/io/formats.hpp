@@ -3,6 +3,8 @@
 // The readers and writers of every format, one source file each, collected in the format
 // table (format_table.cpp).
 
+#include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -26,6 +28,10 @@ WriteReport write_rgbe(const Image& image, const WriteOptions& options, ByteSink
 bool sniff_pfm(std::span<const unsigned char> head);
 LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& path,
                      const ReadOptions& options);
+// The same from a file, reading the raster straight into the image (no copy of the file in
+// memory); nullopt when the file is anything but a well-formed RGB PFM of exactly its size,
+// and the caller then takes the general path, which gives the errors and warnings.
+std::optional<LoadedImage> read_pfm_file(const std::filesystem::path& path, const ReadOptions& options);
 WriteReport write_pfm(const Image& image, const WriteOptions& options, ByteSink& out);
 
 // bmp.cpp: Windows BMP (LDR).

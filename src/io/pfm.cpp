@@ -6,9 +6,12 @@
 // Floats are moved bit for bit (std::bit_cast), so round trips keep every value, negative
 // zero, infinities and NaN payloads included.
 
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <string>
 
 #include "hdrtone/parallel.hpp"
@@ -68,41 +71,73 @@ std::string number_text(double v) {
     return std::string(buf, end);
 }
 
+constexpr std::uint32_t byteswap32(std::uint32_t v) {
+    return v >> 24 | (v >> 8 & 0xff00) | (v << 8 & 0xff0000) | v << 24;
+}
+
 }  // namespace
 
 bool sniff_pfm(std::span<const unsigned char> head) {
     return head.size() >= 3 && head[0] == 'P' && (head[1] == 'F' || head[1] == 'f') && is_space(head[2]);
 }
 
-LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& path,
-                     const ReadOptions& options) {
-    Input in(bytes, path, options);
-    const bool grey = in.data()[1] == 'f';
-    HeaderCursor cursor(in);
-    const std::uint64_t width = cursor.size("width");
-    const std::size_t size_at = cursor.start();
-    const std::uint64_t height = cursor.size("height");
-    in.check_size(width, height, size_at, true);
-    const std::string_view scale_text = cursor.token("scale");
+namespace {
+
+struct PfmHeader {
+    bool grey = false;
+    std::uint64_t width = 0, height = 0;
     double scale = 0;
-    auto [p, ec] = std::from_chars(scale_text.data(), scale_text.data() + scale_text.size(), scale);
-    if (ec != std::errc() || p != scale_text.data() + scale_text.size() || !std::isfinite(scale) ||
-        scale == 0.0) {
+    std::string scale_text;
+    std::size_t raster = 0;  // offset of the first raster byte
+    std::uint64_t row_bytes = 0, needed = 0;
+};
+
+PfmHeader parse_header(const Input& in) {
+    PfmHeader h;
+    h.grey = in.data()[1] == 'f';
+    HeaderCursor cursor(in);
+    h.width = cursor.size("width");
+    const std::size_t size_at = cursor.start();
+    h.height = cursor.size("height");
+    in.check_size(h.width, h.height, size_at, true);
+    const std::string_view scale_text = cursor.token("scale");
+    auto [p, ec] = std::from_chars(scale_text.data(), scale_text.data() + scale_text.size(), h.scale);
+    if (ec != std::errc() || p != scale_text.data() + scale_text.size() || !std::isfinite(h.scale) ||
+        h.scale == 0.0) {
         in.fail_text(cursor.start(), "expected the scale (a non-zero number whose sign gives the byte "
                                      "order), got " + quote(scale_text));
     }
+    h.scale_text = std::string(scale_text);
     // Exactly one whitespace byte ends the header (the raster may begin with any byte).
     if (cursor.pos() >= in.size()) in.fail_text(cursor.pos(), "expected the raster after the scale, got end of file");
-    const std::size_t raster = cursor.pos() + 1;
-    const bool little = scale < 0;
+    h.raster = cursor.pos() + 1;
+    h.row_bytes = h.width * (h.grey ? 1 : 3) * 4;
+    h.needed = h.row_bytes * h.height;  // no overflow: width * height <= max_pixels
+    return h;
+}
 
+void describe(const PfmHeader& h, LoadedImage& result) {
+    result.info.format = "pfm";
+    result.info.pfm_scale = std::fabs(h.scale);
+    auto& f = result.info.fields;
+    f.emplace_back("variant", h.grey ? "Pf (greyscale)" : "PF (RGB)");
+    f.emplace_back("scale", number_text(std::fabs(h.scale)) + " (as written: " + h.scale_text + ")");
+    f.emplace_back("byte order", h.scale < 0 ? "little-endian" : "big-endian");
+}
+
+}  // namespace
+
+LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& path,
+                     const ReadOptions& options) {
+    Input in(bytes, path, options);
+    const PfmHeader hd = parse_header(in);
+    const bool grey = hd.grey, little = hd.scale < 0;
     const std::uint64_t channels = grey ? 1 : 3;
-    const std::uint64_t row_bytes = width * channels * 4;
-    const std::uint64_t needed = row_bytes * height;  // no overflow: width * height <= max_pixels
-    const std::uint64_t have = in.size() - std::min(raster, in.size());
+    const std::uint64_t row_bytes = hd.row_bytes, needed = hd.needed;
+    const std::uint64_t have = in.size() - std::min(hd.raster, in.size());
     if (have < needed) {
-        in.fail_binary(in.size(), "truncated raster: " + std::to_string(width) + "x" +
-                                      std::to_string(height) + (grey ? " grey" : " RGB") + " needs " +
+        in.fail_binary(in.size(), "truncated raster: " + std::to_string(hd.width) + "x" +
+                                      std::to_string(hd.height) + (grey ? " grey" : " RGB") + " needs " +
                                       std::to_string(needed) + " bytes, found " + std::to_string(have));
     }
 
@@ -111,10 +146,10 @@ LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& pa
         result.warnings.push_back(path + ": " + std::to_string(have - needed) +
                                   " bytes after the raster ignored");
     }
-    result.image = Image(static_cast<int>(width), static_cast<int>(height), Image::Uninitialized{});
+    result.image = Image(static_cast<int>(hd.width), static_cast<int>(hd.height), Image::Uninitialized{});
     Image& img = result.image;
     const int w = img.width(), h = img.height();
-    const unsigned char* base = in.data() + raster;
+    const unsigned char* base = in.data() + hd.raster;
     parallel_for_rows(h, w, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const unsigned char* src = base + row_bytes * static_cast<std::uint64_t>(h - 1 - y);
@@ -132,13 +167,47 @@ LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& pa
             }
         }
     });
+    describe(hd, result);
+    return result;
+}
 
-    result.info.format = "pfm";
-    result.info.pfm_scale = std::fabs(scale);
-    auto& f = result.info.fields;
-    f.emplace_back("variant", grey ? "Pf (greyscale)" : "PF (RGB)");
-    f.emplace_back("scale", number_text(std::fabs(scale)) + " (as written: " + std::string(scale_text) + ")");
-    f.emplace_back("byte order", little ? "little-endian" : "big-endian");
+std::optional<LoadedImage> read_pfm_file(const std::filesystem::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    if (ec) return std::nullopt;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!file) return std::nullopt;
+    std::array<unsigned char, 512> head;
+    const std::size_t got = std::fread(head.data(), 1, head.size(), file.get());
+    const std::span<const unsigned char> head_bytes(head.data(), got);
+    if (!sniff_pfm(head_bytes.first(std::min<std::size_t>(got, 64))) || head[1] != 'F') return std::nullopt;
+    PfmHeader hd;
+    try {
+        // Within `head` only: a header cut short by its end fails here and takes the full path.
+        hd = parse_header(Input(head_bytes, path.string(), options));
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+    if (hd.raster + hd.needed != file_size) return std::nullopt;  // warnings and errors: full path
+    LoadedImage result;
+    result.image = Image(static_cast<int>(hd.width), static_cast<int>(hd.height), Image::Uninitialized{});
+    Image& img = result.image;
+    const int h = img.height();
+    if (std::fseek(file.get(), static_cast<long>(hd.raster), SEEK_SET) != 0) return std::nullopt;
+    // Rows bottom to top; each stored row is the bytes of one image row.
+    for (int y = h - 1; y >= 0; --y) {
+        auto row = img.row(y);
+        if (std::fread(row.data(), 1, hd.row_bytes, file.get()) != hd.row_bytes) return std::nullopt;
+    }
+    const bool little = hd.scale < 0;
+    if (little != (std::endian::native == std::endian::little)) {
+        parallel_for_rows(h, img.width(), [&](const RowChunk& c) {
+            for (int y = c.y0; y < c.y1; ++y)
+                for (float& v : img.row(y)) v = std::bit_cast<float>(byteswap32(std::bit_cast<std::uint32_t>(v)));
+        });
+    }
+    describe(hd, result);
     return result;
 }
 
