@@ -33,6 +33,13 @@ int main(int argc, char** argv) {
     try {
         const Image image = read_image(argv[1]).image;
         const std::size_t pixels = image.pixel_count();
+        // The floor of any reader: a new image (fresh memory, a page fault per 4 KiB) filled
+        // by a memory copy.
+        const double fresh = bench::median_seconds(runs, [&] {
+            Image copy(image.width(), image.height(), Image::Uninitialized{});
+            std::memcpy(copy.values().data(), image.values().data(), image.value_count() * sizeof(float));
+        });
+        std::printf("new image + memcpy of its %.1f MB: %.2f ms\n\n", image.value_count() * 4 / 1e6, fresh * 1e3);
         std::printf("| step | format | MB of file | MP | median ms | GB/s of file |\n|---|---|---|---|---|---|\n");
         struct Case {
             const char* name;
@@ -43,13 +50,13 @@ int main(int argc, char** argv) {
                               {"pfm", "pfm", {}},
                               {"rgbe", "hdr", {}}};
         for (const Case& c : cases) {
-            const Format& format = *find_format(c.name == std::string("ppm-p3-hdr") ? "ppm" : c.ext);
             const std::filesystem::path path = dir / (std::string("io_bench.") + c.ext);
+            const Format& format = format_for_path(path);
             write_image(path, image, c.options);
             const std::vector<unsigned char> bytes = read_file(path);
             const std::size_t n = bytes.size();
             std::vector<unsigned char> copy(n);
-            // The yardstick: a memory copy of the file's bytes into a buffer already touched.
+            // A memory copy of the file's bytes into a buffer already touched (no page faults).
             row("memcpy", c.name, n, pixels, bench::median_seconds(runs, [&] { std::memcpy(copy.data(), bytes.data(), n); }));
             row("decode (in memory)", c.name, n, pixels,
                 bench::median_seconds(runs, [&] { (void)decode_image(bytes, "bench", {}); }));

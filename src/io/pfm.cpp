@@ -215,7 +215,15 @@ WriteReport write_pfm(const Image& image, const WriteOptions&, ByteSink& out) {
     const int w = image.width(), h = image.height();
     const std::string header = "PF\n" + std::to_string(w) + " " + std::to_string(h) + "\n-1\n";
     out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
-    // Rows bottom to top: write row h - 1 - y at position y.
+    // Rows bottom to top: write row h - 1 - y at position y. On little-endian machines the
+    // floats in memory are the bytes of the file: no copy.
+    if constexpr (std::endian::native == std::endian::little) {
+        for (int y = h - 1; y >= 0; --y) {
+            const auto row = image.row(y);
+            out.write({reinterpret_cast<const unsigned char*>(row.data()), row.size_bytes()});
+        }
+        return {};
+    }
     std::string row;
     row.reserve(12 * static_cast<std::size_t>(w));
     for (int y = h - 1; y >= 0; --y) {

@@ -5,6 +5,8 @@
 // Format", and Radiance's src/common/color.c).
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -18,10 +20,24 @@ constexpr std::uint64_t max_rle_length = 0x7fff;
 
 // A stored channel m with exponent e means (m + 0.5) / 256 * 2^(e - 128); e = 0 is black
 // (Radiance colr_color). Returned as double so callers divide out EXPOSURE before rounding.
+// 2^(e - 136) for every exponent byte (0 for e = 0): a multiplication by an exact power of two
+// gives the same double as ldexp, without a libm call per channel.
+inline const std::array<double, 256> decode_factors = [] {
+    std::array<double, 256> t{};
+    for (int e = 1; e < 256; ++e) t[e] = std::ldexp(1.0, e - 136);
+    return t;
+}();
+
 inline double decode_channel(unsigned m, unsigned e) {
-    if (e == 0) return 0.0;
-    return std::ldexp(static_cast<double>(m) + 0.5, static_cast<int>(e) - 136);
+    return (static_cast<double>(m) + 0.5) * decode_factors[e & 0xff];
 }
+
+// 2^(8 - x) for x in [-127, 128], indexed by x + 127.
+inline const std::array<double, 256> encode_factors = [] {
+    std::array<double, 256> t{};
+    for (int i = 0; i < 256; ++i) t[i] = std::ldexp(1.0, 8 - (i - 127));
+    return t;
+}();
 
 // Radiance setcolr: the largest channel m = f * 2^x with f in [0.5, 1) gets exponent x + 128
 // and mantissa floor(f * 256); the others share the exponent and are truncated too, which the
@@ -40,7 +56,15 @@ inline bool encode_pixel(const float* rgb, unsigned char* out) {
     }
     const float m = std::max({v[0], v[1], v[2]});
     int x = 0;
-    if (m > 0.0f) std::frexp(m, &x);
+    if (m > 0.0f) {
+        // frexp's exponent read from the bits of a normal float (subnormals ask frexp).
+        const unsigned biased = std::bit_cast<std::uint32_t>(m) >> 23 & 0xff;
+        if (biased != 0) {
+            x = static_cast<int>(biased) - 126;
+        } else {
+            std::frexp(m, &x);
+        }
+    }
     if (!(m > 0.0f) || x + 128 < 1) {
         out[0] = out[1] = out[2] = out[3] = 0;
         return changed;
@@ -49,8 +73,9 @@ inline bool encode_pixel(const float* rgb, unsigned char* out) {
         x = 127;
         changed = true;
     }
+    const double to_mantissa = encode_factors[x + 127];  // 2^(8 - x), exact
     for (int c = 0; c < 3; ++c) {
-        double s = std::floor(std::ldexp(static_cast<double>(v[c]), 8 - x));
+        double s = std::floor(static_cast<double>(v[c]) * to_mantissa);
         out[c] = static_cast<unsigned char>(std::min(s, 255.0));
     }
     out[3] = static_cast<unsigned char>(x + 128);
