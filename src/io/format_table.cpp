@@ -13,10 +13,13 @@ namespace hdrtone {
 namespace {
 
 constexpr std::array<std::string_view, 2> netpbm_extensions{".ppm", ".pnm"};
+constexpr std::array<std::string_view, 1> png_extensions{".png"};
 
-const std::array<Format, 1> table{{
+const std::array<Format, 2> table{{
     {"ppm", "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
      netpbm_extensions, io::sniff_netpbm, io::read_netpbm, io::write_netpbm},
+    {"png", "PNG, read in every colour type and bit depth; written as 8- or 16-bit RGB (--bits)",
+     png_extensions, io::sniff_png, io::read_png, io::write_png},
 }};
 
 std::string lower(std::string s) {

@@ -16,4 +16,10 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
                         const ReadOptions& options);
 WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out);
 
+// png_read.cpp, png_write.cpp: PNG, read in every colour type and depth, written as 8/16-bit RGB.
+bool sniff_png(std::span<const unsigned char> head);
+LoadedImage read_png(std::span<const unsigned char> bytes, const std::string& path,
+                     const ReadOptions& options);
+WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink& out);
+
 }  // namespace hdrtone::io

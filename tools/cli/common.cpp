@@ -33,13 +33,17 @@ std::span<const std::string_view> format_names() {
     return names;
 }
 
-const std::array<ParamSpec, 3>& output_specs() {
-    static const std::array<ParamSpec, 3> specs{{
+constexpr std::array<std::string_view, 2> bits_choices{"8", "16"};
+
+const std::array<ParamSpec, 4>& output_specs() {
+    static const std::array<ParamSpec, 4> specs{{
         {.name = "force", .type = ParamType::flag, .help = "allow writing over the input file"},
         {.name = "format", .type = ParamType::choice,
          .help = "output format (needed when OUT is -)",
          .auto_default = "from OUT's extension", .choices = format_names()},
         {.name = "binary", .type = ParamType::flag, .help = "PPM: write binary P6 instead of plain P3"},
+        {.name = "bits", .type = ParamType::choice, .help = "PNG: bits per sample",
+         .choices = bits_choices, .default_choice = "8"},
     }};
     return specs;
 }
@@ -67,6 +71,7 @@ WriteOptions write_options(const ParamValues& values, Range range) {
     w.range = range;
     w.format = values.choice("format");
     w.binary = values.flag("binary");
+    w.bits = values.choice("bits") == "16" ? 16 : 8;
     return w;
 }
 

@@ -13,9 +13,9 @@
 
 namespace hdrtone::cli {
 
-// --threads, --max-pixels, --force, --format, --binary, --resolution (as each command needs).
+// --threads, --max-pixels, --force, --format, --binary, --bits, --resolution (as each command needs).
 std::span<const ParamSpec> input_options();   // --threads --max-pixels
-std::span<const ParamSpec> output_options();  // --force --format --binary
+std::span<const ParamSpec> output_options();  // --force --format --binary --bits
 const ParamSpec& resolution_option();
 
 // Applies --threads and returns the ReadOptions of --max-pixels.

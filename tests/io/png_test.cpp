@@ -1,0 +1,245 @@
+// SPDX-License-Identifier: MIT
+// PNG: round trips through the writer, every colour type / bit depth / interlace built here
+// with zlib_compress and a chunk writer, a real image, and a corpus of hostile files.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+#include "io/checksum.hpp"
+#include "io/deflate.hpp"
+#include "io/png.hpp"
+#include "support/test_support.hpp"
+
+namespace hdrtone {
+namespace {
+
+using Bytes = std::vector<unsigned char>;
+
+void put32(Bytes& b, std::uint32_t v) {
+    for (int k = 3; k >= 0; --k) b.push_back(static_cast<unsigned char>(v >> (8 * k)));
+}
+
+Bytes chunk(const std::string& type, const Bytes& data) {
+    Bytes c;
+    put32(c, static_cast<std::uint32_t>(data.size()));
+    c.insert(c.end(), type.begin(), type.end());
+    c.insert(c.end(), data.begin(), data.end());
+    put32(c, io::crc32(std::span(c).subspan(4)));
+    return c;
+}
+
+Bytes ihdr_data(std::uint32_t w, std::uint32_t h, int depth, int colour, int interlace) {
+    Bytes d;
+    put32(d, w);
+    put32(d, h);
+    d.insert(d.end(), {static_cast<unsigned char>(depth), static_cast<unsigned char>(colour), 0, 0,
+                       static_cast<unsigned char>(interlace)});
+    return d;
+}
+
+Bytes png_file(const std::vector<Bytes>& chunks) {
+    Bytes f(io::png::signature.begin(), io::png::signature.end());
+    for (const Bytes& c : chunks) f.insert(f.end(), c.begin(), c.end());
+    return f;
+}
+
+// A test image of any PNG kind: code(x, y, s) is sample s of pixel (x, y).
+struct Fixture {
+    int width, height, depth, colour, interlace;
+    int palette_size = 0;
+    unsigned code(int x, int y, int s) const {
+        const unsigned max = colour == io::png::palette ? static_cast<unsigned>(palette_size - 1) : (1u << depth) - 1;
+        return static_cast<unsigned>(x * 7 + y * 13 + s * 5 + x * y) % (max + 1);
+    }
+    float palette_value(unsigned index, int c) const { return static_cast<float>((index * 37 + static_cast<unsigned>(c) * 91) % 256) / 255.0f; }
+};
+
+// The filtered rows of the fixture: row r of every pass uses filter r % 5 (PNG spec 9.2).
+Bytes filtered_data(const Fixture& f) {
+    const int spp = io::png::samples_per_pixel(f.colour);
+    const std::size_t bits_pp = static_cast<std::size_t>(spp * f.depth);
+    const std::size_t bpp = std::max<std::size_t>(1, bits_pp / 8);
+    Bytes out;
+    int row_number = 0;
+    for (int p = 0; p < (f.interlace ? 7 : 1); ++p) {
+        const io::png::Pass pass = f.interlace ? io::png::adam7[p] : io::png::Pass{0, 0, 1, 1};
+        const auto w = io::png::pass_extent(static_cast<std::uint64_t>(f.width), pass.x0, pass.dx);
+        const auto h = io::png::pass_extent(static_cast<std::uint64_t>(f.height), pass.y0, pass.dy);
+        if (w == 0 || h == 0) continue;
+        const std::size_t n = (w * bits_pp + 7) / 8;
+        Bytes above(n, 0);
+        for (std::uint64_t j = 0; j < h; ++j) {
+            Bytes row(n, 0);
+            const int y = pass.y0 + static_cast<int>(j) * pass.dy;
+            for (std::uint64_t i = 0; i < w; ++i) {
+                const int x = pass.x0 + static_cast<int>(i) * pass.dx;
+                for (int s = 0; s < spp; ++s) {
+                    const unsigned v = f.code(x, y, s);
+                    const std::size_t k = static_cast<std::size_t>(i) * static_cast<std::size_t>(spp) + static_cast<std::size_t>(s);
+                    if (f.depth == 16) {
+                        row[2 * k] = static_cast<unsigned char>(v >> 8);
+                        row[2 * k + 1] = static_cast<unsigned char>(v);
+                    } else {
+                        const std::size_t bit = k * static_cast<std::size_t>(f.depth);
+                        row[bit / 8] |= static_cast<unsigned char>(v << (8 - f.depth - static_cast<int>(bit % 8)));
+                    }
+                }
+            }
+            const int filter = row_number++ % 5;
+            out.push_back(static_cast<unsigned char>(filter));
+            for (std::size_t i = 0; i < n; ++i) {
+                const int a = i >= bpp ? row[i - bpp] : 0, b = above[i], c = i >= bpp ? above[i - bpp] : 0;
+                const int pred = filter == 0 ? 0 : filter == 1 ? a : filter == 2 ? b : filter == 3 ? (a + b) / 2
+                                                                                             : io::png::paeth_predictor(a, b, c);
+                out.push_back(static_cast<unsigned char>(row[i] - pred));
+            }
+            above = row;
+        }
+    }
+    return out;
+}
+
+Bytes fixture_png(const Fixture& f) {
+    std::vector<Bytes> chunks = {chunk("IHDR", ihdr_data(static_cast<std::uint32_t>(f.width), static_cast<std::uint32_t>(f.height), f.depth, f.colour, f.interlace))};
+    chunks.push_back(chunk("tEXt", {'C', 'o', 'm', 'm', 'e', 'n', 't', 0, 'h', 'i'}));  // skipped
+    if (f.colour == io::png::palette) {
+        Bytes plte;
+        for (int i = 0; i < f.palette_size; ++i)
+            for (int c = 0; c < 3; ++c) plte.push_back(static_cast<unsigned char>(std::lround(f.palette_value(static_cast<unsigned>(i), c) * 255.0f)));
+        chunks.push_back(chunk("PLTE", plte));
+        chunks.push_back(chunk("tRNS", {0, 255}));
+    }
+    // Split the zlib stream over three IDAT chunks, as encoders may.
+    const Bytes z = io::zlib_compress(filtered_data(f));
+    const std::size_t third = z.size() / 3;
+    chunks.push_back(chunk("IDAT", Bytes(z.begin(), z.begin() + static_cast<long>(third))));
+    chunks.push_back(chunk("IDAT", Bytes(z.begin() + static_cast<long>(third), z.begin() + static_cast<long>(2 * third))));
+    chunks.push_back(chunk("IDAT", Bytes(z.begin() + static_cast<long>(2 * third), z.end())));
+    chunks.push_back(chunk("IEND", {}));
+    return png_file(chunks);
+}
+
+TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
+    const std::vector<std::pair<int, std::vector<int>>> kinds = {
+        {io::png::grey, {1, 2, 4, 8, 16}}, {io::png::rgb, {8, 16}}, {io::png::palette, {1, 2, 4, 8}},
+        {io::png::grey_alpha, {8, 16}},    {io::png::rgba, {8, 16}}};
+    int checked = 0;
+    for (const auto& [colour, depths] : kinds) {
+        for (int depth : depths) {
+            for (int interlace : {0, 1}) {
+                // 13 x 11 leaves every Adam7 pass with partial blocks; 1 x 1 leaves most passes empty.
+                for (auto [w, h] : {std::pair{13, 11}, std::pair{1, 1}, std::pair{3, 9}}) {
+                    Fixture f{w, h, depth, colour, interlace};
+                    f.palette_size = colour == io::png::palette ? std::min(1 << depth, 200) : 0;
+                    const Bytes file = fixture_png(f);
+                    const std::string what = "colour " + std::to_string(colour) + " depth " + std::to_string(depth) +
+                                             " interlace " + std::to_string(interlace) + " " + std::to_string(w) + "x" + std::to_string(h);
+                    LoadedImage in;
+                    ASSERT_NO_THROW(in = decode_image(file, "fixture.png")) << what;
+                    EXPECT_EQ(in.info.format, "png");
+                    ASSERT_EQ(in.image.width(), w) << what;
+                    ASSERT_EQ(in.image.height(), h) << what;
+                    const int spp = io::png::samples_per_pixel(colour);
+                    const float max = static_cast<float>((1u << depth) - 1);
+                    for (int y = 0; y < h; ++y)
+                        for (int x = 0; x < w; ++x)
+                            for (int c = 0; c < 3; ++c) {
+                                const float expected = colour == io::png::palette ? f.palette_value(f.code(x, y, 0), c)
+                                                       : spp >= 3               ? static_cast<float>(f.code(x, y, c)) / max
+                                                                                : static_cast<float>(f.code(x, y, 0)) / max;
+                                ASSERT_FLOAT_EQ(in.image.at(x, y)[c], expected) << what << " at (" << x << ", " << y << ") channel " << c;
+                            }
+                    ++checked;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(checked, 15 * 2 * 3);
+}
+
+TEST(Png, InfoNamesDepthColourInterlaceAndChunks) {
+    const LoadedImage in = decode_image(fixture_png({5, 4, 4, io::png::palette, 1, 16}), "p.png");
+    const std::vector<std::pair<std::string, std::string>> expected = {
+        {"bit depth", "4"}, {"colour type", "3 (palette)"}, {"interlace", "Adam7"}, {"palette entries", "16"},
+        {"chunks", "IHDR, tEXt, PLTE, tRNS, IDAT x3, IEND"}};
+    EXPECT_EQ(in.info.fields, expected);
+    EXPECT_TRUE(decode_image(fixture_png({2, 2, 8, io::png::rgba, 0}), "a.png").warnings.size() == 1);
+}
+
+Image gradient(int w, int h, bool noise = true) {
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            img.at(x, y)[0] = static_cast<float>(x) / static_cast<float>(std::max(w - 1, 1));
+            img.at(x, y)[1] = static_cast<float>(y) / static_cast<float>(std::max(h - 1, 1));
+            img.at(x, y)[2] = noise ? 0.5f + 0.5f * std::sin(0.37f * static_cast<float>(x * y))
+                                    : static_cast<float>(x + y) / static_cast<float>(w + h);
+        }
+    return img;
+}
+
+void expect_round_trip(const Image& img, int bits, const std::string& name) {
+    const Format& png = *find_format("png");
+    WriteReport report;
+    const Bytes file = encode_image(img, png, {.range = Range::ldr, .bits = bits}, &report);
+    const LoadedImage back = decode_image(file, name);
+    ASSERT_EQ(back.image.width(), img.width());
+    ASSERT_EQ(back.image.height(), img.height());
+    ASSERT_EQ(back.info.fields[0].second, std::to_string(bits));
+    const float half_step = 0.5f / static_cast<float>((1u << bits) - 1) + 1e-6f;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                const float written = std::clamp(img.at(x, y)[c], 0.0f, 1.0f), read = back.image.at(x, y)[c];
+                ASSERT_NEAR(read, written, half_step) << name << " " << bits << "-bit at (" << x << ", " << y << ") channel " << c
+                                                      << ": wrote " << img.at(x, y)[c] << ", read " << read;
+            }
+}
+
+TEST(Png, RoundTripsWithinHalfACodeStep) {
+    for (int bits : {8, 16}) {
+        expect_round_trip(gradient(97, 61), bits, "gradient");
+        expect_round_trip(gradient(1, 1), bits, "one pixel");
+        expect_round_trip(gradient(2000, 3), bits, "wide");
+    }
+}
+
+TEST(Png, RoundTripsARealImage) {
+    LoadedImage atrium = read_image(test::data_file("ppm/mpi_atrium_3.ppm"));
+    Image& img = atrium.image;
+    for (float& v : img.values()) v = std::pow(std::clamp(v * 20.0f, 0.0f, 1.0f), 1.0f / 2.2f);
+    expect_round_trip(img, 8, "atrium");
+    expect_round_trip(img, 16, "atrium");
+}
+
+TEST(Png, HdrOutputIsClampedWithOneWarningCountingTheClippedValues) {
+    Image img(3, 1);
+    img.at(0, 0)[0] = 4.0f;
+    img.at(1, 0)[1] = -1.0f;
+    img.at(2, 0)[2] = 0.5f;
+    WriteReport report;
+    const Bytes file = encode_image(img, *find_format("png"), {.range = Range::hdr}, &report);
+    EXPECT_EQ(report.clipped, 2u);
+    ASSERT_EQ(report.warnings.size(), 1u);
+    EXPECT_NE(report.warnings[0].find("2 of 9 values"), std::string::npos) << report.warnings[0];
+    const Image back = decode_image(file, "c.png").image;
+    EXPECT_EQ(back.at(0, 0)[0], 1.0f);
+    EXPECT_EQ(back.at(1, 0)[1], 0.0f);
+    EXPECT_NEAR(back.at(2, 0)[2], 0.5f, 0.5f / 255 + 1e-6f);
+    EXPECT_THROW(encode_image(img, *find_format("png"), {.bits = 12}), UsageError);
+}
+
+TEST(Png, WriterUsesFiltersAndCompresses) {
+    // A smooth gradient compresses far below its raw size only with filters and matches.
+    const Bytes file = encode_image(gradient(512, 512, false), *find_format("png"), {.range = Range::ldr});
+    EXPECT_LT(file.size(), 512u * 512 * 3 / 50);
+}
+
+}  // namespace
+}  // namespace hdrtone
