@@ -286,5 +286,29 @@ TEST(Deflate, RejectsInvalidFixedSymbols) {
     expect_corrupt(wrap(d.bytes(), {}), 10, "invalid distance symbol 30");
 }
 
+
+TEST(Deflate, RandomDamageIsDetectedOrHarmless) {
+    // Any damage must end in ZlibError or in output of exactly the expected size.
+    std::mt19937 rng(12);
+    const Bytes data = text_bytes(5000);
+    const Bytes z = zlib_compress(data);
+    int errors = 0;
+    for (int trial = 0; trial < 5000; ++trial) {
+        Bytes b = z;
+        if (trial % 5 == 4) {
+            b.resize(rng() % b.size());
+        } else {
+            for (int k = 0; k < 1 + trial % 4; ++k) b[rng() % b.size()] ^= static_cast<unsigned char>(1 + rng() % 255);
+        }
+        try {
+            EXPECT_EQ(zlib_decompress(b, data.size()).size(), data.size());
+        } catch (const ZlibError& e) {
+            ++errors;
+            EXPECT_LE(e.offset(), b.size());
+        }
+    }
+    EXPECT_GT(errors, 4900);  // the Adler-32 catches nearly all of what the format allows
+}
+
 }  // namespace
 }  // namespace hdrtone::io

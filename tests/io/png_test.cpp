@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -239,6 +240,160 @@ TEST(Png, WriterUsesFiltersAndCompresses) {
     // A smooth gradient compresses far below its raw size only with filters and matches.
     const Bytes file = encode_image(gradient(512, 512, false), *find_format("png"), {.range = Range::ldr});
     EXPECT_LT(file.size(), 512u * 512 * 3 / 50);
+}
+
+
+// The hostile corpus: small files named after what they break, each of which must fail with
+// an Error naming the file and the byte where the problem is.
+struct Hostile {
+    std::string name;
+    Bytes file;
+    std::uint64_t byte;
+    std::string message;
+    std::uint64_t byte_max = 0;  // when not 0, the error may be at any byte in [byte, byte_max]
+};
+
+Bytes rgb_ihdr(std::uint32_t w = 4, std::uint32_t h = 3) { return chunk("IHDR", ihdr_data(w, h, 8, io::png::rgb, 0)); }
+// Filtered data of the 4 x 3 RGB image: three rows of filter 0 and 12 bytes.
+Bytes rows_4x3(unsigned char filter = 0) {
+    Bytes d;
+    for (int y = 0; y < 3; ++y) {
+        d.push_back(filter);
+        for (int i = 0; i < 12; ++i) d.push_back(static_cast<unsigned char>(y * 12 + i));
+    }
+    return d;
+}
+Bytes valid_png() { return png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3())), chunk("IEND", {})}); }
+
+// Offsets in valid_png(): IHDR chunk at 8 (data 16, CRC 29), IDAT chunk at 33 (data 41).
+std::vector<Hostile> hostile_corpus() {
+    std::vector<Hostile> c;
+    const Bytes valid = valid_png();
+    const Bytes z = io::zlib_compress(rows_4x3());
+    const Bytes iend = chunk("IEND", {});
+    auto with = [&](std::size_t at, unsigned char v) {
+        Bytes b = valid;
+        b[at] = v;
+        return b;
+    };
+    c.push_back({"bad-signature.png", with(1, 'Q'), 0, "not an image in a known format"});
+    c.push_back({"bad-crc-ihdr.png", with(29, static_cast<unsigned char>(valid[29] ^ 1)), 29, "chunk IHDR CRC is"});
+    c.push_back({"truncated-idat.png", Bytes(valid.begin(), valid.begin() + 46), 33, "chunk IDAT of"});
+    Bytes huge = valid;
+    huge[33] = 0x7f;
+    huge[34] = 0xff;
+    c.push_back({"length-past-end.png", huge, 33, "runs past the end of the file"});
+    huge[33] = 0x80;
+    c.push_back({"length-over-2-31.png", huge, 33, "exceeds 2^31 - 1"});
+    Bytes bad_zlib = z;
+    bad_zlib[0] = 0x79;
+    c.push_back({"bad-zlib-method.png", png_file({rgb_ihdr(), chunk("IDAT", bad_zlib), iend}), 41, "IDAT: zlib compression method is 9"});
+    Bytes bad_adler = z;
+    bad_adler.back() ^= 0x10;
+    c.push_back({"bad-adler.png", png_file({rgb_ihdr(), chunk("IDAT", bad_adler), iend}), 41 + z.size() - 4, "IDAT: Adler-32"});
+    // A fixed block whose first symbol is <length 3, distance 1>, with nothing before it.
+    c.push_back({"distance-too-far.png", png_file({rgb_ihdr(), chunk("IDAT", {0x78, 0x01, 0x03, 0x02, 0x00, 0, 0, 0, 1}), iend}), 43,
+                 "reaches back before the start"});
+    c.push_back({"bomb-100000x100000.png", png_file({rgb_ihdr(100000, 100000), chunk("IDAT", z), iend}), 16,
+                 "10000000000 pixels, more than the limit"});
+    c.push_back({"bomb-16000x16000-tiny-idat.png", png_file({rgb_ihdr(16000, 16000), chunk("IDAT", z), iend}), 41,
+                 "cannot inflate to the 768016000 bytes"});
+    // Found where the stream goes past the size, or where it ends short: inside the IDAT data.
+    const Bytes much = io::zlib_compress(Bytes(100000, 0)), little = io::zlib_compress(Bytes(10, 0));
+    c.push_back({"inflates-too-much.png", png_file({rgb_ihdr(), chunk("IDAT", much), iend}), 41,
+                 "more than the expected 39 bytes", 41 + much.size()});
+    c.push_back({"inflates-too-little.png", png_file({rgb_ihdr(), chunk("IDAT", little), iend}), 41,
+                 "inflates to 10 bytes, expected 39", 41 + little.size()});
+    const Bytes split = png_file({rgb_ihdr(), chunk("IDAT", Bytes(z.begin(), z.begin() + 5)), chunk("tIME", {7, 234, 1, 1, 0, 0, 0}),
+                                  chunk("IDAT", Bytes(z.begin() + 5, z.end())), iend});
+    c.push_back({"idat-not-consecutive.png", split, 33 + 17 + 19, "IDAT chunks are not consecutive"});
+    c.push_back({"no-idat.png", png_file({rgb_ihdr(), iend}), 33, "no IDAT chunk"});
+    c.push_back({"no-iend.png", png_file({rgb_ihdr(), chunk("IDAT", z)}), valid.size() - 12, "without an IEND chunk"});
+    c.push_back({"unknown-critical.png", png_file({rgb_ihdr(), chunk("ABCD", {1}), chunk("IDAT", z), iend}), 37,
+                 "unknown critical chunk ABCD"});
+    c.push_back({"chunk-type-not-letters.png", png_file({rgb_ihdr(), chunk("ID@T", z), iend}), 37, "is not four ASCII letters"});
+    c.push_back({"first-not-ihdr.png", png_file({chunk("IDAT", z), rgb_ihdr(), iend}), 8, "first chunk is IDAT"});
+    c.push_back({"filter-type-7.png", png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3(7))), iend}), 41,
+                 "row 0 has filter type 7"});
+    c.push_back({"ihdr-depth-3.png", png_file({chunk("IHDR", ihdr_data(4, 3, 3, io::png::rgb, 0)), chunk("IDAT", z), iend}), 24,
+                 "bit depth 3 is not allowed"});
+    c.push_back({"ihdr-colour-5.png", png_file({chunk("IHDR", ihdr_data(4, 3, 8, 5, 0)), chunk("IDAT", z), iend}), 25,
+                 "colour type 5"});
+    c.push_back({"ihdr-interlace-2.png", png_file({chunk("IHDR", ihdr_data(4, 3, 8, 2, 2)), chunk("IDAT", z), iend}), 28,
+                 "interlace method 2"});
+    c.push_back({"ihdr-zero-width.png", png_file({rgb_ihdr(0, 3), chunk("IDAT", z), iend}), 16, "image size 0x3"});
+    c.push_back({"ihdr-short.png", png_file({chunk("IHDR", Bytes(12, 1)), chunk("IDAT", z), iend}), 8, "expected 13"});
+    // Palette of two entries, 8-bit indices, one of which is 5.
+    Bytes indices = {0, 0, 1, 5, 0};
+    c.push_back({"palette-index-past-plte.png",
+                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)), chunk("PLTE", {0, 0, 0, 255, 255, 255}),
+                           chunk("IDAT", io::zlib_compress(indices)), iend}),
+                 33 + 18 + 8, "palette index 5, but PLTE has 2 entries"});
+    c.push_back({"palette-without-plte.png", png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)), chunk("IDAT", z), iend}),
+                 33, "no PLTE chunk"});
+    c.push_back({"plte-in-grey.png",
+                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::grey, 0)), chunk("PLTE", {0, 0, 0}), chunk("IDAT", z), iend}), 33,
+                 "PLTE chunk in a greyscale image"});
+    return c;
+}
+
+TEST(PngHostile, EveryBrokenFileFailsNamingTheFileAndByte) {
+    for (const Hostile& h : hostile_corpus()) {
+        try {
+            decode_image(h.file, h.name);
+            ADD_FAILURE() << h.name << ": read without error";
+        } catch (const Error& e) {
+            const std::string what = e.what();
+            ASSERT_TRUE(e.has_position()) << what;
+            EXPECT_EQ(e.path(), h.name);
+            if (h.byte_max == 0) {
+                EXPECT_EQ(what.find(h.name + " (byte " + std::to_string(h.byte) + "): "), 0u) << h.name << ": " << what;
+            } else {
+                EXPECT_GE(e.position().byte, h.byte) << what;
+                EXPECT_LE(e.position().byte, h.byte_max) << what;
+            }
+            EXPECT_NE(what.find(h.message), std::string::npos) << h.name << ": " << what;
+            EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+        }
+    }
+}
+
+TEST(PngHostile, ValidBaseOfTheCorpusReads) {
+    // The corpus is the valid file with one thing broken, so the valid one must read.
+    const Image img = decode_image(valid_png(), "valid.png").image;
+    EXPECT_FLOAT_EQ(img.at(3, 2)[2], 35.0f / 255.0f);
+}
+
+
+TEST(PngHostile, RandomDamageNeverCrashes) {
+    // Flipped bytes, with CRCs recomputed so the damage reaches the inflater and the filters,
+    // and truncations: each read either succeeds or throws hdrtone::Error.
+    std::mt19937 rng(11);
+    const Bytes base = fixture_png({9, 7, 2, io::png::palette, 1, 4});
+    int errors = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        Bytes b = base;
+        if (trial % 4 == 3) {
+            b.resize(rng() % b.size());
+        } else {
+            for (int k = 0; k < 1 + trial % 3; ++k) b[8 + rng() % (b.size() - 8)] ^= static_cast<unsigned char>(1 + rng() % 255);
+            if (trial % 2 == 0) {  // fix every CRC
+                for (std::size_t pos = 8; pos + 12 <= b.size();) {
+                    const std::uint32_t len = static_cast<std::uint32_t>(b[pos]) << 24 | b[pos + 1] << 16 | b[pos + 2] << 8 | b[pos + 3];
+                    if (len > b.size() - pos - 12) break;
+                    const std::uint32_t crc = io::crc32(std::span(b).subspan(pos + 4, 4 + len));
+                    for (int k = 0; k < 4; ++k) b[pos + 8 + len + static_cast<std::size_t>(k)] = static_cast<unsigned char>(crc >> (24 - 8 * k));
+                    pos += 12 + len;
+                }
+            }
+        }
+        try {
+            decode_image(b, "fuzz.png");
+        } catch (const Error&) {
+            ++errors;
+        }
+    }
+    EXPECT_GT(errors, 1000);
 }
 
 }  // namespace
