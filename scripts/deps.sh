@@ -7,6 +7,9 @@ command -v cmake >/dev/null || need+=(cmake)
 command -v g++ >/dev/null || need+=(g++)
 [ -f /usr/include/gtest/gtest.h ] || need+=(libgtest-dev)
 [ -f /usr/lib/x86_64-linux-gnu/libgtest.a ] || [ -f /usr/lib/libgtest.a ] || need+=(libgtest-dev)
+# The PNG tests check our files with pngcheck and ImageMagick's compare (convert may be a stand-in).
+command -v pngcheck >/dev/null || need+=(pngcheck)
+command -v compare >/dev/null || need+=(imagemagick)
 if [ ${#need[@]} -gt 0 ]; then
     echo "installing: ${need[*]}"
     sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo
