@@ -27,9 +27,9 @@ void put32(Bytes& b, std::uint32_t v) {
 }
 
 Bytes chunk(const std::string& type, const Bytes& data) {
-    Bytes c;
-    put32(c, static_cast<std::uint32_t>(data.size()));
-    c.insert(c.end(), type.begin(), type.end());
+    Bytes c(4 + type.size());
+    for (int k = 0; k < 4; ++k) c[static_cast<std::size_t>(k)] = static_cast<unsigned char>(data.size() >> (24 - 8 * k));
+    std::copy(type.begin(), type.end(), c.begin() + 4);
     c.insert(c.end(), data.begin(), data.end());
     put32(c, io::crc32(std::span(c).subspan(4)));
     return c;
@@ -192,7 +192,6 @@ void expect_round_trip(const Image& img, int bits, const std::string& name) {
     const LoadedImage back = decode_image(file, name);
     ASSERT_EQ(back.image.width(), img.width());
     ASSERT_EQ(back.image.height(), img.height());
-    ASSERT_EQ(back.info.fields[0].second, std::to_string(bits));
     const float half_step = 0.5f / static_cast<float>((1u << bits) - 1) + 1e-6f;
     for (int y = 0; y < img.height(); ++y)
         for (int x = 0; x < img.width(); ++x)
@@ -201,6 +200,34 @@ void expect_round_trip(const Image& img, int bits, const std::string& name) {
                 ASSERT_NEAR(read, written, half_step) << name << " " << bits << "-bit at (" << x << ", " << y << ") channel " << c
                                                       << ": wrote " << img.at(x, y)[c] << ", read " << read;
             }
+}
+
+// The header fields of `img` written as PNG: bit depth, colour type.
+std::pair<std::string, std::string> written_layout(const Image& img, int bits) {
+    const Bytes file = encode_image(img, *find_format("png"), {.range = Range::ldr, .bits = bits});
+    expect_round_trip(img, bits, "layout");
+    const LoadedImage back = decode_image(file, "layout.png");
+    return {back.info.fields[0].second, back.info.fields[1].second};
+}
+
+TEST(Png, WriterStoresGreyAndFewColoursLosslesslyInSmallerLayouts) {
+    using P = std::pair<std::string, std::string>;
+    EXPECT_EQ(written_layout(gradient(97, 61), 8), P("8", "2 (RGB)"));
+    EXPECT_EQ(written_layout(gradient(97, 61), 16), P("16", "2 (RGB)"));
+    Image grey(300, 2), two(8, 8), three(5, 5);
+    for (int x = 0; x < 300; ++x)
+        for (int c = 0; c < 3; ++c) grey.at(x, 1)[c] = grey.at(x, 0)[c] = static_cast<float>(x % 256) / 255.0f;
+    EXPECT_EQ(written_layout(grey, 8), P("8", "0 (greyscale)"));
+    EXPECT_EQ(written_layout(grey, 16), P("16", "0 (greyscale)"));
+    for (int y = 0; y < 8; ++y)
+        for (int c = 0; c < 3; ++c) two.at(y, y)[c] = 1.0f;
+    EXPECT_EQ(written_layout(two, 8), P("1", "0 (greyscale)"));
+    three.at(1, 1)[0] = 1.0f;
+    three.at(2, 2)[2] = 0.25f;
+    EXPECT_EQ(written_layout(three, 8), P("2", "3 (palette)"));
+    Image many(300, 1);  // 300 colours: too many for a palette
+    for (int x = 0; x < 300; ++x) many.at(x, 0)[0] = static_cast<float>(x % 150) / 255.0f, many.at(x, 0)[1] = static_cast<float>(x / 150) / 255.0f;
+    EXPECT_EQ(written_layout(many, 8), P("8", "2 (RGB)"));
 }
 
 TEST(Png, RoundTripsWithinHalfACodeStep) {
