@@ -50,7 +50,8 @@ struct WriteOptions {
     // HDR PPM colour resolution c, 1 .. 2^63 - 1; 0 means the default: 2^30 for P3, 65535 for P6.
     std::uint64_t resolution = 0;
     bool binary = false;  // PPM: P6 instead of P3
-    int bits = 8;         // PNG: bits per sample, 8 or 16
+    int bits = 8;         // PNG: bits per sample, 8 or 16 (grey or few-colour images may be
+                          // stored losslessly as greyscale or palette, in fewer bits)
 };
 
 struct WriteReport {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "io/checksum.hpp"
+#include "io/deflate_tables.hpp"
 
 namespace hdrtone::io {
 namespace {
@@ -202,71 +203,50 @@ private:
     std::vector<int> bits_;
 };
 
+// The start of a final dynamic block: BFINAL, BTYPE = 10, then HLIT - 257, HDIST - 1, HCLEN - 4.
+BitBuilder dynamic_block(std::uint32_t hlit, std::uint32_t hdist, std::uint32_t hclen) {
+    BitBuilder b;
+    b.put(5, 3);
+    b.put(hlit, 5);
+    b.put(hdist, 5);
+    b.put(hclen, 4);
+    return b;
+}
+
+// All 19 code length code lengths, in the order they are sent: 1 bit for the two symbols given.
+void two_code_lengths(BitBuilder& b, int first, int second) {
+    for (int s : deflate::code_length_order) b.put(s == first || s == second ? 1 : 0, 3);
+}
+
 TEST(Deflate, RejectsBadDynamicCodes) {
-    {  // HLIT = 287 codes.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(30, 5);
-        b.put(0, 5);
-        b.put(0, 4);
-        expect_corrupt(wrap(b.bytes(), {}), 0, "at most 286");
-    }
-    {  // HDIST = 31 codes.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(0, 5);
-        b.put(30, 5);
-        b.put(0, 4);
-        expect_corrupt(wrap(b.bytes(), {}), 0, "at most 30");
-    }
+    expect_corrupt(wrap(dynamic_block(30, 0, 0).bytes(), {}), 0, "287 literal/length codes, at most 286");
+    expect_corrupt(wrap(dynamic_block(0, 30, 0).bytes(), {}), 0, "31 distance codes, at most 30");
     {  // Code length code with three codes of length 1: over-subscribed.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(0, 5);
-        b.put(0, 5);
-        b.put(0, 4);  // 4 code length code lengths: for 16, 17, 18, 0
-        for (int i = 0; i < 3; ++i) b.put(1, 3);
-        b.put(0, 3);
+        BitBuilder b = dynamic_block(0, 0, 0);  // 4 code length code lengths: for 16, 17, 18, 0
+        for (std::uint32_t len : {1, 1, 1, 0}) b.put(len, 3);
         expect_corrupt(wrap(b.bytes(), {}), 0, "code length code is over-subscribed");
     }
     {  // Code length code with a single code of length 2: incomplete.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(0, 5);
-        b.put(0, 5);
-        b.put(0, 4);
-        b.put(0, 3);
-        b.put(0, 3);
-        b.put(0, 3);
-        b.put(2, 3);
+        BitBuilder b = dynamic_block(0, 0, 0);
+        for (std::uint32_t len : {0, 0, 0, 2}) b.put(len, 3);
         expect_corrupt(wrap(b.bytes(), {}), 0, "code length code is incomplete");
     }
-    {  // Lengths: code length symbols 0 and 18 of length 1 each; a repeat of 16 first.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(0, 5);
-        b.put(0, 5);
-        b.put(15, 4);  // all 19
-        const int order[19] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
-        for (int s : order) b.put(s == 16 || s == 0 ? 1 : 0, 3);
-        // Canonical: symbol 0 -> code 0, symbol 16 -> code 1. First symbol 16: no previous.
+    {  // Code length symbols 0 (code 0) and 16 (code 1); the first length is a repeat of 16.
+        BitBuilder b = dynamic_block(0, 0, 15);
+        two_code_lengths(b, 0, 16);
         b.put(1, 1);
         expect_corrupt(wrap(b.bytes(), {}), 0, "no previous length");
     }
-    {  // All literal/length lengths zero (via 18 repeats): no end-of-block code.
-        BitBuilder b;
-        b.put(5, 3);
-        b.put(0, 5);   // HLIT 257
-        b.put(0, 5);   // HDIST 1
-        b.put(15, 4);
-        const int order[19] = {16, 17, 18, 0, 8, 7, 9, 6, 10, 5, 11, 4, 12, 3, 13, 2, 14, 1, 15};
-        for (int s : order) b.put(s == 18 || s == 0 ? 1 : 0, 3);
-        // 0 -> code 0, 18 -> code 1. 258 zeros: 138 + 120 via two 18s.
+    // Code length symbols 0 (code 0) and 18 (code 1), then 138 zeros and 11 + extra more:
+    // 120 more give 258 zeros and a code without end-of-block; 138 more run past HLIT + HDIST.
+    for (auto [extra, what] : {std::pair{109u, "no end-of-block code"}, std::pair{127u, "runs past the 258 lengths"}}) {
+        BitBuilder b = dynamic_block(0, 0, 15);
+        two_code_lengths(b, 0, 18);
         b.put(1, 1);
         b.put(127, 7);
         b.put(1, 1);
-        b.put(109, 7);
-        expect_corrupt(wrap(b.bytes(), {}), 0, "no end-of-block code");
+        b.put(extra, 7);
+        expect_corrupt(wrap(b.bytes(), {}), 0, what);
     }
 }
 
