@@ -4,6 +4,8 @@
 // fixed-code and a dynamic-code block. The whole input is in memory, so the window is the
 // input itself and positions index it directly.
 
+#include "io/deflate.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -12,7 +14,6 @@
 #include <vector>
 
 #include "io/checksum.hpp"
-#include "io/deflate.hpp"
 #include "io/deflate_tables.hpp"
 #include "io/huffman_build.hpp"
 
@@ -64,7 +65,8 @@ constexpr std::array<std::uint8_t, max_match + 1> make_length_codes() {
     std::array<std::uint8_t, max_match + 1> t{};
     for (int c = 0; c < 29; ++c) {
         const int end = c == 28 ? max_match + 1 : length_base[c + 1];
-        for (int l = length_base[c]; l < end && l <= max_match; ++l) t[l] = static_cast<std::uint8_t>(c);
+        for (int l = length_base[c]; l < end && l <= max_match; ++l)
+            t[l] = static_cast<std::uint8_t>(c);
     }
     t[max_match] = 28;  // 258 has its own code, not 227 + 31 from code 284
     return t;
@@ -77,25 +79,31 @@ constexpr std::array<std::uint8_t, 512> make_distance_codes() {
     for (int c = 0; c < 30; ++c) {
         const int end = c == 29 ? 32769 : distance_base[c + 1];
         for (int d = distance_base[c]; d < end; ++d) {
-            if (d <= 256) t[d - 1] = static_cast<std::uint8_t>(c);
-            else t[256 + ((d - 1) >> 7)] = static_cast<std::uint8_t>(c);
+            if (d <= 256)
+                t[d - 1] = static_cast<std::uint8_t>(c);
+            else
+                t[256 + ((d - 1) >> 7)] = static_cast<std::uint8_t>(c);
         }
     }
     return t;
 }
 constexpr auto distance_codes = make_distance_codes();
-inline int distance_code(std::uint32_t d) { return d <= 256 ? distance_codes[d - 1] : distance_codes[256 + ((d - 1) >> 7)]; }
+inline int distance_code(std::uint32_t d) {
+    return d <= 256 ? distance_codes[d - 1] : distance_codes[256 + ((d - 1) >> 7)];
+}
 
 // LSB-first bit packing (section 3.1.1) into a byte vector.
 class BitWriter {
-public:
+  public:
     explicit BitWriter(std::vector<unsigned char>& out) : out_(out) {}
     void put(std::uint32_t bits, int n) {
         buffer_ |= std::uint64_t{bits} << count_;
         count_ += n;
         if (count_ >= 32) {
-            const unsigned char b[4] = {static_cast<unsigned char>(buffer_), static_cast<unsigned char>(buffer_ >> 8),
-                                        static_cast<unsigned char>(buffer_ >> 16), static_cast<unsigned char>(buffer_ >> 24)};
+            const unsigned char b[4] = {static_cast<unsigned char>(buffer_),
+                                        static_cast<unsigned char>(buffer_ >> 8),
+                                        static_cast<unsigned char>(buffer_ >> 16),
+                                        static_cast<unsigned char>(buffer_ >> 24)};
             out_.insert(out_.end(), b, b + 4);
             buffer_ >>= 32;
             count_ -= 32;
@@ -112,7 +120,7 @@ public:
     }
     void bytes(const unsigned char* p, std::size_t n) { out_.insert(out_.end(), p, p + n); }
 
-private:
+  private:
     std::vector<unsigned char>& out_;
     std::uint64_t buffer_ = 0;
     int count_ = 0;
@@ -123,13 +131,16 @@ struct Code {
     std::array<std::uint8_t, literal_length_symbols> lengths{};
 };
 
-void make_code(Code& c, int n) { canonical_codes(std::span(c.lengths).first(n), std::span(c.bits).first(n)); }
+void make_code(Code& c, int n) {
+    canonical_codes(std::span(c.lengths).first(n), std::span(c.bits).first(n));
+}
 
 // Encodes the blocks of one segment.
 class BlockWriter {
-public:
+  public:
     explicit BlockWriter(BitWriter& out) : out_(out) {
-        for (int s = 0; s < literal_length_symbols; ++s) fixed_literal_.lengths[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
+        for (int s = 0; s < literal_length_symbols; ++s)
+            fixed_literal_.lengths[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
         make_code(fixed_literal_, literal_length_symbols);
         for (int s = 0; s < 30; ++s) fixed_distance_.lengths[s] = fixed_distance_length;
         make_code(fixed_distance_, 30);
@@ -191,15 +202,16 @@ public:
             const bool last = final && pos + n == raw.size();
             out_.put(last ? 1 : 0, 3);
             out_.align();
-            const unsigned char len[4] = {static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8),
-                                          static_cast<unsigned char>(~n), static_cast<unsigned char>(~n >> 8)};
+            const unsigned char len[4] = {
+                static_cast<unsigned char>(n), static_cast<unsigned char>(n >> 8),
+                static_cast<unsigned char>(~n), static_cast<unsigned char>(~n >> 8)};
             out_.bytes(len, 4);
             out_.bytes(raw.data() + pos, n);
             pos += n;
         } while (pos < raw.size());
     }
 
-private:
+  private:
     // The run-length coded code lengths of a dynamic block (section 3.2.7).
     struct Header {
         int hlit = 257, hdist = 1, hclen = 4;
@@ -226,7 +238,8 @@ private:
             while (i + run < all.size() && all[i + run] == v) ++run;
             i += run;
             if (v == 0) {
-                for (; run >= 11; run -= std::min<std::size_t>(run, 138)) emit(18, static_cast<int>(std::min<std::size_t>(run, 138) - 11));
+                for (; run >= 11; run -= std::min<std::size_t>(run, 138))
+                    emit(18, static_cast<int>(std::min<std::size_t>(run, 138) - 11));
                 if (run >= 3) {
                     emit(17, static_cast<int>(run - 3));
                     run = 0;
@@ -234,18 +247,21 @@ private:
             } else {
                 emit(v, 0);
                 --run;
-                for (; run >= 3; run -= std::min<std::size_t>(run, 6)) emit(16, static_cast<int>(std::min<std::size_t>(run, 6) - 3));
+                for (; run >= 3; run -= std::min<std::size_t>(run, 6))
+                    emit(16, static_cast<int>(std::min<std::size_t>(run, 6) - 3));
             }
             for (; run > 0; --run) emit(v, 0);
         }
         std::array<std::uint32_t, code_length_symbols> freq{};
         for (std::uint8_t s : h.symbols) ++freq[s];
-        limited_lengths(freq, max_code_length_bits, std::span(h.cl.lengths).first(code_length_symbols));
+        limited_lengths(freq, max_code_length_bits,
+                        std::span(h.cl.lengths).first(code_length_symbols));
         make_code(h.cl, code_length_symbols);
         h.hclen = code_length_symbols;
         while (h.hclen > 4 && h.cl.lengths[code_length_order[h.hclen - 1]] == 0) --h.hclen;
         h.bits = 14 + 3 * static_cast<std::uint64_t>(h.hclen);
-        for (std::uint8_t s : h.symbols) h.bits += h.cl.lengths[s] + (s == 16 ? 2 : s == 17 ? 3 : s == 18 ? 7 : 0);
+        for (std::uint8_t s : h.symbols)
+            h.bits += h.cl.lengths[s] + (s == 16 ? 2 : s == 17 ? 3 : s == 18 ? 7 : 0);
         return h;
     }
 
@@ -289,8 +305,10 @@ inline int match_length(const unsigned char* a, const unsigned char* b, int max)
         std::memcpy(&x, a + n, 8);
         std::memcpy(&y, b + n, 8);
         if (x != y) {
-            if constexpr (std::endian::native == std::endian::little) return n + std::countr_zero(x ^ y) / 8;
-            else return n + std::countl_zero(x ^ y) / 8;
+            if constexpr (std::endian::native == std::endian::little)
+                return n + std::countr_zero(x ^ y) / 8;
+            else
+                return n + std::countl_zero(x ^ y) / 8;
         }
     }
     while (n < max && a[n] == b[n]) ++n;
@@ -299,19 +317,27 @@ inline int match_length(const unsigned char* a, const unsigned char* b, int max)
 
 // LZ77 over one segment; hands full symbol buffers to the block writer.
 class Matcher {
-public:
-    Matcher(std::span<const unsigned char> data, const LevelConfig& config, BlockWriter& blocks, bool final)
-        : data_(data), config_(config), blocks_(blocks), final_(final), head_(1u << hash_bits, 0), prev_(window_size, 0) {
+  public:
+    Matcher(std::span<const unsigned char> data, const LevelConfig& config, BlockWriter& blocks,
+            bool final)
+        : data_(data),
+          config_(config),
+          blocks_(blocks),
+          final_(final),
+          head_(1u << hash_bits, 0),
+          prev_(window_size, 0) {
         symbols_.reserve(block_symbols);
     }
 
     void run() {
-        if (config_.lazy_matching) lazy();
-        else greedy();
+        if (config_.lazy_matching)
+            lazy();
+        else
+            greedy();
         flush(final_);
     }
 
-private:
+  private:
     std::uint32_t hash(std::uint32_t pos) const {
         const unsigned char* p = data_.data() + pos;
         const std::uint32_t v = std::uint32_t{p[0]} << 16 | std::uint32_t{p[1]} << 8 | p[2];
@@ -356,7 +382,10 @@ private:
     }
 
     void literal(std::uint32_t pos) { emit({0, data_[pos]}, 1); }
-    void match(int length, std::uint32_t dist) { emit({static_cast<std::uint16_t>(dist), static_cast<std::uint16_t>(length)}, static_cast<std::uint32_t>(length)); }
+    void match(int length, std::uint32_t dist) {
+        emit({static_cast<std::uint16_t>(dist), static_cast<std::uint16_t>(length)},
+             static_cast<std::uint32_t>(length));
+    }
     void emit(Symbol s, std::uint32_t covers) {
         symbols_.push_back(s);
         covered_ += covers;
@@ -457,14 +486,16 @@ std::vector<unsigned char> zlib_compress(std::span<const unsigned char> data, in
         std::size_t pos = 0;
         do {
             const std::size_t n = std::min(segment_bytes, data.size() - pos);
-            Matcher(data.subspan(pos, n), level_configs[level], blocks, pos + n == data.size()).run();
+            Matcher(data.subspan(pos, n), level_configs[level], blocks, pos + n == data.size())
+                .run();
             pos += n;
         } while (pos < data.size());
     }
     bits.align();
     const std::uint32_t a = adler32(data);
-    const unsigned char trailer[4] = {static_cast<unsigned char>(a >> 24), static_cast<unsigned char>(a >> 16),
-                                      static_cast<unsigned char>(a >> 8), static_cast<unsigned char>(a)};
+    const unsigned char trailer[4] = {
+        static_cast<unsigned char>(a >> 24), static_cast<unsigned char>(a >> 16),
+        static_cast<unsigned char>(a >> 8), static_cast<unsigned char>(a)};
     out.insert(out.end(), trailer, trailer + 4);
     return out;
 }

@@ -20,12 +20,12 @@ namespace hdrtone::io {
 // problem was found (for a PNG, a byte of the concatenated IDAT data, which the reader maps back
 // to the file); what() says what was expected and what was found, without the offset.
 class ZlibError : public std::runtime_error {
-public:
+  public:
     ZlibError(std::size_t offset, const std::string& message)
         : std::runtime_error(message), offset_(offset) {}
     std::size_t offset() const { return offset_; }
 
-private:
+  private:
     std::size_t offset_;
 };
 

@@ -8,8 +8,8 @@
 
 namespace hdrtone::io::deflate {
 
-constexpr int max_bits = 15;          // longest literal/length or distance code
-constexpr int max_code_length_bits = 7;  // longest code of the code length alphabet
+constexpr int max_bits = 15;                 // longest literal/length or distance code
+constexpr int max_code_length_bits = 7;      // longest code of the code length alphabet
 constexpr int literal_length_symbols = 288;  // 286 and 287 take part in the fixed code only
 constexpr int distance_symbols = 30;
 constexpr int code_length_symbols = 19;
@@ -19,8 +19,8 @@ constexpr int max_match = 258;
 constexpr std::uint32_t window_size = 32768;
 
 // Length codes 257..285: base length and extra bits (section 3.2.5).
-constexpr std::array<std::uint16_t, 29> length_base{3,  4,  5,  6,  7,  8,  9,  10, 11,  13,
-                                                    15, 17, 19, 23, 27, 31, 35, 43, 51,  59,
+constexpr std::array<std::uint16_t, 29> length_base{3,  4,  5,  6,   7,   8,   9,   10,  11, 13,
+                                                    15, 17, 19, 23,  27,  31,  35,  43,  51, 59,
                                                     67, 83, 99, 115, 131, 163, 195, 227, 258};
 constexpr std::array<std::uint8_t, 29> length_extra{0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2,
                                                     2, 3, 3, 3, 3, 4, 4, 4, 4, 5, 5, 5, 5, 0};
@@ -28,8 +28,8 @@ constexpr std::array<std::uint8_t, 29> length_extra{0, 0, 0, 0, 0, 0, 0, 0, 1, 1
 constexpr std::array<std::uint16_t, 30> distance_base{
     1,   2,   3,   4,   5,   7,    9,    13,   17,   25,   33,   49,   65,    97,    129,
     193, 257, 385, 513, 769, 1025, 1537, 2049, 3073, 4097, 6145, 8193, 12289, 16385, 24577};
-constexpr std::array<std::uint8_t, 30> distance_extra{0, 0, 0, 0, 1, 1, 2, 2,  3,  3,
-                                                      4, 4, 5, 5, 6, 6, 7, 7,  8,  8,
+constexpr std::array<std::uint8_t, 30> distance_extra{0, 0, 0,  0,  1,  1,  2,  2,  3,  3,
+                                                      4, 4, 5,  5,  6,  6,  7,  7,  8,  8,
                                                       9, 9, 10, 10, 11, 11, 12, 12, 13, 13};
 // The order in which the code length code's lengths are sent (section 3.2.7).
 constexpr std::array<std::uint8_t, 19> code_length_order{16, 17, 18, 0, 8,  7, 9,  6, 10, 5,

@@ -8,7 +8,8 @@
 
 namespace hdrtone::io::deflate {
 
-void limited_lengths(std::span<const std::uint32_t> freq, int limit, std::span<std::uint8_t> lengths) {
+void limited_lengths(std::span<const std::uint32_t> freq, int limit,
+                     std::span<std::uint8_t> lengths) {
     constexpr int max_symbols = literal_length_symbols;
     const int n = static_cast<int>(freq.size());
     std::fill(lengths.begin(), lengths.end(), std::uint8_t{0});
@@ -32,7 +33,8 @@ void limited_lengths(std::span<const std::uint32_t> freq, int limit, std::span<s
     for (int i = 0; i < m; ++i) weight[i] = std::max<std::uint32_t>(freq[leaf[i]], 1);
     int next_leaf = 0, next_node = m;
     auto take = [&](int created) {
-        if (next_leaf < m && (next_node >= created || weight[next_leaf] <= weight[next_node])) return next_leaf++;
+        if (next_leaf < m && (next_node >= created || weight[next_leaf] <= weight[next_node]))
+            return next_leaf++;
         return next_node++;
     };
     for (int created = m; created < 2 * m - 1; ++created) {

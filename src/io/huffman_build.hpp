@@ -10,7 +10,8 @@ namespace hdrtone::io::deflate {
 
 // Code lengths of at most `limit` bits for symbols with the given frequencies (0: unused).
 // At least two symbols get a code, so that a decoder always reads at least one bit.
-void limited_lengths(std::span<const std::uint32_t> freq, int limit, std::span<std::uint8_t> lengths);
+void limited_lengths(std::span<const std::uint32_t> freq, int limit,
+                     std::span<std::uint8_t> lengths);
 
 // The canonical code of each symbol, bit-reversed so that it can be sent least significant bit
 // first; symbols of length 0 get 0. Lengths must be at most 15 and not over-subscribed.

@@ -24,7 +24,7 @@ using namespace deflate;
 // 3.1.1). The buffer holds at least 56 bits after refill(); past the end of the input it is
 // padded with zeros, and overrun() tells when any padding was actually consumed.
 class BitReader {
-public:
+  public:
     BitReader(std::span<const unsigned char> in, std::size_t start)
         : data_(in.data()), size_(in.size()), next_(start) {}
 
@@ -47,7 +47,9 @@ public:
             count_ += 8;
         }
     }
-    std::uint32_t peek(int n) const { return static_cast<std::uint32_t>(buffer_ & ((std::uint64_t{1} << n) - 1)); }
+    std::uint32_t peek(int n) const {
+        return static_cast<std::uint32_t>(buffer_ & ((std::uint64_t{1} << n) - 1));
+    }
     void consume(int n) {
         buffer_ >>= n;
         count_ -= n;
@@ -59,7 +61,9 @@ public:
         consume(n);
         return v;
     }
-    std::uint64_t bit_position() const { return std::uint64_t{next_} * 8 - static_cast<std::uint64_t>(count_); }
+    std::uint64_t bit_position() const {
+        return std::uint64_t{next_} * 8 - static_cast<std::uint64_t>(count_);
+    }
     std::size_t byte_position() const { return static_cast<std::size_t>(bit_position() / 8); }
     bool overrun() const { return bit_position() > std::uint64_t{size_} * 8; }
 
@@ -75,7 +79,7 @@ public:
     const unsigned char* data() const { return data_; }
     std::size_t size() const { return size_; }
 
-private:
+  private:
     const unsigned char* data_;
     std::size_t size_;
     std::size_t next_;
@@ -86,7 +90,7 @@ private:
 // A canonical Huffman code (RFC 1951 section 3.2.2) decoded by a table of the first
 // `fast_bits` bits, with a walk over the code lengths for the rare longer codes.
 class Huffman {
-public:
+  public:
     static constexpr int fast_bits = 10;
 
     // Builds the code of `lengths`; returns an error text, or "" when the lengths are usable.
@@ -148,14 +152,14 @@ public:
         return -1;
     }
 
-private:
+  private:
     std::array<std::uint16_t, 1 << fast_bits> fast_{};  // symbol << 4 | length; 0: look further
     std::array<std::uint16_t, max_bits + 1> count_{};
     std::array<std::uint16_t, literal_length_symbols> symbols_{};
 };
 
 class Inflater {
-public:
+  public:
     Inflater(std::span<const unsigned char> in, std::size_t expected)
         : in_(in, 2), out_(expected), expected_(expected) {}
 
@@ -175,13 +179,16 @@ public:
                 dynamic_codes();
                 codes_block();
             } else {
-                fail(block_start_, "block type 3 is reserved (expected 0 stored, 1 fixed or 2 dynamic)");
+                fail(block_start_,
+                     "block type 3 is reserved (expected 0 stored, 1 fixed or 2 dynamic)");
             }
         }
         const std::size_t pos = in_.align_to_byte();
-        if (pos + 4 > in_.size()) fail(in_.size(), "zlib stream is truncated: the Adler-32 checksum is missing");
+        if (pos + 4 > in_.size())
+            fail(in_.size(), "zlib stream is truncated: the Adler-32 checksum is missing");
         const unsigned char* p = in_.data() + pos;
-        const std::uint32_t stored = std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | p[3];
+        const std::uint32_t stored =
+            std::uint32_t{p[0]} << 24 | std::uint32_t{p[1]} << 16 | std::uint32_t{p[2]} << 8 | p[3];
         if (written_ != expected_) {
             fail(pos, "data inflates to " + std::to_string(written_) + " bytes, expected " +
                           std::to_string(expected_));
@@ -193,7 +200,7 @@ public:
         return std::move(out_);
     }
 
-private:
+  private:
     [[noreturn]] void fail(std::size_t offset, const std::string& message) const {
         throw ZlibError(offset, message);
     }
@@ -212,13 +219,14 @@ private:
     // Section 3.2.4: LEN and its one's complement NLEN, then LEN raw bytes.
     void stored_block() {
         const std::size_t pos = in_.align_to_byte();
-        if (pos + 4 > in_.size()) fail(in_.size(), "zlib stream is truncated in a stored block's length");
+        if (pos + 4 > in_.size())
+            fail(in_.size(), "zlib stream is truncated in a stored block's length");
         const unsigned char* p = in_.data() + pos;
         const std::uint32_t len = p[0] | std::uint32_t{p[1]} << 8;
         const std::uint32_t nlen = p[2] | std::uint32_t{p[3]} << 8;
         if ((len ^ 0xffff) != nlen) {
-            fail(pos, "stored block length " + std::to_string(len) + " does not match its complement " +
-                          std::to_string(nlen));
+            fail(pos, "stored block length " + std::to_string(len) +
+                          " does not match its complement " + std::to_string(nlen));
         }
         if (len > in_.size() - pos - 4) {
             fail(in_.size(), "zlib stream is truncated: stored block of " + std::to_string(len) +
@@ -231,12 +239,14 @@ private:
     }
 
     [[noreturn]] void overflow(std::size_t pos) const {
-        fail(pos, "data inflates to more than the expected " + std::to_string(expected_) + " bytes");
+        fail(pos,
+             "data inflates to more than the expected " + std::to_string(expected_) + " bytes");
     }
 
     void fixed_codes() {
         std::array<std::uint8_t, literal_length_symbols> lit{};
-        for (int s = 0; s < literal_length_symbols; ++s) lit[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
+        for (int s = 0; s < literal_length_symbols; ++s)
+            lit[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
         std::array<std::uint8_t, 32> dist{};
         dist.fill(fixed_distance_length);
         literal_.build(lit, false);
@@ -250,14 +260,20 @@ private:
         const int hlit = static_cast<int>(in_.bits(5)) + 257;
         const int hdist = static_cast<int>(in_.bits(5)) + 1;
         const int hclen = static_cast<int>(in_.bits(4)) + 4;
-        if (hlit > 286) fail(block_start_, "dynamic block has " + std::to_string(hlit) + " literal/length codes, at most 286");
-        if (hdist > distance_symbols) fail(block_start_, "dynamic block has " + std::to_string(hdist) + " distance codes, at most 30");
+        if (hlit > 286)
+            fail(block_start_, "dynamic block has " + std::to_string(hlit) +
+                                   " literal/length codes, at most 286");
+        if (hdist > distance_symbols)
+            fail(block_start_,
+                 "dynamic block has " + std::to_string(hdist) + " distance codes, at most 30");
         std::array<std::uint8_t, code_length_symbols> cl_lengths{};
         in_.refill();
-        for (int i = 0; i < hclen; ++i) cl_lengths[code_length_order[i]] = static_cast<std::uint8_t>(in_.bits(3));
+        for (int i = 0; i < hclen; ++i)
+            cl_lengths[code_length_order[i]] = static_cast<std::uint8_t>(in_.bits(3));
         check_truncated();
         Huffman cl;
-        if (std::string e = cl.build(cl_lengths, false); !e.empty()) fail(block_start_, "code length code is " + e);
+        if (std::string e = cl.build(cl_lengths, false); !e.empty())
+            fail(block_start_, "code length code is " + e);
 
         std::array<std::uint8_t, 286 + 30> lengths{};
         const int total = hlit + hdist;
@@ -282,15 +298,18 @@ private:
                 repeat = 11 + static_cast<int>(in_.bits(7));
             }
             if (i + repeat > total) {
-                fail(at, "code length repeat runs past the " + std::to_string(total) + " lengths of the block");
+                fail(at, "code length repeat runs past the " + std::to_string(total) +
+                             " lengths of the block");
             }
             for (int k = 0; k < repeat; ++k) lengths[i++] = value;
         }
         check_truncated();
-        if (lengths[end_of_block] == 0) fail(block_start_, "dynamic block has no end-of-block code");
+        if (lengths[end_of_block] == 0)
+            fail(block_start_, "dynamic block has no end-of-block code");
         if (std::string e = literal_.build(std::span(lengths).first(hlit), true); !e.empty())
             fail(block_start_, "literal/length code is " + e);
-        if (std::string e = distance_.build(std::span(lengths).subspan(hlit, hdist), true); !e.empty())
+        if (std::string e = distance_.build(std::span(lengths).subspan(hlit, hdist), true);
+            !e.empty())
             fail(block_start_, "distance code is " + e);
     }
 
@@ -298,7 +317,8 @@ private:
     void codes_block() {
         unsigned char* out = out_.data();
         for (;;) {
-            in_.refill();  // 56 bits: enough for a length code, its extra bits, a distance and its extra bits
+            in_.refill();  // 56 bits: enough for a length code, its extra bits, a distance and its
+                           // extra bits
             const std::size_t at = in_.byte_position();
             const int sym = literal_.decode(in_);
             if (sym < 256) {
@@ -317,11 +337,13 @@ private:
             const std::size_t length = length_base[li] + in_.bits(length_extra[li]);
             const int dsym = distance_.decode(in_);
             if (dsym < 0) fail(at, "invalid distance code");
-            if (dsym >= distance_symbols) fail(at, "invalid distance symbol " + std::to_string(dsym));
+            if (dsym >= distance_symbols)
+                fail(at, "invalid distance symbol " + std::to_string(dsym));
             const std::size_t dist = distance_base[dsym] + in_.bits(distance_extra[dsym]);
             check_truncated();
             if (dist > written_) {
-                fail(at, "distance " + std::to_string(dist) + " reaches back before the start of the data (" +
+                fail(at, "distance " + std::to_string(dist) +
+                             " reaches back before the start of the data (" +
                              std::to_string(written_) + " bytes written)");
             }
             if (length > expected_ - written_) overflow(at);
@@ -347,15 +369,20 @@ private:
 
 }  // namespace
 
-std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in, std::size_t expected_size) {
+std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
+                                           std::size_t expected_size) {
     // RFC 1950 section 2.2: CMF (method and window), FLG (check bits, FDICT, level).
-    if (in.size() < 2) throw ZlibError(in.size(), "zlib stream is truncated: the 2-byte header is missing");
+    if (in.size() < 2)
+        throw ZlibError(in.size(), "zlib stream is truncated: the 2-byte header is missing");
     const unsigned cmf = in[0], flg = in[1];
     if ((cmf & 15) != 8)
-        throw ZlibError(0, "zlib compression method is " + std::to_string(cmf & 15) + ", expected 8 (deflate)");
+        throw ZlibError(
+            0, "zlib compression method is " + std::to_string(cmf & 15) + ", expected 8 (deflate)");
     if ((cmf >> 4) > 7)
-        throw ZlibError(0, "zlib window size 2^" + std::to_string((cmf >> 4) + 8) + " is larger than 32 KiB");
-    if ((cmf * 256 + flg) % 31 != 0) throw ZlibError(1, "zlib header check bits (FCHECK) are wrong");
+        throw ZlibError(
+            0, "zlib window size 2^" + std::to_string((cmf >> 4) + 8) + " is larger than 32 KiB");
+    if ((cmf * 256 + flg) % 31 != 0)
+        throw ZlibError(1, "zlib header check bits (FCHECK) are wrong");
     if (flg & 0x20) throw ZlibError(1, "zlib preset dictionary (FDICT) is not allowed");
     return Inflater(in, expected_size).run();
 }

@@ -17,23 +17,35 @@ enum ColourType : std::uint8_t { grey = 0, rgb = 2, palette = 3, grey_alpha = 4,
 
 constexpr int samples_per_pixel(int colour_type) {
     switch (colour_type) {
-        case grey: return 1;
-        case rgb: return 3;
-        case palette: return 1;
-        case grey_alpha: return 2;
-        case rgba: return 4;
-        default: return 0;
+        case grey:
+            return 1;
+        case rgb:
+            return 3;
+        case palette:
+            return 1;
+        case grey_alpha:
+            return 2;
+        case rgba:
+            return 4;
+        default:
+            return 0;
     }
 }
 
 constexpr std::string_view colour_type_name(int colour_type) {
     switch (colour_type) {
-        case grey: return "greyscale";
-        case rgb: return "RGB";
-        case palette: return "palette";
-        case grey_alpha: return "greyscale + alpha";
-        case rgba: return "RGBA";
-        default: return "invalid";
+        case grey:
+            return "greyscale";
+        case rgb:
+            return "RGB";
+        case palette:
+            return "palette";
+        case grey_alpha:
+            return "greyscale + alpha";
+        case rgba:
+            return "RGBA";
+        default:
+            return "invalid";
     }
 }
 
@@ -52,12 +64,20 @@ inline unsigned char paeth_predictor(int a, int b, int c) {
 struct Pass {
     int x0, y0, dx, dy;
 };
-constexpr std::array<Pass, 7> adam7{{{0, 0, 8, 8}, {4, 0, 8, 8}, {0, 4, 4, 8}, {2, 0, 4, 4},
-                                     {0, 2, 2, 4}, {1, 0, 2, 2}, {0, 1, 1, 2}}};
+constexpr std::array<Pass, 7> adam7{{{0, 0, 8, 8},
+                                     {4, 0, 8, 8},
+                                     {0, 4, 4, 8},
+                                     {2, 0, 4, 4},
+                                     {0, 2, 2, 4},
+                                     {1, 0, 2, 2},
+                                     {0, 1, 1, 2}}};
 
 // Pixels of a pass along a line of `size` pixels.
 constexpr std::uint64_t pass_extent(std::uint64_t size, int first, int step) {
-    return size > static_cast<std::uint64_t>(first) ? (size - static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(step) - 1) / static_cast<std::uint64_t>(step) : 0;
+    return size > static_cast<std::uint64_t>(first)
+               ? (size - static_cast<std::uint64_t>(first) + static_cast<std::uint64_t>(step) - 1) /
+                     static_cast<std::uint64_t>(step)
+               : 0;
 }
 
 }  // namespace hdrtone::io::png

@@ -49,7 +49,8 @@ void write_chunk(ByteSink& out, const char (&type)[5], std::span<const unsigned 
 void quantise_row(const Image& image, int y, int bits, unsigned char* row) {
     const std::span<const float> v = image.row(y);
     if (bits == 8) {
-        for (std::size_t i = 0; i < v.size(); ++i) row[i] = static_cast<unsigned char>(quantise(v[i], 255));
+        for (std::size_t i = 0; i < v.size(); ++i)
+            row[i] = static_cast<unsigned char>(quantise(v[i], 255));
         return;
     }
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -68,8 +69,12 @@ struct Layout {
     std::vector<std::uint32_t> palette;  // 0xRRGGBB, sorted, for colour type 3
     int grey_step = 1;                   // 8-bit code = grey sample * grey_step, for depths below 8
 
-    std::size_t bits_per_pixel() const { return static_cast<std::size_t>(png::samples_per_pixel(colour) * depth); }
-    std::size_t row_bytes(int width) const { return (static_cast<std::size_t>(width) * bits_per_pixel() + 7) / 8; }
+    std::size_t bits_per_pixel() const {
+        return static_cast<std::size_t>(png::samples_per_pixel(colour) * depth);
+    }
+    std::size_t row_bytes(int width) const {
+        return (static_cast<std::size_t>(width) * bits_per_pixel() + 7) / 8;
+    }
     // Section 12.8: filters rarely help palette images and images of fewer than 8 bits.
     bool adaptive_filter() const { return colour != png::palette && depth >= 8; }
 };
@@ -93,7 +98,8 @@ Layout choose_layout(std::span<const unsigned char> codes, int bits) {
     bool grey = true;
     if (bits == 16) {
         for (std::size_t i = 0; i < codes.size() && grey; i += 6)
-            grey = codes[i] == codes[i + 2] && codes[i] == codes[i + 4] && codes[i + 1] == codes[i + 3] && codes[i + 1] == codes[i + 5];
+            grey = codes[i] == codes[i + 2] && codes[i] == codes[i + 4] &&
+                   codes[i + 1] == codes[i + 3] && codes[i + 1] == codes[i + 5];
         if (grey) layout.colour = png::grey;
         return layout;
     }
@@ -102,7 +108,8 @@ Layout choose_layout(std::span<const unsigned char> codes, int bits) {
     std::array<bool, 256> levels{};
     std::vector<std::uint32_t> colours;
     for (std::size_t i = 0; i < samples; i += 3) {
-        const std::uint32_t c = std::uint32_t{codes[i]} << 16 | std::uint32_t{codes[i + 1]} << 8 | codes[i + 2];
+        const std::uint32_t c =
+            std::uint32_t{codes[i]} << 16 | std::uint32_t{codes[i + 1]} << 8 | codes[i + 2];
         grey = grey && codes[i] == codes[i + 1] && codes[i] == codes[i + 2];
         levels[codes[i]] = true;
         std::uint64_t& word = seen[c >> 6];
@@ -152,29 +159,35 @@ void pack_row(const Layout& layout, const unsigned char* codes, int width, unsig
             v = c[0] / static_cast<unsigned>(layout.grey_step);
         } else {
             const std::uint32_t rgb = std::uint32_t{c[0]} << 16 | std::uint32_t{c[1]} << 8 | c[2];
-            v = static_cast<unsigned>(std::lower_bound(layout.palette.begin(), layout.palette.end(), rgb) - layout.palette.begin());
+            v = static_cast<unsigned>(
+                std::lower_bound(layout.palette.begin(), layout.palette.end(), rgb) -
+                layout.palette.begin());
         }
         const std::size_t bit = x * static_cast<std::size_t>(layout.depth);
-        row[bit / 8] |= static_cast<unsigned char>(v << (8 - layout.depth - static_cast<int>(bit % 8)));
+        row[bit / 8] |=
+            static_cast<unsigned char>(v << (8 - layout.depth - static_cast<int>(bit % 8)));
     }
 }
 
 // Writes filter type + filtered bytes of `row` (with `above` the previous row, zeros for the
 // first) into `out`, choosing the filter by the minimum sum of absolute signed differences.
-void filter_row(std::span<const unsigned char> row, std::span<const unsigned char> above, std::size_t bpp,
-                std::array<std::vector<unsigned char>, 5>& scratch, unsigned char* out) {
+void filter_row(std::span<const unsigned char> row, std::span<const unsigned char> above,
+                std::size_t bpp, std::array<std::vector<unsigned char>, 5>& scratch,
+                unsigned char* out) {
     const std::size_t n = row.size();
     std::array<std::uint64_t, 5> cost{};
     for (int f = 0; f < 5; ++f) scratch[f].resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const int x = row[i], a = i >= bpp ? row[i - bpp] : 0, b = above[i], c = i >= bpp ? above[i - bpp] : 0;
-        const unsigned char r[5] = {static_cast<unsigned char>(x), static_cast<unsigned char>(x - a),
-                                    static_cast<unsigned char>(x - b),
-                                    static_cast<unsigned char>(x - ((a + b) >> 1)),
-                                    static_cast<unsigned char>(x - png::paeth_predictor(a, b, c))};
+        const int x = row[i], a = i >= bpp ? row[i - bpp] : 0, b = above[i],
+                  c = i >= bpp ? above[i - bpp] : 0;
+        const unsigned char r[5] = {
+            static_cast<unsigned char>(x), static_cast<unsigned char>(x - a),
+            static_cast<unsigned char>(x - b), static_cast<unsigned char>(x - ((a + b) >> 1)),
+            static_cast<unsigned char>(x - png::paeth_predictor(a, b, c))};
         for (int f = 0; f < 5; ++f) {
             scratch[f][i] = r[f];
-            cost[f] += static_cast<unsigned>(std::abs(static_cast<int>(static_cast<signed char>(r[f]))));
+            cost[f] +=
+                static_cast<unsigned>(std::abs(static_cast<int>(static_cast<signed char>(r[f]))));
         }
     }
     const int best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
@@ -192,24 +205,31 @@ WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink&
     WriteReport report = ldr_report(image, "PNG");
 
     const int width = image.width(), height = image.height();
-    const std::size_t code_row = static_cast<std::size_t>(3 * options.bits / 8) * static_cast<std::size_t>(width);
+    const std::size_t code_row =
+        static_cast<std::size_t>(3 * options.bits / 8) * static_cast<std::size_t>(width);
     std::vector<unsigned char> codes(code_row * static_cast<std::size_t>(height));
     parallel_for_rows(height, width, [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y) quantise_row(image, y, options.bits, codes.data() + code_row * static_cast<std::size_t>(y));
+        for (int y = c.y0; y < c.y1; ++y)
+            quantise_row(image, y, options.bits,
+                         codes.data() + code_row * static_cast<std::size_t>(y));
     });
     const Layout layout = choose_layout(codes, options.bits);
 
     const std::size_t row_bytes = layout.row_bytes(width);
-    const std::size_t bpp = std::max<std::size_t>(1, layout.bits_per_pixel() / 8);  // filter distance, bytes
+    const std::size_t bpp =
+        std::max<std::size_t>(1, layout.bits_per_pixel() / 8);  // filter distance, bytes
     std::vector<unsigned char> filtered(static_cast<std::size_t>(height) * (row_bytes + 1));
     // Rows are filtered against the unfiltered row above, so chunks of rows are independent.
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         std::vector<unsigned char> row(row_bytes), above(row_bytes, 0);
         std::array<std::vector<unsigned char>, 5> scratch;
-        if (c.y0 > 0) pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(c.y0 - 1), width, above.data());
+        if (c.y0 > 0)
+            pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(c.y0 - 1), width,
+                     above.data());
         for (int y = c.y0; y < c.y1; ++y) {
             unsigned char* out = filtered.data() + static_cast<std::size_t>(y) * (row_bytes + 1);
-            pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(y), width, row.data());
+            pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(y), width,
+                     row.data());
             if (layout.adaptive_filter()) {
                 filter_row(row, above, bpp, scratch, out);
             } else {
@@ -227,11 +247,15 @@ WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink&
     std::vector<unsigned char> ihdr;
     put_be32(ihdr, static_cast<std::uint32_t>(width));
     put_be32(ihdr, static_cast<std::uint32_t>(height));
-    ihdr.insert(ihdr.end(), {static_cast<unsigned char>(layout.depth), static_cast<unsigned char>(layout.colour), 0, 0, 0});
+    ihdr.insert(ihdr.end(), {static_cast<unsigned char>(layout.depth),
+                             static_cast<unsigned char>(layout.colour), 0, 0, 0});
     write_chunk(out, "IHDR", ihdr);
     if (layout.colour == png::palette) {
         std::vector<unsigned char> plte;
-        for (std::uint32_t c : layout.palette) plte.insert(plte.end(), {static_cast<unsigned char>(c >> 16), static_cast<unsigned char>(c >> 8), static_cast<unsigned char>(c)});
+        for (std::uint32_t c : layout.palette)
+            plte.insert(plte.end(),
+                        {static_cast<unsigned char>(c >> 16), static_cast<unsigned char>(c >> 8),
+                         static_cast<unsigned char>(c)});
         write_chunk(out, "PLTE", plte);
     }
     for (std::size_t pos = 0; pos < z.size(); pos += idat_bytes)

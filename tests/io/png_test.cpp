@@ -2,6 +2,8 @@
 // PNG: round trips through the writer, every colour type / bit depth / interlace built here
 // with zlib_compress and a chunk writer, a real image, and a corpus of hostile files.
 
+#include "io/png.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,7 +16,6 @@
 #include "hdrtone/io.hpp"
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
-#include "io/png.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -28,7 +29,8 @@ void put32(Bytes& b, std::uint32_t v) {
 
 Bytes chunk(const std::string& type, const Bytes& data) {
     Bytes c(4 + type.size());
-    for (int k = 0; k < 4; ++k) c[static_cast<std::size_t>(k)] = static_cast<unsigned char>(data.size() >> (24 - 8 * k));
+    for (int k = 0; k < 4; ++k)
+        c[static_cast<std::size_t>(k)] = static_cast<unsigned char>(data.size() >> (24 - 8 * k));
     std::copy(type.begin(), type.end(), c.begin() + 4);
     c.insert(c.end(), data.begin(), data.end());
     put32(c, io::crc32(std::span(c).subspan(4)));
@@ -55,10 +57,13 @@ struct Fixture {
     int width, height, depth, colour, interlace;
     int palette_size = 0;
     unsigned code(int x, int y, int s) const {
-        const unsigned max = colour == io::png::palette ? static_cast<unsigned>(palette_size - 1) : (1u << depth) - 1;
+        const unsigned max = colour == io::png::palette ? static_cast<unsigned>(palette_size - 1)
+                                                        : (1u << depth) - 1;
         return static_cast<unsigned>(x * 7 + y * 13 + s * 5 + x * y) % (max + 1);
     }
-    float palette_value(unsigned index, int c) const { return static_cast<float>((index * 37 + static_cast<unsigned>(c) * 91) % 256) / 255.0f; }
+    float palette_value(unsigned index, int c) const {
+        return static_cast<float>((index * 37 + static_cast<unsigned>(c) * 91) % 256) / 255.0f;
+    }
 };
 
 // The filtered rows of the fixture: row r of every pass uses filter r % 5 (PNG spec 9.2).
@@ -82,22 +87,29 @@ Bytes filtered_data(const Fixture& f) {
                 const int x = pass.x0 + static_cast<int>(i) * pass.dx;
                 for (int s = 0; s < spp; ++s) {
                     const unsigned v = f.code(x, y, s);
-                    const std::size_t k = static_cast<std::size_t>(i) * static_cast<std::size_t>(spp) + static_cast<std::size_t>(s);
+                    const std::size_t k =
+                        static_cast<std::size_t>(i) * static_cast<std::size_t>(spp) +
+                        static_cast<std::size_t>(s);
                     if (f.depth == 16) {
                         row[2 * k] = static_cast<unsigned char>(v >> 8);
                         row[2 * k + 1] = static_cast<unsigned char>(v);
                     } else {
                         const std::size_t bit = k * static_cast<std::size_t>(f.depth);
-                        row[bit / 8] |= static_cast<unsigned char>(v << (8 - f.depth - static_cast<int>(bit % 8)));
+                        row[bit / 8] |= static_cast<unsigned char>(
+                            v << (8 - f.depth - static_cast<int>(bit % 8)));
                     }
                 }
             }
             const int filter = row_number++ % 5;
             out.push_back(static_cast<unsigned char>(filter));
             for (std::size_t i = 0; i < n; ++i) {
-                const int a = i >= bpp ? row[i - bpp] : 0, b = above[i], c = i >= bpp ? above[i - bpp] : 0;
-                const int pred = filter == 0 ? 0 : filter == 1 ? a : filter == 2 ? b : filter == 3 ? (a + b) / 2
-                                                                                             : io::png::paeth_predictor(a, b, c);
+                const int a = i >= bpp ? row[i - bpp] : 0, b = above[i],
+                          c = i >= bpp ? above[i - bpp] : 0;
+                const int pred = filter == 0   ? 0
+                                 : filter == 1 ? a
+                                 : filter == 2 ? b
+                                 : filter == 3 ? (a + b) / 2
+                                               : io::png::paeth_predictor(a, b, c);
                 out.push_back(static_cast<unsigned char>(row[i] - pred));
             }
             above = row;
@@ -107,12 +119,16 @@ Bytes filtered_data(const Fixture& f) {
 }
 
 Bytes fixture_png(const Fixture& f) {
-    std::vector<Bytes> chunks = {chunk("IHDR", ihdr_data(static_cast<std::uint32_t>(f.width), static_cast<std::uint32_t>(f.height), f.depth, f.colour, f.interlace))};
+    std::vector<Bytes> chunks = {chunk(
+        "IHDR", ihdr_data(static_cast<std::uint32_t>(f.width), static_cast<std::uint32_t>(f.height),
+                          f.depth, f.colour, f.interlace))};
     chunks.push_back(chunk("tEXt", {'C', 'o', 'm', 'm', 'e', 'n', 't', 0, 'h', 'i'}));  // skipped
     if (f.colour == io::png::palette) {
         Bytes plte;
         for (int i = 0; i < f.palette_size; ++i)
-            for (int c = 0; c < 3; ++c) plte.push_back(static_cast<unsigned char>(std::lround(f.palette_value(static_cast<unsigned>(i), c) * 255.0f)));
+            for (int c = 0; c < 3; ++c)
+                plte.push_back(static_cast<unsigned char>(
+                    std::lround(f.palette_value(static_cast<unsigned>(i), c) * 255.0f)));
         chunks.push_back(chunk("PLTE", plte));
         chunks.push_back(chunk("tRNS", {0, 255}));
     }
@@ -120,27 +136,33 @@ Bytes fixture_png(const Fixture& f) {
     const Bytes z = io::zlib_compress(filtered_data(f));
     const std::size_t third = z.size() / 3;
     chunks.push_back(chunk("IDAT", Bytes(z.begin(), z.begin() + static_cast<long>(third))));
-    chunks.push_back(chunk("IDAT", Bytes(z.begin() + static_cast<long>(third), z.begin() + static_cast<long>(2 * third))));
+    chunks.push_back(chunk("IDAT", Bytes(z.begin() + static_cast<long>(third),
+                                         z.begin() + static_cast<long>(2 * third))));
     chunks.push_back(chunk("IDAT", Bytes(z.begin() + static_cast<long>(2 * third), z.end())));
     chunks.push_back(chunk("IEND", {}));
     return png_file(chunks);
 }
 
 TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
-    const std::vector<std::pair<int, std::vector<int>>> kinds = {
-        {io::png::grey, {1, 2, 4, 8, 16}}, {io::png::rgb, {8, 16}}, {io::png::palette, {1, 2, 4, 8}},
-        {io::png::grey_alpha, {8, 16}},    {io::png::rgba, {8, 16}}};
+    const std::vector<std::pair<int, std::vector<int>>> kinds = {{io::png::grey, {1, 2, 4, 8, 16}},
+                                                                 {io::png::rgb, {8, 16}},
+                                                                 {io::png::palette, {1, 2, 4, 8}},
+                                                                 {io::png::grey_alpha, {8, 16}},
+                                                                 {io::png::rgba, {8, 16}}};
     int checked = 0;
     for (const auto& [colour, depths] : kinds) {
         for (int depth : depths) {
             for (int interlace : {0, 1}) {
-                // 13 x 11 leaves every Adam7 pass with partial blocks; 1 x 1 leaves most passes empty.
+                // 13 x 11 leaves every Adam7 pass with partial blocks; 1 x 1 leaves most passes
+                // empty.
                 for (auto [w, h] : {std::pair{13, 11}, std::pair{1, 1}, std::pair{3, 9}}) {
                     Fixture f{w, h, depth, colour, interlace};
                     f.palette_size = colour == io::png::palette ? std::min(1 << depth, 200) : 0;
                     const Bytes file = fixture_png(f);
-                    const std::string what = "colour " + std::to_string(colour) + " depth " + std::to_string(depth) +
-                                             " interlace " + std::to_string(interlace) + " " + std::to_string(w) + "x" + std::to_string(h);
+                    const std::string what = "colour " + std::to_string(colour) + " depth " +
+                                             std::to_string(depth) + " interlace " +
+                                             std::to_string(interlace) + " " + std::to_string(w) +
+                                             "x" + std::to_string(h);
                     LoadedImage in;
                     ASSERT_NO_THROW(in = decode_image(file, "fixture.png")) << what;
                     EXPECT_EQ(in.info.format, "png");
@@ -151,10 +173,12 @@ TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
                     for (int y = 0; y < h; ++y)
                         for (int x = 0; x < w; ++x)
                             for (int c = 0; c < 3; ++c) {
-                                const float expected = colour == io::png::palette ? f.palette_value(f.code(x, y, 0), c)
-                                                       : spp >= 3               ? static_cast<float>(f.code(x, y, c)) / max
-                                                                                : static_cast<float>(f.code(x, y, 0)) / max;
-                                ASSERT_FLOAT_EQ(in.image.at(x, y)[c], expected) << what << " at (" << x << ", " << y << ") channel " << c;
+                                const float expected =
+                                    colour == io::png::palette ? f.palette_value(f.code(x, y, 0), c)
+                                    : spp >= 3 ? static_cast<float>(f.code(x, y, c)) / max
+                                               : static_cast<float>(f.code(x, y, 0)) / max;
+                                ASSERT_FLOAT_EQ(in.image.at(x, y)[c], expected)
+                                    << what << " at (" << x << ", " << y << ") channel " << c;
                             }
                     ++checked;
                 }
@@ -167,10 +191,14 @@ TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
 TEST(Png, InfoNamesDepthColourInterlaceAndChunks) {
     const LoadedImage in = decode_image(fixture_png({5, 4, 4, io::png::palette, 1, 16}), "p.png");
     const std::vector<std::pair<std::string, std::string>> expected = {
-        {"bit depth", "4"}, {"colour type", "3 (palette)"}, {"interlace", "Adam7"}, {"palette entries", "16"},
+        {"bit depth", "4"},
+        {"colour type", "3 (palette)"},
+        {"interlace", "Adam7"},
+        {"palette entries", "16"},
         {"chunks", "IHDR, tEXt, PLTE, tRNS, IDAT x3, IEND"}};
     EXPECT_EQ(in.info.fields, expected);
-    EXPECT_TRUE(decode_image(fixture_png({2, 2, 8, io::png::rgba, 0}), "a.png").warnings.size() == 1);
+    EXPECT_TRUE(decode_image(fixture_png({2, 2, 8, io::png::rgba, 0}), "a.png").warnings.size() ==
+                1);
 }
 
 Image gradient(int w, int h, bool noise = true) {
@@ -196,9 +224,11 @@ void expect_round_trip(const Image& img, int bits, const std::string& name) {
     for (int y = 0; y < img.height(); ++y)
         for (int x = 0; x < img.width(); ++x)
             for (int c = 0; c < 3; ++c) {
-                const float written = std::clamp(img.at(x, y)[c], 0.0f, 1.0f), read = back.image.at(x, y)[c];
-                ASSERT_NEAR(read, written, half_step) << name << " " << bits << "-bit at (" << x << ", " << y << ") channel " << c
-                                                      << ": wrote " << img.at(x, y)[c] << ", read " << read;
+                const float written = std::clamp(img.at(x, y)[c], 0.0f, 1.0f),
+                            read = back.image.at(x, y)[c];
+                ASSERT_NEAR(read, written, half_step)
+                    << name << " " << bits << "-bit at (" << x << ", " << y << ") channel " << c
+                    << ": wrote " << img.at(x, y)[c] << ", read " << read;
             }
 }
 
@@ -216,7 +246,8 @@ TEST(Png, WriterStoresGreyAndFewColoursLosslesslyInSmallerLayouts) {
     EXPECT_EQ(written_layout(gradient(97, 61), 16), P("16", "2 (RGB)"));
     Image grey(300, 2), two(8, 8), three(5, 5);
     for (int x = 0; x < 300; ++x)
-        for (int c = 0; c < 3; ++c) grey.at(x, 1)[c] = grey.at(x, 0)[c] = static_cast<float>(x % 256) / 255.0f;
+        for (int c = 0; c < 3; ++c)
+            grey.at(x, 1)[c] = grey.at(x, 0)[c] = static_cast<float>(x % 256) / 255.0f;
     EXPECT_EQ(written_layout(grey, 8), P("8", "0 (greyscale)"));
     EXPECT_EQ(written_layout(grey, 16), P("16", "0 (greyscale)"));
     for (int y = 0; y < 8; ++y)
@@ -226,7 +257,9 @@ TEST(Png, WriterStoresGreyAndFewColoursLosslesslyInSmallerLayouts) {
     three.at(2, 2)[2] = 0.25f;
     EXPECT_EQ(written_layout(three, 8), P("2", "3 (palette)"));
     Image many(300, 1);  // 300 colours: too many for a palette
-    for (int x = 0; x < 300; ++x) many.at(x, 0)[0] = static_cast<float>(x % 150) / 255.0f, many.at(x, 0)[1] = static_cast<float>(x / 150) / 255.0f;
+    for (int x = 0; x < 300; ++x)
+        many.at(x, 0)[0] = static_cast<float>(x % 150) / 255.0f,
+                   many.at(x, 0)[1] = static_cast<float>(x / 150) / 255.0f;
     EXPECT_EQ(written_layout(many, 8), P("8", "2 (RGB)"));
 }
 
@@ -265,10 +298,10 @@ TEST(Png, HdrOutputIsClampedWithOneWarningCountingTheClippedValues) {
 
 TEST(Png, WriterUsesFiltersAndCompresses) {
     // A smooth gradient compresses far below its raw size only with filters and matches.
-    const Bytes file = encode_image(gradient(512, 512, false), *find_format("png"), {.range = Range::ldr});
+    const Bytes file =
+        encode_image(gradient(512, 512, false), *find_format("png"), {.range = Range::ldr});
     EXPECT_LT(file.size(), 512u * 512 * 3 / 50);
 }
-
 
 // The hostile corpus: small files named after what they break, each of which must fail with
 // an Error naming the file and the byte where the problem is.
@@ -280,7 +313,9 @@ struct Hostile {
     std::uint64_t byte_max = 0;  // when not 0, the error may be at any byte in [byte, byte_max]
 };
 
-Bytes rgb_ihdr(std::uint32_t w = 4, std::uint32_t h = 3) { return chunk("IHDR", ihdr_data(w, h, 8, io::png::rgb, 0)); }
+Bytes rgb_ihdr(std::uint32_t w = 4, std::uint32_t h = 3) {
+    return chunk("IHDR", ihdr_data(w, h, 8, io::png::rgb, 0));
+}
 // Filtered data of the 4 x 3 RGB image: three rows of filter 0 and 12 bytes.
 Bytes rows_4x3(unsigned char filter = 0) {
     Bytes d;
@@ -290,7 +325,9 @@ Bytes rows_4x3(unsigned char filter = 0) {
     }
     return d;
 }
-Bytes valid_png() { return png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3())), chunk("IEND", {})}); }
+Bytes valid_png() {
+    return png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3())), chunk("IEND", {})});
+}
 
 // Offsets in valid_png(): IHDR chunk at 8 (data 16, CRC 29), IDAT chunk at 33 (data 41).
 std::vector<Hostile> hostile_corpus() {
@@ -304,8 +341,10 @@ std::vector<Hostile> hostile_corpus() {
         return b;
     };
     c.push_back({"bad-signature.png", with(1, 'Q'), 0, "not an image in a known format"});
-    c.push_back({"bad-crc-ihdr.png", with(29, static_cast<unsigned char>(valid[29] ^ 1)), 29, "chunk IHDR CRC is"});
-    c.push_back({"truncated-idat.png", Bytes(valid.begin(), valid.begin() + 46), 33, "chunk IDAT of"});
+    c.push_back({"bad-crc-ihdr.png", with(29, static_cast<unsigned char>(valid[29] ^ 1)), 29,
+                 "chunk IHDR CRC is"});
+    c.push_back(
+        {"truncated-idat.png", Bytes(valid.begin(), valid.begin() + 46), 33, "chunk IDAT of"});
     Bytes huge = valid;
     huge[33] = 0x7f;
     huge[34] = 0xff;
@@ -314,53 +353,77 @@ std::vector<Hostile> hostile_corpus() {
     c.push_back({"length-over-2-31.png", huge, 33, "exceeds 2^31 - 1"});
     Bytes bad_zlib = z;
     bad_zlib[0] = 0x79;
-    c.push_back({"bad-zlib-method.png", png_file({rgb_ihdr(), chunk("IDAT", bad_zlib), iend}), 41, "IDAT: zlib compression method is 9"});
+    c.push_back({"bad-zlib-method.png", png_file({rgb_ihdr(), chunk("IDAT", bad_zlib), iend}), 41,
+                 "IDAT: zlib compression method is 9"});
     Bytes bad_adler = z;
     bad_adler.back() ^= 0x10;
-    c.push_back({"bad-adler.png", png_file({rgb_ihdr(), chunk("IDAT", bad_adler), iend}), 41 + z.size() - 4, "IDAT: Adler-32"});
+    c.push_back({"bad-adler.png", png_file({rgb_ihdr(), chunk("IDAT", bad_adler), iend}),
+                 41 + z.size() - 4, "IDAT: Adler-32"});
     // A fixed block whose first symbol is <length 3, distance 1>, with nothing before it.
-    c.push_back({"distance-too-far.png", png_file({rgb_ihdr(), chunk("IDAT", {0x78, 0x01, 0x03, 0x02, 0x00, 0, 0, 0, 1}), iend}), 43,
-                 "reaches back before the start"});
-    c.push_back({"bomb-100000x100000.png", png_file({rgb_ihdr(100000, 100000), chunk("IDAT", z), iend}), 16,
+    c.push_back(
+        {"distance-too-far.png",
+         png_file({rgb_ihdr(), chunk("IDAT", {0x78, 0x01, 0x03, 0x02, 0x00, 0, 0, 0, 1}), iend}),
+         43, "reaches back before the start"});
+    c.push_back({"bomb-100000x100000.png",
+                 png_file({rgb_ihdr(100000, 100000), chunk("IDAT", z), iend}), 16,
                  "10000000000 pixels, more than the limit"});
-    c.push_back({"bomb-16000x16000-tiny-idat.png", png_file({rgb_ihdr(16000, 16000), chunk("IDAT", z), iend}), 41,
+    c.push_back({"bomb-16000x16000-tiny-idat.png",
+                 png_file({rgb_ihdr(16000, 16000), chunk("IDAT", z), iend}), 41,
                  "cannot inflate to the 768016000 bytes"});
     // Found where the stream goes past the size, or where it ends short: inside the IDAT data.
-    const Bytes much = io::zlib_compress(Bytes(100000, 0)), little = io::zlib_compress(Bytes(10, 0));
+    const Bytes much = io::zlib_compress(Bytes(100000, 0)),
+                little = io::zlib_compress(Bytes(10, 0));
     c.push_back({"inflates-too-much.png", png_file({rgb_ihdr(), chunk("IDAT", much), iend}), 41,
                  "more than the expected 39 bytes", 41 + much.size()});
     c.push_back({"inflates-too-little.png", png_file({rgb_ihdr(), chunk("IDAT", little), iend}), 41,
                  "inflates to 10 bytes, expected 39", 41 + little.size()});
-    const Bytes split = png_file({rgb_ihdr(), chunk("IDAT", Bytes(z.begin(), z.begin() + 5)), chunk("tIME", {7, 234, 1, 1, 0, 0, 0}),
+    const Bytes split = png_file({rgb_ihdr(), chunk("IDAT", Bytes(z.begin(), z.begin() + 5)),
+                                  chunk("tIME", {7, 234, 1, 1, 0, 0, 0}),
                                   chunk("IDAT", Bytes(z.begin() + 5, z.end())), iend});
-    c.push_back({"idat-not-consecutive.png", split, 33 + 17 + 19, "IDAT chunks are not consecutive"});
+    c.push_back(
+        {"idat-not-consecutive.png", split, 33 + 17 + 19, "IDAT chunks are not consecutive"});
     c.push_back({"no-idat.png", png_file({rgb_ihdr(), iend}), 33, "no IDAT chunk"});
-    c.push_back({"no-iend.png", png_file({rgb_ihdr(), chunk("IDAT", z)}), valid.size() - 12, "without an IEND chunk"});
-    c.push_back({"unknown-critical.png", png_file({rgb_ihdr(), chunk("ABCD", {1}), chunk("IDAT", z), iend}), 37,
+    c.push_back({"no-iend.png", png_file({rgb_ihdr(), chunk("IDAT", z)}), valid.size() - 12,
+                 "without an IEND chunk"});
+    c.push_back({"unknown-critical.png",
+                 png_file({rgb_ihdr(), chunk("ABCD", {1}), chunk("IDAT", z), iend}), 37,
                  "unknown critical chunk ABCD"});
-    c.push_back({"chunk-type-not-letters.png", png_file({rgb_ihdr(), chunk("ID@T", z), iend}), 37, "is not four ASCII letters"});
-    c.push_back({"first-not-ihdr.png", png_file({chunk("IDAT", z), rgb_ihdr(), iend}), 8, "first chunk is IDAT"});
-    c.push_back({"filter-type-7.png", png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3(7))), iend}), 41,
+    c.push_back({"chunk-type-not-letters.png", png_file({rgb_ihdr(), chunk("ID@T", z), iend}), 37,
+                 "is not four ASCII letters"});
+    c.push_back({"first-not-ihdr.png", png_file({chunk("IDAT", z), rgb_ihdr(), iend}), 8,
+                 "first chunk is IDAT"});
+    c.push_back({"filter-type-7.png",
+                 png_file({rgb_ihdr(), chunk("IDAT", io::zlib_compress(rows_4x3(7))), iend}), 41,
                  "row 0 has filter type 7"});
-    c.push_back({"ihdr-depth-3.png", png_file({chunk("IHDR", ihdr_data(4, 3, 3, io::png::rgb, 0)), chunk("IDAT", z), iend}), 24,
-                 "bit depth 3 is not allowed"});
-    c.push_back({"ihdr-colour-5.png", png_file({chunk("IHDR", ihdr_data(4, 3, 8, 5, 0)), chunk("IDAT", z), iend}), 25,
+    c.push_back(
+        {"ihdr-depth-3.png",
+         png_file({chunk("IHDR", ihdr_data(4, 3, 3, io::png::rgb, 0)), chunk("IDAT", z), iend}), 24,
+         "bit depth 3 is not allowed"});
+    c.push_back({"ihdr-colour-5.png",
+                 png_file({chunk("IHDR", ihdr_data(4, 3, 8, 5, 0)), chunk("IDAT", z), iend}), 25,
                  "colour type 5"});
-    c.push_back({"ihdr-interlace-2.png", png_file({chunk("IHDR", ihdr_data(4, 3, 8, 2, 2)), chunk("IDAT", z), iend}), 28,
+    c.push_back({"ihdr-interlace-2.png",
+                 png_file({chunk("IHDR", ihdr_data(4, 3, 8, 2, 2)), chunk("IDAT", z), iend}), 28,
                  "interlace method 2"});
-    c.push_back({"ihdr-zero-width.png", png_file({rgb_ihdr(0, 3), chunk("IDAT", z), iend}), 16, "image size 0x3"});
-    c.push_back({"ihdr-short.png", png_file({chunk("IHDR", Bytes(12, 1)), chunk("IDAT", z), iend}), 8, "expected 13"});
+    c.push_back({"ihdr-zero-width.png", png_file({rgb_ihdr(0, 3), chunk("IDAT", z), iend}), 16,
+                 "image size 0x3"});
+    c.push_back({"ihdr-short.png", png_file({chunk("IHDR", Bytes(12, 1)), chunk("IDAT", z), iend}),
+                 8, "expected 13"});
     // Palette of two entries, 8-bit indices, one of which is 5.
     Bytes indices = {0, 0, 1, 5, 0};
     c.push_back({"palette-index-past-plte.png",
-                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)), chunk("PLTE", {0, 0, 0, 255, 255, 255}),
+                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)),
+                           chunk("PLTE", {0, 0, 0, 255, 255, 255}),
                            chunk("IDAT", io::zlib_compress(indices)), iend}),
                  33 + 18 + 8, "palette index 5, but PLTE has 2 entries"});
-    c.push_back({"palette-without-plte.png", png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)), chunk("IDAT", z), iend}),
-                 33, "no PLTE chunk"});
+    c.push_back(
+        {"palette-without-plte.png",
+         png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::palette, 0)), chunk("IDAT", z), iend}),
+         33, "no PLTE chunk"});
     c.push_back({"plte-in-grey.png",
-                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::grey, 0)), chunk("PLTE", {0, 0, 0}), chunk("IDAT", z), iend}), 33,
-                 "PLTE chunk in a greyscale image"});
+                 png_file({chunk("IHDR", ihdr_data(4, 1, 8, io::png::grey, 0)),
+                           chunk("PLTE", {0, 0, 0}), chunk("IDAT", z), iend}),
+                 33, "PLTE chunk in a greyscale image"});
     return c;
 }
 
@@ -374,7 +437,8 @@ TEST(PngHostile, EveryBrokenFileFailsNamingTheFileAndByte) {
             ASSERT_TRUE(e.has_position()) << what;
             EXPECT_EQ(e.path(), h.name);
             if (h.byte_max == 0) {
-                EXPECT_EQ(what.find(h.name + " (byte " + std::to_string(h.byte) + "): "), 0u) << h.name << ": " << what;
+                EXPECT_EQ(what.find(h.name + " (byte " + std::to_string(h.byte) + "): "), 0u)
+                    << h.name << ": " << what;
             } else {
                 EXPECT_GE(e.position().byte, h.byte) << what;
                 EXPECT_LE(e.position().byte, h.byte_max) << what;
@@ -391,7 +455,6 @@ TEST(PngHostile, ValidBaseOfTheCorpusReads) {
     EXPECT_FLOAT_EQ(img.at(3, 2)[2], 35.0f / 255.0f);
 }
 
-
 TEST(PngHostile, RandomDamageNeverCrashes) {
     // Flipped bytes, with CRCs recomputed so the damage reaches the inflater and the filters,
     // and truncations: each read either succeeds or throws hdrtone::Error.
@@ -403,13 +466,17 @@ TEST(PngHostile, RandomDamageNeverCrashes) {
         if (trial % 4 == 3) {
             b.resize(rng() % b.size());
         } else {
-            for (int k = 0; k < 1 + trial % 3; ++k) b[8 + rng() % (b.size() - 8)] ^= static_cast<unsigned char>(1 + rng() % 255);
+            for (int k = 0; k < 1 + trial % 3; ++k)
+                b[8 + rng() % (b.size() - 8)] ^= static_cast<unsigned char>(1 + rng() % 255);
             if (trial % 2 == 0) {  // fix every CRC
                 for (std::size_t pos = 8; pos + 12 <= b.size();) {
-                    const std::uint32_t len = static_cast<std::uint32_t>(b[pos]) << 24 | b[pos + 1] << 16 | b[pos + 2] << 8 | b[pos + 3];
+                    const std::uint32_t len = static_cast<std::uint32_t>(b[pos]) << 24 |
+                                              b[pos + 1] << 16 | b[pos + 2] << 8 | b[pos + 3];
                     if (len > b.size() - pos - 12) break;
                     const std::uint32_t crc = io::crc32(std::span(b).subspan(pos + 4, 4 + len));
-                    for (int k = 0; k < 4; ++k) b[pos + 8 + len + static_cast<std::size_t>(k)] = static_cast<unsigned char>(crc >> (24 - 8 * k));
+                    for (int k = 0; k < 4; ++k)
+                        b[pos + 8 + len + static_cast<std::size_t>(k)] =
+                            static_cast<unsigned char>(crc >> (24 - 8 * k));
                     pos += 12 + len;
                 }
             }
