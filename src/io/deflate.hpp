@@ -34,7 +34,9 @@ class ZlibError : public std::runtime_error {
 std::vector<unsigned char> zlib_compress(std::span<const unsigned char> data, int level = 6);
 
 // Inflates one zlib stream that must decode to exactly `expected_size` bytes and end with a
-// matching Adler-32. Bytes after the checksum are ignored. Throws ZlibError.
+// matching Adler-32. Bytes after the checksum are ignored. Throws ZlibError. The output is
+// allocated up front, so callers bound `expected_size` first (the PNG reader checks the image
+// size against max_pixels and against what the compressed size can possibly hold).
 std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
                                            std::size_t expected_size);
 

@@ -233,7 +233,7 @@ class Inflater {
                                  " bytes has only " + std::to_string(in_.size() - pos - 4));
         }
         if (len > expected_ - written_) overflow(pos);
-        std::memcpy(out_.data() + written_, p + 4, len);
+        if (len > 0) std::memcpy(out_.data() + written_, p + 4, len);  // data() may be null when empty
         written_ += len;
         in_.skip_bytes_to(pos + 4 + len);
     }
