@@ -17,7 +17,9 @@ constexpr std::array<std::string_view, 2> rgbe_extensions{".hdr", ".pic"};
 constexpr std::array<std::string_view, 1> pfm_extensions{".pfm"};
 constexpr std::array<std::string_view, 1> bmp_extensions{".bmp"};
 
-const std::array<Format, 4> table{{
+constexpr std::array<std::string_view, 1> png_extensions{".png"};
+
+const std::array<Format, 5> table{{
     {"ppm", "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
      netpbm_extensions, io::sniff_netpbm, io::read_netpbm, io::write_netpbm},
     {"rgbe", "Radiance RGBE (HDR); writes new-style RLE, -Y N +X M", rgbe_extensions,
@@ -26,6 +28,8 @@ const std::array<Format, 4> table{{
      pfm_extensions, io::sniff_pfm, io::read_pfm, io::write_pfm},
     {"bmp", "Windows BMP (LDR); writes 24-bit uncompressed", bmp_extensions, io::sniff_bmp,
      io::read_bmp, io::write_bmp},
+    {"png", "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
+     png_extensions, io::sniff_png, io::read_png, io::write_png},
 }};
 
 std::string lower(std::string s) {
