@@ -103,7 +103,7 @@ TEST(PngCli, PngcheckAcceptsEightAndSixteenBitOutputOfARealImage) {
     }
 }
 
-TEST(PngCli, ImageMagickSeesTheSamePixelsAsInOurBinaryPpm) {
+TEST(PngCli, ImageMagickSeesTheSamePixelsInOurPngBmpAndBinaryPpm) {
     require_tool("compare");
     TempDir dir;
     const std::string atrium = test::data_file("ppm/mpi_atrium_3.ppm").string();
@@ -111,10 +111,14 @@ TEST(PngCli, ImageMagickSeesTheSamePixelsAsInOurBinaryPpm) {
     ASSERT_EQ(run_tool("hdrtone", {"clamp-gamma", atrium, png, "--value", "20"}).status, 0);
     ASSERT_EQ(run_tool("hdrtone", {"clamp-gamma", atrium, ppm, "--value", "20", "--binary"}).status,
               0);
+    const std::string bmp = (dir / "a.bmp").string();
+    ASSERT_EQ(run_tool("hdrtone", {"clamp-gamma", atrium, bmp, "--value", "20"}).status, 0);
     // AE: the number of differing pixels, printed on stderr; compare exits 0 when equal.
-    const auto [status, text] = shell("compare -metric AE '" + png + "' '" + ppm + "' null:");
-    EXPECT_EQ(status, 0) << text;
-    EXPECT_EQ(text, "0") << text;
+    for (const std::string& other : {png, bmp}) {
+        const auto [status, text] = shell("compare -metric AE '" + other + "' '" + ppm + "' null:");
+        EXPECT_EQ(status, 0) << other << ": " << text;
+        EXPECT_EQ(text, "0") << other << ": " << text;
+    }
     // And a different image must not compare equal, or the check above proves nothing.
     ASSERT_EQ(
         run_tool("hdrtone", {"clamp-gamma", atrium, ppm, "--value", "21", "--binary", "--force"})
