@@ -16,8 +16,9 @@
 # gamma (pfstmo's man page: "the output ... should not be gamma corrected"); they are
 # quantised to 8 bits below with hdrtone's rounding (pfsout's PPM writer truncates instead).
 #
-# Inputs: pfstools reads the Radiance originals (hdr/), hdrtone the PPM copies (ppm/) of the
-# same radiance values (EXPOSURE divided out, as pfsin does), so both see the same numbers.
+# Inputs: both read exactly the same floats: hdrtone the PPM copy (ppm/) of each image, pfstools
+# a bit-exact PFM that hdrtone converts from it. (Feeding pfstools the Radiance originals instead
+# costs about 10 dB: pfsin decodes RGBE without Radiance's +0.5 mantissa offset, 0.4 % darker.)
 #
 # Known, explained differences (what is left below ~0.5 code values on average):
 #  * pfstmo's `if( ~gradient_exist )` is always true, so it adds +-1 "fake gradient" counts to
@@ -116,9 +117,9 @@ echo "curve: largest |difference| of the tone curves in log10 display luminance"
 printf '%-16s %-34s %-34s %s\n' image "paper statistics (default)" "--pfstmo-statistics" \
     "time pfstmo_mantiuk08 / hdrtone mantiuk08 (s)"
 for name in "${images[@]}"; do
-    hdr=$data/hdr/$name.hdr
     ppm=$data/ppm/$name.ppm
-    pfsin "$hdr" >"$work/$name.pfs"
+    "$hdrtone" convert "$ppm" "$work/$name.pfm" --force
+    pfsin "$work/$name.pfm" >"$work/$name.pfs"
     pfstmo_mantiuk08 -q -d "pd=$display" -s "ppd=$ppd" -o "$work/${name}_ref.csv" <"$work/$name.pfs" 2>/dev/null |
         pfsout "$work/${name}_ref.pfm" 2>/dev/null  # it warns that display values go to an HDR file
     "$hdrtone" mantiuk08 "$ppm" "$work/${name}_ours.ppm" --binary --display "$display" --ppd "$ppd" \

@@ -3,6 +3,7 @@
 // Everything a renderer or tool needs: #include <hdrtone/hdrtone.hpp>
 
 #include "hdrtone/color.hpp"
+#include "hdrtone/color_transfer.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/image.hpp"
 #include "hdrtone/io.hpp"
@@ -11,4 +12,9 @@
 #include "hdrtone/scene.hpp"
 #include "hdrtone/stats.hpp"
 #include "hdrtone/tmo/basic.hpp"
+#include "hdrtone/tmo/display_curves.hpp"
+#include "hdrtone/tmo/drago03.hpp"
+#include "hdrtone/tmo/mantiuk08.hpp"
+#include "hdrtone/tmo/reinhard02.hpp"
+#include "hdrtone/tmo/reinhard05.hpp"
 #include "hdrtone/version.hpp"

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "hdrtone/color_transfer.hpp"
 #include "core/qp.hpp"
 #include "tmo/mantiuk08_model.hpp"
 
@@ -92,12 +93,10 @@ void curve_from(const std::vector<double>& d, const Variables& v, double log_bla
     for (int i = (v.count ? v.end.back() : 0); i < node_count; ++i) y[i] = level;
 }
 
-// Mantiuk09 colour exponent for a log-log slope c (Mantiuk et al. 2009, eq. 11 with k1 = 1.48,
-// k2 = 0.82), scaled by the user's saturation.
+// Mantiuk09 colour exponent for a log-log slope c (the shared s(c) of color_transfer.hpp),
+// scaled by the user's saturation.
 double colour_exponent(double slope, double saturation) {
-    constexpr double k1 = 1.48, k2 = 0.82;
-    const double p = std::pow(std::max(slope, 0.0), k2);
-    return saturation * (1 + k1) * p / (1 + k1 * p);
+    return saturation * mantiuk09_saturation(static_cast<float>(std::max(slope, 0.0)));
 }
 
 }  // namespace
