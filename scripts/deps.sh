@@ -10,6 +10,9 @@ command -v g++ >/dev/null || need+=(g++)
 # Independent decoders the format tests compare against (they fail, not skip, without them).
 command -v pfsin >/dev/null || need+=(pfstools)
 command -v ppmtobmp >/dev/null || need+=(netpbm)
+# The PNG tests check our files with pngcheck and ImageMagick's compare (convert may be a stand-in).
+command -v pngcheck >/dev/null || need+=(pngcheck)
+command -v compare >/dev/null || need+=(imagemagick)
 if [ ${#need[@]} -gt 0 ]; then
     echo "installing: ${need[*]}"
     sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo

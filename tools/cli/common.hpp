@@ -13,9 +13,9 @@
 
 namespace hdrtone::cli {
 
-// --threads, --max-pixels, --force, --format, --binary, --resolution (as each command needs).
+// --threads, --max-pixels, --force, --format, --binary, --bits, --resolution (as each command needs).
 std::span<const ParamSpec> input_options();   // --threads --max-pixels --input-encoding
-std::span<const ParamSpec> output_options();  // --force --format --binary
+std::span<const ParamSpec> output_options();  // --force --format --binary --bits
 const ParamSpec& resolution_option();
 std::span<const ParamSpec> operator_output_options();  // --hdr-output (operator.cpp)
 
