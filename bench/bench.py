@@ -35,6 +35,7 @@ os.makedirs(WORK, exist_ok=True)
 OUT = os.path.join(WORK, "out")
 os.makedirs(OUT, exist_ok=True)
 LOG = []
+NOTES = []
 
 
 def w(name):
@@ -198,6 +199,26 @@ def io_jobs():
         ])
 
 
+def png_jobs():
+    """PNG encoding of an 8-bit image (the clamp result of the 8 MP input), and the sizes."""
+    src = w("ldr_8mp.ppm")
+    if not os.path.exists(src):
+        sh(f"{HT} reinhard02 {w('atrium_8mp.pfm')} {src} --binary")
+    outs = {"hdrtone": o("e.png"), "ImageMagick": o("e_im.png"), "pnmtopng": o("e_pnm.png"),
+            "OpenCV": o("e_cv.png")}
+    job("8-bit P6 -> PNG (encode)", [
+        ("hdrtone convert", "8mp P6", f"{HT} convert {src} {outs['hdrtone']}", None),
+        ("ImageMagick", "8mp P6", f"{IM} {src} {outs['ImageMagick']}", 0),
+        ("netpbm pnmtopng", "8mp P6", f"pnmtopng {src} > {outs['pnmtopng']}", 0),
+        ("OpenCV imwrite", "8mp P6", cv(f"cv2.imwrite('{outs['OpenCV']}', cv2.imread('{src}', -1))"), 0),
+    ])
+    if LOG and LOG[-1][0].startswith("8-bit P6"):
+        sizes = ", ".join(f"{k} {os.path.getsize(v) / 1e6:.1f} MB" for k, v in outs.items()
+                          if os.path.exists(v))
+        NOTES.append(f"PNG sizes of the 8 MP encode job: {sizes} (P6 input "
+                     f"{os.path.getsize(src) / 1e6:.1f} MB).")
+
+
 def pfs(pfm, tmo, gamma=True):
     g = " | pfsgamma -g 2.2" if gamma else ""
     return f"pfsinpfm {pfm} | {tmo}{g} | pfsoutppm {o('pfs.ppm')}"
@@ -282,6 +303,7 @@ def main():
     prepare()
     micro_text = micro()
     io_jobs()
+    png_jobs()
     operator_jobs()
     elapsed = time.perf_counter() - t0
     load = os.getloadavg()
@@ -292,7 +314,8 @@ def main():
             "Input: mpi_atrium_3 (../shared/data/ppm) tiled with `hdrtone tile` (mirrored). "
             "Outputs: binary PPM (P6) for hdrtone, pfstools and OpenCV; luminance-hdr-cli writes JPEG "
             "(its CLI has no PPM writer that we know of) and reads RGBE (it has no PFM reader).\n")
-    text = head + "\n## Whole processes, file to file\n\n" + fmt_rows() + "\n" + micro_text
+    text = (head + "\n## Whole processes, file to file\n\n" + fmt_rows() + "\n\n" +
+            "".join(n + "\n" for n in NOTES) + micro_text)
     os.makedirs(A.results, exist_ok=True)
     for name in (f"{stamp}.md", "latest.md"):
         with open(os.path.join(A.results, name), "w") as f:

@@ -145,6 +145,10 @@ LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& opt
         apply_input_encoding(*loaded, options);
         return std::move(*loaded);
     }
+    if (auto loaded = io::read_netpbm_file(path, options)) {
+        apply_input_encoding(*loaded, options);
+        return std::move(*loaded);
+    }
     return decode_image(read_file(path), path.string(), options);
 }
 

@@ -16,6 +16,9 @@ namespace hdrtone::io {
 bool sniff_netpbm(std::span<const unsigned char> head);
 LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string& path,
                         const ReadOptions& options);
+// The same from a big plain (P2, P3) file, parsed in blocks without holding the file whole;
+// nullopt for anything else or on any problem, and the caller takes the general path.
+std::optional<LoadedImage> read_netpbm_file(const std::filesystem::path& path, const ReadOptions& options);
 WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out);
 
 // rgbe_read.cpp, rgbe_write.cpp: Radiance RGBE (.hdr, .pic).

@@ -5,7 +5,10 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 #include <limits>
 #include <optional>
 #include <string>
@@ -207,6 +210,37 @@ public:
         }
     }
 
+    // For the streaming path: the samples in bytes [begin, end) of the input (which end at
+    // whitespace or at the end of the file), numbered from `index` of `count`. Returns how
+    // many there were, or nullopt on any problem: the caller then reads the whole file the
+    // general way, which reports it.
+    std::optional<std::uint64_t> read_part(std::size_t begin, std::size_t end, std::uint64_t index,
+                                           std::uint64_t count, float* out, double scale,
+                                           int channels_per_sample) const {
+        const std::size_t piece_bytes = std::size_t{1} << 20;
+        const int pieces = static_cast<int>((end - begin) / piece_bytes + 1);
+        std::vector<std::size_t> bounds(pieces + 1, end);
+        bounds[0] = begin;
+        for (int k = 1; k < pieces; ++k) {
+            std::size_t b = std::max(bounds[k - 1], begin + (end - begin) / pieces * k);
+            while (b < end && !is_space(in_.data()[b])) ++b;
+            bounds[k] = b;
+        }
+        std::vector<std::uint64_t> first(pieces + 1, index);
+        parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
+        for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
+        if (first[pieces] > count) return std::nullopt;
+        std::vector<char> failed(pieces, 0);
+        parallel_for(pieces, [&](int k) {
+            failed[k] = parse(bounds[k], bounds[k + 1], first[k], first[k + 1], out, scale,
+                              channels_per_sample)
+                            .has_value();
+        });
+        for (char f : failed)
+            if (f) return std::nullopt;
+        return first[pieces] - index;
+    }
+
 private:
     std::uint64_t count_tokens(std::size_t from, std::size_t to) const {
         const unsigned char* d = in_.data();
@@ -382,6 +416,18 @@ std::string_view variant_name(char kind) {
     }
 }
 
+void describe(const Header& h, LoadedImage& result) {
+    result.info.format = "ppm";
+    // Without #MAX, an ordinary netpbm file holds display code values (LDR).
+    result.info.ldr = !h.max && h.maxval <= 65535;
+    auto& f = result.info.fields;
+    f.emplace_back("variant", variant_name(h.kind));
+    f.emplace_back("width", std::to_string(h.width));
+    f.emplace_back("height", std::to_string(h.height));
+    if (h.kind != '1' && h.kind != '4') f.emplace_back("colour resolution", std::to_string(h.maxval));
+    f.emplace_back("MAX", h.max ? h.max_text : std::string("absent (1)"));
+}
+
 }  // namespace
 
 bool sniff_netpbm(std::span<const unsigned char> head) {
@@ -428,15 +474,65 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
         default: read_binary(in, h, result.image, scale); break;
     }
 
-    result.info.format = "ppm";
-    // Without #MAX, an ordinary netpbm file holds display code values (LDR).
-    result.info.ldr = !h.max && h.maxval <= 65535;
-    auto& f = result.info.fields;
-    f.emplace_back("variant", variant_name(h.kind));
-    f.emplace_back("width", std::to_string(h.width));
-    f.emplace_back("height", std::to_string(h.height));
-    if (h.kind != '1' && h.kind != '4') f.emplace_back("colour resolution", std::to_string(h.maxval));
-    f.emplace_back("MAX", h.max ? h.max_text : std::string("absent (1)"));
+    describe(h, result);
+    return result;
+}
+
+std::optional<LoadedImage> read_netpbm_file(const std::filesystem::path& path, const ReadOptions& options) {
+    // Plain rasters of big files only; the block is reused, so the file is never held whole
+    // (fresh memory costs a page fault per 4 KiB: for P3 the file is about twice the image).
+    constexpr std::size_t block = std::size_t{8} << 20;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    if (ec || file_size <= block) return std::nullopt;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!file) return std::nullopt;
+    std::vector<unsigned char> buf(block);
+    std::size_t filled = std::fread(buf.data(), 1, block, file.get());
+    std::uint64_t offset = 0;  // file offset of buf[0]
+    const std::string name = path.string();
+    Header h;
+    try {
+        if (!sniff_netpbm(std::span<const unsigned char>(buf.data(), std::min<std::size_t>(filled, 64))))
+            return std::nullopt;
+        h = parse_header(Input(std::span<const unsigned char>(buf.data(), filled), name, options));
+    } catch (const Error&) {
+        return std::nullopt;
+    }
+    if ((h.kind != '2' && h.kind != '3') || h.raster >= filled) return std::nullopt;
+    const int channels_per_sample = h.kind == '3' ? 1 : 3;
+    const std::uint64_t samples = h.width * h.height * (h.kind == '3' ? 3 : 1);
+    if (samples > (file_size - h.raster + 1) / 2) return std::nullopt;
+    LoadedImage result;
+    result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
+    const double scale = h.max.value_or(1.0) / static_cast<double>(h.maxval);
+    std::uint64_t index = 0;
+    std::size_t start = h.raster;
+    for (;;) {
+        const bool at_end = offset + filled >= file_size;
+        std::size_t end = filled;
+        if (!at_end) {  // up to the last whitespace: the rest may be the start of a token
+            while (end > start && !is_space(buf[end - 1])) --end;
+            if (end == start) return std::nullopt;
+        }
+        const Input part(std::span<const unsigned char>(buf.data(), end), name, options);
+        const auto n = PlainRaster(part, h).read_part(start, end, index, samples,
+                                                      result.image.values().data(), scale,
+                                                      channels_per_sample);
+        if (!n) return std::nullopt;
+        index += *n;
+        if (at_end) break;
+        std::memmove(buf.data(), buf.data() + end, filled - end);
+        offset += end;
+        filled -= end;
+        start = 0;
+        const std::size_t got = std::fread(buf.data() + filled, 1, block - filled, file.get());
+        if (got == 0) return std::nullopt;  // the file shrank: the general path says how
+        filled += got;
+    }
+    if (index != samples) return std::nullopt;
+    describe(h, result);
     return result;
 }
 
