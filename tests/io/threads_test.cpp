@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "support/test_support.hpp"
@@ -68,4 +70,46 @@ TEST(ReadersWriters, PfmFromFileEqualsPfmFromMemory) {
         EXPECT_EQ(from_file.info.fields, from_memory.info.fields);
     }
     set_thread_limit(0);
+}
+
+// Plain files over 8 MiB are parsed in blocks (io::read_netpbm_file): the same values as the
+// in-memory reader, and on a broken file the same message (the general path reports it).
+TEST(ReadersWriters, BigPlainPpmFromFileEqualsFromMemory) {
+    test::TempDir dir;
+    Image img(640, 520);
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x)
+            for (int c = 0; c < 3; ++c) img.at(x, y)[c] = 1.0f + static_cast<float>((x * 31 + y * 17 + c) % 1000);
+    write_image(dir / "big.ppm", img);
+    auto bytes = read_file(dir / "big.ppm");
+    ASSERT_GT(bytes.size(), std::size_t{8} << 20) << "the file must exceed one block";
+    const LoadedImage from_memory = decode_image(bytes, (dir / "big.ppm").string(), {});
+    for (int threads : {1, 4}) {
+        set_thread_limit(threads);
+        const LoadedImage from_file = read_image(dir / "big.ppm");
+        EXPECT_TRUE(from_file.image == from_memory.image) << threads << " threads";
+        EXPECT_EQ(from_file.info.fields, from_memory.info.fields);
+    }
+    set_thread_limit(0);
+    // A letter in a sample near the end, in the last block.
+    bytes[bytes.size() - 3] = 'x';
+    {
+        std::FILE* f = std::fopen((dir / "broken.ppm").c_str(), "wb");
+        ASSERT_NE(f, nullptr);
+        std::fwrite(bytes.data(), 1, bytes.size(), f);
+        std::fclose(f);
+    }
+    std::string from_file_error, from_memory_error;
+    try {
+        read_image(dir / "broken.ppm");
+    } catch (const Error& e) {
+        from_file_error = e.what();
+    }
+    try {
+        decode_image(bytes, (dir / "broken.ppm").string(), {});
+    } catch (const Error& e) {
+        from_memory_error = e.what();
+    }
+    EXPECT_FALSE(from_file_error.empty());
+    EXPECT_EQ(from_file_error, from_memory_error);
 }
