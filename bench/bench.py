@@ -144,8 +144,8 @@ def micro():
         if A.only and A.only not in "micro":
             break
         print(f"== micro {s}", file=sys.stderr, flush=True)
-        text.append(f"\n### In-memory I/O, atrium tiled to {s} (median of 5)\n")
-        text.append(subprocess.run([io, w(f"atrium_{s}.pfm"), OUT, "5"], check=True,
+        text.append(f"\n### In-memory I/O, atrium tiled to {s} (median of {5 if s == '8mp' else 3})\n")
+        text.append(subprocess.run([io, w(f"atrium_{s}.pfm"), OUT, "5" if s == "8mp" else "3"], check=True,
                                    capture_output=True, text=True).stdout)
     if not A.only or A.only in "micro":
         text.append("\n### Operators in memory, atrium tiled to 8mp (median of 5; tone_map() with "

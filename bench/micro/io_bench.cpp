@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// hdrtone_io_bench IMAGE DIR [RUNS]: decode and encode IMAGE in every HDR format in memory and
-// through files in DIR, next to a plain memory copy of the same bytes. Prints one Markdown
+// hdrtone_io_bench IMAGE DIR [RUNS]: decode IMAGE in every HDR format in memory, and read and
+// write it through files in DIR, next to a plain memory copy of the same bytes. (Encoding into
+// memory is left out: encode_image's growing vector measures reallocation, not the writer.) Prints one Markdown
 // table row per measurement: throughput in GB/s of file bytes (10^9 bytes per second).
 
 #include <cstdio>
@@ -51,7 +52,6 @@ int main(int argc, char** argv) {
                               {"rgbe", "hdr", {}}};
         for (const Case& c : cases) {
             const std::filesystem::path path = dir / (std::string("io_bench.") + c.ext);
-            const Format& format = format_for_path(path);
             write_image(path, image, c.options);
             const std::vector<unsigned char> bytes = read_file(path);
             const std::size_t n = bytes.size();
@@ -62,8 +62,6 @@ int main(int argc, char** argv) {
                 bench::median_seconds(runs, [&] { (void)decode_image(bytes, "bench", {}); }));
             row("read_image (file)", c.name, n, pixels,
                 bench::median_seconds(runs, [&] { (void)read_image(path); }));
-            row("encode (in memory)", c.name, n, pixels,
-                bench::median_seconds(runs, [&] { (void)encode_image(image, format, c.options); }));
             row("write_image (file)", c.name, n, pixels,
                 bench::median_seconds(runs, [&] { write_image(path, image, c.options); }));
             std::filesystem::remove(path);
