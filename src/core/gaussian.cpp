@@ -149,14 +149,23 @@ void transpose(const float* in, float* out, int width, int height) {
 
 }  // namespace
 
+void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
+                   std::vector<float>& out, std::vector<float>& scratch) {
+    out.resize(plane.size());
+    if (!(sigma > 0.0) || plane.empty()) {
+        std::copy(plane.begin(), plane.end(), out.begin());
+        return;
+    }
+    scratch.resize(plane.size());
+    blur_rows(plane.data(), scratch.data(), width, height, sigma);
+    transpose(scratch.data(), out.data(), width, height);
+    blur_rows(out.data(), scratch.data(), height, width, sigma);
+    transpose(scratch.data(), out.data(), height, width);
+}
+
 std::vector<float> gaussian_blur(std::span<const float> plane, int width, int height, double sigma) {
-    std::vector<float> out(plane.begin(), plane.end());
-    if (!(sigma > 0.0) || plane.empty()) return out;
-    std::vector<float> tmp(plane.size());
-    blur_rows(plane.data(), tmp.data(), width, height, sigma);
-    transpose(tmp.data(), out.data(), width, height);
-    blur_rows(out.data(), tmp.data(), height, width, sigma);
-    transpose(tmp.data(), out.data(), height, width);
+    std::vector<float> out, scratch;
+    gaussian_blur(plane, width, height, sigma, out, scratch);
     return out;
 }
 

@@ -22,6 +22,10 @@ inline constexpr double recursive_sigma_min = 2.0;
 
 // The blurred copy of a width x height row-major plane. sigma in pixels; sigma <= 0 copies.
 std::vector<float> gaussian_blur(std::span<const float> plane, int width, int height, double sigma);
+// The same into `out`, with `scratch` as working space: both are resized to the plane and can
+// be reused from call to call (fresh memory costs a page fault per 4 KiB).
+void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
+                   std::vector<float>& out, std::vector<float>& scratch);
 
 // One line (for tests): the same filter along a single row.
 std::vector<float> gaussian_blur_line(std::span<const float> line, double sigma);

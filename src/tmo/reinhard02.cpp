@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/gaussian.hpp"
 #include "hdrtone/tmo/display_curves.hpp"
@@ -48,11 +49,13 @@ std::vector<float> local_adaptation(std::span<const float> scaled, int width, in
     const int scales = std::max(1, p.scales);
     std::vector<float> adapt(n, 0.0f);
     std::vector<unsigned char> decided(n, 0);
-    std::vector<float> centre = gaussian_blur(scaled, width, height, scale_sigma(1.0));
+    // Two planes and a scratch plane for all the scales, reused (not one fresh plane per scale).
+    std::vector<float> centre, surround, scratch;
+    gaussian_blur(scaled, width, height, scale_sigma(1.0), centre, scratch);
     const double two_phi_a = std::exp2(static_cast<double>(p.phi)) * key;
     double s = 1.0;
     for (int i = 0; i + 1 < scales; ++i, s *= scale_ratio) {
-        std::vector<float> surround = gaussian_blur(scaled, width, height, scale_sigma(s * scale_ratio));
+        gaussian_blur(scaled, width, height, scale_sigma(s * scale_ratio), surround, scratch);
         const float norm = static_cast<float>(two_phi_a / (s * s));
         const float eps = p.epsilon;
         for_each_pixel(width, height, [&](std::size_t k) {
@@ -63,7 +66,7 @@ std::vector<float> local_adaptation(std::span<const float> scaled, int width, in
                 decided[k] = 1;
             }
         });
-        centre = std::move(surround);
+        std::swap(centre, surround);
     }
     for_each_pixel(width, height, [&](std::size_t k) {
         if (!decided[k]) adapt[k] = centre[k];
