@@ -16,6 +16,17 @@ if(HDRTONE_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets in fuzz/ (clang only; fuzz/run.sh builds them into build-fuzz/). Everything
+# is instrumented for coverage and built with ASan and UBSan; the targets link libFuzzer.
+option(HDRTONE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(HDRTONE_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "HDRTONE_FUZZ needs clang (e.g. CXX=clang++-14)")
+    endif()
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer -g -Wno-unknown-warning-option)
+    add_link_options(-fsanitize=address,undefined)
+endif()
 set(HDRTONE_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the real HDR test images (hdr/, pfm/, ppm/)")
 
@@ -27,6 +38,9 @@ include(GNUInstallDirs)
 add_subdirectory(src)
 if(HDRTONE_BUILD_TOOLS)
     add_subdirectory(tools)
+endif()
+if(HDRTONE_FUZZ)
+    add_subdirectory(fuzz)
 endif()
 if(HDRTONE_BUILD_TESTS)
     enable_testing()

@@ -77,6 +77,9 @@ bool sniff_pfm(std::span<const unsigned char> head) {
 LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& path,
                      const ReadOptions& options) {
     Input in(bytes, path, options);
+    // The table's reader may be called without the sniffer (fuzz/read_fuzzer --format=pfm).
+    if (!sniff_pfm(bytes.first(std::min<std::size_t>(bytes.size(), 3))))
+        in.fail_text(0, "expected the PFM magic number PF or Pf and whitespace");
     const bool grey = in.data()[1] == 'f';
     HeaderCursor cursor(in);
     const std::uint64_t width = cursor.size("width");

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+# libFuzzer targets (clang only, -DHDRTONE_FUZZ=ON; see fuzz/run.sh). The library and the CLI
+# code are instrumented by the top-level CMakeLists; the targets link libFuzzer's main.
+add_executable(read_fuzzer read_fuzzer.cpp)
+target_link_libraries(read_fuzzer PRIVATE hdrtone::hdrtone)
+add_executable(cli_fuzzer cli_fuzzer.cpp)
+target_link_libraries(cli_fuzzer PRIVATE hdrtone_cli)
+foreach(t read_fuzzer cli_fuzzer)
+    target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
