@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Builds the libFuzzer targets with clang (-fsanitize=fuzzer,address,undefined) into build-fuzz/
+# Builds the libFuzzer targets with clang (-fsanitize=fuzzer,address,undefined) into build-fuzz/ ($HDRTONE_FUZZ_DIR)
 # and runs each target for SECONDS (default 60), one after the other on one core:
 #   bash fuzz/run.sh [SECONDS] [TARGET...]
 # Targets: read-<format> for every entry of the format table (asked from the binary, so a new
@@ -12,15 +12,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
+out=${HDRTONE_FUZZ_DIR:-build-fuzz}  # build and output folder
 shift || true
 if ! command -v clang++-14 >/dev/null || [ ! -e /usr/lib/llvm-14/lib/clang/14*/lib/linux/libclang_rt.fuzzer-x86_64.a ]; then
     export DEBIAN_FRONTEND=noninteractive
     apt-get update -qq && apt-get install -y -qq clang-14 libclang-rt-14-dev >/dev/null
 fi
-CXX=clang++-14 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHDRTONE_FUZZ=ON \
+CXX=clang++-14 cmake -S . -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHDRTONE_FUZZ=ON \
     -DHDRTONE_BUILD_TESTS=OFF >/dev/null
-cmake --build build-fuzz -j"${HDRTONE_FUZZ_BUILD_JOBS:-2}" --target read_fuzzer cli_fuzzer >/dev/null
-bin=build-fuzz/bin
+cmake --build "$out" -j"${HDRTONE_FUZZ_BUILD_JOBS:-2}" --target read_fuzzer cli_fuzzer >/dev/null
+bin=$out/bin
 data=${HDRTONE_DATA:-../shared/data}
 
 targets=("$@")
@@ -30,7 +31,7 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 
 # Small real images (< 64 KiB) as extra seeds, sorted into a folder per format by the reader.
-small=build-fuzz/seeds-data
+small=$out/seeds-data
 rm -rf "$small" && mkdir -p "$small"
 if [ -d "$data" ]; then
     find "$data" -type f -size -64k \( -name '*.hdr' -o -name '*.pfm' -o -name '*.ppm' -o -name '*.pgm' \
@@ -40,10 +41,10 @@ fi
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 status=0
-: > build-fuzz/summary.txt
+: > "$out/summary.txt"
 for t in "${targets[@]}"; do
-    corpus=build-fuzz/corpus/$t
-    artifacts=build-fuzz/artifacts/$t
+    corpus=$out/corpus/$t
+    artifacts=$out/artifacts/$t
     mkdir -p "$corpus" "$artifacts"
     seeds=()
     case $t in
@@ -58,7 +59,7 @@ for t in "${targets[@]}"; do
                 seeds+=("$small") ;;
         *) echo "fuzz/run.sh: unknown target $t" >&2; exit 2 ;;
     esac
-    log=build-fuzz/$t.log
+    log=$out/$t.log
     echo "== $t: ${seconds}s (log $log)"
     set +e
     "$exe" "${args[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
@@ -73,6 +74,6 @@ for t in "${targets[@]}"; do
         grep -m3 -E 'ERROR|SUMMARY|_fuzzer: ' "$log" >&2 || true
         status=1
     fi
-    echo "$line" | tee -a build-fuzz/summary.txt
+    echo "$line" | tee -a "$out/summary.txt"
 done
 exit $status

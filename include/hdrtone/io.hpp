@@ -30,6 +30,11 @@ enum class InputEncoding { linear, srgb };
 struct ReadOptions {
     // Files claiming more pixels than this are rejected before anything is allocated.
     std::uint64_t max_pixels = std::uint64_t{1} << 28;
+    // Files whose width * height * bytes_per_pixel exceeds max_memory (bytes; 0: no limit) are
+    // rejected before anything is allocated. bytes_per_pixel is what the caller's whole
+    // operation needs per pixel (12 for the decoded image alone; see tone_map_bytes_per_pixel).
+    std::uint64_t max_memory = 0;
+    std::uint64_t bytes_per_pixel = 3 * sizeof(float);
     InputEncoding input_encoding = InputEncoding::linear;
 };
 

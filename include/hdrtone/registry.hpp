@@ -4,6 +4,7 @@
 // default, range) and its output kind are declared once, here read by the command-line
 // parser, the help, `hdrtone list`, the per-operator executables and the tests.
 
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <span>
@@ -77,6 +78,10 @@ struct OperatorSpec {
     OutputKind output = OutputKind::display_linear;
     std::span<const ParamSpec> params;
     Image (*apply)(const Image& image, const ParamValues& values) = nullptr;
+    // An estimate of the memory apply() needs per pixel besides its input and its result
+    // (luminance planes, pyramids, copies), in bytes; checked against a memory limit before
+    // the input is allocated (see tone_map_bytes_per_pixel).
+    std::uint32_t work_bytes_per_pixel = 48;
 };
 
 // The common pipeline around every operator, declared once: --exposure EV (the input is
@@ -114,9 +119,22 @@ std::string describe_range(const ParamSpec& param);
 std::string describe_default(const ParamSpec& param);
 std::string_view output_kind_name(OutputKind kind);
 
+// What tone_map found in its input: NaN, infinite and negative values are all treated as 0
+// (operators only ever see finite values >= 0). The library does not print; callers warn.
+struct ToneMapReport {
+    std::uint64_t non_finite = 0;  // NaN or +-infinity
+    std::uint64_t negative = 0;    // finite and < 0
+};
+
 // Runs `op` on `image` with `values`: the one entry point the tools use. Applies the common
-// pipeline: exposure, the operator, then (display-linear operators) the encoding; srgb and
-// gamma results are clamped to [0, 1], linear results are left as the operator made them.
-Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values);
+// pipeline: invalid values to 0 (counted in *report), exposure, the operator, then
+// (display-linear operators) the encoding; srgb and gamma results are clamped to [0, 1],
+// linear results are left as the operator made them. Non-finite results are written as 0.
+Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values,
+               ToneMapReport* report = nullptr);
+
+// The memory tone_map needs per pixel of the input, in bytes: the input, the pipeline's copies
+// (exposure, result, encoding) and the operator's own estimate.
+std::uint64_t tone_map_bytes_per_pixel(const OperatorSpec& op);
 
 }  // namespace hdrtone

@@ -3,6 +3,7 @@
 // renamed over the target once everything was written).
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <random>
@@ -91,6 +92,31 @@ void apply_input_encoding(LoadedImage& loaded, const ReadOptions& options) {
     loaded.info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
 }
 
+// No NaN or infinity reaches a file: every writer gets finite values. Non-finite values are
+// written as 0 and counted in one warning. `image` is returned as it is when it is all finite.
+const Image& finite_values(const Image& image, Image& copy, WriteReport& report) {
+    std::uint64_t bad = 0;
+    for (float v : image.values()) bad += !std::isfinite(v);
+    if (bad == 0) return image;
+    copy = image;
+    for (float& v : copy.values())
+        if (!std::isfinite(v)) v = 0.0f;
+    report.warnings.push_back(std::to_string(bad) + " NaN or infinite value" + (bad == 1 ? " was" : "s were") +
+                              " written as 0");
+    return copy;
+}
+
+// format.write with finite values, its warnings after the one about non-finite values.
+WriteReport write_finite(const Format& format, const Image& image, const WriteOptions& options,
+                         ByteSink& sink) {
+    WriteReport before;
+    Image copy;
+    const Image& finite = finite_values(image, copy, before);
+    WriteReport report = format.write(finite, options, sink);
+    report.warnings.insert(report.warnings.begin(), before.warnings.begin(), before.warnings.end());
+    return report;
+}
+
 }  // namespace
 
 std::vector<unsigned char> read_file(const std::filesystem::path& path) {
@@ -145,7 +171,7 @@ std::vector<unsigned char> encode_image(const Image& image, const Format& format
                                         const WriteOptions& options, WriteReport* report) {
     std::vector<unsigned char> bytes;
     VectorSink sink(bytes);
-    WriteReport r = format.write(image, options, sink);
+    WriteReport r = write_finite(format, image, options, sink);
     if (report) *report = std::move(r);
     return bytes;
 }
@@ -155,7 +181,7 @@ WriteReport write_image(const std::filesystem::path& path, const Image& image,
     const Format* format = options.format.empty() ? &format_for_path(path) : find_format(options.format);
     if (!format) throw UsageError("unknown output format \"" + options.format + "\"");
     AtomicFileSink sink(path);
-    WriteReport report = format->write(image, options, sink);
+    WriteReport report = write_finite(*format, image, options, sink);
     sink.commit();
     return report;
 }

@@ -6,6 +6,23 @@
 
 namespace hdrtone::io {
 
+namespace {
+
+// "512 bytes", "3.5 MiB", "12.0 GiB".
+std::string bytes_text(double bytes) {
+    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    int u = 0;
+    while (bytes >= 1024.0 && u < 6) {
+        bytes /= 1024.0;
+        ++u;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, u == 0 ? "%.0f %s" : "%.1f %s", bytes, units[u]);
+    return buf;
+}
+
+}  // namespace
+
 void Input::fail_text(std::size_t offset, const std::string& message) const {
     offset = std::min(offset, bytes_.size());
     std::uint64_t line =
@@ -29,6 +46,12 @@ void Input::check_size(std::uint64_t width, std::uint64_t height, std::size_t of
     if (width * height > options_.max_pixels) {
         fail("image size " + size + " has " + std::to_string(width * height) +
              " pixels, more than the limit of " + std::to_string(options_.max_pixels));
+    }
+    const std::uint64_t per_pixel = std::max<std::uint64_t>(options_.bytes_per_pixel, 1);
+    if (options_.max_memory > 0 && width * height > options_.max_memory / per_pixel) {
+        fail("image size " + size + " needs about " +
+             bytes_text(static_cast<double>(width * height) * static_cast<double>(per_pixel)) +
+             ", more than the memory limit of " + bytes_text(static_cast<double>(options_.max_memory)));
     }
 }
 

@@ -5,7 +5,9 @@
 
 #include <array>
 #include <charconv>
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
@@ -70,16 +72,38 @@ Encoding parse_encoding(std::string_view text) {
     return {.kind = Encoding::Kind::gamma, .gamma = g};
 }
 
-Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values) {
+std::uint64_t tone_map_bytes_per_pixel(const OperatorSpec& op) {
+    constexpr std::uint64_t image_bytes = 3 * sizeof(float);
+    return 4 * image_bytes + op.work_bytes_per_pixel;  // input, exposed copy, result, encoded
+}
+
+Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values,
+               ToneMapReport* report) {
     const double ev = values.number("exposure");
+    ToneMapReport found;
+    for (float v : image.values()) {
+        found.non_finite += !std::isfinite(v);
+        found.negative += v < 0.0f;
+    }
+    if (report) *report = found;
     Image result;
-    if (ev != 0.0) {
+    if (ev != 0.0 || found.non_finite || found.negative) {
+        // NaN, infinities and negative values become 0; exposure never overflows to infinity.
         const float scale = static_cast<float>(std::exp2(ev));
-        result = op.apply(map_values(image, [=](float v) { return v * scale; }), values);
+        constexpr float largest = std::numeric_limits<float>::max();
+        result = op.apply(map_values(image, [=](float v) {
+                              return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f;
+                          }),
+                          values);
     } else {
         result = op.apply(image, values);
     }
-    if (op.output == OutputKind::display_encoded) return result;
+    if (op.output == OutputKind::display_encoded || values.text("encode") == "linear") {
+        // The operators are written for finite inputs; keep their rare overflows out of files.
+        for (float& v : result.values())
+            if (!std::isfinite(v)) v = 0.0f;
+        return result;
+    }
     const Encoding e = parse_encoding(values.text("encode"));
     switch (e.kind) {
         case Encoding::Kind::linear: return result;

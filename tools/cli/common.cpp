@@ -4,6 +4,8 @@
 #include <array>
 #include <charconv>
 #include <cstdio>
+#include <fstream>
+#include <limits>
 #include <iostream>
 #include <new>
 
@@ -16,7 +18,36 @@ namespace {
 
 constexpr std::array<std::string_view, 2> input_encodings{"linear", "srgb"};
 
-constexpr std::array<ParamSpec, 3> input_specs{{
+// "" when `text` is a byte count with an optional K, M, G or T suffix (powers of 1024).
+std::string check_bytes(std::string_view text) {
+    std::uint64_t n = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    const std::string_view suffix(end, text.data() + text.size() - end);
+    const bool ok = !text.empty() && ec == std::errc() && n > 0 &&
+                    (suffix.empty() || (suffix.size() == 1 && std::string_view("KMGT").find(suffix[0]) != std::string_view::npos));
+    return ok ? "" : "a positive number of bytes, optionally with K, M, G or T (e.g. 4G)";
+}
+
+std::uint64_t parse_bytes(std::string_view text) {
+    std::uint64_t n = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+    int shift = 0;
+    if (end != text.data() + text.size()) shift = 10 * (1 + static_cast<int>(std::string_view("KMGT").find(*end)));
+    if (shift > 0 && n > (std::numeric_limits<std::uint64_t>::max() >> shift)) return std::numeric_limits<std::uint64_t>::max();
+    return n << shift;
+}
+
+// Half of MemTotal in /proc/meminfo, else 16 GiB.
+std::uint64_t default_memory_limit() {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key, unit;
+    std::uint64_t kib = 0;
+    while (meminfo >> key >> kib >> unit)
+        if (key == "MemTotal:" && unit == "kB" && kib > 0) return kib / 2 * 1024;
+    return std::uint64_t{16} << 30;
+}
+
+constexpr std::array<ParamSpec, 4> input_specs{{
     {.name = "threads", .type = ParamType::integer,
      .help = "worker threads (results do not depend on it)", .auto_default = "all cores",
      .min = 1, .max = 1024},
@@ -27,6 +58,11 @@ constexpr std::array<ParamSpec, 3> input_specs{{
      .help = "how LDR inputs (BMP, PNG, netpbm without #MAX) are decoded: as stored (value / max) "
              "or with the sRGB EOTF",
      .choices = input_encodings, .default_choice = "linear"},
+    {.name = "max-memory", .type = ParamType::text,
+     .help = "refuse inputs whose processing would need more memory than this (estimated before "
+             "reading the pixels)",
+     .auto_default = "half the physical memory (/proc/meminfo), else 16G",
+     .text_syntax = "BYTES[K|M|G|T]", .check_text = check_bytes},
 }};
 
 // The names of the format table, for --format.
@@ -61,10 +97,13 @@ std::span<const ParamSpec> input_options() { return input_specs; }
 std::span<const ParamSpec> output_options() { return output_specs(); }
 const ParamSpec& resolution_option() { return resolution_spec; }
 
-ReadOptions read_options(const ParamValues& values) {
+ReadOptions read_options(const ParamValues& values, std::uint64_t bytes_per_pixel) {
     if (auto t = values.optional_number("threads")) set_thread_limit(static_cast<int>(*t));
     ReadOptions r;
     r.max_pixels = static_cast<std::uint64_t>(values.number("max-pixels"));
+    const std::string& memory = values.text("max-memory");
+    r.max_memory = memory.empty() ? default_memory_limit() : parse_bytes(memory);
+    r.bytes_per_pixel = bytes_per_pixel;
     if (values.choice("input-encoding") == "srgb") r.input_encoding = InputEncoding::srgb;
     return r;
 }
@@ -100,15 +139,22 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
           const ParamValues& values, const std::string& input_path, std::string_view program) {
     WriteReport report;
     check_output(path, options);
+    // The same file by another name (hard link, symbolic link, "./x"), or through "-" when stdin
+    // or stdout is redirected from or to the other file (/dev/stdin and /dev/stdout name them).
+    const std::string in_file = input_path == "-" ? "/dev/stdin" : input_path;
+    const std::string out_file = path == "-" ? "/dev/stdout" : path;
+    std::error_code ec;
+    if (!values.flag("force") && std::filesystem::equivalent(in_file, out_file, ec) && !ec &&
+        !(input_path == "-" && path == "-")) {
+        throw UsageError("output " + path + " is the input file" +
+                         (input_path == "-" || path == "-" ? " (through a redirection)" : "") +
+                         "; refusing to overwrite it (use --force)");
+    }
     if (path == "-") {
         std::vector<unsigned char> bytes = encode_image(image, *find_format(options.format), options, &report);
         if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
             throw Error("<stdout>", "cannot write");
     } else {
-        std::error_code ec;
-        if (input_path != "-" && !values.flag("force") && std::filesystem::equivalent(input_path, path, ec)) {
-            throw UsageError("output " + path + " is the input file; refusing to overwrite it (use --force)");
-        }
         report = write_image(path, image, options);
     }
     for (const std::string& w : report.warnings) warn(program, w);

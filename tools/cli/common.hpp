@@ -3,6 +3,7 @@
 // Shared pieces of the commands: the options every file command takes, loading and saving
 // with "-" for stdin/stdout, warnings, and turning exceptions into exit statuses.
 
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -19,8 +20,13 @@ std::span<const ParamSpec> output_options();  // --force --format --binary
 const ParamSpec& resolution_option();
 std::span<const ParamSpec> operator_output_options();  // --hdr-output (operator.cpp)
 
-// Applies --threads and returns the ReadOptions of --max-pixels.
-ReadOptions read_options(const ParamValues& values);
+// Bytes per pixel a command needs besides tone mapping: the decoded image and the encoded
+// output (plain-text PPM needs up to ~40 bytes per pixel).
+inline constexpr std::uint64_t convert_bytes_per_pixel = 12 + 48;
+// Applies --threads and returns the ReadOptions of --max-pixels and --max-memory, for a
+// command needing bytes_per_pixel bytes per pixel.
+ReadOptions read_options(const ParamValues& values,
+                         std::uint64_t bytes_per_pixel = convert_bytes_per_pixel);
 WriteOptions write_options(const ParamValues& values, Range range);
 
 // Usage errors about OUT (unknown extension, --format needed for stdout) before any work.
@@ -28,6 +34,7 @@ void check_output(const std::string& path, const WriteOptions& options);
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program);
 // Refuses to write over the input (unless --force) and writes atomically; "-" is stdout.
+// input_path is "" when there is no input file.
 void save(const std::string& path, const Image& image, const WriteOptions& options,
           const ParamValues& values, const std::string& input_path, std::string_view program);
 

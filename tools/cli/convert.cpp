@@ -89,7 +89,7 @@ int run_scene(std::span<char* const> args) {
         apply_resolution(res_values, out_options);
         Image img = make_sample_scene(static_cast<int>(scene_values.number("width")),
                                       static_cast<int>(scene_values.number("height")));
-        save(positional[0], img, out_options, out_values, "-", program);
+        save(positional[0], img, out_options, out_values, "", program);
         return 0;
     });
 }
