@@ -1,0 +1,138 @@
+// SPDX-License-Identifier: MIT
+// The command line under hostile conditions: NaN/negative inputs (one warning with the counts),
+// --max-memory, an output that is the input under another name (hard link, symbolic link, a
+// redirection of "-"), a missing folder, an unwritable place and a full disk (RLIMIT_FSIZE via
+// the shell's ulimit): status 1 or 2, one clear line, no partial file.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "hdrtone/io.hpp"
+#include "support/test_support.hpp"
+
+namespace hdrtone {
+namespace {
+
+using test::run_tool;
+
+std::size_t lines(const std::string& s) { return std::count(s.begin(), s.end(), '\n'); }
+
+std::filesystem::path write_ramp(const std::filesystem::path& path, int width, int height, bool invalid) {
+    Image img(width, height);
+    float v = 0.01f;
+    for (float& x : img.values()) x = (v *= 1.01f);
+    if (invalid) {
+        img.values()[0] = std::numeric_limits<float>::quiet_NaN();
+        img.values()[1] = std::numeric_limits<float>::infinity();
+        img.values()[2] = -2.0f;
+    }
+    write_image(path, img);
+    return path;
+}
+
+TEST(HardeningCli, InvalidInputValuesGiveOneWarningAndFiniteOutput) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 8, 8, true);
+    ASSERT_TRUE(std::isnan(read_image(in).image.values()[0]));
+    for (const std::string op : {"reinhard02", "clamp", "mantiuk08"}) {
+        SCOPED_TRACE(op);
+        const auto out = tmp / (op + ".pfm");
+        auto r = run_tool("hdrtone", {op, in.string(), out.string(), "--hdr-output"});
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_EQ(r.err, "hdrtone " + op +
+                             ": warning: 2 NaN or infinite and 1 negative input values were treated as 0\n");
+        for (float v : read_image(out).image.values()) ASSERT_TRUE(std::isfinite(v));
+    }
+    // convert keeps values, but no NaN or Inf reaches a file.
+    auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / "c.pfm").string()});
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err, "hdrtone convert: warning: 2 NaN or infinite values were written as 0\n");
+    for (float v : read_image(tmp / "c.pfm").image.values()) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(HardeningCli, MaxMemoryRefusesBeforeAllocating) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 64, 64, false);
+    for (const std::vector<std::string> cmd : {std::vector<std::string>{"convert"}, {"reinhard02"}}) {
+        auto r = run_tool("hdrtone", {cmd[0], in.string(), (tmp / "out.bmp").string(), "--max-memory", "100K"});
+        EXPECT_EQ(r.status, 1) << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << r.err;
+        EXPECT_NE(r.err.find(in.string() + ":2 (byte 3): image size 64x64 needs about"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("more than the memory limit of 100.0 KiB"), std::string::npos) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(tmp / "out.bmp"));
+    }
+    auto ok = run_tool("hdrtone", {"reinhard02", in.string(), (tmp / "out.bmp").string(), "--max-memory=1G"});
+    EXPECT_EQ(ok.status, 0) << ok.err;
+    for (const std::string bad : {"0", "12X", "-5", "1.5G", ""}) {
+        auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / "x.bmp").string(), "--max-memory=" + bad});
+        EXPECT_EQ(r.status, 2) << bad << ": " << r.err;
+        EXPECT_NE(r.err.find("max-memory"), std::string::npos) << r.err;
+    }
+}
+
+TEST(HardeningCli, RefusesOutputThatIsTheInputUnderAnotherName) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 4, 4, false);
+    const std::string before = test::read_bytes(in);
+    std::filesystem::create_hard_link(in, tmp / "hard.pfm");
+    std::filesystem::create_symlink(in, tmp / "soft.pfm");
+    for (const std::string out : {"hard.pfm", "soft.pfm", "./in.pfm"}) {
+        SCOPED_TRACE(out);
+        const std::string target = out == "./in.pfm" ? (tmp.path() / "." / "in.pfm").string() : (tmp / out).string();
+        auto r = run_tool("hdrtone", {"convert", in.string(), target});
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("is the input file; refusing to overwrite it (use --force)"), std::string::npos) << r.err;
+        EXPECT_EQ(test::read_bytes(in), before);
+    }
+    // "-" as the input, with stdin redirected from the output file.
+    auto r = run_tool("hdrtone", {"convert", "-", in.string()}, in.string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("(through a redirection)"), std::string::npos) << r.err;
+    // --force allows it; the write is atomic, so the symbolic link is replaced by a file.
+    auto forced = run_tool("hdrtone", {"convert", in.string(), (tmp / "hard.pfm").string(), "--force"});
+    EXPECT_EQ(forced.status, 0) << forced.err;
+}
+
+TEST(HardeningCli, MissingFolderAndUnwritablePlaceGiveOneLine) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 4, 4, false);
+    for (const std::string out : {(tmp / "no" / "such" / "out.bmp").string(), std::string("/proc/out.bmp")}) {
+        SCOPED_TRACE(out);
+        auto r = run_tool("hdrtone", {"reinhard02", in.string(), out});
+        EXPECT_EQ(r.status, 1) << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << r.err;
+        EXPECT_EQ(r.err.find("hdrtone reinhard02: " + out + ": cannot create the output file: "), 0u) << r.err;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+    EXPECT_FALSE(std::filesystem::exists(tmp / "no"));
+}
+
+TEST(HardeningCli, FullDiskLeavesNoPartialFile) {
+    // ulimit -f 8 (blocks of 512 bytes) makes writes past 4 KiB fail with EFBIG, as a full disk
+    // would fail with ENOSPC; SIGXFSZ is ignored so that write() returns the error.
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 32, 32, false);  // 12 KiB of floats
+    const auto out = tmp / "out.pfm";
+    const auto err = tmp / "err.txt";
+    const std::string cmd = "trap '' XFSZ; ulimit -f 8; exec '" + (test::bin_dir() / "hdrtone").string() +
+                            "' convert '" + in.string() + "' '" + out.string() + "' 2>'" + err.string() + "'";
+    const int raw = std::system(cmd.c_str());  // /bin/sh -c
+    ASSERT_TRUE(WIFEXITED(raw));
+    EXPECT_EQ(WEXITSTATUS(raw), 1);
+    const std::string message = test::read_bytes(err);
+    EXPECT_EQ(lines(message), 1u) << message;
+    EXPECT_EQ(message.find("hdrtone convert: " + out.string() + ": cannot write the output file: "), 0u) << message;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path())) ++files;
+    EXPECT_EQ(files, 2u);  // in.pfm and err.txt: no temporary file left
+}
+
+}  // namespace
+}  // namespace hdrtone
