@@ -4,7 +4,8 @@
 # and runs each target for SECONDS (default 60), one after the other on one core:
 #   bash fuzz/run.sh [SECONDS] [TARGET...]
 # Targets: read-<format> for every entry of the format table (asked from the binary, so a new
-# format is fuzzed without changes here), read-auto (decode_image's sniffing) and cli.
+# format is fuzzed without changes here), zlib (our INFLATE and DEFLATE below PNG), read-auto
+# (decode_image's sniffing) and cli (the command-line parser and tone_map).
 # Seeds: fuzz/seeds/<format>/, the hostile corpus tests/corpus/<format>/, and the small real
 # images of $HDRTONE_DATA (default ../shared/data). Each target's corpus grows in
 # build-fuzz/corpus/<target>/; crashes land in build-fuzz/artifacts/<target>/ and make the
@@ -20,14 +21,14 @@ if ! command -v clang++-14 >/dev/null || [ ! -e /usr/lib/llvm-14/lib/clang/14*/l
 fi
 CXX=clang++-14 cmake -S . -B "$out" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHDRTONE_FUZZ=ON \
     -DHDRTONE_BUILD_TESTS=OFF >/dev/null
-cmake --build "$out" -j"${HDRTONE_FUZZ_BUILD_JOBS:-2}" --target read_fuzzer cli_fuzzer >/dev/null
+cmake --build "$out" -j"${HDRTONE_FUZZ_BUILD_JOBS:-2}" --target read_fuzzer cli_fuzzer zlib_fuzzer >/dev/null
 bin=$out/bin
 data=${HDRTONE_DATA:-../shared/data}
 
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
     for f in $("$bin/read_fuzzer" --list-formats); do targets+=("read-$f"); done
-    targets+=(read-auto cli)
+    targets+=(zlib read-auto cli)
 fi
 
 # Small real images (< 64 KiB) as extra seeds, sorted into a folder per format by the reader.
@@ -49,9 +50,10 @@ for t in "${targets[@]}"; do
     seeds=()
     case $t in
         cli) exe=$bin/cli_fuzzer; args=(); seeds+=(fuzz/seeds/cli) ;;
+        zlib) exe=$bin/zlib_fuzzer; args=(); seeds+=(fuzz/seeds/zlib) ;;
         read-auto) exe=$bin/read_fuzzer; args=(--format=auto)
                    for d in fuzz/seeds/* tests/corpus/*; do
-                       [ -d "$d" ] && [ "$d" != fuzz/seeds/cli ] && seeds+=("$d")
+                       [ -d "$d" ] && [ "$d" != fuzz/seeds/cli ] && [ "$d" != fuzz/seeds/zlib ] && seeds+=("$d")
                    done
                    seeds+=("$small") ;;
         read-*) exe=$bin/read_fuzzer; f=${t#read-}; args=(--format="$f")

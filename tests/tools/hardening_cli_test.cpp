@@ -134,5 +134,37 @@ TEST(HardeningCli, FullDiskLeavesNoPartialFile) {
     EXPECT_EQ(files, 2u);  // in.pfm and err.txt: no temporary file left
 }
 
+TEST(HardeningCli, BombsAreRefusedBeforeAllocating) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "ulimit -v does not work with AddressSanitizer's shadow memory";
+#else
+    // With the pixel and memory limits out of the way, only the check of the declared size
+    // against the bytes present stands between these files and a multi-GiB allocation; under
+    // ulimit -v such an allocation would fail as "out of memory" instead.
+    int bombs = 0;
+    test::TempDir tmp;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(
+             std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests" / "corpus")) {
+        const std::string name = e.path().filename().string();
+        if (!e.is_regular_file() || name.find("bomb-") == std::string::npos)
+            continue;
+        SCOPED_TRACE(name);
+        ++bombs;
+        const auto err = tmp / "err.txt";
+        const std::string cmd = "ulimit -v 400000; exec '" + (test::bin_dir() / "hdrtone").string() + "' convert '" +
+                                e.path().string() + "' '" + (tmp / "out.pfm").string() +
+                                "' --threads 1 --max-pixels 9000000000000000000 --max-memory 1000T 2>'" +
+                                err.string() + "'";
+        const int raw = std::system(cmd.c_str());
+        ASSERT_TRUE(WIFEXITED(raw));
+        const std::string message = test::read_bytes(err);
+        EXPECT_EQ(WEXITSTATUS(raw), 1) << message;
+        EXPECT_EQ(message.find("out of memory"), std::string::npos) << message;
+        EXPECT_NE(message.find("(byte "), std::string::npos) << message;
+    }
+    EXPECT_GE(bombs, 8);
+#endif
+}
+
 }  // namespace
 }  // namespace hdrtone
