@@ -11,6 +11,12 @@ target_compile_definitions(hdrtone_test_support PRIVATE
 
 # One test program per *_test.cpp under tests/ (mirroring src/ and tools/): test_<dir>_<name>.
 include(${PROJECT_SOURCE_DIR}/tools/operators.cmake)
+# The corpus tests have one test per file of tests/corpus and tests/fuzz/regressions: a new
+# file there rebuilds them, and so gtest_discover_tests finds its test.
+file(GLOB_RECURSE HDRTONE_CORPUS_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/corpus/*"
+     "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/*")
+set_source_files_properties(io/corpus_test.cpp io/fuzz_regressions_test.cpp tools/corpus_cli_test.cpp
+                            PROPERTIES OBJECT_DEPENDS "${HDRTONE_CORPUS_FILES}")
 file(GLOB_RECURSE HDRTONE_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp")
 foreach(source IN LISTS HDRTONE_TEST_SOURCES)
     file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${source}")

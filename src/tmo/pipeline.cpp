@@ -82,8 +82,9 @@ Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& va
     const double ev = values.number("exposure");
     ToneMapReport found;
     for (float v : image.values()) {
-        found.non_finite += !std::isfinite(v);
-        found.negative += v < 0.0f;
+        const bool finite = std::isfinite(v);
+        found.non_finite += !finite;
+        found.negative += finite && v < 0.0f;
     }
     if (report) *report = found;
     Image result;

@@ -242,8 +242,11 @@ TEST(NetpbmWrite, LdrClampsAndQuantisesTo255) {
     auto bytes = encode_image(img, *find_format("ppm"), {.range = Range::ldr}, &report);
     std::string text(bytes.begin(), bytes.end());
     EXPECT_EQ(text, "P3\n4 1\n255\n0 128 255 255 0 64 0 255 0 1 1 179\n");
-    EXPECT_EQ(report.clipped, 3u);  // 2.0, -1.0 and NaN
-    ASSERT_EQ(report.warnings.size(), 1u);
+    // NaN is written as 0 before the writer sees it (one warning for every format), so the
+    // writer clips 2.0 and -1.0.
+    EXPECT_EQ(report.clipped, 2u);
+    ASSERT_EQ(report.warnings.size(), 2u);
+    EXPECT_EQ(report.warnings[0], "1 NaN or infinite value was written as 0");
 }
 
 TEST(NetpbmWrite, PlainLinesStayShort) {

@@ -46,11 +46,25 @@ TEST(Pfm, RoundTripIsBitExactIncludingSpecialValues) {
     img.at(1, 0)[0] = -std::numeric_limits<float>::infinity();
     img.at(2, 0)[0] = std::numeric_limits<float>::denorm_min();
     img.at(3, 0)[0] = -123.5f;
-    auto bytes = encode_image(img, *find_format("pfm"));
+    // The format's own writer is bit-exact, NaN payloads and infinities included...
+    struct Sink final : ByteSink {
+        std::vector<unsigned char> bytes;
+        void write(std::span<const unsigned char> b) override { bytes.insert(bytes.end(), b.begin(), b.end()); }
+    } sink;
+    find_format("pfm")->write(img, {}, sink);
+    const std::vector<unsigned char>& bytes = sink.bytes;
     EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 12), "PF\n37 11\n-1\n");
     EXPECT_EQ(bytes.size(), 12 + 37 * 11 * 12u);
     LoadedImage back = decode_image(bytes, "rt.pfm");
     expect_bit_identical(img, back.image);
+    // ...and encode_image / write_image, which every tool uses, write NaN and infinities as 0
+    // (no NaN or Inf in a file written by hdrtone) and keep every finite value bit-exact.
+    WriteReport report;
+    Image finite = img;
+    for (float& v : finite.values())
+        if (!std::isfinite(v)) v = 0.0f;
+    expect_bit_identical(finite, decode_image(encode_image(img, *find_format("pfm"), {}, &report), "f.pfm").image);
+    ASSERT_EQ(report.warnings.size(), 1u);
     EXPECT_EQ(field(back, "byte order"), "little-endian");
     EXPECT_EQ(back.info.pfm_scale, 1.0);
     EXPECT_FALSE(back.info.ldr);

@@ -200,8 +200,11 @@ TEST(Rgbe, NegativeAndNonFiniteValuesAreReported) {
     img.at(1, 0)[1] = std::nanf("");
     WriteReport report;
     auto bytes = encode_image(img, *find_format("rgbe"), {}, &report);
-    EXPECT_EQ(report.clipped, 2u);
-    ASSERT_EQ(report.warnings.size(), 1u);
+    // NaN is written as 0 before the writer sees it (one warning for every format); the
+    // writer reports the negative value.
+    EXPECT_EQ(report.clipped, 1u);
+    ASSERT_EQ(report.warnings.size(), 2u);
+    EXPECT_EQ(report.warnings[0], "1 NaN or infinite value was written as 0");
     LoadedImage back = decode_image(bytes, "n.hdr");
     for (float v : back.image.values()) EXPECT_EQ(v, 0.0f);
 }

@@ -223,7 +223,8 @@ TEST(Cli, BadInputFilesExitWithOneAndLeaveNoOutput) {
         const auto in = dir / b.name;
         write_bytes(in, b.bytes);
         const auto out = dir / (std::string(b.name) + ".out.ppm");
-        auto r = run_tool("hdrtone", {"clamp", in.string(), out.string()});
+        // A memory limit above what these bombs need, so the size checks are what stops them.
+        auto r = run_tool("hdrtone", {"clamp", in.string(), out.string(), "--max-memory=1000T"});
         EXPECT_EQ(r.status, 1) << b.name << ": " << r.err;
         EXPECT_NE(r.err.find(in.string()), std::string::npos) << b.name << ": " << r.err;
         EXPECT_NE(r.err.find("(byte "), std::string::npos) << b.name << ": " << r.err;

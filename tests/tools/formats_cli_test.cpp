@@ -27,7 +27,8 @@ TEST(FormatsCli, BrokenFilesExitWithStatusOneAndNoOutput) {
         const auto in = tmp / file;
         test::write_bytes(in, broken.bytes);
         for (const std::string out : {"out.pfm", "out.hdr", "out.bmp"}) {
-            auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / out).string()});
+            // A memory limit above what the bombs need, so the size checks are what stops them.
+            auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / out).string(), "--max-memory=1000T"});
             EXPECT_EQ(r.status, 1) << r.err;
             EXPECT_EQ(count_lines(r.err), 1u) << r.err;
             EXPECT_EQ(r.err.find("hdrtone convert: " + in.string()), 0u) << r.err;

@@ -32,7 +32,13 @@ std::filesystem::path write_ramp(const std::filesystem::path& path, int width, i
         img.values()[1] = std::numeric_limits<float>::infinity();
         img.values()[2] = -2.0f;
     }
-    write_image(path, img);
+    // The PFM writer itself (encode_image and write_image would write NaN and Inf as 0).
+    struct Sink final : ByteSink {
+        std::string bytes;
+        void write(std::span<const unsigned char> b) override { bytes.append(b.begin(), b.end()); }
+    } sink;
+    find_format("pfm")->write(img, {}, sink);
+    test::write_bytes(path, sink.bytes);
     return path;
 }
 
