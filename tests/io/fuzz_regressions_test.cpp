@@ -18,18 +18,6 @@
 namespace hdrtone {
 namespace {
 
-std::filesystem::path regressions_dir() {
-    return std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
-}
-
-std::vector<std::string> regression_files() {
-    std::vector<std::string> files;
-    for (const auto& e : std::filesystem::recursive_directory_iterator(regressions_dir()))
-        if (e.is_regular_file()) files.push_back(std::filesystem::relative(e.path(), regressions_dir()).string());
-    std::sort(files.begin(), files.end());
-    return files;
-}
-
 class FuzzRegression : public testing::TestWithParam<std::string> {};
 
 TEST_P(FuzzRegression, ReadsOrFailsCleanlyAndWritesFiniteFiles) {
@@ -39,7 +27,7 @@ TEST_P(FuzzRegression, ReadsOrFailsCleanlyAndWritesFiniteFiles) {
     const std::string format = target.substr(5);
     const Format* direct = format == "auto" ? nullptr : find_format(format);
     ASSERT_TRUE(format == "auto" || direct) << "no format " << format;
-    const std::string bytes = test::read_bytes(regressions_dir() / name);
+    const std::string bytes = test::read_bytes(test::fuzz_regressions_dir() / name);
     const ReadOptions options{.max_pixels = std::uint64_t{1} << 20};
     LoadedImage loaded;
     try {
@@ -61,7 +49,7 @@ TEST_P(FuzzRegression, ReadsOrFailsCleanlyAndWritesFiniteFiles) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Files, FuzzRegression, testing::ValuesIn(regression_files()),
+INSTANTIATE_TEST_SUITE_P(Files, FuzzRegression, testing::ValuesIn(test::corpus_files(test::fuzz_regressions_dir())),
                          [](const auto& info) { return test::corpus_test_name(info.param); });
 
 }  // namespace

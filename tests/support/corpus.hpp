@@ -16,12 +16,17 @@ inline std::filesystem::path corpus_dir() {
     return std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests" / "corpus";
 }
 
-// Paths relative to corpus_dir(), e.g. "rgbe/truncated-rle.hdr", sorted.
-inline std::vector<std::string> corpus_files() {
+// The inputs that once crashed a fuzzer: tests/fuzz/regressions/<target>/<what-it-broke>.
+inline std::filesystem::path fuzz_regressions_dir() {
+    return std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests" / "fuzz" / "regressions";
+}
+
+// The files below `dir` as paths relative to it, e.g. "rgbe/truncated-rle.hdr", sorted.
+inline std::vector<std::string> corpus_files(const std::filesystem::path& dir = corpus_dir()) {
     std::vector<std::string> files;
     std::error_code ec;
-    for (const auto& e : std::filesystem::recursive_directory_iterator(corpus_dir(), ec))
-        if (e.is_regular_file()) files.push_back(std::filesystem::relative(e.path(), corpus_dir()).string());
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
+        if (e.is_regular_file()) files.push_back(std::filesystem::relative(e.path(), dir).string());
     std::sort(files.begin(), files.end());
     return files;
 }
