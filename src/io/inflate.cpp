@@ -4,6 +4,7 @@
 // distances, the output size and the Adler-32. The output buffer has exactly the expected size
 // and nothing is ever written past it.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -202,7 +203,11 @@ class Inflater {
 
   private:
     [[noreturn]] void fail(std::size_t offset, const std::string& message) const {
-        throw ZlibError(offset, message);
+        // Past the end the reader supplies zero bits; whatever they decode to, the real problem
+        // is the missing data, and no offset may point past the stream (found by fuzzing).
+        if (in_.overrun())
+            throw ZlibError(in_.size(), "zlib stream is truncated inside a compressed block");
+        throw ZlibError(std::min(offset, in_.size()), message);
     }
     static std::string hex(std::uint32_t v) {
         char buf[12];
