@@ -53,13 +53,15 @@ TEST(HardeningCli, InvalidInputValuesGiveOneWarningAndFiniteOutput) {
         ASSERT_EQ(r.status, 0) << r.err;
         EXPECT_EQ(r.err, "hdrtone " + op +
                              ": warning: 2 NaN or infinite and 1 negative input values were treated as 0\n");
-        for (float v : read_image(out).image.values()) ASSERT_TRUE(std::isfinite(v));
+        const Image result = read_image(out).image;  // a range-for over a temporary's span dangles
+        for (float v : result.values()) ASSERT_TRUE(std::isfinite(v));
     }
     // convert keeps values, but no NaN or Inf reaches a file.
     auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / "c.pfm").string()});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "hdrtone convert: warning: 2 NaN or infinite values were written as 0\n");
-    for (float v : read_image(tmp / "c.pfm").image.values()) ASSERT_TRUE(std::isfinite(v));
+    const Image converted = read_image(tmp / "c.pfm").image;
+    for (float v : converted.values()) ASSERT_TRUE(std::isfinite(v));
 }
 
 TEST(HardeningCli, MaxMemoryRefusesBeforeAllocating) {
