@@ -93,6 +93,9 @@ struct PfmHeader {
 };
 
 PfmHeader parse_header(const Input& in) {
+    // The table's reader may be called without the sniffer (fuzz/read_fuzzer --format=pfm).
+    if (!sniff_pfm(in.bytes().first(std::min<std::size_t>(in.size(), 3))))
+        in.fail_text(0, "expected the PFM magic number PF or Pf and whitespace");
     PfmHeader h;
     h.grey = in.data()[1] == 'f';
     HeaderCursor cursor(in);
