@@ -67,7 +67,7 @@ TEST(HardeningCli, InvalidInputValuesGiveOneWarningAndFiniteOutput) {
 TEST(HardeningCli, MaxMemoryRefusesBeforeAllocating) {
     test::TempDir tmp;
     const auto in = write_ramp(tmp / "in.pfm", 64, 64, false);
-    for (const std::vector<std::string> cmd : {std::vector<std::string>{"convert"}, {"reinhard02"}}) {
+    for (const std::vector<std::string>& cmd : {std::vector<std::string>{"convert"}, {"reinhard02"}}) {
         auto r = run_tool("hdrtone", {cmd[0], in.string(), (tmp / "out.bmp").string(), "--max-memory", "100K"});
         EXPECT_EQ(r.status, 1) << r.err;
         EXPECT_EQ(lines(r.err), 1u) << r.err;
@@ -110,7 +110,7 @@ TEST(HardeningCli, RefusesOutputThatIsTheInputUnderAnotherName) {
 TEST(HardeningCli, MissingFolderAndUnwritablePlaceGiveOneLine) {
     test::TempDir tmp;
     const auto in = write_ramp(tmp / "in.pfm", 4, 4, false);
-    for (const std::string out : {(tmp / "no" / "such" / "out.bmp").string(), std::string("/proc/out.bmp")}) {
+    for (const std::string& out : {(tmp / "no" / "such" / "out.bmp").string(), std::string("/proc/out.bmp")}) {
         SCOPED_TRACE(out);
         auto r = run_tool("hdrtone", {"reinhard02", in.string(), out});
         EXPECT_EQ(r.status, 1) << r.err;
