@@ -58,7 +58,7 @@ std::vector<float> sampled_kernel(double sigma) {
 // A line filter with its scratch space, one per chunk of rows.
 class LineFilter {
 public:
-    explicit LineFilter(double sigma) : sigma_(sigma) {
+    explicit LineFilter(double sigma) {
         if (sigma >= recursive_sigma_min) {
             rec_ = recursive_coefficients(sigma);
             // Mirrored padding of 6 sigma: the Gaussian is below 1e-7 of its peak beyond it.
@@ -115,7 +115,6 @@ private:
         for (int x = 0; x < n; ++x) out[x] = static_cast<float>(y_[x + pad_] * r.scale);
     }
 
-    double sigma_;
     Recursive rec_{};
     int pad_ = 0;
     std::vector<float> kernel_;

@@ -33,7 +33,7 @@ std::string tone_curve_table(const ToneCurve& curve, const DisplayModel& display
 namespace {
 
 using Colour = std::array<float, 3>;
-constexpr Colour white{1, 1, 1}, grid_colour{0.85f, 0.85f, 0.85f}, axis_colour{0, 0, 0},
+constexpr Colour grid_colour{0.85f, 0.85f, 0.85f}, axis_colour{0, 0, 0},
     range_colour{0.6f, 0.6f, 0.6f}, curve_colour{0.05f, 0.25f, 0.8f};
 
 // 3x5 glyphs for "0123456789-", one row of 3 bits per entry, top row first.
