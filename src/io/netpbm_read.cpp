@@ -178,15 +178,8 @@ public:
     // channels_per_sample: 1 for P3 (each sample is a channel), 3 for P2 (grey to RGB).
     void read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
         const std::size_t begin = h_.raster, end = in_.size();
-        const std::size_t piece_bytes = std::size_t{1} << 20;
-        const int pieces = static_cast<int>(std::min<std::size_t>(4096, (end - begin) / piece_bytes + 1));
-        std::vector<std::size_t> bounds(pieces + 1, end);
-        bounds[0] = begin;
-        for (int k = 1; k < pieces; ++k) {
-            std::size_t b = std::max(bounds[k - 1], begin + (end - begin) / pieces * k);
-            while (b < end && !is_space(in_.data()[b])) ++b;
-            bounds[k] = b;
-        }
+        const std::vector<std::size_t> bounds = split(begin, end, 4096);
+        const int pieces = static_cast<int>(bounds.size()) - 1;
         std::vector<std::uint64_t> first(pieces + 1, 0);
         parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
         for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
@@ -217,15 +210,8 @@ public:
     std::optional<std::uint64_t> read_part(std::size_t begin, std::size_t end, std::uint64_t index,
                                            std::uint64_t count, float* out, double scale,
                                            int channels_per_sample) const {
-        const std::size_t piece_bytes = std::size_t{1} << 20;
-        const int pieces = static_cast<int>((end - begin) / piece_bytes + 1);
-        std::vector<std::size_t> bounds(pieces + 1, end);
-        bounds[0] = begin;
-        for (int k = 1; k < pieces; ++k) {
-            std::size_t b = std::max(bounds[k - 1], begin + (end - begin) / pieces * k);
-            while (b < end && !is_space(in_.data()[b])) ++b;
-            bounds[k] = b;
-        }
+        const std::vector<std::size_t> bounds = split(begin, end, std::numeric_limits<std::size_t>::max());
+        const int pieces = static_cast<int>(bounds.size()) - 1;
         std::vector<std::uint64_t> first(pieces + 1, index);
         parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
         for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
@@ -242,6 +228,21 @@ public:
     }
 
 private:
+    // Cuts [begin, end) at whitespace into pieces of about 1 MiB (at most max_pieces): the
+    // boundaries, first begin, last end.
+    std::vector<std::size_t> split(std::size_t begin, std::size_t end, std::size_t max_pieces) const {
+        const std::size_t piece_bytes = std::size_t{1} << 20;
+        const int pieces = static_cast<int>(std::min(max_pieces, (end - begin) / piece_bytes + 1));
+        std::vector<std::size_t> bounds(pieces + 1, end);
+        bounds[0] = begin;
+        for (int k = 1; k < pieces; ++k) {
+            std::size_t b = std::max(bounds[k - 1], begin + (end - begin) / pieces * k);
+            while (b < end && !is_space(in_.data()[b])) ++b;
+            bounds[k] = b;
+        }
+        return bounds;
+    }
+
     std::uint64_t count_tokens(std::size_t from, std::size_t to) const {
         const unsigned char* d = in_.data();
         std::uint64_t n = 0;
