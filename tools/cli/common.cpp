@@ -121,9 +121,21 @@ WriteOptions write_options(const ParamValues& values, Range range) {
     return w;
 }
 
-void check_output(const std::string& path, const WriteOptions& options) {
+void check_output(const std::string& path, const WriteOptions& options, const ParamValues& values,
+                  const std::string& input_path) {
     if (path == "-" && options.format.empty()) throw UsageError("writing to stdout (-) needs --format");
     if (options.format.empty()) format_for_path(path);
+    // The same file by another name (hard link, symbolic link, "./x"), or through "-" when stdin
+    // or stdout is redirected from or to the other file (/dev/stdin and /dev/stdout name them).
+    const std::string in_file = input_path == "-" ? "/dev/stdin" : input_path;
+    const std::string out_file = path == "-" ? "/dev/stdout" : path;
+    std::error_code ec;
+    if (!values.flag("force") && std::filesystem::equivalent(in_file, out_file, ec) && !ec &&
+        !(input_path == "-" && path == "-")) {
+        throw UsageError("output " + path + " is the input file" +
+                         (input_path == "-" || path == "-" ? " (through a redirection)" : "") +
+                         "; refusing to overwrite it (use --force)");
+    }
 }
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program) {
@@ -143,18 +155,7 @@ LoadedImage load(const std::string& path, const ReadOptions& options, std::strin
 void save(const std::string& path, const Image& image, const WriteOptions& options,
           const ParamValues& values, const std::string& input_path, std::string_view program) {
     WriteReport report;
-    check_output(path, options);
-    // The same file by another name (hard link, symbolic link, "./x"), or through "-" when stdin
-    // or stdout is redirected from or to the other file (/dev/stdin and /dev/stdout name them).
-    const std::string in_file = input_path == "-" ? "/dev/stdin" : input_path;
-    const std::string out_file = path == "-" ? "/dev/stdout" : path;
-    std::error_code ec;
-    if (!values.flag("force") && std::filesystem::equivalent(in_file, out_file, ec) && !ec &&
-        !(input_path == "-" && path == "-")) {
-        throw UsageError("output " + path + " is the input file" +
-                         (input_path == "-" || path == "-" ? " (through a redirection)" : "") +
-                         "; refusing to overwrite it (use --force)");
-    }
+    check_output(path, options, values, input_path);
     if (path == "-") {
         std::vector<unsigned char> bytes = encode_image(image, *find_format(options.format), options, &report);
         if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)

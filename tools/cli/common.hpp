@@ -29,8 +29,10 @@ ReadOptions read_options(const ParamValues& values,
                          std::uint64_t bytes_per_pixel = convert_bytes_per_pixel);
 WriteOptions write_options(const ParamValues& values, Range range);
 
-// Usage errors about OUT (unknown extension, --format needed for stdout) before any work.
-void check_output(const std::string& path, const WriteOptions& options);
+// Usage errors about OUT before any work: unknown extension, --format needed for stdout, OUT
+// naming the input (unless --force in `values`).
+void check_output(const std::string& path, const WriteOptions& options, const ParamValues& values,
+                  const std::string& input_path);
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program);
 // Refuses to write over the input (unless --force) and writes atomically; "-" is stdout.

@@ -59,7 +59,7 @@ int run_convert(std::span<char* const> args) {
         expect_positional(program, positional, 2, "IN OUT [--resolution c] [--binary]");
         WriteOptions out_options = write_options(out_values, Range::hdr);
         apply_resolution(res_values, out_options);
-        check_output(positional[1], out_options);
+        check_output(positional[1], out_options, out_values, positional[0]);
         LoadedImage in = load(positional[0], read_options(in_values), program);
         save(positional[1], in.image, out_options, out_values, positional[0], program);
         return 0;

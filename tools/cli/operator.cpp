@@ -43,7 +43,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
         const WriteOptions out_options =
             write_options(out_values, hdr_values.flag("hdr-output") ? Range::hdr : Range::ldr);
-        check_output(positional[1], out_options);
+        check_output(positional[1], out_options, out_values, positional[0]);
         const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
         LoadedImage in = load(positional[0], read_options(in_values, memory), program);
         ToneMapReport found;

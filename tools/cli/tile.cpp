@@ -51,7 +51,7 @@ int run_tile(std::span<char* const> args) {
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "IN OUT --width W --height H");
         const WriteOptions out_options = write_options(out_values, Range::hdr);
-        check_output(positional[1], out_options);
+        check_output(positional[1], out_options, out_values, positional[0]);
         const LoadedImage in = load(positional[0], read_options(in_values), program);
         const int w = static_cast<int>(tile_values.number("width"));
         const int h = static_cast<int>(tile_values.number("height"));
