@@ -74,7 +74,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         auto positional = cli::parse_args(args, groups);
         WriteOptions out = cli::write_options(out_values, Range::ldr);
-        if (positional.size() == 2) cli::check_output(positional[1], out);
+        if (positional.size() == 2) cli::check_output(positional[1], out, out_values, positional[0]);
         in_values.set_number("threads", 1);  // threads are not what this target is about
         cli::read_options(in_values);
     } catch (const UsageError& e) {

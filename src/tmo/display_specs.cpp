@@ -41,8 +41,6 @@ tmo::AgxLook agx_look(const ParamValues& v) {
     return tmo::AgxLook::none;
 }
 
-constexpr std::string_view section3 = "../shared/docs/operators.md section 3";
-
 }  // namespace
 
 const OperatorSpec aces{
