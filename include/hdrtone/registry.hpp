@@ -77,11 +77,15 @@ struct OperatorSpec {
     std::string_view reference;    // the paper or the assignment section
     OutputKind output = OutputKind::display_linear;
     std::span<const ParamSpec> params;
-    Image (*apply)(const Image& image, const ParamValues& values) = nullptr;
+    // Takes the image by value and usually returns the same storage, tone-mapped in place
+    // (tone_map moves its input in, so an operator needs no second image).
+    Image (*apply)(Image image, const ParamValues& values) = nullptr;
     // An upper estimate of the memory apply() needs per pixel besides its input and its result
     // (luminance planes, pyramids, copies), in bytes; checked against a memory limit before
-    // the input is allocated (see tone_map_bytes_per_pixel). Measured peak RSS of every operator
-    // on a 0.7 Mpx image with one thread, input and result included, is below 42 B/px.
+    // the input is allocated (see tone_map_bytes_per_pixel). Peak RSS of whole runs on a
+    // 0.7 Mpx image with one thread, the image and the program included, measured 18 B/px for
+    // per-value operators, 22-26 for luminance operators, 30 for mantiuk08 and 38 for
+    // reinhard02 --local (tests/tmo/invalid_values_test.cpp keeps the estimates above these).
     std::uint32_t work_bytes_per_pixel = 24;
 };
 
@@ -131,7 +135,9 @@ struct ToneMapReport {
 // pipeline: invalid values to 0 (counted in *report), exposure, the operator, then
 // (display-linear operators) the encoding; srgb and gamma results are clamped to [0, 1],
 // linear results are left as the operator made them. Non-finite results are written as 0.
-Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values,
+// Takes the image by value and works in place: pass std::move(image) when the input is not
+// needed afterwards, and the whole pipeline runs without a second image.
+Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values,
                ToneMapReport* report = nullptr);
 
 // The memory tone_map needs per pixel of the input, in bytes: the input, the pipeline's copies

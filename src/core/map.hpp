@@ -7,33 +7,13 @@
 
 namespace hdrtone {
 
-// out = f(v) for every channel value.
+// f(k) for every index k of a width x height plane (row-major), in parallel by rows.
 template <typename F>
-Image map_values(const Image& in, F f) {
-    Image out(in.width(), in.height(), Image::Uninitialized{});
-    parallel_for_rows(in.height(), in.width(), [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y) {
-            auto src = in.row(y);
-            auto dst = out.row(y);
-            for (std::size_t i = 0; i < src.size(); ++i) dst[i] = f(src[i]);
-        }
+void for_each_pixel(int width, int height, F f) {
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) f(i);
     });
-    return out;
-}
-
-// f(const float* rgb_in, float* rgb_out) for every pixel.
-template <typename F>
-Image map_pixels(const Image& in, F f) {
-    Image out(in.width(), in.height(), Image::Uninitialized{});
-    const int w = in.width();
-    parallel_for_rows(in.height(), w, [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y) {
-            const float* src = in.row(y).data();
-            float* dst = out.row(y).data();
-            for (int x = 0; x < w; ++x) f(src + 3 * x, dst + 3 * x);
-        }
-    });
-    return out;
 }
 
 // v = f(v) for every channel value, in place (no new image: fresh memory costs page faults).
@@ -43,6 +23,28 @@ void map_values_in_place(Image& image, F f) {
         for (int y = c.y0; y < c.y1; ++y)
             for (float& v : image.row(y)) v = f(v);
     });
+}
+
+// The image with v = f(v) for every channel value. Takes the image by value: callers that
+// pass std::move(image) get the work done in place, others a copy.
+template <typename F>
+Image map_values(Image image, F f) {
+    map_values_in_place(image, f);
+    return image;
+}
+
+// f(const float* rgb_in, float* rgb_out) for every pixel, in place: rgb_in and rgb_out are the
+// same three floats, so f must read all of them before writing any.
+template <typename F>
+Image map_pixels(Image image, F f) {
+    const int w = image.width();
+    parallel_for_rows(image.height(), w, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            float* p = image.row(y).data();
+            for (int x = 0; x < w; ++x) f(p + 3 * x, p + 3 * x);
+        }
+    });
+    return image;
 }
 
 }  // namespace hdrtone

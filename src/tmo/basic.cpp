@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/map.hpp"
 #include "hdrtone/stats.hpp"
@@ -18,34 +19,34 @@ inline float non_negative(float v) { return v > 0.0f ? v : 0.0f; }
 
 }  // namespace
 
-Image clamp(const Image& image) {
-    return map_values(image, [](float v) { return std::min(non_negative(v), 1.0f); });
+Image clamp(Image image) {
+    return map_values(std::move(image), [](float v) { return std::min(non_negative(v), 1.0f); });
 }
 
-Image equalize(const Image& image, const EqualizeParams& params) {
+Image equalize(Image image, const EqualizeParams& params) {
     const float hi = max_value(image);
     const float lo = params.from_min ? non_negative(min_value(image)) : 0.0f;
-    if (!(hi > lo)) return Image(image.width(), image.height());
+    if (!(hi > lo)) return map_values(std::move(image), [](float) { return 0.0f; });
     const float range = hi - lo;
-    return map_values(image, [=](float v) { return (std::clamp(non_negative(v), lo, hi) - lo) / range; });
+    return map_values(std::move(image), [=](float v) { return (std::clamp(non_negative(v), lo, hi) - lo) / range; });
 }
 
-Image equalize_clamp(const Image& image, const EqualizeClampParams& params) {
+Image equalize_clamp(Image image, const EqualizeClampParams& params) {
     const float value = params.value;
-    return map_values(image, [=](float v) { return std::min(non_negative(v), value) / value; });
+    return map_values(std::move(image), [=](float v) { return std::min(non_negative(v), value) / value; });
 }
 
-Image gamma(const Image& image, const GammaParams& params) {
+Image gamma(Image image, const GammaParams& params) {
     const float hi = max_value(image);
-    if (!(hi > 0.0f)) return Image(image.width(), image.height());
+    if (!(hi > 0.0f)) return map_values(std::move(image), [](float) { return 0.0f; });
     const float inv_gamma = 1.0f / params.gamma;
-    return map_values(image, [=](float v) { return std::pow(std::min(non_negative(v), hi) / hi, inv_gamma); });
+    return map_values(std::move(image), [=](float v) { return std::pow(std::min(non_negative(v), hi) / hi, inv_gamma); });
 }
 
-Image clamp_gamma(const Image& image, const ClampGammaParams& params) {
+Image clamp_gamma(Image image, const ClampGammaParams& params) {
     const float value = params.value;
     const float inv_gamma = 1.0f / params.gamma;
-    return map_values(image, [=](float v) { return std::pow(std::min(non_negative(v), value) / value, inv_gamma); });
+    return map_values(std::move(image), [=](float v) { return std::pow(std::min(non_negative(v), value) / value, inv_gamma); });
 }
 
 }  // namespace hdrtone::tmo

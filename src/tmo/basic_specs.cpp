@@ -3,6 +3,7 @@
 // structs, so they are written once.
 
 #include <array>
+#include <utility>
 
 #include "hdrtone/tmo/basic.hpp"
 #include "tmo/specs.hpp"
@@ -47,7 +48,7 @@ const OperatorSpec clamp{
                    "everything brighter to white.",
     .reference = assignment,
     .output = OutputKind::display_encoded,
-    .apply = [](const Image& img, const ParamValues&) { return tmo::clamp(img); },
+    .apply = [](Image img, const ParamValues&) { return tmo::clamp(std::move(img)); },
 };
 
 const OperatorSpec equalize{
@@ -58,8 +59,8 @@ const OperatorSpec equalize{
     .reference = assignment,
     .output = OutputKind::display_encoded,
     .params = equalize_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::equalize(img, {.from_min = v.flag("from-min")});
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::equalize(std::move(img), {.from_min = v.flag("from-min")});
     },
 };
 
@@ -70,8 +71,8 @@ const OperatorSpec equalize_clamp{
     .reference = assignment,
     .output = OutputKind::display_encoded,
     .params = equalize_clamp_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::equalize_clamp(img, {.value = real(v, "value")});
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::equalize_clamp(std::move(img), {.value = real(v, "value")});
     },
 };
 
@@ -82,8 +83,8 @@ const OperatorSpec gamma{
     .reference = assignment,
     .output = OutputKind::display_encoded,
     .params = gamma_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::gamma(img, {.gamma = real(v, "gamma")});
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::gamma(std::move(img), {.gamma = real(v, "gamma")});
     },
 };
 
@@ -95,8 +96,8 @@ const OperatorSpec clamp_gamma{
     .reference = assignment,
     .output = OutputKind::display_encoded,
     .params = clamp_gamma_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::clamp_gamma(img, {.value = real(v, "value"), .gamma = real(v, "gamma")});
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::clamp_gamma(std::move(img), {.value = real(v, "value"), .gamma = real(v, "gamma")});
     },
 };
 

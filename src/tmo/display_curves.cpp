@@ -10,6 +10,7 @@
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/stats.hpp"
+#include "tmo/luminance_stats.hpp"
 
 namespace hdrtone::tmo {
 
@@ -29,8 +30,8 @@ inline Rgb non_negative(const float* p) { return {non_negative(p[0]), non_negati
 
 // Runs a pixel curve over the image, clamping the result to [0, 1].
 template <typename F>
-Image map_rgb(const Image& image, F f) {
-    return map_pixels(image, [&](const float* in, float* out) {
+Image map_rgb(Image image, F f) {
+    return map_pixels(std::move(image), [&](const float* in, float* out) {
         const Rgb r = f(non_negative(in));
         for (int c = 0; c < 3; ++c) out[c] = unit(r[c]);
     });
@@ -159,32 +160,26 @@ float reinhard_extended_slope(float x, float white) {
     return 1.0f + t / (1.0f + t) - x / (1.0f + x);
 }
 
-Image aces(const Image& image) {
-    return map_values(image, [](float v) { return unit(aces_narkowicz(0.6f * non_negative(v))); });
+Image aces(Image image) {
+    return map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * non_negative(v))); });
 }
-Image aces_hill(const Image& image) { return map_rgb(image, [](const Rgb& c) { return aces_hill(c); }); }
-Image hable(const Image& image, const HableParams& p) {
-    return map_values(image, [&](float v) { return unit(hable(non_negative(v), p)); });
+Image aces_hill(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return aces_hill(c); }); }
+Image hable(Image image, const HableParams& p) {
+    return map_values(std::move(image), [&](float v) { return unit(hable(non_negative(v), p)); });
 }
-Image agx(const Image& image, const AgxParams& p) { return map_rgb(image, [&](const Rgb& c) { return agx_minimal(c, p); }); }
-Image pbr_neutral(const Image& image) { return map_rgb(image, [](const Rgb& c) { return pbr_neutral(c); }); }
-Image lottes(const Image& image, const LottesParams& p) {
-    return map_values(image, [&](float v) { return unit(lottes(non_negative(v), p)); });
+Image agx(Image image, const AgxParams& p) { return map_rgb(std::move(image), [&](const Rgb& c) { return agx_minimal(c, p); }); }
+Image pbr_neutral(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return pbr_neutral(c); }); }
+Image lottes(Image image, const LottesParams& p) {
+    return map_values(std::move(image), [&](float v) { return unit(lottes(non_negative(v), p)); });
 }
 
-Image reinhard_extended(const Image& image, const ReinhardExtendedParams& p) {
-    Image result = map_luminance(image, p.color, [&](std::span<const float> lum, int, int, std::vector<float>* slope) {
-        float white = p.white;
-        if (std::isnan(white)) white = lum.empty() ? 1.0f : *std::max_element(lum.begin(), lum.end());
-        std::vector<float> out(lum.size());
-        if (slope) slope->resize(lum.size());
-        for (std::size_t k = 0; k < lum.size(); ++k) {
-            out[k] = reinhard_extended(lum[k], white);
-            if (slope) (*slope)[k] = reinhard_extended_slope(lum[k], white);
-        }
-        return out;
-    });
-    for (float& v : result.values()) v = unit(v);
+Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
+    float white = p.white;
+    if (std::isnan(white)) white = image.empty() ? 1.0f : static_cast<float>(tmo::luminance_stats(image, 1.0).max);
+    Image result = map_luminance_curve(
+        std::move(image), p.color, [=](float l) { return reinhard_extended(l, white); },
+        [=](float l) { return reinhard_extended_slope(l, white); });
+    map_values_in_place(result, [](float v) { return unit(v); });
     return result;
 }
 

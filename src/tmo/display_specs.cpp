@@ -4,6 +4,7 @@
 // automatic white point.
 
 #include <array>
+#include <utility>
 
 #include "hdrtone/tmo/display_curves.hpp"
 #include "tmo/spec_helpers.hpp"
@@ -50,7 +51,7 @@ const OperatorSpec aces{
                    "0.18 maps to 0.14 linear.",
     .reference = "K. Narkowicz, ACES Filmic Tone Mapping Curve (blog, 2016); ../shared/docs/operators.md section 3.2",
     .output = OutputKind::display_linear,
-    .apply = [](const Image& img, const ParamValues&) { return tmo::aces(img); },
+    .apply = [](Image img, const ParamValues&) { return tmo::aces(std::move(img)); },
 };
 
 const OperatorSpec aces_hill{
@@ -60,7 +61,7 @@ const OperatorSpec aces_hill{
                    "output matrix (ODT saturation), clamped. Desaturates bright colours.",
     .reference = "S. Hill, MJP BakingLab ACES.hlsl; ../shared/docs/operators.md section 3.3",
     .output = OutputKind::display_linear,
-    .apply = [](const Image& img, const ParamValues&) { return tmo::aces_hill(img); },
+    .apply = [](Image img, const ParamValues&) { return tmo::aces_hill(std::move(img)); },
 };
 
 const OperatorSpec hable{
@@ -71,7 +72,7 @@ const OperatorSpec hable{
     .reference = "J. Hable, Filmic Tonemapping Operators (blog, 2010); ../shared/docs/operators.md section 3.4",
     .output = OutputKind::display_linear,
     .params = hable_params,
-    .apply = [](const Image& img, const ParamValues& v) { return tmo::hable(img, {.white = real(v, "white")}); },
+    .apply = [](Image img, const ParamValues& v) { return tmo::hable(std::move(img), {.white = real(v, "white")}); },
 };
 
 const OperatorSpec agx{
@@ -82,7 +83,7 @@ const OperatorSpec agx{
     .reference = "T. Sobotka's AgX; B. Wrensch's minimal version (2023); ../shared/docs/operators.md section 3.5",
     .output = OutputKind::display_encoded,
     .params = agx_params,
-    .apply = [](const Image& img, const ParamValues& v) { return tmo::agx(img, {.look = agx_look(v)}); },
+    .apply = [](Image img, const ParamValues& v) { return tmo::agx(std::move(img), {.look = agx_look(v)}); },
 };
 
 const OperatorSpec pbr_neutral{
@@ -92,7 +93,7 @@ const OperatorSpec pbr_neutral{
                    "brighter ones, mixing towards grey at the new peak.",
     .reference = "KhronosGroup/ToneMapping PBR_Neutral; ../shared/docs/operators.md section 3.6",
     .output = OutputKind::display_linear,
-    .apply = [](const Image& img, const ParamValues&) { return tmo::pbr_neutral(img); },
+    .apply = [](Image img, const ParamValues&) { return tmo::pbr_neutral(std::move(img)); },
 };
 
 const OperatorSpec lottes{
@@ -103,7 +104,7 @@ const OperatorSpec lottes{
     .reference = "T. Lottes, Advanced Techniques and Optimization of HDR Color Pipelines, GDC 2016; "
                  "../shared/docs/operators.md section 3.7",
     .output = OutputKind::display_linear,
-    .apply = [](const Image& img, const ParamValues&) { return tmo::lottes(img); },
+    .apply = [](Image img, const ParamValues&) { return tmo::lottes(std::move(img)); },
 };
 
 const OperatorSpec reinhard_extended{
@@ -114,10 +115,10 @@ const OperatorSpec reinhard_extended{
     .reference = "Reinhard et al. 2002 eq. 4; ../shared/docs/operators.md section 3.1",
     .output = OutputKind::display_linear,
     .params = reinhard_extended_params,
-    .apply = [](const Image& img, const ParamValues& v) {
+    .apply = [](Image img, const ParamValues& v) {
         tmo::ReinhardExtendedParams p{.color = color_params(v)};
         if (auto w = optional_real(v, "white")) p.white = *w;
-        return tmo::reinhard_extended(img, p);
+        return tmo::reinhard_extended(std::move(img), p);
     },
 };
 

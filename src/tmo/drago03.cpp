@@ -3,8 +3,11 @@
 
 #include "hdrtone/tmo/drago03.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
+#include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/luminance_stats.hpp"
 
@@ -16,44 +19,68 @@ constexpr double log_delta = 1e-4;  // the reference code's offset in the world 
 
 }  // namespace
 
-std::vector<float> drago03_luminance(std::span<const float> lum, int width, int height,
-                                     const Drago03Params& p, std::vector<float>* contrast) {
-    const std::size_t n = lum.size();
-    std::vector<float> out(n, 0.0f);
-    if (contrast) contrast->assign(n, 1.0f);
-    if (n == 0) return out;
-    const LuminanceStats stats = luminance_stats(lum, width, height, log_delta);
-    if (!(stats.max > 0.0)) return out;
-    // The world luminance is scaled by its log-average (section 4, L_w / L_wa), so L_wmax is
-    // max(L) / L_wa.
-    const double inv_avg = 1.0 / stats.log_average;
-    const double l_max = stats.max * inv_avg;
-    // The final mapping (section 3) with L_dmax = 100 cd/m^2: the factor L_dmax * 0.01 is 1.
-    const double norm = 1.0 / std::log10(l_max + 1.0);
-    // The bias power function of Perlin and Hoffert, exponent log(b) / log(0.5).
-    const double bias_p = std::log(static_cast<double>(p.bias)) / std::log(0.5);
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
-        for (std::size_t k = static_cast<std::size_t>(c.y0) * width; k < end; ++k) {
-            const double lw = lum[k] * inv_avg;
-            const double t = std::pow(lw / l_max, bias_p);
-            const double base = std::log(2.0 + 8.0 * t);  // the log base moves from 2 to 10 with L_w / L_wmax
-            const double num = std::log1p(lw);
-            out[k] = static_cast<float>(norm * num / base);
-            if (contrast) {
-                // d ln L_d / d ln L_w = L_w / ((1 + L_w) ln(1 + L_w)) - 8 p t / ((2 + 8 t) ln(2 + 8 t))
-                const double first = lw > 0 ? lw / ((1.0 + lw) * num) : 1.0;
-                (*contrast)[k] = static_cast<float>(first - 8.0 * bias_p * t / ((2.0 + 8.0 * t) * base));
-            }
-        }
+namespace {
+
+// The curve L_w -> L_d for an image's statistics (the world adaptation log-average and max).
+class DragoCurve {
+public:
+    DragoCurve(const LuminanceStats& stats, const Drago03Params& p) : black_(!(stats.max > 0.0)) {
+        if (black_) return;
+        // The world luminance is scaled by its log-average (section 4, L_w / L_wa), so L_wmax
+        // is max(L) / L_wa.
+        inv_avg_ = 1.0 / stats.log_average;
+        l_max_ = stats.max * inv_avg_;
+        // The final mapping (section 3) with L_dmax = 100 cd/m^2: the factor L_dmax * 0.01 is 1.
+        norm_ = 1.0 / std::log10(l_max_ + 1.0);
+        // The bias power function of Perlin and Hoffert, exponent log(b) / log(0.5).
+        bias_p_ = std::log(static_cast<double>(p.bias)) / std::log(0.5);
+    }
+
+    float operator()(float l) const {
+        if (black_) return 0.0f;
+        const Terms t = terms(l);
+        return static_cast<float>(norm_ * t.num / t.base);
+    }
+
+    // d ln L_d / d ln L_w = L_w / ((1 + L_w) ln(1 + L_w)) - 8 p t / ((2 + 8 t) ln(2 + 8 t))
+    float slope(float l) const {
+        if (black_) return 1.0f;
+        const Terms t = terms(l);
+        const double first = t.lw > 0 ? t.lw / ((1.0 + t.lw) * t.num) : 1.0;
+        return static_cast<float>(first - 8.0 * bias_p_ * t.t / ((2.0 + 8.0 * t.t) * t.base));
+    }
+
+private:
+    struct Terms {
+        double lw, t, base, num;
+    };
+    Terms terms(float l) const {
+        const double lw = l * inv_avg_;
+        const double t = std::pow(lw / l_max_, bias_p_);
+        // The log base moves from 2 to 10 with L_w / L_wmax.
+        return {lw, t, std::log(2.0 + 8.0 * t), std::log1p(lw)};
+    }
+
+    bool black_;
+    double inv_avg_ = 0, l_max_ = 0, norm_ = 0, bias_p_ = 0;
+};
+
+}  // namespace
+
+void drago03_luminance(std::span<float> lum, int width, int height, const Drago03Params& p,
+                       std::vector<float>* contrast) {
+    const DragoCurve curve(luminance_stats(lum, width, height, log_delta), p);
+    if (contrast) contrast->resize(lum.size());
+    for_each_pixel(width, height, [&](std::size_t k) {
+        if (contrast) (*contrast)[k] = curve.slope(lum[k]);
+        lum[k] = curve(lum[k]);
     });
-    return out;
 }
 
-Image drago03(const Image& image, const Drago03Params& params) {
-    return map_luminance(image, params.color, [&](std::span<const float> lum, int w, int h, std::vector<float>* c) {
-        return drago03_luminance(lum, w, h, params, c);
-    });
+Image drago03(Image image, const Drago03Params& params) {
+    const DragoCurve curve(luminance_stats(image, log_delta), params);
+    return map_luminance_curve(
+        std::move(image), params.color, [&](float l) { return curve(l); }, [&](float l) { return curve.slope(l); });
 }
 
 }  // namespace hdrtone::tmo

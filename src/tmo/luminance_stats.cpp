@@ -6,11 +6,16 @@
 #include <limits>
 #include <vector>
 
+#include "hdrtone/color_transfer.hpp"
 #include "hdrtone/parallel.hpp"
 
 namespace hdrtone::tmo {
 
-LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta) {
+namespace {
+
+// The reduction over the n = width x height luminances lum_at(i), i in row-major order.
+template <typename LumAt>
+LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
     struct Partial {
         double log_sum = 0, sum = 0, max = 0;
         double min_pos = std::numeric_limits<double>::infinity();
@@ -20,7 +25,7 @@ LuminanceStats luminance_stats(std::span<const float> lum, int width, int height
         Partial p;
         const std::size_t end = static_cast<std::size_t>(c.y1) * width;
         for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
-            const double l = lum[i];
+            const double l = lum_at(i);
             p.log_sum += std::log(delta + l);
             p.sum += l;
             p.max = std::max(p.max, l);
@@ -35,14 +40,25 @@ LuminanceStats luminance_stats(std::span<const float> lum, int width, int height
         total.max = std::max(total.max, p.max);
         total.min_pos = std::min(total.min_pos, p.min_pos);
     }
-    const double n = static_cast<double>(lum.size());
+    const double n = static_cast<double>(width) * height;
     LuminanceStats s;
-    if (lum.empty()) return s;
+    if (!(n > 0)) return s;
     s.log_average = std::exp(total.log_sum / n);
     s.max = total.max;
     s.min_positive = std::isfinite(total.min_pos) ? total.min_pos : 0.0;
     s.mean = total.sum / n;
     return s;
+}
+
+}  // namespace
+
+LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta) {
+    return reduce(width, height, delta, [&](std::size_t i) { return lum[i]; });
+}
+
+LuminanceStats luminance_stats(const Image& image, double delta) {
+    const float* v = image.values().data();
+    return reduce(image.width(), image.height(), delta, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
 }
 
 }  // namespace hdrtone::tmo

@@ -4,6 +4,8 @@
 
 #include <span>
 
+#include "hdrtone/image.hpp"
+
 namespace hdrtone::tmo {
 
 struct LuminanceStats {
@@ -16,5 +18,7 @@ struct LuminanceStats {
 // Over a width x height plane; chunk partials combined in order, identical for every thread
 // count. `delta` is the operator's own log-average offset (operators.md section 0.4).
 LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta);
+// The same over the luminance of an image's pixels (pixel_luminance), without a plane.
+LuminanceStats luminance_stats(const Image& image, double delta);
 
 }  // namespace hdrtone::tmo

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
@@ -41,7 +42,7 @@ double ToneCurve::saturation_at(double x) const { return interpolate(saturation,
 
 namespace m08 {
 
-Image apply_tone_curve(const Image& image, const ToneCurve& curve, const DisplayModel& display) {
+Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& display) {
     // A fine table of log10 luminance -> (L_out, s) so the per-pixel work is one log10 and the
     // colour powers; 32 entries per node keeps the error far below one 16-bit code value.
     constexpr int per_node = 32;
@@ -62,7 +63,7 @@ Image apply_tone_curve(const Image& image, const ToneCurve& curve, const Display
         return std::pow(v, inv_gamma);
     };
     constexpr float floor_value = static_cast<float>(luminance_floor);
-    return map_pixels(image, [&](const float* in, float* out) {
+    return map_pixels(std::move(image), [&](const float* in, float* out) {
         const float l = std::max(luminance(in[0], in[1], in[2]), floor_value);  // NaN -> floor
         const float t = (std::log10(l) - static_cast<float>(log_min)) *
                         (per_node / static_cast<float>(node_step));
@@ -88,17 +89,17 @@ Image apply_tone_curve(const Image& image, const ToneCurve& curve, const Display
 
 }  // namespace m08
 
-Mantiuk08Result mantiuk08_with_curve(const Image& image, const Mantiuk08Params& params) {
+Mantiuk08Result mantiuk08_with_curve(Image image, const Mantiuk08Params& params) {
     const m08::ConditionalDensity density =
         m08::conditional_density(image, params.pixels_per_degree, params.pfstmo_statistics);
     Mantiuk08Result result;
     result.curve = m08::optimise_tone_curve(density, params);
-    result.image = m08::apply_tone_curve(image, result.curve, params.display);
+    result.image = m08::apply_tone_curve(std::move(image), result.curve, params.display);
     return result;
 }
 
-Image mantiuk08(const Image& image, const Mantiuk08Params& params) {
-    return mantiuk08_with_curve(image, params).image;
+Image mantiuk08(Image image, const Mantiuk08Params& params) {
+    return mantiuk08_with_curve(std::move(image), params).image;
 }
 
 }  // namespace hdrtone::tmo

@@ -67,6 +67,6 @@ double csf(double frequency, double adaptation_luminance);
 ToneCurve optimise_tone_curve(const ConditionalDensity& density, const Mantiuk08Params& params);
 
 // Maps every pixel through the curve with the colour correction and the inverse display model.
-Image apply_tone_curve(const Image& image, const ToneCurve& curve, const DisplayModel& display);
+Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& display);
 
 }  // namespace hdrtone::tmo::m08

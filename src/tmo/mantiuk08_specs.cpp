@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <iostream>
+#include <utility>
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
@@ -137,9 +138,9 @@ tmo::Mantiuk08Params read_params(const Image& image, const ParamValues& v) {
     return p;
 }
 
-Image apply(const Image& image, const ParamValues& v) {
+Image apply(Image image, const ParamValues& v) {
     const tmo::Mantiuk08Params params = read_params(image, v);
-    tmo::Mantiuk08Result result = tmo::mantiuk08_with_curve(image, params);
+    tmo::Mantiuk08Result result = tmo::mantiuk08_with_curve(std::move(image), params);
     if (v.flag("print-curve"))
         std::cerr << tmo::tone_curve_table(result.curve, params.display) << std::flush;
     if (const std::string& plot = v.text("plot-curve"); !plot.empty())

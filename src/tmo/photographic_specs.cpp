@@ -3,6 +3,7 @@
 // Reinhard & Devlin 2005. Defaults come from the parameter structs.
 
 #include <array>
+#include <utility>
 
 #include "hdrtone/tmo/drago03.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
@@ -70,8 +71,8 @@ const OperatorSpec reinhard02{
                  "Photographic Tone Reproduction, JGT 7(1) 2002",
     .output = OutputKind::display_linear,
     .params = reinhard02_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::reinhard02(img, {.key = real(v, "key"),
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::reinhard02(std::move(img), {.key = real(v, "key"),
                                      .white = optional_real(v, "white"),
                                      .auto_key = v.flag("auto-key"),
                                      .local = v.flag("local"),
@@ -80,6 +81,7 @@ const OperatorSpec reinhard02{
                                      .scales = static_cast<int>(v.number("scales")),
                                      .color = color_params(v)});
     },
+    .work_bytes_per_pixel = 32,  // --local: the luminance, adaptation and three blur planes
 };
 
 const OperatorSpec drago03{
@@ -93,8 +95,8 @@ const OperatorSpec drago03{
                  "Displaying High Contrast Scenes, Computer Graphics Forum 22(3) 2003",
     .output = OutputKind::display_linear,
     .params = drago03_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::drago03(img, {.bias = real(v, "bias"), .color = color_params(v)});
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::drago03(std::move(img), {.bias = real(v, "bias"), .color = color_params(v)});
     },
 };
 
@@ -109,8 +111,8 @@ const OperatorSpec reinhard05{
                  "Physiology, IEEE TVCG 11(1) 2005",
     .output = OutputKind::display_encoded,
     .params = reinhard05_params,
-    .apply = [](const Image& img, const ParamValues& v) {
-        return tmo::reinhard05(img, {.brightness = real(v, "brightness"),
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::reinhard05(std::move(img), {.brightness = real(v, "brightness"),
                                      .chromatic = real(v, "chromatic"),
                                      .light = real(v, "light"),
                                      .contrast = optional_real(v, "contrast")});

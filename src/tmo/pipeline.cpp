@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
@@ -55,6 +57,27 @@ constexpr std::array<ParamSpec, 1> encoded_pipeline{exposure_param};
 
 inline float unit_clamp(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
 
+// NaN, infinite and negative values, counted with deterministic per-chunk partial sums.
+ToneMapReport count_invalid(const Image& image) {
+    std::vector<ToneMapReport> partial(row_chunk_count(image.height(), image.width()));
+    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+        ToneMapReport r;
+        for (int y = c.y0; y < c.y1; ++y)
+            for (float v : image.row(y)) {
+                const bool finite = std::isfinite(v);
+                r.non_finite += !finite;
+                r.negative += finite && v < 0.0f;
+            }
+        partial[c.index] = r;
+    });
+    ToneMapReport total;
+    for (const ToneMapReport& r : partial) {
+        total.non_finite += r.non_finite;
+        total.negative += r.negative;
+    }
+    return total;
+}
+
 }  // namespace
 
 std::span<const ParamSpec> pipeline_params(const OperatorSpec& op) {
@@ -73,40 +96,27 @@ Encoding parse_encoding(std::string_view text) {
 }
 
 std::uint64_t tone_map_bytes_per_pixel(const OperatorSpec& op) {
-    constexpr std::uint64_t image_bytes = 3 * sizeof(float);
-    return 4 * image_bytes + op.work_bytes_per_pixel;  // input, exposed copy, result, encoded
+    // The image itself (the pipeline and the operators work in place) and the operator's planes.
+    return 3 * sizeof(float) + op.work_bytes_per_pixel;
 }
 
-Image tone_map(const OperatorSpec& op, const Image& image, const ParamValues& values,
-               ToneMapReport* report) {
+Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, ToneMapReport* report) {
     const double ev = values.number("exposure");
-    ToneMapReport found;
-    for (float v : image.values()) {
-        const bool finite = std::isfinite(v);
-        found.non_finite += !finite;
-        found.negative += finite && v < 0.0f;
-    }
+    ToneMapReport found = count_invalid(image);
     if (report) *report = found;
-    Image result;
     if (ev != 0.0 || found.non_finite || found.negative) {
         // NaN, infinities and negative values become 0; exposure never overflows to infinity.
         const float scale = static_cast<float>(std::exp2(ev));
         constexpr float largest = std::numeric_limits<float>::max();
-        result = op.apply(map_values(image, [=](float v) {
-                              return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f;
-                          }),
-                          values);
-    } else {
-        result = op.apply(image, values);
+        map_values_in_place(image, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
     }
+    Image result = op.apply(std::move(image), values);
     if (op.output == OutputKind::display_encoded || values.text("encode") == "linear") {
         // The operators are written for finite inputs; keep their rare overflows out of files.
-        for (float& v : result.values())
-            if (!std::isfinite(v)) v = 0.0f;
+        map_values_in_place(result, [](float v) { return std::isfinite(v) ? v : 0.0f; });
         return result;
     }
     const Encoding e = parse_encoding(values.text("encode"));
-    // The result is ours: encode it in place.
     switch (e.kind) {
         case Encoding::Kind::linear: break;
         case Encoding::Kind::srgb:

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/gaussian.hpp"
+#include "core/map.hpp"
 #include "hdrtone/tmo/display_curves.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/luminance_stats.hpp"
@@ -30,15 +32,6 @@ double scale_sigma(double s) {
     return std::sqrt(sigma * sigma + 1.0 / 12.0);
 }
 
-// Parallel per-pixel pass over a plane.
-template <typename F>
-void for_each_pixel(int width, int height, F f) {
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) f(i);
-    });
-}
-
 // Automatic dodging and burning (section 3.2): V_i = L_s (*) R_i for s_i = 1.6^i; per pixel,
 // the first scale whose activity |V_i - V_{i+1}| / (2^phi a / s_i^2 + V_i) (eq. 7) exceeds
 // epsilon (eq. 8) gives the adaptation V_{i*}; none: the last scale. As in the authors' code
@@ -47,8 +40,8 @@ std::vector<float> local_adaptation(std::span<const float> scaled, int width, in
                                     const Reinhard02Params& p, float key) {
     const std::size_t n = scaled.size();
     const int scales = std::max(1, p.scales);
-    std::vector<float> adapt(n, 0.0f);
-    std::vector<unsigned char> decided(n, 0);
+    // NaN marks a pixel whose scale is not decided yet (blurs of finite values are finite).
+    std::vector<float> adapt(n, std::numeric_limits<float>::quiet_NaN());
     // Two planes and a scratch plane for all the scales, reused (not one fresh plane per scale).
     std::vector<float> centre, surround, scratch;
     gaussian_blur(scaled, width, height, scale_sigma(1.0), centre, scratch);
@@ -59,17 +52,14 @@ std::vector<float> local_adaptation(std::span<const float> scaled, int width, in
         const float norm = static_cast<float>(two_phi_a / (s * s));
         const float eps = p.epsilon;
         for_each_pixel(width, height, [&](std::size_t k) {
-            if (decided[k]) return;
+            if (!std::isnan(adapt[k])) return;
             const float activity = (centre[k] - surround[k]) / (norm + centre[k]);
-            if (std::abs(activity) > eps) {
-                adapt[k] = centre[k];
-                decided[k] = 1;
-            }
+            if (std::abs(activity) > eps) adapt[k] = centre[k];
         });
         std::swap(centre, surround);
     }
     for_each_pixel(width, height, [&](std::size_t k) {
-        if (!decided[k]) adapt[k] = centre[k];
+        if (std::isnan(adapt[k])) adapt[k] = centre[k];
     });
     return adapt;
 }
@@ -95,42 +85,65 @@ float reinhard02_estimate_key(std::span<const float> lum, double log_average) {
     return static_cast<float>(0.18 * std::pow(4.0, f));
 }
 
-std::vector<float> reinhard02_luminance(std::span<const float> lum, int width, int height,
-                                        const Reinhard02Params& p, std::vector<float>* contrast) {
-    const std::size_t n = lum.size();
-    std::vector<float> out(n, 0.0f);
-    if (n == 0) return out;
-    const LuminanceStats stats = luminance_stats(lum, width, height, log_delta);
-    const float key = p.auto_key ? reinhard02_estimate_key(lum, stats.log_average) : p.key;
-    // eq. 2: L_s = a / L_av * L
+namespace {
+
+// eq. 2: L_s = a / L_av * L, and the white point of eq. 4 in scaled luminance.
+struct Scaling {
+    float key, scale, white;
+};
+
+Scaling scaling(const LuminanceStats& stats, float key, const Reinhard02Params& p) {
     const float scale = static_cast<float>(key / stats.log_average);
-    std::vector<float> scaled(n);
-    for_each_pixel(width, height, [&](std::size_t k) { scaled[k] = scale * lum[k]; });
+    return {key, scale, p.white ? *p.white : static_cast<float>(scale * stats.max)};
+}
+
+float estimated_key(std::span<const float> lum, const LuminanceStats& stats, const Reinhard02Params& p) {
+    return p.auto_key ? reinhard02_estimate_key(lum, stats.log_average) : p.key;
+}
+
+}  // namespace
+
+void reinhard02_luminance(std::span<float> lum, int width, int height, const Reinhard02Params& p,
+                          std::vector<float>* contrast) {
+    const std::size_t n = lum.size();
+    if (n == 0) return;
+    const LuminanceStats stats = luminance_stats(lum, width, height, log_delta);
+    const Scaling sc = scaling(stats, estimated_key(lum, stats, p), p);
+    // In place: the plane holds L_s from here on.
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] *= sc.scale; });
     if (contrast) contrast->assign(n, 1.0f);
 
     if (p.local) {
-        const std::vector<float> adapt = local_adaptation(scaled, width, height, p, key);
+        const std::vector<float> adapt = local_adaptation(lum, width, height, p, sc.key);
         for_each_pixel(width, height, [&](std::size_t k) {
             const float v = std::max(adapt[k], 0.0f);
-            out[k] = scaled[k] / (1.0f + v);
+            lum[k] /= 1.0f + v;
             // The base layer is compressed like x / (1 + x) at x = V: slope 1 / (1 + V).
             if (contrast) (*contrast)[k] = 1.0f / (1.0f + v);
         });
-        return out;
+        return;
     }
     // eq. 4: L_d = L_s (1 + L_s / L_white^2) / (1 + L_s)
-    const float white = p.white ? *p.white : static_cast<float>(scale * stats.max);
     for_each_pixel(width, height, [&](std::size_t k) {
-        out[k] = reinhard_extended(scaled[k], white);
-        if (contrast) (*contrast)[k] = reinhard_extended_slope(scaled[k], white);
+        if (contrast) (*contrast)[k] = reinhard_extended_slope(lum[k], sc.white);
+        lum[k] = reinhard_extended(lum[k], sc.white);
     });
-    return out;
 }
 
-Image reinhard02(const Image& image, const Reinhard02Params& params) {
-    return map_luminance(image, params.color, [&](std::span<const float> lum, int w, int h, std::vector<float>* c) {
-        return reinhard02_luminance(lum, w, h, params, c);
-    });
+Image reinhard02(Image image, const Reinhard02Params& params) {
+    if (params.local || image.empty()) {
+        return map_luminance(std::move(image), params.color, [&](std::span<float> lum, int w, int h, std::vector<float>* c) {
+            reinhard02_luminance(lum, w, h, params, c);
+        });
+    }
+    // The global operator in one pass, without a luminance plane (one only for --auto-key's
+    // percentiles); the same arithmetic as reinhard02_luminance.
+    const LuminanceStats stats = luminance_stats(image, log_delta);
+    const float key = params.auto_key ? estimated_key(luminance_plane(image), stats, params) : params.key;
+    const Scaling sc = scaling(stats, key, params);
+    return map_luminance_curve(
+        std::move(image), params.color, [=](float l) { return reinhard_extended(l * sc.scale, sc.white); },
+        [=](float l) { return reinhard_extended_slope(l * sc.scale, sc.white); });
 }
 
 }  // namespace hdrtone::tmo

@@ -12,6 +12,7 @@
 
 #include "hdrtone/color.hpp"
 #include "hdrtone/color_transfer.hpp"
+#include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/luminance_stats.hpp"
 
@@ -25,10 +26,9 @@ inline float non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0
 
 }  // namespace
 
-Image reinhard05(const Image& image, const Reinhard05Params& p) {
+Image reinhard05(Image image, const Reinhard05Params& p) {
     const int w = image.width(), h = image.height();
-    Image out(w, h);
-    if (image.pixel_count() == 0) return out;
+    if (image.pixel_count() == 0) return image;
     const std::vector<float> lum = luminance_plane(image);
     const LuminanceStats stats = luminance_stats(lum, w, h, log_delta);
 
@@ -66,7 +66,7 @@ Image reinhard05(const Image& image, const Reinhard05Params& p) {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
         for (int y = rc.y0; y < rc.y1; ++y) {
             const float* src = image.row(y).data();
-            float* dst = out.row(y).data();
+            float* dst = image.row(y).data();  // in place: each value is read before it is written
             const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
             for (int x = 0; x < w; ++x) {
                 for (int ch = 0; ch < 3; ++ch) {
@@ -91,10 +91,10 @@ Image reinhard05(const Image& image, const Reinhard05Params& p) {
         hi = std::max(hi, r[1]);
     }
     // Normalise the responses of all three channels together to [0, 1].
-    if (!(hi > lo)) return out;
+    if (!(hi > lo)) return image;
     const float inv = 1.0f / (hi - lo);
-    for (float& v : out.values()) v = std::clamp((v - lo) * inv, 0.0f, 1.0f);
-    return out;
+    map_values_in_place(image, [=](float v) { return std::clamp((v - lo) * inv, 0.0f, 1.0f); });
+    return image;
 }
 
 }  // namespace hdrtone::tmo

@@ -61,9 +61,13 @@ TEST(InvalidValues, ValidImagesReportNothing) {
     EXPECT_EQ(report.negative, 0u);
 }
 
-TEST(MemoryEstimate, CoversInputCopiesAndOperator) {
-    // Every operator measured below 42 bytes per pixel in all (see OperatorSpec).
-    for (const OperatorSpec* op : operators()) EXPECT_GE(tone_map_bytes_per_pixel(*op), 42u);
+TEST(MemoryEstimate, CoversTheMeasuredPeaks) {
+    // Peak RSS per pixel of whole runs measured with /usr/bin/time (see OperatorSpec): the
+    // estimate checked before allocating must not be below it.
+    for (const OperatorSpec* op : operators()) {
+        const std::uint64_t measured = op->name == "reinhard02" ? 38 : op->name == "mantiuk08" ? 30 : 26;
+        EXPECT_GE(tone_map_bytes_per_pixel(*op), measured) << op->name;
+    }
 }
 
 }  // namespace

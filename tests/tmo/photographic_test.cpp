@@ -84,16 +84,16 @@ TEST(ColorTransfer, RatioSaturationAndMantiuk09) {
     const Image img = pixels({{0.4f, 0.2f, 0.1f}, {0.0f, 0.0f, 0.0f}});
     const std::vector<float> lin = luminance_plane(img);
     const std::vector<float> lout{0.5f, 0.3f};
-    const Image ratio = apply_color(img, lin, lout, {});
+    const Image ratio = apply_color(img, lout, {});
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(ratio.at(0, 0)[c], img.at(0, 0)[c] * 0.5f / lin[0], 1e-6);
     for (int c = 0; c < 3; ++c) EXPECT_EQ(ratio.at(1, 0)[c], 0.0f);  // black stays black
-    const Image sat = apply_color(img, lin, lout, {.saturation = 0.5f});
+    const Image sat = apply_color(img, lout, {.saturation = 0.5f});
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(sat.at(0, 0)[c], std::pow(img.at(0, 0)[c] / lin[0], 0.5f) * 0.5f, 1e-6);
     // Mantiuk 2009: s(1) = 1 (no compression keeps the colour), s(c) < 1 for c < 1.
     EXPECT_NEAR(mantiuk09_saturation(1.0f), 1.0f, 1e-6);
     EXPECT_NEAR(mantiuk09_saturation(0.5f), 2.48 * std::pow(0.5, 0.82) / (1 + 1.48 * std::pow(0.5, 0.82)), 1e-6);
     const std::vector<float> contrast{0.5f, 0.5f};
-    const Image m09 = apply_color(img, lin, lout, {.mode = ColorMode::mantiuk09}, contrast);
+    const Image m09 = apply_color(img, lout, {.mode = ColorMode::mantiuk09}, contrast);
     const float s = mantiuk09_saturation(0.5f);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(m09.at(0, 0)[c], std::pow(img.at(0, 0)[c] / lin[0], s) * 0.5f, 1e-6);
 }

@@ -47,7 +47,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
         LoadedImage in = load(positional[0], read_options(in_values, memory), program);
         ToneMapReport found;
-        Image result = tone_map(op, in.image, params, &found);
+        Image result = tone_map(op, std::move(in.image), params, &found);
         if (found.non_finite + found.negative > 0) {
             warn(program, std::to_string(found.non_finite) + " NaN or infinite and " +
                               std::to_string(found.negative) + " negative input values were treated as 0");

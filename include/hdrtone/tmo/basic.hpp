@@ -23,14 +23,14 @@ struct ClampGammaParams {
 };
 
 // v' = min(v, 1)
-Image clamp(const Image& image);
+Image clamp(Image image);
 // v' = v / max  (from_min: (v - min) / (max - min))
-Image equalize(const Image& image, const EqualizeParams& params = {});
+Image equalize(Image image, const EqualizeParams& params = {});
 // v' = min(v, V) / V
-Image equalize_clamp(const Image& image, const EqualizeClampParams& params = {});
+Image equalize_clamp(Image image, const EqualizeClampParams& params = {});
 // v' = (v / max)^(1/G)
-Image gamma(const Image& image, const GammaParams& params = {});
+Image gamma(Image image, const GammaParams& params = {});
 // v' = (min(v, V) / V)^(1/G)
-Image clamp_gamma(const Image& image, const ClampGammaParams& params = {});
+Image clamp_gamma(Image image, const ClampGammaParams& params = {});
 
 }  // namespace hdrtone::tmo

@@ -59,12 +59,12 @@ float reinhard_extended_slope(float x, float white);
 
 // The image operators (per channel, or per pixel for Hill, AgX, PBR Neutral; reinhard_extended
 // on luminance with the colour re-applied by apply_color).
-Image aces(const Image& image);
-Image aces_hill(const Image& image);
-Image hable(const Image& image, const HableParams& params);
-Image agx(const Image& image, const AgxParams& params);
-Image pbr_neutral(const Image& image);
-Image lottes(const Image& image, const LottesParams& params = {});
-Image reinhard_extended(const Image& image, const ReinhardExtendedParams& params);
+Image aces(Image image);
+Image aces_hill(Image image);
+Image hable(Image image, const HableParams& params);
+Image agx(Image image, const AgxParams& params);
+Image pbr_neutral(Image image);
+Image lottes(Image image, const LottesParams& params = {});
+Image reinhard_extended(Image image, const ReinhardExtendedParams& params);
 
 }  // namespace hdrtone::tmo

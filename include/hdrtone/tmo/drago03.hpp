@@ -17,12 +17,13 @@ struct Drago03Params {
     ColorParams color{};
 };
 
-// The luminance kernel on a luminance plane (non-negative, true Rec.709 luminance).
-// `contrast`, when not null, receives the log-log slope of the curve at each pixel.
-std::vector<float> drago03_luminance(std::span<const float> lum, int width, int height,
-                                     const Drago03Params& params,
-                                     std::vector<float>* contrast = nullptr);
+// The luminance kernel: maps a luminance plane (non-negative, true Rec.709 luminance) to
+// display luminance in place. `contrast`, when not null, receives the log-log slope of the
+// curve at each pixel.
+void drago03_luminance(std::span<float> lum, int width, int height, const Drago03Params& params,
+                       std::vector<float>* contrast = nullptr);
 
-Image drago03(const Image& image, const Drago03Params& params = {});
+// Takes the image by value: pass std::move(image) to tone-map it in place.
+Image drago03(Image image, const Drago03Params& params = {});
 
 }  // namespace hdrtone::tmo

@@ -80,8 +80,8 @@ struct Mantiuk08Result {
     ToneCurve curve;
 };
 
-Mantiuk08Result mantiuk08_with_curve(const Image& image, const Mantiuk08Params& params = {});
-Image mantiuk08(const Image& image, const Mantiuk08Params& params = {});
+Mantiuk08Result mantiuk08_with_curve(Image image, const Mantiuk08Params& params = {});
+Image mantiuk08(Image image, const Mantiuk08Params& params = {});
 
 // The curve as a table, one node per line (from first_used to last_used): log10 scene
 // luminance, log10 display luminance, display luminance in cd/m^2, pixel value, colour exponent.

@@ -34,13 +34,13 @@ struct Reinhard02Params {
 float reinhard02_estimate_key(std::span<const float> lum, double log_average);
 
 // The luminance kernel: maps the luminance plane (width x height, non-negative) to display
-// luminance. When `contrast` is not null it receives the per-pixel log-log slope of the
-// mapping (the contrast compression factor for Mantiuk 2009 colour correction).
-std::vector<float> reinhard02_luminance(std::span<const float> lum, int width, int height,
-                                        const Reinhard02Params& params,
-                                        std::vector<float>* contrast = nullptr);
+// luminance in place. When `contrast` is not null it receives the per-pixel log-log slope of
+// the mapping (the contrast compression factor for Mantiuk 2009 colour correction).
+void reinhard02_luminance(std::span<float> lum, int width, int height, const Reinhard02Params& params,
+                          std::vector<float>* contrast = nullptr);
 
-// The operator: the kernel on Rec.709 luminance, colour put back by apply_color.
-Image reinhard02(const Image& image, const Reinhard02Params& params = {});
+// The operator: the kernel on Rec.709 luminance, colour put back by apply_color. Takes the
+// image by value: pass std::move(image) to tone-map it in place.
+Image reinhard02(Image image, const Reinhard02Params& params = {});
 
 }  // namespace hdrtone::tmo

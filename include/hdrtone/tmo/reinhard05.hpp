@@ -17,6 +17,6 @@ struct Reinhard05Params {
     std::optional<float> contrast;  // m in [0.3, 1]; nullopt: 0.3 + 0.7 k^1.4 from the image key k
 };
 
-Image reinhard05(const Image& image, const Reinhard05Params& params = {});
+Image reinhard05(Image image, const Reinhard05Params& params = {});
 
 }  // namespace hdrtone::tmo
