@@ -129,16 +129,31 @@ Rgb pbr_neutral(const Rgb& rgb) {
     return c;
 }
 
-float lottes(float x, const LottesParams& p) {
-    const double a = p.contrast, d = p.shoulder, hdr = p.hdr_max, mi = p.mid_in, mo = p.mid_out;
-    const double mia = std::pow(mi, a), miad = std::pow(mi, a * d);
-    const double ha = std::pow(hdr, a), had = std::pow(hdr, a * d);
-    const double denom = (had - miad) * mo;
-    const double b = (-mia + ha * mo) / denom;
-    const double c = (had * mia - ha * miad * mo) / denom;
-    const double xd = std::max(0.0f, x);
-    return static_cast<float>(std::pow(xd, a) / (std::pow(xd, a * d) * b + c));
-}
+namespace {
+
+// The curve x^a / (x^(a d) b + c) with b and c solved once from its two anchor points.
+class LottesCurve {
+public:
+    explicit LottesCurve(const LottesParams& p) : a_(p.contrast), ad_(static_cast<double>(p.contrast) * p.shoulder) {
+        const double hdr = p.hdr_max, mi = p.mid_in, mo = p.mid_out;
+        const double mia = std::pow(mi, a_), miad = std::pow(mi, ad_);
+        const double ha = std::pow(hdr, a_), had = std::pow(hdr, ad_);
+        const double denom = (had - miad) * mo;
+        b_ = (-mia + ha * mo) / denom;
+        c_ = (had * mia - ha * miad * mo) / denom;
+    }
+    float operator()(float x) const {
+        const double xd = std::max(0.0f, x);
+        return static_cast<float>(std::pow(xd, a_) / (std::pow(xd, ad_) * b_ + c_));
+    }
+
+private:
+    double a_, ad_, b_ = 0, c_ = 0;
+};
+
+}  // namespace
+
+float lottes(float x, const LottesParams& p) { return LottesCurve(p)(x); }
 
 namespace {
 
@@ -170,12 +185,13 @@ Image hable(Image image, const HableParams& p) {
 Image agx(Image image, const AgxParams& p) { return map_rgb(std::move(image), [&](const Rgb& c) { return agx_minimal(c, p); }); }
 Image pbr_neutral(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return pbr_neutral(c); }); }
 Image lottes(Image image, const LottesParams& p) {
-    return map_values(std::move(image), [&](float v) { return unit(lottes(non_negative(v), p)); });
+    const LottesCurve curve(p);
+    return map_values(std::move(image), [&](float v) { return unit(curve(non_negative(v))); });
 }
 
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
     float white = p.white;
-    if (std::isnan(white)) white = image.empty() ? 1.0f : static_cast<float>(tmo::luminance_stats(image, 1.0).max);
+    if (std::isnan(white)) white = image.empty() ? 1.0f : max_luminance(image);
     Image result = map_luminance_curve(
         std::move(image), p.color, [=](float l) { return reinhard_extended(l, white); },
         [=](float l) { return reinhard_extended_slope(l, white); });

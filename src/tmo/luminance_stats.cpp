@@ -56,6 +56,19 @@ LuminanceStats luminance_stats(std::span<const float> lum, int width, int height
     return reduce(width, height, delta, [&](std::size_t i) { return lum[i]; });
 }
 
+float max_luminance(const Image& image) {
+    std::vector<float> partial(row_chunk_count(image.height(), image.width()), 0.0f);
+    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+        float m = 0.0f;
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float* p = image.row(y).data();
+            for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
+        }
+        partial[c.index] = m;
+    });
+    return partial.empty() ? 0.0f : *std::max_element(partial.begin(), partial.end());
+}
+
 LuminanceStats luminance_stats(const Image& image, double delta) {
     const float* v = image.values().data();
     return reduce(image.width(), image.height(), delta, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });

@@ -20,5 +20,7 @@ struct LuminanceStats {
 LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta);
 // The same over the luminance of an image's pixels (pixel_luminance), without a plane.
 LuminanceStats luminance_stats(const Image& image, double delta);
+// Only the largest pixel luminance (0 for an empty image): no logarithms.
+float max_luminance(const Image& image);
 
 }  // namespace hdrtone::tmo

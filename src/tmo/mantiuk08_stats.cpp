@@ -29,7 +29,10 @@ int mirror(int i, int n) {
 }
 
 // out = in filtered along rows then columns with the kernel at tap spacing `step`.
-void atrous_filter(const std::vector<float>& in, std::vector<float>& temp, std::vector<float>& out,
+// Planes whose every value is written before it is read: no zero-fill pass.
+using Plane = std::vector<float, detail::DefaultInitAllocator<float>>;
+
+void atrous_filter(const Plane& in, Plane& temp, Plane& out,
                    int width, int height, int step) {
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
@@ -109,7 +112,7 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
     });
     const float floor_value = std::max(*std::min_element(chunk_min.begin(), chunk_min.end()),
                                        static_cast<float>(luminance_floor));
-    std::vector<float> high(pixels), low(pixels), temp(pixels);
+    Plane high(pixels), low(pixels), temp(pixels);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             auto row = image.row(y);
