@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 #include "hdrtone/color_transfer.hpp"
 #include "hdrtone/tmo/drago03.hpp"
+#include "hdrtone/tmo/reinhard02.hpp"
 #include "hdrtone/tmo/reinhard05.hpp"
 
 namespace hdrtone::tmo {
@@ -96,6 +98,36 @@ TEST(ColorTransfer, RatioSaturationAndMantiuk09) {
     const Image m09 = apply_color(img, lout, {.mode = ColorMode::mantiuk09}, contrast);
     const float s = mantiuk09_saturation(0.5f);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(m09.at(0, 0)[c], std::pow(img.at(0, 0)[c] / lin[0], s) * 0.5f, 1e-6);
+}
+
+// The one-pass operators (luminance, curve and colour per pixel, no plane) against the plane
+// kernels the local operators use: luminance_plane, the kernel in place, then apply_color.
+TEST(LuminanceCurve, OnePassEqualsThePlaneKernels) {
+    Image img(37, 5);
+    for (std::size_t i = 0; i < img.values().size(); ++i)
+        img.values()[i] = static_cast<float>(std::exp(std::sin(0.37 * static_cast<double>(i)) * 6.0));
+    img.values()[4] = 0.0f;  // a black channel and a black pixel
+    for (int c = 0; c < 3; ++c) img.at(3, 2)[c] = 0.0f;
+    for (const ColorParams color : {ColorParams{}, ColorParams{.saturation = 0.6f}, ColorParams{.mode = ColorMode::mantiuk09}}) {
+        const bool m09 = color.mode == ColorMode::mantiuk09;
+        auto via_plane = [&](auto kernel) {
+            std::vector<float> lum = luminance_plane(img), contrast;
+            kernel(std::span<float>(lum), m09 ? &contrast : nullptr);
+            return apply_color(img, lum, color, contrast);
+        };
+        const Reinhard02Params r{.color = color};
+        EXPECT_EQ(reinhard02(img, r), via_plane([&](std::span<float> l, std::vector<float>* c) {
+                      reinhard02_luminance(l, img.width(), img.height(), r, c);
+                  }));
+        const Reinhard02Params auto_key{.auto_key = true, .color = color};
+        EXPECT_EQ(reinhard02(img, auto_key), via_plane([&](std::span<float> l, std::vector<float>* c) {
+                      reinhard02_luminance(l, img.width(), img.height(), auto_key, c);
+                  }));
+        const Drago03Params d{.color = color};
+        EXPECT_EQ(drago03(img, d), via_plane([&](std::span<float> l, std::vector<float>* c) {
+                      drago03_luminance(l, img.width(), img.height(), d, c);
+                  }));
+    }
 }
 
 }  // namespace
