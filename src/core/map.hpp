@@ -25,6 +25,15 @@ void map_values_in_place(Image& image, F f) {
     });
 }
 
+// f(row) for every row of the image (a std::span<float> of 3 * width values), in parallel: for
+// kernels that work on whole arrays (fast_math.hpp's in-place functions).
+template <typename F>
+void map_rows_in_place(Image& image, F f) {
+    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) f(image.row(y));
+    });
+}
+
 // The image with v = f(v) for every channel value. Takes the image by value: callers that
 // pass std::move(image) get the work done in place, others a copy.
 template <typename F>

@@ -155,26 +155,6 @@ private:
 
 float lottes(float x, const LottesParams& p) { return LottesCurve(p)(x); }
 
-namespace {
-
-// 1 / L_w^2, 0 for an infinite (or unusable) white point.
-inline float inverse_white2(float white) {
-    return std::isinf(white) || !(white > 0.0f) ? 0.0f : 1.0f / (white * white);
-}
-
-}  // namespace
-
-float reinhard_extended(float x, float white) {
-    const float inv_w2 = inverse_white2(white);
-    return x * (1.0f + x * inv_w2) / (1.0f + x);
-}
-
-float reinhard_extended_slope(float x, float white) {
-    // d ln f / d ln x = 1 + (x / L_w^2) / (1 + x / L_w^2) - x / (1 + x)
-    const float t = x * inverse_white2(white);
-    return 1.0f + t / (1.0f + t) - x / (1.0f + x);
-}
-
 Image aces(Image image) {
     return map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * non_negative(v))); });
 }
@@ -192,9 +172,9 @@ Image lottes(Image image, const LottesParams& p) {
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
     float white = p.white;
     if (std::isnan(white)) white = image.empty() ? 1.0f : max_luminance(image);
+    const ReinhardExtendedCurve curve(white);
     Image result = map_luminance_curve(
-        std::move(image), p.color, [=](float l) { return reinhard_extended(l, white); },
-        [=](float l) { return reinhard_extended_slope(l, white); });
+        std::move(image), p.color, [=](float l) { return curve(l); }, [=](float l) { return curve.slope(l); });
     map_values_in_place(result, [](float v) { return unit(v); });
     return result;
 }

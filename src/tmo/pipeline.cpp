@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
@@ -119,12 +120,20 @@ Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, T
     const Encoding e = parse_encoding(values.text("encode"));
     switch (e.kind) {
         case Encoding::Kind::linear: break;
+        // fast_math.hpp's array versions, within 0.55 ulp of the formulas in double; NaN,
+        // negative and zero values give 0, and the clamp takes +inf to 1.
         case Encoding::Kind::srgb:
-            map_values_in_place(result, [](float v) { return unit_clamp(encode_srgb(v)); });
+            map_rows_in_place(result, [](std::span<float> row) {
+                fast_srgb_encode_in_place(row);
+                for (float& v : row) v = unit_clamp(v);
+            });
             break;
         case Encoding::Kind::gamma: {
             const float inv = static_cast<float>(1.0 / e.gamma);
-            map_values_in_place(result, [=](float v) { return unit_clamp(v > 0.0f ? std::pow(v, inv) : 0.0f); });
+            map_rows_in_place(result, [=](std::span<float> row) {
+                fast_pow_in_place(row, inv);
+                for (float& v : row) v = unit_clamp(v);
+            });
             break;
         }
     }

@@ -141,9 +141,10 @@ Image reinhard02(Image image, const Reinhard02Params& params) {
     const LuminanceStats stats = luminance_stats(image, log_delta);
     const float key = params.auto_key ? estimated_key(luminance_plane(image), stats, params) : params.key;
     const Scaling sc = scaling(stats, key, params);
+    const ReinhardExtendedCurve curve(sc.white);
     return map_luminance_curve(
-        std::move(image), params.color, [=](float l) { return reinhard_extended(l * sc.scale, sc.white); },
-        [=](float l) { return reinhard_extended_slope(l * sc.scale, sc.white); });
+        std::move(image), params.color, [=](float l) { return curve(l * sc.scale); },
+        [=](float l) { return curve.slope(l * sc.scale); });
 }
 
 }  // namespace hdrtone::tmo

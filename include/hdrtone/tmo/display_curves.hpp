@@ -8,6 +8,7 @@
 // The scalar curves are exposed unclamped for tests; the image operators clamp to [0, 1].
 
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "hdrtone/color_transfer.hpp"
@@ -52,10 +53,25 @@ struct ReinhardExtendedParams {
     ColorParams color{};
 };
 // Reinhard et al. 2002 eq. 4 as a display curve: x (1 + x / L_w^2) / (1 + x).
-// white <= 0 or infinite: x / (1 + x). Also the global curve of reinhard02.
-float reinhard_extended(float x, float white);
-// Its log-log slope d ln f / d ln x (the contrast compression factor, for Mantiuk 2009 colour).
-float reinhard_extended_slope(float x, float white);
+// white <= 0 or infinite: x / (1 + x). Also the global curve of reinhard02. Inline, with
+// 1 / L_w^2 computed once, for per-pixel loops.
+class ReinhardExtendedCurve {
+public:
+    explicit ReinhardExtendedCurve(float white)
+        : inv_white2_(std::isinf(white) || !(white > 0.0f) ? 0.0f : 1.0f / (white * white)) {}
+    float operator()(float x) const { return x * (1.0f + x * inv_white2_) / (1.0f + x); }
+    // The log-log slope d ln f / d ln x = 1 + (x / L_w^2) / (1 + x / L_w^2) - x / (1 + x)
+    // (the contrast compression factor, for Mantiuk 2009 colour).
+    float slope(float x) const {
+        const float t = x * inv_white2_;
+        return 1.0f + t / (1.0f + t) - x / (1.0f + x);
+    }
+
+private:
+    float inv_white2_;
+};
+inline float reinhard_extended(float x, float white) { return ReinhardExtendedCurve(white)(x); }
+inline float reinhard_extended_slope(float x, float white) { return ReinhardExtendedCurve(white).slope(x); }
 
 // The image operators (per channel, or per pixel for Hill, AgX, PBR Neutral; reinhard_extended
 // on luminance with the colour re-applied by apply_color).
