@@ -12,6 +12,7 @@
 
 #include "hdrtone/color.hpp"
 #include "hdrtone/color_transfer.hpp"
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/luminance_stats.hpp"
@@ -29,8 +30,7 @@ inline float non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0
 Image reinhard05(Image image, const Reinhard05Params& p) {
     const int w = image.width(), h = image.height();
     if (image.pixel_count() == 0) return image;
-    const std::vector<float> lum = luminance_plane(image);
-    const LuminanceStats stats = luminance_stats(lum, w, h, log_delta);
+    const LuminanceStats stats = luminance_stats(image, log_delta);  // no plane: L is recomputed per pixel
 
     // Channel means, deterministic per-chunk partials.
     std::vector<std::array<double, 3>> partial(row_chunk_count(h, w));
@@ -62,25 +62,29 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
 
     // Adaptation I_a = l (c C + (1 - c) L) + (1 - l) I_global; response C / (C + (f I_a)^m).
     std::vector<std::array<float, 2>> range(row_chunk_count(h, w));
+    // Per row, in place: the values (f I_a) first, then their m-th powers in one array pass
+    // (fast_math.hpp, within 0.55 ulp of pow in double), then the responses.
+    const float m_f = static_cast<float>(m);
     parallel_for_rows(h, w, [&](const RowChunk& rc) {
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        std::vector<float> adapted(3 * static_cast<std::size_t>(w));
         for (int y = rc.y0; y < rc.y1; ++y) {
-            const float* src = image.row(y).data();
-            float* dst = image.row(y).data();  // in place: each value is read before it is written
-            const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
+            float* px = image.row(y).data();
             for (int x = 0; x < w; ++x) {
+                const double lx = pixel_luminance(px + 3 * x);
                 for (int ch = 0; ch < 3; ++ch) {
-                    const double col = non_negative(src[3 * x + ch]);
-                    double r = 0.0;
-                    if (col > 0.0) {
-                        const double ia = l * (c * col + (1.0 - c) * ly[x]) + (1.0 - l) * global[ch];
-                        r = col / (col + std::pow(f * ia, m));
-                    }
-                    const float rf = static_cast<float>(r);
-                    dst[3 * x + ch] = rf;
-                    lo = std::min(lo, rf);
-                    hi = std::max(hi, rf);
+                    const double col = non_negative(px[3 * x + ch]);
+                    const double ia = l * (c * col + (1.0 - c) * lx) + (1.0 - l) * global[ch];
+                    adapted[3 * x + ch] = static_cast<float>(f * ia);
                 }
+            }
+            fast_pow_in_place(adapted, m_f);
+            for (int i = 0; i < 3 * w; ++i) {
+                const float col = non_negative(px[i]);
+                const float rf = col > 0.0f ? static_cast<float>(col / (static_cast<double>(col) + adapted[i])) : 0.0f;
+                px[i] = rf;
+                lo = std::min(lo, rf);
+                hi = std::max(hi, rf);
             }
         }
         range[rc.index] = {lo, hi};
