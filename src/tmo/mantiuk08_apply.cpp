@@ -8,6 +8,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
 #include "tmo/mantiuk08_model.hpp"
@@ -56,35 +57,42 @@ Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& 
     const float offset = static_cast<float>(display.black + display.reflected());
     const float gain = static_cast<float>(1 / (display.peak - display.black));
     const float inv_gamma = static_cast<float>(1 / display.gamma);
-    auto encode = [&](float l) {  // DisplayModel::pixel_value in float
+    // DisplayModel::pixel_value in float: the display's relative drive (l - offset) * gain,
+    // clamped to [0, 1], then its gamma over the whole row (fast_pow_in_place keeps 0 and 1
+    // exact and is within 0.55 ulp of pow in double).
+    auto drive = [&](float l) {
         const float v = (l - offset) * gain;
-        if (!(v > 0)) return 0.0f;
-        if (v >= 1) return 1.0f;
-        return std::pow(v, inv_gamma);
+        return v > 0 ? (v < 1 ? v : 1.0f) : 0.0f;  // NaN -> 0
     };
     constexpr float floor_value = static_cast<float>(luminance_floor);
-    return map_pixels(std::move(image), [&](const float* in, float* out) {
-        const float l = std::max(luminance(in[0], in[1], in[2]), floor_value);  // NaN -> floor
-        const float t = (std::log10(l) - static_cast<float>(log_min)) *
-                        (per_node / static_cast<float>(node_step));
-        float l_out, s;
-        if (!(t > 0)) {
-            l_out = table_l.front();
-            s = table_s.front();
-        } else if (t >= size - 1) {
-            l_out = table_l.back();
-            s = table_s.back();
-        } else {
-            const int i = static_cast<int>(t);
-            const float a = t - i;
-            l_out = table_l[i] + (table_l[i + 1] - table_l[i]) * a;
-            s = table_s[i] + (table_s[i + 1] - table_s[i]) * a;
+    const int w = image.width();
+    map_rows_in_place(image, [&](std::span<float> row) {
+        for (int x = 0; x < w; ++x) {
+            float* px = row.data() + 3 * x;
+            const float l = std::max(luminance(px[0], px[1], px[2]), floor_value);  // NaN -> floor
+            const float t = (std::log10(l) - static_cast<float>(log_min)) *
+                            (per_node / static_cast<float>(node_step));
+            float l_out, s;
+            if (!(t > 0)) {
+                l_out = table_l.front();
+                s = table_s.front();
+            } else if (t >= size - 1) {
+                l_out = table_l.back();
+                s = table_s.back();
+            } else {
+                const int i = static_cast<int>(t);
+                const float a = t - i;
+                l_out = table_l[i] + (table_l[i + 1] - table_l[i]) * a;
+                s = table_s[i] + (table_s[i + 1] - table_s[i]) * a;
+            }
+            for (int ch = 0; ch < 3; ++ch) {
+                const float ratio = std::max(px[ch] / l, floor_value);  // also NaN, negative
+                px[ch] = drive(std::pow(ratio, s) * l_out);
+            }
         }
-        for (int ch = 0; ch < 3; ++ch) {
-            const float ratio = std::max(in[ch] / l, floor_value);  // also NaN, negative
-            out[ch] = encode(std::pow(ratio, s) * l_out);
-        }
+        fast_pow_in_place(row, inv_gamma);
     });
+    return image;
 }
 
 }  // namespace m08
