@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: MIT
 # In-memory microbenchmarks (configure with -DHDRTONE_BUILD_BENCH=ON); bench/run.sh runs them.
-foreach(name io_bench tmo_bench)
+foreach(name io_bench tmo_bench gaussian_bench)
     add_executable(hdrtone_${name} micro/${name}.cpp)
     target_link_libraries(hdrtone_${name} PRIVATE hdrtone::hdrtone)
     target_compile_options(hdrtone_${name} PRIVATE -Wall -Wextra)
 endforeach()
+# The Gaussian is an internal building block: its header lives under src/.
+target_include_directories(hdrtone_gaussian_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
