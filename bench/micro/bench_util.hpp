@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 namespace hdrtone::bench {
@@ -18,6 +19,28 @@ double median_seconds(int runs, F f) {
     }
     std::sort(t.begin(), t.end());
     return t[t.size() / 2];
+}
+
+// Wall and CPU time (of the whole process, every thread) of one run, each the median of
+// `runs`. On a machine shared with other work the wall time includes waiting for a core;
+// CPU time does not.
+struct Timing {
+    double wall, cpu;
+};
+
+template <typename F>
+Timing median_timing(int runs, F f) {
+    std::vector<double> wall, cpu;
+    for (int i = 0; i < runs; ++i) {
+        const auto start = std::chrono::steady_clock::now();
+        const std::clock_t cpu_start = std::clock();
+        f();
+        cpu.push_back(static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC);
+        wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::sort(wall.begin(), wall.end());
+    std::sort(cpu.begin(), cpu.end());
+    return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
 }
 
 }  // namespace hdrtone::bench

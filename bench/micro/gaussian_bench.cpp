@@ -3,7 +3,8 @@
 // the nine sigmas of reinhard02 --local (sigma = sqrt((0.25 * 1.6^i)^2 + 1/12), i = 0..8), with
 // 1 and 2 threads. The plane is the luminance of IMAGE tiled with mirrored seams, or without
 // IMAGE a synthetic HDR pattern. out and scratch are reused as reinhard02 does, so the timings
-// leave out first-touch page faults. Prints a Markdown row per sigma: median ms and ns per pixel.
+// leave out first-touch page faults. Prints a Markdown row per sigma: median wall ms, wall and
+// CPU (all threads) ns per pixel.
 
 #include <cmath>
 #include <cstdio>
@@ -58,21 +59,24 @@ int main(int argc, char** argv) {
         std::vector<float> out, scratch;
         gaussian_blur(plane, width, height, 1.0, out, scratch);  // touch out and scratch once
         const double pixels = static_cast<double>(plane.size());
-        std::printf("| sigma | threads | median ms | ns per pixel |\n|---|---|---|---|\n");
+        std::printf(
+            "| sigma | threads | median ms | ns per pixel | CPU ns per pixel |\n"
+            "|---|---|---|---|---|\n");
         for (int threads : {1, 2}) {
             set_thread_limit(threads);
-            double total = 0;
+            bench::Timing total{0, 0};
             for (int i = 0; i <= 8; ++i) {
                 const double s = 0.25 * std::pow(1.6, i);
                 const double sigma = std::sqrt(s * s + 1.0 / 12.0);
-                const double t = bench::median_seconds(
+                const bench::Timing t = bench::median_timing(
                     runs, [&] { gaussian_blur(plane, width, height, sigma, out, scratch); });
-                total += t;
-                std::printf("| %.3f | %d | %.1f | %.2f |\n", sigma, threads, t * 1e3,
-                            t * 1e9 / pixels);
+                total.wall += t.wall, total.cpu += t.cpu;
+                std::printf("| %.3f | %d | %.1f | %.2f | %.2f |\n", sigma, threads, t.wall * 1e3,
+                            t.wall * 1e9 / pixels, t.cpu * 1e9 / pixels);
             }
-            std::printf("| all 9 | %d | %.1f | %.2f (mean %.2f) |\n", threads, total * 1e3,
-                        total * 1e9 / pixels, total * 1e9 / pixels / 9);
+            std::printf("| all 9 | %d | %.1f | %.2f (mean %.2f) | %.2f |\n", threads,
+                        total.wall * 1e3, total.wall * 1e9 / pixels, total.wall * 1e9 / pixels / 9,
+                        total.cpu * 1e9 / pixels);
         }
         set_thread_limit(0);
     } catch (const std::exception& e) {

@@ -127,15 +127,6 @@ void anticausal_pass(const Modal& coefficients, const float* in, Offset stride, 
     for (Offset i = n - 1; i >= 0; --i) step(in + stride * i, out + stride * i);
 }
 
-// Lanes per block. The vertical pass takes strips of up to 1024 columns: each row of a strip
-// is then a run of up to 4 KiB, which the hardware prefetchers stream. (Narrow strips that
-// would keep a strip in L2 for the anticausal sweep measured slower: every row of a strip
-// starts a new page, which the prefetchers do not cross, and for widths that are multiples
-// of 1024 all the rows of a strip fall into the same few L2 sets.) A strip is at most a
-// quarter of the width so that two threads share the work evenly. The horizontal pass
-// takes blocks of 16 rows: 16 lanes are four SSE registers per recursion, enough
-// independent work to hide the latency of one step. What is left over at the end of the
-// plane is cut into blocks of fewer lanes.
 // Calls f(std::integral_constant<int, V>{}) for the V of Values equal to `value` (the last
 // of Values when none is): loop counts that vary at run time become compile-time constants.
 template <int... Values, typename F>
@@ -146,48 +137,55 @@ void with_constant(int value, F&& f) {
     if (!found) f(std::integral_constant<int, values[sizeof...(Values) - 1]>{});
 }
 
-// The lane counts of blocks, widest first; each one is a separate instantiation of the passes.
+struct Block {
+    int first, lanes;
+};
+
+// A set of lane counts, widest first: [0, count) is cut into blocks of the widest count
+// that is at most `widest` and fits, then of the narrower ones. Each count is a separate
+// instantiation of the passes.
 template <int... Lanes>
 struct LaneCounts {
     static constexpr int values[] = {Lanes...};
+    static std::vector<Block> cut(int count, int widest) {
+        std::vector<Block> blocks;
+        int at = 0;
+        for (int lanes : values) {
+            if (lanes > widest) continue;
+            for (; count - at >= lanes; at += lanes) blocks.push_back({at, lanes});
+        }
+        return blocks;
+    }
     template <typename F>
     static void dispatch(int lanes, F&& f) {
         with_constant<Lanes...>(lanes, f);
     }
 };
-using BlockLanes = LaneCounts<1024, 256, 64, 16, 4, 1>;
-constexpr int row_lanes = 16;
 
-int strip_lanes(int width) {
-    for (int lanes : BlockLanes::values)
+// The vertical pass takes strips of up to 256 columns: each row of a strip is then a run of
+// 1 KiB, which the hardware prefetchers stream. (Narrower strips, whose input and output
+// would stay in L2 for the anticausal sweep, measured slower: every row of a strip starts a
+// new page, which the prefetchers do not cross, and for widths that are multiples of 1024
+// all the rows of a strip fall into the same few L2 sets. Strips of 1024 measured no faster
+// than 256, and fewer strips share out less evenly between threads on a loaded machine.) A
+// strip is at most a quarter of the width.
+using StripLanes = LaneCounts<256, 64, 16, 4, 1>;
+int widest_strip(int width) {
+    for (int lanes : StripLanes::values)
         if (4 * lanes <= width) return lanes;
     return 1;
 }
-
-struct Block {
-    int first, lanes;
-};
-
-std::vector<Block> cut_into_blocks(int count, int widest) {
-    std::vector<Block> blocks;
-    int at = 0;
-    for (int lanes : BlockLanes::values) {
-        if (lanes > widest) continue;
-        for (; count - at >= lanes; at += lanes) blocks.push_back({at, lanes});
-    }
-    return blocks;
-}
+// The horizontal pass takes blocks of 16 rows: 16 lanes are four SSE registers per
+// recursion, enough independent work to hide the latency of one step, and a block's two
+// working copies (2 x 16 rows, 512 KiB at width 4096) stay in L2 between the sweeps.
+using RowLanes = LaneCounts<16, 4, 1>;
 
 // L rows of `width` floats (row stride `width`) to and from lanes: t[x * L + l] = rows[l][x].
 template <int L>
 void rows_to_lanes(const float* rows, int width, float* t) {
-    constexpr int tile = 16;  // 16 x L floats read from L rows, written as one run
-    for (int x0 = 0; x0 < width; x0 += tile) {
-        const int x1 = std::min(width, x0 + tile);
+    for (int x = 0; x < width; ++x)
         for (int l = 0; l < L; ++l)
-            for (int x = x0; x < x1; ++x)
-                t[static_cast<Offset>(x) * L + l] = rows[static_cast<Offset>(l) * width + x];
-    }
+            t[static_cast<Offset>(x) * L + l] = rows[static_cast<Offset>(l) * width + x];
 }
 
 template <int L>
@@ -207,10 +205,10 @@ void lanes_to_rows(const float* t, int width, float* rows) {
 // rows of the two planes.
 void recursive_rows(const Modal& m, const float* in, float* dst, float* work, int width,
                     int height) {
-    const std::vector<Block> blocks = cut_into_blocks(height, row_lanes);
+    const std::vector<Block> blocks = RowLanes::cut(height, 16);
     parallel_for(static_cast<int>(blocks.size()), [&](int b) {
         const Offset at = static_cast<Offset>(blocks[b].first) * width;
-        BlockLanes::dispatch(blocks[b].lanes, [&](auto lanes) {
+        RowLanes::dispatch(blocks[b].lanes, [&](auto lanes) {
             constexpr int L = decltype(lanes)::value;
             rows_to_lanes<L>(in + at, width, dst + at);
             causal_pass<L>(m, dst + at, L, width, work + at);
@@ -222,10 +220,10 @@ void recursive_rows(const Modal& m, const float* in, float* dst, float* work, in
 
 // Recursive vertical pass, in -> out, in strips of columns: the columns are the lanes.
 void recursive_columns(const Modal& m, const float* in, float* out, int width, int height) {
-    const std::vector<Block> blocks = cut_into_blocks(width, strip_lanes(width));
+    const std::vector<Block> blocks = StripLanes::cut(width, widest_strip(width));
     parallel_for(static_cast<int>(blocks.size()), [&](int b) {
         const Offset x0 = blocks[b].first;
-        BlockLanes::dispatch(blocks[b].lanes, [&](auto lanes) {
+        StripLanes::dispatch(blocks[b].lanes, [&](auto lanes) {
             constexpr int L = decltype(lanes)::value;
             causal_pass<L>(m, in + x0, width, height, out + x0);
             anticausal_pass<L>(m, in + x0, width, height, out + x0);
@@ -245,8 +243,6 @@ std::vector<float> sampled_kernel(double sigma) {
     return k;
 }
 
-// sigma < recursive_sigma_min, so at most 4 * 2 = 8 taps each side.
-constexpr int direct_radius_max = 8;
 // Outputs computed together: eight SSE registers of sums.
 constexpr int direct_block = 32;
 
@@ -307,10 +303,11 @@ void direct_column_row(const float* kernel, const float* in, float* out, int wid
     }
 }
 
-// Calls f(std::integral_constant<int, R>{}) for a kernel of radius R in 1 .. 8.
+// Calls f(std::integral_constant<int, R>{}) for a kernel of radius R = ceil(4 sigma), which
+// is 1 .. 8 for sigma < recursive_sigma_min.
 template <typename F>
 void dispatch_radius(int radius, F&& f) {
-    static_assert(direct_radius_max == 8);
+    static_assert(4 * recursive_sigma_min == 8);
     with_constant<1, 2, 3, 4, 5, 6, 7, 8>(radius, f);
 }
 
@@ -364,7 +361,7 @@ std::vector<float> gaussian_blur_line(std::span<const float> line, double sigma)
     if (sigma < recursive_sigma_min) {
         const std::vector<float> kernel = sampled_kernel(sigma);
         dispatch_radius(static_cast<int>(kernel.size() / 2), [&](auto radius) {
-            direct_row<radius()>(kernel.data(), line.data(), out.data(), n);
+            direct_row<decltype(radius)::value>(kernel.data(), line.data(), out.data(), n);
         });
     } else {
         const Modal m = modal_coefficients(sigma);

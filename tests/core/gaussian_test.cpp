@@ -243,12 +243,12 @@ TEST(Gaussian, LinesMatchTheDoubleImplementation) {
     }
 }
 
-// Every lane count of both passes and their leftovers (4181 = 4 x 1024 + 64 + 16 + 4 + 1
-// columns; 4181 rows = 261 x 16 + 4 + 1), widths and heights of 1, 2 and 3, and planes
+// Every lane count of both passes and their leftovers (1109 = 4 x 256 + 64 + 16 + 4 + 1
+// columns; 1109 rows = 69 x 16 + 4 + 1), widths and heights of 1, 2 and 3, and planes
 // smaller than the 6 sigma of mirrored padding, which then mirror periodically.
 TEST(Gaussian, PlanesOfAnySizeMatchTheDoubleImplementation) {
     const int sizes[][2] = {{1, 1}, {1, 7}, {7, 1}, {2, 3}, {3, 2}, {17, 5},
-                            {5, 17}, {33, 19}, {70, 3}, {4181, 3}, {3, 4181}};
+                            {5, 17}, {33, 19}, {70, 3}, {1109, 3}, {3, 1109}};
     for (double sigma : {0.382, 0.702, 1.664, 2.0, 3.7, 10.741, 40.0}) {
         for (const auto& size : sizes) {
             const int w = size[0], h = size[1];
