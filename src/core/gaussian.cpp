@@ -25,13 +25,13 @@ namespace {
 using Offset = std::ptrdiff_t;
 
 // Deriche 1993: the Gaussian fitted as a sum of two damped cosines and sines,
-//   h(n) = (a0 cos(w0 n/s) + a1 sin(w0 n/s)) e^(-b0 n/s) + (c0 cos(w1 n/s) + c1 sin(w1 n/s)) e^(-b1
-//   n/s)
+//   h(n) = (a0 cos(w0 n/s) + a1 sin(w0 n/s)) e^(-b0 n/s)
+//        + (c0 cos(w1 n/s) + c1 sin(w1 n/s)) e^(-b1 n/s)
 //        = Re(A0 p0^n) + Re(A1 p1^n),  A0 = a0 - i a1, p0 = e^((-b0 + i w0)/s), A1, p1 likewise,
 // applied as sum_{k >= 0} h(k) x(n-k) + sum_{k >= 1} h(k) x(n+k). Run here as two complex
 // one-pole recursions per direction (the modal form) instead of Deriche's fourth-order
 // direct form: its denominator 1 + d11 + .. + d44 is the product of the four (1 - p), about
-// (1.7/s)^4, so in float its rounding errors grow like s^4 (measured: 2e-4 of the peak at
+// 25 / s^4, so in float its rounding errors grow fast with s (measured: 2e-4 of the peak at
 // s = 10.7, 2e-2 at s = 64), and even parallel second-order sections reach 3e-5 at s = 64.
 // A complex one-pole section amplifies rounding by only about 1 / sqrt(1 - |p|^2): in float
 // the modal form stays within 6e-7 of the peak of the double direct form up to s = 64.
