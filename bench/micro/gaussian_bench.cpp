@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
     const int runs = argc > 2 ? std::stoi(argv[2]) : 5;
     try {
         const std::vector<float> plane = argc > 1 ? image_plane(argv[1]) : pattern_plane();
-        std::vector<float> out, scratch;
+        Plane out, scratch;
         gaussian_blur(plane, width, height, 1.0, out, scratch);  // touch out and scratch once
         const double pixels = static_cast<double>(plane.size());
         std::printf(

@@ -340,7 +340,7 @@ void direct_blur(const std::vector<float>& kernel, const float* in, float* out, 
 }  // namespace
 
 void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
-                   std::vector<float>& out, std::vector<float>& scratch) {
+                   Plane& out, Plane& scratch) {
     out.resize(plane.size());
     if (!(sigma > 0.0) || plane.empty()) {
         std::copy(plane.begin(), plane.end(), out.begin());
@@ -358,9 +358,9 @@ void gaussian_blur(std::span<const float> plane, int width, int height, double s
 
 std::vector<float> gaussian_blur(std::span<const float> plane, int width, int height,
                                  double sigma) {
-    std::vector<float> out, scratch;
+    Plane out, scratch;
     gaussian_blur(plane, width, height, sigma, out, scratch);
-    return out;
+    return {out.begin(), out.end()};
 }
 
 std::vector<float> gaussian_blur_line(std::span<const float> line, double sigma) {

@@ -20,6 +20,8 @@
 #include <span>
 #include <vector>
 
+#include "core/plane.hpp"
+
 namespace hdrtone {
 
 inline constexpr double recursive_sigma_min = 2.0;
@@ -29,8 +31,8 @@ std::vector<float> gaussian_blur(std::span<const float> plane, int width, int he
 // The same into `out`, with `scratch` as working space: both are resized to the plane and can
 // be reused from call to call (fresh memory costs a page fault per 4 KiB); nothing else of
 // the plane's size is allocated.
-void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
-                   std::vector<float>& out, std::vector<float>& scratch);
+void gaussian_blur(std::span<const float> plane, int width, int height, double sigma, Plane& out,
+                   Plane& scratch);
 
 // One line (for tests): the same filter along a single row.
 std::vector<float> gaussian_blur_line(std::span<const float> line, double sigma);

@@ -9,6 +9,7 @@
 
 #include "hdrtone/color.hpp"
 #include "hdrtone/parallel.hpp"
+#include "core/plane.hpp"
 #include "tmo/mantiuk08_model.hpp"
 
 namespace hdrtone::tmo::m08 {
@@ -29,9 +30,6 @@ int mirror(int i, int n) {
 }
 
 // out = in filtered along rows then columns with the kernel at tap spacing `step`.
-// Planes whose every value is written before it is read: no zero-fill pass.
-using Plane = std::vector<float, detail::DefaultInitAllocator<float>>;
-
 void atrous_filter(const Plane& in, Plane& temp, Plane& out,
                    int width, int height, int step) {
     parallel_for_rows(height, width, [&](const RowChunk& c) {

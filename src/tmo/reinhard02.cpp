@@ -36,25 +36,28 @@ double scale_sigma(double s) {
 // the first scale whose activity |V_i - V_{i+1}| / (2^phi a / s_i^2 + V_i) (eq. 7) exceeds
 // epsilon (eq. 8) gives the adaptation V_{i*}; none: the last scale. As in the authors' code
 // the pixel takes V of that first scale, and the result is L_s / (1 + V_{i*}) (eq. 9).
-std::vector<float> local_adaptation(std::span<const float> scaled, int width, int height,
-                                    const Reinhard02Params& p, float key) {
-    const std::size_t n = scaled.size();
+Plane local_adaptation(std::span<const float> scaled, int width, int height, const Reinhard02Params& p,
+                       float key) {
     const int scales = std::max(1, p.scales);
-    // NaN marks a pixel whose scale is not decided yet (blurs of finite values are finite).
-    std::vector<float> adapt(n, std::numeric_limits<float>::quiet_NaN());
     // Two planes and a scratch plane for all the scales, reused (not one fresh plane per scale).
-    std::vector<float> centre, surround, scratch;
+    Plane centre, surround, scratch;
     gaussian_blur(scaled, width, height, scale_sigma(1.0), centre, scratch);
+    if (scales == 1) return centre;
+    // Written for every pixel by the first scale; NaN marks a pixel whose scale is not decided
+    // yet (blurs of finite values are finite).
+    Plane adapt(scaled.size());
+    constexpr float undecided = std::numeric_limits<float>::quiet_NaN();
     const double two_phi_a = std::exp2(static_cast<double>(p.phi)) * key;
     double s = 1.0;
     for (int i = 0; i + 1 < scales; ++i, s *= scale_ratio) {
         gaussian_blur(scaled, width, height, scale_sigma(s * scale_ratio), surround, scratch);
         const float norm = static_cast<float>(two_phi_a / (s * s));
         const float eps = p.epsilon;
+        const bool first = i == 0;
         for_each_pixel(width, height, [&](std::size_t k) {
-            if (!std::isnan(adapt[k])) return;
+            if (!first && !std::isnan(adapt[k])) return;
             const float activity = (centre[k] - surround[k]) / (norm + centre[k]);
-            if (std::abs(activity) > eps) adapt[k] = centre[k];
+            adapt[k] = std::abs(activity) > eps ? centre[k] : undecided;
         });
         std::swap(centre, surround);
     }
@@ -114,7 +117,7 @@ void reinhard02_luminance(std::span<float> lum, int width, int height, const Rei
     if (contrast) contrast->assign(n, 1.0f);
 
     if (p.local) {
-        const std::vector<float> adapt = local_adaptation(lum, width, height, p, sc.key);
+        const Plane adapt = local_adaptation(lum, width, height, p, sc.key);
         for_each_pixel(width, height, [&](std::size_t k) {
             const float v = std::max(adapt[k], 0.0f);
             lum[k] /= 1.0f + v;
