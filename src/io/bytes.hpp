@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Fixed-width integers in a given byte order, for the binary formats (PFM, BMP). Callers check
-// that the bytes are there before loading.
+// Fixed-width integers in a given byte order, for the binary formats (PFM, BMP) and for reading
+// text eight bytes at a time (decimal.hpp). Callers check that the bytes are there before loading.
 
 #include <cstdint>
 #include <string>
@@ -14,6 +14,9 @@ inline std::uint16_t load_le16(const unsigned char* p) {
 inline std::uint32_t load_le32(const unsigned char* p) {
     return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 |
            std::uint32_t{p[3]} << 24;
+}
+inline std::uint64_t load_le64(const unsigned char* p) {
+    return std::uint64_t{load_le32(p)} | std::uint64_t{load_le32(p + 4)} << 32;
 }
 inline std::uint32_t load_be32(const unsigned char* p) {
     return std::uint32_t{p[3]} | std::uint32_t{p[2]} << 8 | std::uint32_t{p[1]} << 16 |

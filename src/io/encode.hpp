@@ -1,15 +1,17 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Internal helpers shared by the format writers: LDR quantisation and formatting rows in
-// parallel while writing them in order.
+// Internal helpers shared by the format writers: counting values, LDR quantisation, and
+// formatting rows in parallel while writing them in order.
 
 #include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "hdrtone/image.hpp"
 #include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
 
 namespace hdrtone::io {
 
@@ -20,14 +22,37 @@ inline unsigned quantise(float v, unsigned max_code) {
     return static_cast<unsigned>(std::lround(v * static_cast<float>(max_code)));
 }
 
+// How many values of the image `pred` holds for, counted in parallel: one partial per row
+// chunk, summed in order.
+template <typename Pred>
+std::uint64_t count_values(const Image& image, Pred pred) {
+    const int w = image.width(), h = image.height();
+    std::vector<std::uint64_t> partial(row_chunk_count(h, w), 0);
+    parallel_for_rows(h, w, [&](const RowChunk& c) {
+        std::uint64_t n = 0;
+        for (int y = c.y0; y < c.y1; ++y)
+            for (float v : image.row(y)) n += pred(v);
+        partial[c.index] = n;
+    });
+    std::uint64_t total = 0;
+    for (auto n : partial) total += n;
+    return total;
+}
+
 // How many values an LDR writer clamps: below 0, above 1, or not finite.
 std::uint64_t count_out_of_unit_range(const Image& image);
 // The report of an LDR write: the count and one warning when it is not zero.
 WriteReport ldr_report(const Image& image, std::string_view format);
 
+// The bytes of a chunk of rows being written. Unlike std::string, growing it leaves the new
+// bytes uninitialised: a writer can make room for the worst case, fill what it needs and shrink
+// back, and the pages it did not reach are never touched (fresh memory costs a page fault per
+// 4 KiB) nor zero-filled.
+using ChunkText = std::vector<char, detail::DefaultInitAllocator<char>>;
+
 // Formats rows [y0, y1) into `text` (called in parallel on disjoint row ranges), and writes
 // the results to `out` in row order, holding at most a few chunks per thread in memory.
 void write_rows(const Image& image, ByteSink& out,
-                const std::function<void(int y0, int y1, std::string& text)>& format_rows);
+                const std::function<void(int y0, int y1, ChunkText& text)>& format_rows);
 
 }  // namespace hdrtone::io

@@ -13,6 +13,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
+#include "io/encode.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
 
@@ -96,8 +97,7 @@ void apply_input_encoding(LoadedImage& loaded, const ReadOptions& options) {
 // No NaN or infinity reaches a file: every writer gets finite values. Non-finite values are
 // written as 0 and counted in one warning. `image` is returned as it is when it is all finite.
 const Image& finite_values(const Image& image, Image& copy, WriteReport& report) {
-    std::uint64_t bad = 0;
-    for (float v : image.values()) bad += !std::isfinite(v);
+    const std::uint64_t bad = io::count_values(image, [](float v) { return !std::isfinite(v); });
     if (bad == 0) return image;
     copy = image;
     for (float& v : copy.values())

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hdrtone/parallel.hpp"
+#include "io/decimal.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
 
@@ -171,35 +172,35 @@ Header parse_header(const Input& in) {
 // each converted by `scale` as it is read. The raster is cut into pieces at whitespace; a first
 // parallel pass counts the samples of each piece, a second parses every piece into its place.
 // Errors are reported for the earliest piece that has one, so they do not depend on threads.
+// A piece of only digits and whitespace (all of them, in a good file) is counted and parsed by
+// the fast code of decimal.hpp; any other piece, or one the fast code gives up on, by the exact
+// byte-by-byte code below, which words the errors.
 class PlainRaster {
 public:
     PlainRaster(const Input& in, const Header& h) : in_(in), h_(h) {}
 
     // channels_per_sample: 1 for P3 (each sample is a channel), 3 for P2 (grey to RGB).
     void read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
-        const std::size_t begin = h_.raster, end = in_.size();
-        const std::vector<std::size_t> bounds = split(begin, end, 4096);
-        const int pieces = static_cast<int>(bounds.size()) - 1;
-        std::vector<std::uint64_t> first(pieces + 1, 0);
-        parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
-        for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
-        const std::uint64_t found = first[pieces];
+        const std::size_t end = in_.size();
+        const Pieces p = cut(h_.raster, end, 4096, 0);
+        const std::uint64_t found = p.first.back();
         if (found < count) {
             in_.fail_text(end, "too few samples: expected " + std::to_string(count) + ", found " +
                                    std::to_string(found) + " (end of file at " +
                                    where(found, channels_per_sample) + ")");
         }
-        std::vector<std::optional<std::pair<std::size_t, std::string>>> errors(pieces);
-        parallel_for(pieces, [&](int k) {
-            if (first[k] >= count) return;
-            errors[k] = parse(bounds[k], bounds[k + 1], first[k], std::min(count, first[k + 1]), out,
-                              scale, channels_per_sample);
+        std::vector<std::optional<std::pair<std::size_t, std::string>>> errors(p.count());
+        parallel_for(p.count(), [&](int k) {
+            if (p.first[k] >= count) return;
+            errors[k] =
+                parse(p, k, std::min(count, p.first[k + 1]), out, scale, channels_per_sample);
         });
         for (const auto& e : errors)
             if (e) in_.fail_text(e->first, e->second);
         if (found > count) {
-            in_.fail_text(token_offset(bounds, first, count), "too many samples: the image has " +
-                                                                  std::to_string(count) + " but more follow");
+            in_.fail_text(token_offset(p.bounds, p.first, count),
+                          "too many samples: the image has " + std::to_string(count) +
+                              " but more follow");
         }
     }
 
@@ -210,24 +211,44 @@ public:
     std::optional<std::uint64_t> read_part(std::size_t begin, std::size_t end, std::uint64_t index,
                                            std::uint64_t count, float* out, double scale,
                                            int channels_per_sample) const {
-        const std::vector<std::size_t> bounds = split(begin, end, std::numeric_limits<std::size_t>::max());
-        const int pieces = static_cast<int>(bounds.size()) - 1;
-        std::vector<std::uint64_t> first(pieces + 1, index);
-        parallel_for(pieces, [&](int k) { first[k + 1] = count_tokens(bounds[k], bounds[k + 1]); });
-        for (int k = 0; k < pieces; ++k) first[k + 1] += first[k];
-        if (first[pieces] > count) return std::nullopt;
-        std::vector<char> failed(pieces, 0);
-        parallel_for(pieces, [&](int k) {
-            failed[k] = parse(bounds[k], bounds[k + 1], first[k], first[k + 1], out, scale,
-                              channels_per_sample)
-                            .has_value();
+        const Pieces p = cut(begin, end, std::numeric_limits<std::size_t>::max(), index);
+        if (p.first.back() > count) return std::nullopt;
+        std::vector<char> failed(p.count(), 0);
+        parallel_for(p.count(), [&](int k) {
+            failed[k] = parse(p, k, p.first[k + 1], out, scale, channels_per_sample).has_value();
         });
         for (char f : failed)
             if (f) return std::nullopt;
-        return first[pieces] - index;
+        return p.first.back() - index;
     }
 
 private:
+    // A part of the raster cut at whitespace, and where the samples of each piece go.
+    struct Pieces {
+        std::vector<std::size_t> bounds;   // piece k: bytes [bounds[k], bounds[k + 1])
+        std::vector<std::uint64_t> first;  // the number of its first sample; last: one past
+        std::vector<unsigned char> clean;  // holds only digits and whitespace
+        int count() const { return static_cast<int>(clean.size()); }
+    };
+
+    // Cuts [begin, end) into at most max_pieces pieces, whose samples are numbered from `index`.
+    Pieces cut(std::size_t begin, std::size_t end, std::size_t max_pieces,
+               std::uint64_t index) const {
+        Pieces p;
+        p.bounds = split(begin, end, max_pieces);
+        const int n = static_cast<int>(p.bounds.size()) - 1;
+        p.first.assign(n + 1, index);
+        p.clean.assign(n, 0);
+        parallel_for(n, [&](int k) {
+            const std::size_t from = p.bounds[k], to = p.bounds[k + 1];
+            const DecimalScan scan = scan_decimals({in_.data() + from, to - from});
+            p.clean[k] = scan.clean;
+            p.first[k + 1] = scan.clean ? scan.numbers : count_tokens(from, to);
+        });
+        for (int k = 0; k < n; ++k) p.first[k + 1] += p.first[k];
+        return p;
+    }
+
     // Cuts [begin, end) at whitespace into pieces of about 1 MiB (at most max_pieces): the
     // boundaries, first begin, last end.
     std::vector<std::size_t> split(std::size_t begin, std::size_t end, std::size_t max_pieces) const {
@@ -271,11 +292,37 @@ private:
         return bounds[k + 1];
     }
 
-    // Parses samples [index, last) from bytes [from, to); returns the first problem, if any.
-    std::optional<std::pair<std::size_t, std::string>> parse(std::size_t from, std::size_t to,
-                                                             std::uint64_t index, std::uint64_t last,
-                                                             float* out, double scale,
+    // Parses the samples of clean piece k up to `last` (not included), each stored `copies`
+    // times; false when one has more than 19 digits or is above the colour resolution.
+    template <int copies>
+    bool parse_clean(const Pieces& p, int k, std::uint64_t last, float* out, double scale) const {
+        const unsigned char* d = in_.data();
+        float* dst = out + p.first[k] * copies;
+        const auto store = [&](std::uint64_t s) {
+            const float v = static_cast<float>(static_cast<double>(s) * scale);
+            for (int c = 0; c < copies; ++c) *dst++ = v;
+        };
+        return parse_clean_decimals(d + p.bounds[k], d + p.bounds[k + 1], d + in_.size(),
+                                    last - p.first[k], h_.maxval, store);
+    }
+
+    // Parses the samples of piece k up to `last` (not included); returns the first problem, if
+    // any. The fast path first where it applies, else (or when it gives up) the exact one.
+    std::optional<std::pair<std::size_t, std::string>> parse(const Pieces& p, int k,
+                                                             std::uint64_t last, float* out,
+                                                             double scale,
                                                              int channels_per_sample) const {
+        if (p.clean[k] && (channels_per_sample == 1 ? parse_clean<1>(p, k, last, out, scale)
+                                                    : parse_clean<3>(p, k, last, out, scale)))
+            return std::nullopt;
+        return parse_exact(p.bounds[k], p.bounds[k + 1], p.first[k], last, out, scale,
+                           channels_per_sample);
+    }
+
+    // Parses samples [index, last) from bytes [from, to) a byte at a time, checking everything.
+    std::optional<std::pair<std::size_t, std::string>> parse_exact(
+        std::size_t from, std::size_t to, std::uint64_t index, std::uint64_t last, float* out,
+        double scale, int channels_per_sample) const {
         const unsigned char* d = in_.data();
         const std::uint64_t maxval = h_.maxval;
         std::size_t pos = from;

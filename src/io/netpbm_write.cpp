@@ -5,12 +5,12 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <string>
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/stats.hpp"
+#include "io/decimal.hpp"
 #include "io/encode.hpp"
 #include "io/formats.hpp"
 
@@ -22,9 +22,9 @@ constexpr std::uint64_t default_p3_resolution = std::uint64_t{1} << 30;
 constexpr std::size_t max_line = 70;  // netpbm: plain lines should not exceed 70 characters
 
 // Appends the samples of rows [y0, y1), each image row starting a new line, lines wrapped
-// before 70 characters. Written through a raw pointer into space reserved for the worst case.
+// before 70 characters. Written through a raw pointer into room made for the worst case.
 template <typename Code>
-void format_plain_rows(const Image& image, int y0, int y1, std::string& text, Code code) {
+void format_plain_rows(const Image& image, int y0, int y1, ChunkText& text, Code code) {
     const std::size_t row_values = 3 * static_cast<std::size_t>(image.width());
     const std::size_t worst = (y1 - y0) * (row_values * 21 + 1);  // 20 digits and a separator each
     const std::size_t old_size = text.size();
@@ -32,23 +32,17 @@ void format_plain_rows(const Image& image, int y0, int y1, std::string& text, Co
     char* const base = text.data() + old_size;
     char* p = base;
     for (int y = y0; y < y1; ++y) {
-        char* line_start = p;
-        bool first = true;
-        for (float v : image.row(y)) {
-            char digits[24];
-            char* end = std::to_chars(digits, digits + sizeof digits, code(v)).ptr;
-            const std::size_t len = static_cast<std::size_t>(end - digits);
-            if (!first) {
-                if (static_cast<std::size_t>(p - line_start) + 1 + len > max_line) {
-                    *p++ = '\n';
-                    line_start = p;
-                } else {
-                    *p++ = ' ';
-                }
-            }
-            first = false;
-            std::memcpy(p, digits, len);
-            p += len;
+        const std::span<const float> row = image.row(y);
+        const char* line_start = p;
+        if (!row.empty()) p = format_decimal(p, code(row[0]));
+        for (std::size_t i = 1; i < row.size(); ++i) {
+            const std::uint64_t s = code(row[i]);
+            const int length = decimal_length(s);
+            // A line break every ten or so samples, so no branch: it would be mispredicted.
+            const bool wrap = static_cast<std::size_t>(p - line_start) + 1 + length > max_line;
+            *p++ = wrap ? '\n' : ' ';
+            line_start = wrap ? p : line_start;
+            p = write_decimal(p, s, length);
         }
         *p++ = '\n';
     }
@@ -56,13 +50,13 @@ void format_plain_rows(const Image& image, int y0, int y1, std::string& text, Co
 }
 
 template <typename Code>
-void format_binary_rows(const Image& image, int y0, int y1, std::string& text, bool two_bytes,
+void format_binary_rows(const Image& image, int y0, int y1, ChunkText& text, bool two_bytes,
                         Code code) {
     for (int y = y0; y < y1; ++y) {
         for (float v : image.row(y)) {
             auto s = static_cast<unsigned>(code(v));
-            if (two_bytes) text += static_cast<char>(s >> 8);
-            text += static_cast<char>(s & 0xff);
+            if (two_bytes) text.push_back(static_cast<char>(s >> 8));
+            text.push_back(static_cast<char>(s & 0xff));
         }
     }
 }
@@ -89,7 +83,7 @@ WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSi
         WriteReport report = ldr_report(image, "PPM");
         write_text(out, magic + size + "255\n");
         auto code = [](float v) { return quantise(v, 255); };
-        write_rows(image, out, [&](int y0, int y1, std::string& t) {
+        write_rows(image, out, [&](int y0, int y1, ChunkText& t) {
             if (binary) {
                 format_binary_rows(image, y0, y1, t, false, code);
             } else {
@@ -112,8 +106,8 @@ WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSi
     if (!(m > 0.0f)) m = 1.0f;
     const double to_code = static_cast<double>(c) / static_cast<double>(m);
     const double c_double = static_cast<double>(c);
-    std::uint64_t clipped = 0;
-    for (float v : image.values()) clipped += !(v >= 0.0f) || !std::isfinite(v);
+    const std::uint64_t clipped =
+        count_values(image, [](float v) { return !(v >= 0.0f) || !std::isfinite(v); });
     if (clipped > 0) {
         report.clipped = clipped;
         report.warnings.push_back(std::to_string(clipped) +
@@ -123,10 +117,12 @@ WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSi
         if (!(v > 0.0f)) return 0;
         double x = static_cast<double>(v) * to_code;
         if (!(x < c_double)) return c;
-        return static_cast<std::uint64_t>(x + 0.5);
+        // x < c <= 2^63 - 1, so x + 0.5 < 2^63: the signed conversion, one instruction where the
+        // unsigned one is a branchy sequence on x86-64, gives the same integer.
+        return static_cast<std::uint64_t>(static_cast<std::int64_t>(x + 0.5));
     };
     write_text(out, magic + std::string("#MAX=") + shortest(m) + "\n" + size + std::to_string(c) + "\n");
-    write_rows(image, out, [&](int y0, int y1, std::string& t) {
+    write_rows(image, out, [&](int y0, int y1, ChunkText& t) {
         if (binary) {
             format_binary_rows(image, y0, y1, t, c > 255, code);
         } else {

@@ -19,7 +19,7 @@ constexpr std::size_t max_run = 127;      // a run code is 128 + n, n <= 127
 constexpr std::size_t max_literal = 128;  // a literal code is n <= 128
 
 // One channel of a scanline (`bytes` with stride 4) as runs and literals.
-void append_rle_channel(const unsigned char* bytes, std::size_t length, std::string& out) {
+void append_rle_channel(const unsigned char* bytes, std::size_t length, ChunkText& out) {
     auto at = [&](std::size_t i) { return bytes[4 * i]; };
     auto run_length = [&](std::size_t i) {
         std::size_t n = 1;
@@ -30,16 +30,16 @@ void append_rle_channel(const unsigned char* bytes, std::size_t length, std::str
     while (i < length) {
         std::size_t run = run_length(i);
         if (run >= min_run) {
-            out += static_cast<char>(128 + run);
-            out += static_cast<char>(at(i));
+            out.push_back(static_cast<char>(128 + run));
+            out.push_back(static_cast<char>(at(i)));
             i += run;
             continue;
         }
         // A literal up to the next run worth encoding as one.
         std::size_t n = 0;
         while (i + n < length && n < max_literal && run_length(i + n) < min_run) ++n;
-        out += static_cast<char>(n);
-        for (std::size_t k = 0; k < n; ++k) out += static_cast<char>(at(i + k));
+        out.push_back(static_cast<char>(n));
+        for (std::size_t k = 0; k < n; ++k) out.push_back(static_cast<char>(at(i + k)));
         i += n;
     }
 }
@@ -54,7 +54,7 @@ WriteReport write_rgbe(const Image& image, const WriteOptions&, ByteSink& out) {
     const bool rle = static_cast<std::uint64_t>(w) >= rgbe::min_rle_length &&
                      static_cast<std::uint64_t>(w) <= rgbe::max_rle_length;
     std::vector<std::uint64_t> changed_per_row(h, 0);
-    write_rows(image, out, [&](int y0, int y1, std::string& text) {
+    write_rows(image, out, [&](int y0, int y1, ChunkText& text) {
         std::vector<unsigned char> pixels(4 * static_cast<std::size_t>(w));
         for (int y = y0; y < y1; ++y) {
             const float* row = image.row(y).data();
@@ -62,13 +62,13 @@ WriteReport write_rgbe(const Image& image, const WriteOptions&, ByteSink& out) {
             for (int x = 0; x < w; ++x) changed += rgbe::encode_pixel(row + 3 * x, &pixels[4 * x]);
             changed_per_row[y] = changed;
             if (!rle) {
-                text.append(reinterpret_cast<const char*>(pixels.data()), pixels.size());
+                text.insert(text.end(), pixels.begin(), pixels.end());
                 continue;
             }
-            text += '\2';
-            text += '\2';
-            text += static_cast<char>(w >> 8);
-            text += static_cast<char>(w & 0xff);
+            text.push_back('\2');
+            text.push_back('\2');
+            text.push_back(static_cast<char>(w >> 8));
+            text.push_back(static_cast<char>(w & 0xff));
             for (int c = 0; c < 4; ++c) append_rle_channel(pixels.data() + c, w, text);
         }
     });

@@ -4,12 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
 #include "hdrtone/stats.hpp"
 #include "support/test_support.hpp"
 
@@ -258,6 +260,64 @@ TEST(NetpbmWrite, PlainLinesStayShort) {
         longest = std::max(longest, line);
     }
     EXPECT_LE(longest, 70u);
+}
+
+// The P3 writer's text, built the slow way: s = round(v * c / MAX) (0 for v <= 0, c at MAX),
+// formatted by std::to_chars, a row per line, lines wrapped before 70 characters.
+std::string reference_p3(const Image& img, std::uint64_t c) {
+    float m = max_value(img);
+    if (!(m > 0.0f)) m = 1.0f;
+    char buf[32];
+    std::string text = "P3\n#MAX=" + std::string(buf, std::to_chars(buf, buf + sizeof buf, m).ptr) +
+                       "\n" + std::to_string(img.width()) + " " + std::to_string(img.height()) +
+                       "\n" + std::to_string(c) + "\n";
+    const double to_code = static_cast<double>(c) / static_cast<double>(m);
+    for (int y = 0; y < img.height(); ++y) {
+        std::string line;
+        for (float v : img.row(y)) {
+            const double x = static_cast<double>(v) * to_code;
+            std::uint64_t s = c;
+            if (!(v > 0.0f)) {
+                s = 0;
+            } else if (x < static_cast<double>(c)) {
+                s = static_cast<std::uint64_t>(x + 0.5);
+            }
+            const std::string token(buf, std::to_chars(buf, buf + sizeof buf, s).ptr);
+            if (!line.empty() && line.size() + 1 + token.size() > 70) {
+                text += line + "\n";
+                line.clear();
+            }
+            line += (line.empty() ? "" : " ") + token;
+        }
+        text += line + "\n";
+    }
+    return text;
+}
+
+TEST(NetpbmWrite, PlainTextIsExactlyTheReference) {
+    // Several row chunks; values of every magnitude, zeros, negatives and the maximum, so that
+    // samples have from 1 to 19 digits and lines wrap at every position.
+    Image img(301, 211);
+    std::uint64_t state = 1;
+    for (float& v : img.values()) {
+        state = state * 6364136223846793005u + 1442695040888963407u;
+        const int kind = static_cast<int>(state >> 60);
+        const float mantissa = static_cast<float>(state >> 40 & 0xffff);
+        v = kind == 0 ? 0.0f : kind == 1 ? -1.0f : std::ldexp(mantissa, -4 * kind);
+    }
+    img.values()[12345] = 1e4f;
+    const std::uint64_t largest = std::numeric_limits<std::int64_t>::max();
+    for (std::uint64_t c : {std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 30,
+                            std::uint64_t{1} << 40, largest}) {
+        const std::string expect = reference_p3(img, c);
+        for (int threads : {1, 4}) {
+            set_thread_limit(threads);
+            const auto bytes = encode_image(img, *find_format("ppm"), {.resolution = c});
+            set_thread_limit(0);
+            ASSERT_EQ(std::string(bytes.begin(), bytes.end()), expect)
+                << "c = " << c << ", " << threads << " threads";
+        }
+    }
 }
 
 TEST(NetpbmWrite, FailedWriteLeavesNoFile) {

@@ -10,6 +10,7 @@
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
 #include "io/format_bytes.hpp"
 #include "support/test_support.hpp"
 
@@ -52,6 +53,25 @@ TEST(WriteFailure, EveryWriterPassesOnASinkFailingMidway) {
             EXPECT_THROW(f.write(img, {.range = range}, sink), Error);
         }
     }
+}
+
+// Writers that format chunks of rows in parallel while a thread writes them in order: a
+// failure part-way through many chunks stops them all, and the error comes out (no hang).
+TEST(WriteFailure, ManyChunksOnManyThreadsStopAtTheFailure) {
+    const Image img = ramp(600, 400);  // 15 row chunks
+    for (int threads : {1, 4}) {
+        set_thread_limit(threads);
+        for (const char* name : {"ppm", "rgbe"}) {
+            SCOPED_TRACE(std::string(name) + ", " + std::to_string(threads) + " threads");
+            const Format& f = *find_format(name);
+            const std::size_t full = encode_image(img, f).size();
+            for (std::size_t budget : {std::size_t{0}, full / 3, full - 1}) {
+                FailingSink sink(budget);
+                EXPECT_THROW(f.write(img, {}, sink), Error);
+            }
+        }
+    }
+    set_thread_limit(0);
 }
 
 TEST(WriteFailure, MissingFolderLeavesNothing) {

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+// The plain raster (P3, P2) of big files: pieces of only digits and whitespace take the fast
+// path, anything else the exact one. Both give the same values, and errors name the same byte,
+// line, pixel and channel wherever in the raster they are, in memory and from a file.
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
+#include "support/test_support.hpp"
+
+namespace hdrtone {
+namespace {
+
+LoadedImage decode(const std::string& text) {
+    return decode_image({reinterpret_cast<const unsigned char*>(text.data()), text.size()},
+                        "mem.ppm", {});
+}
+
+std::string decode_error(const std::string& text) {
+    try {
+        decode(text);
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// v = s * MAX / c in double, stored as float: what the reader must give for sample s.
+float value_of(std::uint64_t s, double max, std::uint64_t c) {
+    return static_cast<float>(static_cast<double>(s) * (max / static_cast<double>(c)));
+}
+
+// A P3 of width x height whose samples are `sample(i)`, one image row per line.
+template <typename Sample>
+std::string p3(int width, int height, std::uint64_t c, Sample sample) {
+    std::string text = "P3\n#MAX=2.5\n" + std::to_string(width) + " " + std::to_string(height) +
+                       "\n" + std::to_string(c) + "\n";
+    std::uint64_t i = 0;
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < 3 * width; ++x) text += (x ? " " : "") + sample(i++);
+        text += "\n";
+    }
+    return text;
+}
+
+TEST(NetpbmPlain, EveryWhitespaceKindLeadingZerosAndLongNumbersInABigRaster) {
+    // About 3 MB, several pieces; every separator kind, leading zeros, 19-digit samples, and
+    // a few samples of more than 19 digits (leading zeros) that only the exact path reads.
+    const std::uint64_t c = std::numeric_limits<std::int64_t>::max();
+    const std::string spaces = " \t\n\v\f\r";
+    auto s = [&](std::uint64_t i) {
+        return (i * 2654435761u) % 1000000007u * (i % 7 == 0 ? 9000000000u : 1);
+    };
+    std::string text = "P3\n#MAX=2.5\n400 400\n" + std::to_string(c) + "\n";
+    for (std::uint64_t i = 0; i < 3 * 400 * 400; ++i) {
+        std::string number = std::to_string(s(i));
+        if (i % 11 == 0) number = "000" + number;
+        if (i == 1000 || i == 470000) number = std::string(30, '0') + number;
+        text += number + std::string(1 + i % 3, spaces[i % spaces.size()]);
+    }
+    for (int threads : {1, 3}) {
+        set_thread_limit(threads);
+        const Image img = decode(text).image;
+        set_thread_limit(0);
+        ASSERT_EQ(img.value_count(), 3u * 400 * 400);
+        for (std::uint64_t i = 0; i < img.value_count(); ++i)
+            ASSERT_EQ(img.values()[i], value_of(s(i), 2.5, c))
+                << "sample " << i << ", " << threads << " threads";
+    }
+}
+
+TEST(NetpbmPlain, GreyRasterFillsAllThreeChannels) {
+    std::string text = "P2\n300 300\n1000\n";
+    for (int i = 0; i < 300 * 300; ++i)
+        text += std::to_string(i % 1001) + (i % 300 == 299 ? "\n" : " ");
+    const Image img = decode(text).image;
+    for (int i = 0; i < 300 * 300; ++i)
+        for (int ch = 0; ch < 3; ++ch)
+            ASSERT_EQ(img.values()[3 * i + ch], value_of(i % 1001, 1.0, 1000)) << i;
+}
+
+// The raster of NetpbmPlain.ErrorsAnywhere...: 600 x 600 pixels of "7", c = 10, one image row
+// a line; sample i is at byte header + 2 * i and on line 5 + i / 1800.
+struct Place {
+    std::uint64_t sample;
+    std::string replacement;
+    std::string message;  // after the position
+};
+
+TEST(NetpbmPlain, ErrorsAnywhereInABigRasterNameTheirByteLinePixelAndChannel) {
+    const std::string good = p3(600, 600, 10, [](std::uint64_t) { return std::string("7"); });
+    const std::size_t header = good.find("\n10\n") + 4;
+    for (const Place& p :
+         {Place{0, "11", "sample 11 for pixel (0, 0) channel R is above the colour resolution 10"},
+          Place{1799, "12",
+                "sample 12 for pixel (599, 0) channel B is above the colour resolution 10"},
+          Place{700001, "99999999999999999999999",
+                "sample 99999999999999999999999 for pixel (533, 388) channel B is above the colour "
+                "resolution 10"},
+          Place{900000, "18446744073709551616",
+                "sample 18446744073709551616 for pixel (0, 500) channel R is above the colour "
+                "resolution 10"},
+          Place{1079999, "7x",
+                "expected a sample (a non-negative integer) for pixel (599, 599) channel B, got "
+                "\"7x\""},
+          Place{540000, "-1",
+                "expected a sample (a non-negative integer) for pixel (0, 300) channel R, got "
+                "\"-1\""},
+          Place{360002, "#",
+                "a comment inside the raster (comments are allowed only in the header)"}}) {
+        std::string text = good;
+        const std::size_t byte = header + 2 * p.sample;
+        text.replace(byte, 1, p.replacement);
+        const std::string expect = "mem.ppm:" + std::to_string(5 + p.sample / 1800) + " (byte " +
+                                   std::to_string(byte) + "): " + p.message;
+        for (int threads : {1, 2, 4}) {
+            set_thread_limit(threads);
+            EXPECT_EQ(decode_error(text), expect) << threads << " threads";
+        }
+        set_thread_limit(0);
+    }
+}
+
+TEST(NetpbmPlain, TheEarliestOfSeveralErrorsIsReported) {
+    std::string text = p3(600, 600, 10, [](std::uint64_t) { return std::string("7"); });
+    const std::size_t header = text.find("\n10\n") + 4;
+    text[header + 2 * 1000000] = 'x';  // in a later piece
+    text[header + 2 * 300000] = 'y';
+    for (int threads : {1, 4}) {
+        set_thread_limit(threads);
+        EXPECT_NE(decode_error(text).find("(byte " + std::to_string(header + 2 * 300000) + ")"),
+                  std::string::npos);
+    }
+    set_thread_limit(0);
+}
+
+// Files over 8 MiB are read in blocks of 8 MiB: a 19-digit sample across the first block's end,
+// and a last sample that ends the file without a newline.
+TEST(NetpbmPlain, FileReadInBlocksWithASampleAcrossTheBlockEnd) {
+    const std::uint64_t c = std::numeric_limits<std::int64_t>::max();
+    auto s = [&](std::uint64_t i) {
+        return c - i * 7919;
+    };                                    // 19 digits each, 20 bytes with a space
+    const int width = 500, height = 300;  // 450000 samples, 9 MB
+    std::string body;
+    for (std::uint64_t i = 0; i < 3u * width * height; ++i)
+        body += std::to_string(s(i)) + (i % 10 == 9 ? "\n" : " ");
+    body.pop_back();
+    std::string header = "P3\n#MAX=2.5\n" + std::to_string(width) + " " + std::to_string(height) +
+                         "\n" + std::to_string(c) + "\n";
+    const std::size_t block = std::size_t{8} << 20;
+    // A comment that puts byte `block` in the middle of a sample.
+    const std::size_t pad = (block - header.size() - 2 - 9) % 20;
+    header.insert(3, "#" + std::string(pad, '-') + "\n");
+    ASSERT_EQ((block - header.size()) % 20, 9u);
+    const std::string text = header + body;
+    ASSERT_GT(text.size(), block);
+    test::TempDir dir;
+    test::write_bytes(dir / "big.ppm", text);
+    const Image from_memory = decode(text).image;
+    for (int threads : {1, 4}) {
+        set_thread_limit(threads);
+        const Image from_file = read_image(dir / "big.ppm").image;
+        set_thread_limit(0);
+        ASSERT_TRUE(from_file == from_memory) << threads << " threads";
+    }
+    for (std::uint64_t i = 0; i < from_memory.value_count(); ++i)
+        ASSERT_EQ(from_memory.values()[i], value_of(s(i), 2.5, c)) << i;
+}
+
+}  // namespace
+}  // namespace hdrtone
