@@ -1,8 +1,16 @@
 // SPDX-License-Identifier: MIT
-// hdrtone_io_bench IMAGE DIR [RUNS]: decode IMAGE in every HDR format in memory, and read and
-// write it through files in DIR, next to a plain memory copy of the same bytes. (Encoding into
-// memory is left out: encode_image's growing vector measures reallocation, not the writer.) Prints one Markdown
-// table row per measurement: throughput in GB/s of file bytes (10^9 bytes per second).
+// hdrtone_io_bench IMAGE DIR [RUNS [CASES]]: decode IMAGE in every HDR format in memory, encode
+// it into a sink that discards the bytes (the formatter alone), and read and write it through
+// files in DIR, next to a plain memory copy of the same bytes. (Encoding into memory is left
+// out: encode_image's growing vector measures reallocation, not the writer.) CASES is a
+// comma-separated list of the case names (ppm-p3-hdr, pfm, rgbe), all by default. Prints one
+// Markdown table row per measurement: median wall and CPU time, and throughput in GB/s of file
+// bytes (10^9 bytes per second).
+//
+// Every run decodes into a new image, whose fresh pages cost a page fault each (the "new image
+// + memcpy" line). To see the cost of the work alone, run it as well with freed memory kept in
+// the heap, so that every run after the first writes into touched pages:
+//   GLIBC_TUNABLES=glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=4000000000 hdrtone_io_bench ...
 
 #include <cstdio>
 #include <cstring>
@@ -17,20 +25,26 @@ using namespace hdrtone;
 
 namespace {
 
-void row(const char* what, const char* format, std::size_t bytes, std::size_t pixels, double s) {
-    std::printf("| %s | %s | %.1f | %.1f | %.2f | %.2f |\n", what, format, bytes / 1e6, pixels / 1e6,
-                s * 1e3, bytes / s / 1e9);
+struct Null final : ByteSink {
+    void write(std::span<const unsigned char>) override {}
+};
+
+void row(const char* what, const char* format, std::size_t bytes, std::size_t pixels,
+         bench::Times t) {
+    std::printf("| %s | %s | %.1f | %.1f | %.2f | %.2f | %.2f |\n", what, format, bytes / 1e6,
+                pixels / 1e6, t.wall * 1e3, t.cpu * 1e3, bytes / t.wall / 1e9);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc < 3) {
-        std::fprintf(stderr, "usage: %s IMAGE DIR [RUNS]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s IMAGE DIR [RUNS [CASES]]\n", argv[0]);
         return 2;
     }
     const std::filesystem::path dir = argv[2];
     const int runs = argc > 3 ? std::stoi(argv[3]) : 5;
+    const std::string only = argc > 4 ? "," + std::string(argv[4]) + "," : "";
     try {
         const Image image = read_image(argv[1]).image;
         const std::size_t pixels = image.pixel_count();
@@ -41,7 +55,8 @@ int main(int argc, char** argv) {
             std::memcpy(copy.values().data(), image.values().data(), image.value_count() * sizeof(float));
         });
         std::printf("new image + memcpy of its %.1f MB: %.2f ms\n\n", image.value_count() * 4 / 1e6, fresh * 1e3);
-        std::printf("| step | format | MB of file | MP | median ms | GB/s of file |\n|---|---|---|---|---|---|\n");
+        std::printf("| step | format | MB of file | MP | median ms | median CPU ms | GB/s of file |\n"
+                    "|---|---|---|---|---|---|---|\n");
         struct Case {
             const char* name;
             const char* ext;
@@ -51,19 +66,26 @@ int main(int argc, char** argv) {
                               {"pfm", "pfm", {}},
                               {"rgbe", "hdr", {}}};
         for (const Case& c : cases) {
+            if (!only.empty() && only.find("," + std::string(c.name) + ",") == std::string::npos) continue;
             const std::filesystem::path path = dir / (std::string("io_bench.") + c.ext);
             write_image(path, image, c.options);
             const std::vector<unsigned char> bytes = read_file(path);
             const std::size_t n = bytes.size();
             std::vector<unsigned char> copy(n);
             // A memory copy of the file's bytes into a buffer already touched (no page faults).
-            row("memcpy", c.name, n, pixels, bench::median_seconds(runs, [&] { std::memcpy(copy.data(), bytes.data(), n); }));
+            row("memcpy", c.name, n, pixels,
+                bench::median_times(runs, [&] { std::memcpy(copy.data(), bytes.data(), n); }));
             row("decode (in memory)", c.name, n, pixels,
-                bench::median_seconds(runs, [&] { (void)decode_image(bytes, "bench", {}); }));
+                bench::median_times(runs, [&] { (void)decode_image(bytes, "bench", {}); }));
             row("read_image (file)", c.name, n, pixels,
-                bench::median_seconds(runs, [&] { (void)read_image(path); }));
+                bench::median_times(runs, [&] { (void)read_image(path); }));
+            const Format& format = format_for_path(path);
+            row("encode (discarding sink)", c.name, n, pixels, bench::median_times(runs, [&] {
+                    Null sink;
+                    format.write(image, c.options, sink);
+                }));
             row("write_image (file)", c.name, n, pixels,
-                bench::median_seconds(runs, [&] { write_image(path, image, c.options); }));
+                bench::median_times(runs, [&] { write_image(path, image, c.options); }));
             std::filesystem::remove(path);
         }
     } catch (const std::exception& e) {

@@ -92,11 +92,12 @@ inline bool read_decimal_narrow(const unsigned char*& p, const unsigned char* en
 
 }  // namespace decimal_detail
 
-// Reads the first `count` numbers of the text [begin, end), which scan_decimals() found clean
-// and holding at least `count` numbers, and calls store(value) for each in order. Bytes up to
-// readable_end (>= end) may be read; a number does not go on past end (end is readable_end or
-// a whitespace byte). Returns false, some values stored or not, when a number has more than 19
-// digits or is above `max`: the caller then takes its exact path.
+// Reads the first `count` numbers of the text [begin, end), which scan_decimals() found clean,
+// and calls store(value) for each in order. Bytes up to readable_end (>= end) may be read; a
+// number does not go on past end (end is readable_end or a whitespace byte). Returns false,
+// some values stored or not, when a number has more than 19 digits or is above `max`, or when
+// there are fewer than `count` numbers: the caller then takes its exact path. Text that is not
+// clean (say, a file changed since it was scanned) gives wrong values but no read out of bounds.
 template <typename Store>
 bool parse_clean_decimals(const unsigned char* begin, const unsigned char* end,
                           const unsigned char* readable_end, std::uint64_t count, std::uint64_t max,
@@ -108,7 +109,8 @@ bool parse_clean_decimals(const unsigned char* begin, const unsigned char* end,
     const unsigned char* p = begin;
     bool in_range = true;
     for (std::uint64_t i = 0; i < count; ++i) {
-        while (!(*p & digit_bit)) ++p;  // whitespace: a number follows, the count says so
+        while (p < end && !(*p & digit_bit)) ++p;  // whitespace
+        if (p == end) return false;
         std::uint64_t value;
         const bool read =
             p < wide_end ? read_decimal_wide(p, value) : read_decimal_narrow(p, end, value);

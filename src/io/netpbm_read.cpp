@@ -3,13 +3,15 @@
 // colour resolutions up to 2^63 - 1). On load v = s * MAX / c, computed in double.
 
 #include <array>
+#include <atomic>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <memory>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -168,6 +170,30 @@ Header parse_header(const Input& in) {
     return h;
 }
 
+// Samples [first, last) of a plain raster from clean text (decimal.hpp), each stored
+// `copies` times: v = s * scale in double, as a float.
+template <int copies>
+bool parse_clean_samples(const unsigned char* begin, const unsigned char* end,
+                         const unsigned char* readable_end, std::uint64_t first, std::uint64_t last,
+                         std::uint64_t maxval, double scale, float* out) {
+    float* dst = out + first * copies;
+    const auto store = [&](std::uint64_t s) {
+        const float v = static_cast<float>(static_cast<double>(s) * scale);
+        for (int c = 0; c < copies; ++c) *dst++ = v;
+    };
+    return parse_clean_decimals(begin, end, readable_end, last - first, maxval, store);
+}
+
+// The same for P3 (channels_per_sample 1) or P2 (3: grey to RGB); false when the fast path
+// gives up (a number of more than 19 digits, or above maxval).
+bool parse_clean_samples(const unsigned char* begin, const unsigned char* end,
+                         const unsigned char* readable_end, std::uint64_t first, std::uint64_t last,
+                         std::uint64_t maxval, double scale, float* out, int channels_per_sample) {
+    return channels_per_sample == 1
+               ? parse_clean_samples<1>(begin, end, readable_end, first, last, maxval, scale, out)
+               : parse_clean_samples<3>(begin, end, readable_end, first, last, maxval, scale, out);
+}
+
 // The plain (ASCII) raster: `count` unsigned integers <= maxval separated by whitespace,
 // each converted by `scale` as it is read. The raster is cut into pieces at whitespace; a first
 // parallel pass counts the samples of each piece, a second parses every piece into its place.
@@ -182,7 +208,7 @@ public:
     // channels_per_sample: 1 for P3 (each sample is a channel), 3 for P2 (grey to RGB).
     void read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
         const std::size_t end = in_.size();
-        const Pieces p = cut(h_.raster, end, 4096, 0);
+        const Pieces p = cut();
         const std::uint64_t found = p.first.back();
         if (found < count) {
             in_.fail_text(end, "too few samples: expected " + std::to_string(count) + ", found " +
@@ -204,26 +230,8 @@ public:
         }
     }
 
-    // For the streaming path: the samples in bytes [begin, end) of the input (which end at
-    // whitespace or at the end of the file), numbered from `index` of `count`. Returns how
-    // many there were, or nullopt on any problem: the caller then reads the whole file the
-    // general way, which reports it.
-    std::optional<std::uint64_t> read_part(std::size_t begin, std::size_t end, std::uint64_t index,
-                                           std::uint64_t count, float* out, double scale,
-                                           int channels_per_sample) const {
-        const Pieces p = cut(begin, end, std::numeric_limits<std::size_t>::max(), index);
-        if (p.first.back() > count) return std::nullopt;
-        std::vector<char> failed(p.count(), 0);
-        parallel_for(p.count(), [&](int k) {
-            failed[k] = parse(p, k, p.first[k + 1], out, scale, channels_per_sample).has_value();
-        });
-        for (char f : failed)
-            if (f) return std::nullopt;
-        return p.first.back() - index;
-    }
-
 private:
-    // A part of the raster cut at whitespace, and where the samples of each piece go.
+    // The raster cut at whitespace, and where the samples of each piece go.
     struct Pieces {
         std::vector<std::size_t> bounds;   // piece k: bytes [bounds[k], bounds[k + 1])
         std::vector<std::uint64_t> first;  // the number of its first sample; last: one past
@@ -231,13 +239,12 @@ private:
         int count() const { return static_cast<int>(clean.size()); }
     };
 
-    // Cuts [begin, end) into at most max_pieces pieces, whose samples are numbered from `index`.
-    Pieces cut(std::size_t begin, std::size_t end, std::size_t max_pieces,
-               std::uint64_t index) const {
+    // Cuts the raster into pieces and counts their samples.
+    Pieces cut() const {
         Pieces p;
-        p.bounds = split(begin, end, max_pieces);
+        p.bounds = split(h_.raster, in_.size(), 4096);
         const int n = static_cast<int>(p.bounds.size()) - 1;
-        p.first.assign(n + 1, index);
+        p.first.assign(n + 1, 0);
         p.clean.assign(n, 0);
         parallel_for(n, [&](int k) {
             const std::size_t from = p.bounds[k], to = p.bounds[k + 1];
@@ -292,28 +299,16 @@ private:
         return bounds[k + 1];
     }
 
-    // Parses the samples of clean piece k up to `last` (not included), each stored `copies`
-    // times; false when one has more than 19 digits or is above the colour resolution.
-    template <int copies>
-    bool parse_clean(const Pieces& p, int k, std::uint64_t last, float* out, double scale) const {
-        const unsigned char* d = in_.data();
-        float* dst = out + p.first[k] * copies;
-        const auto store = [&](std::uint64_t s) {
-            const float v = static_cast<float>(static_cast<double>(s) * scale);
-            for (int c = 0; c < copies; ++c) *dst++ = v;
-        };
-        return parse_clean_decimals(d + p.bounds[k], d + p.bounds[k + 1], d + in_.size(),
-                                    last - p.first[k], h_.maxval, store);
-    }
-
     // Parses the samples of piece k up to `last` (not included); returns the first problem, if
     // any. The fast path first where it applies, else (or when it gives up) the exact one.
     std::optional<std::pair<std::size_t, std::string>> parse(const Pieces& p, int k,
                                                              std::uint64_t last, float* out,
                                                              double scale,
                                                              int channels_per_sample) const {
-        if (p.clean[k] && (channels_per_sample == 1 ? parse_clean<1>(p, k, last, out, scale)
-                                                    : parse_clean<3>(p, k, last, out, scale)))
+        const unsigned char* d = in_.data();
+        if (p.clean[k] && parse_clean_samples(d + p.bounds[k], d + p.bounds[k + 1], d + in_.size(),
+                                              p.first[k], last, h_.maxval, scale, out,
+                                              channels_per_sample))
             return std::nullopt;
         return parse_exact(p.bounds[k], p.bounds[k + 1], p.first[k], last, out, scale,
                            channels_per_sample);
@@ -374,6 +369,120 @@ private:
 
     const Input& in_;
     const Header& h_;
+};
+
+// The plain raster of a big file, in pieces of 1 MiB of the file, each read by a worker into a
+// buffer of its own: the file is never held whole (fresh memory costs a page fault per 4 KiB;
+// for P3 the file is about twice the image), and threads read and parse in parallel. A first
+// pass counts the samples of every piece, a second reads each piece again (from the page
+// cache: cheap) and parses it into place. Only for files the fast path of decimal.hpp takes
+// whole; on anything else read() returns false, and the caller reads the file the general
+// way, which says what is wrong.
+class PlainFile {
+public:
+    PlainFile(const std::filesystem::path& path, const Header& h, std::uint64_t file_size)
+        : path_(path), h_(h), file_size_(file_size),
+          pieces_(static_cast<int>((file_size - h.raster + piece_bytes - 1) / piece_bytes)),
+          readers_(std::min(thread_limit(), pieces_)) {
+        for (int i = 0; i < static_cast<int>(readers_.size()); ++i) idle_.push_back(i);
+    }
+
+    bool read(float* out, std::uint64_t count, double scale, int channels_per_sample) {
+        std::vector<std::uint64_t> first(pieces_ + 1, 0);
+        const bool counted = for_each_piece([&](const Text& t, int k) {
+            const DecimalScan scan = scan_decimals({t.begin, t.end});
+            first[k + 1] = scan.numbers;
+            return scan.clean;
+        });
+        if (!counted) return false;
+        for (int k = 0; k < pieces_; ++k) first[k + 1] += first[k];
+        if (first.back() != count) return false;
+        return for_each_piece([&](const Text& t, int k) {
+            return parse_clean_samples(t.begin, t.end, t.readable_end, first[k], first[k + 1],
+                                       h_.maxval, scale, out, channels_per_sample);
+        });
+    }
+
+private:
+    static constexpr std::uint64_t piece_bytes = std::uint64_t{1} << 20;
+    // Read past a piece's end for the number that crosses it; a longer one fails the piece.
+    static constexpr std::uint64_t slack = 64;
+
+    // The numbers of one piece (those that start in it): [begin, end), of clean text, ending at
+    // whitespace or at the end of the file; bytes up to readable_end may be read.
+    struct Text {
+        const unsigned char *begin, *end, *readable_end;
+    };
+    struct Reader {
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> file{nullptr, &std::fclose};
+        std::vector<unsigned char, detail::DefaultInitAllocator<unsigned char>> buf;
+    };
+
+    // Calls fn(text, k) for every piece k, in parallel; false when a read or a call failed.
+    template <typename Fn>
+    bool for_each_piece(Fn fn) {
+        std::atomic<bool> failed{false};
+        parallel_for(pieces_, [&](int k) {
+            if (failed) return;
+            const int r = acquire();
+            Text t;
+            const bool ok = load(k, readers_[r], t) && fn(t, k);
+            release(r);
+            if (!ok) failed = true;
+        });
+        return !failed;
+    }
+
+    // Reads piece k with the bytes around it and finds its numbers.
+    bool load(int k, Reader& reader, Text& t) const {
+        const std::uint64_t start = h_.raster + k * piece_bytes;
+        const std::uint64_t stop = std::min(file_size_, start + piece_bytes);
+        const std::uint64_t from = k == 0 ? start : start - 1;  // does a number run into it?
+        const std::uint64_t to = std::min(file_size_, stop + slack);
+        const std::size_t n = to - from;
+        if (!reader.file) reader.file.reset(std::fopen(path_.c_str(), "rb"));
+        reader.buf.resize(n);
+        if (!reader.file || std::fseek(reader.file.get(), static_cast<long>(from), SEEK_SET) != 0 ||
+            std::fread(reader.buf.data(), 1, n, reader.file.get()) != n)
+            return false;  // the file shrank, or cannot be read: the general path says so
+        const unsigned char* d = reader.buf.data();
+        auto digit = [](unsigned char c) { return c >= '0' && c <= '9'; };
+        std::size_t begin = start - from, end = stop - from;
+        if (begin > 0 && digit(d[begin - 1]))  // the end of the previous piece's last number
+            while (begin < end && digit(d[begin])) ++begin;
+        if (stop < file_size_ && digit(d[end - 1])) {  // this piece's last number goes on
+            while (end < n && digit(d[end])) ++end;
+            if (end == n ? to < file_size_ : !is_space(d[end])) return false;
+        }
+        t = {d + begin, d + end, d + n};
+        return true;
+    }
+
+    // An idle reader. parallel_for runs at most thread_limit() calls at once, so there is one,
+    // unless the limit was raised meanwhile: then the call waits for one.
+    int acquire() {
+        std::unique_lock lock(mutex_);
+        released_.wait(lock, [&] { return !idle_.empty(); });
+        const int r = idle_.back();
+        idle_.pop_back();
+        return r;
+    }
+    void release(int r) {
+        {
+            std::lock_guard lock(mutex_);
+            idle_.push_back(r);
+        }
+        released_.notify_one();
+    }
+
+    const std::filesystem::path& path_;
+    const Header& h_;
+    const std::uint64_t file_size_;
+    const int pieces_;
+    std::vector<Reader> readers_;
+    std::vector<int> idle_;
+    std::mutex mutex_;
+    std::condition_variable released_;
 };
 
 void read_plain_bits(const Input& in, const Header& h, Image& img) {
@@ -527,59 +636,37 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
 }
 
 std::optional<LoadedImage> read_netpbm_file(const std::filesystem::path& path, const ReadOptions& options) {
-    // Plain rasters of big files only; the block is reused, so the file is never held whole
-    // (fresh memory costs a page fault per 4 KiB: for P3 the file is about twice the image).
-    constexpr std::size_t block = std::size_t{8} << 20;
+    // Plain rasters of big files only (smaller ones are read whole); the header must be within
+    // the first 64 KiB.
+    constexpr std::size_t big_file = std::size_t{8} << 20;
+    constexpr std::size_t head_bytes = std::size_t{64} << 10;
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
     const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-    if (ec || file_size <= block) return std::nullopt;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!file) return std::nullopt;
-    std::vector<unsigned char> buf(block);
-    std::size_t filled = std::fread(buf.data(), 1, block, file.get());
-    std::uint64_t offset = 0;  // file offset of buf[0]
-    const std::string name = path.string();
+    if (ec || file_size <= big_file) return std::nullopt;
+    std::vector<unsigned char> head(head_bytes);
+    {
+        std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+        if (!file) return std::nullopt;
+        head.resize(std::fread(head.data(), 1, head.size(), file.get()));
+    }
     Header h;
     try {
-        if (!sniff_netpbm(std::span<const unsigned char>(buf.data(), std::min<std::size_t>(filled, 64))))
+        if (!sniff_netpbm(std::span<const unsigned char>(head.data(), std::min<std::size_t>(head.size(), 64))))
             return std::nullopt;
-        h = parse_header(Input(std::span<const unsigned char>(buf.data(), filled), name, options));
+        h = parse_header(Input(head, path.string(), options));
     } catch (const Error&) {
         return std::nullopt;
     }
-    if ((h.kind != '2' && h.kind != '3') || h.raster >= filled) return std::nullopt;
+    if ((h.kind != '2' && h.kind != '3') || h.raster >= head.size()) return std::nullopt;
     const int channels_per_sample = h.kind == '3' ? 1 : 3;
     const std::uint64_t samples = h.width * h.height * (h.kind == '3' ? 3 : 1);
     if (samples > (file_size - h.raster + 1) / 2) return std::nullopt;
     LoadedImage result;
     result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
     const double scale = h.max.value_or(1.0) / static_cast<double>(h.maxval);
-    std::uint64_t index = 0;
-    std::size_t start = h.raster;
-    for (;;) {
-        const bool at_end = offset + filled >= file_size;
-        std::size_t end = filled;
-        if (!at_end) {  // up to the last whitespace: the rest may be the start of a token
-            while (end > start && !is_space(buf[end - 1])) --end;
-            if (end == start) return std::nullopt;
-        }
-        const Input part(std::span<const unsigned char>(buf.data(), end), name, options);
-        const auto n = PlainRaster(part, h).read_part(start, end, index, samples,
-                                                      result.image.values().data(), scale,
-                                                      channels_per_sample);
-        if (!n) return std::nullopt;
-        index += *n;
-        if (at_end) break;
-        std::memmove(buf.data(), buf.data() + end, filled - end);
-        offset += end;
-        filled -= end;
-        start = 0;
-        const std::size_t got = std::fread(buf.data() + filled, 1, block - filled, file.get());
-        if (got == 0) return std::nullopt;  // the file shrank: the general path says how
-        filled += got;
-    }
-    if (index != samples) return std::nullopt;
+    if (!PlainFile(path, h, file_size).read(result.image.values().data(), samples, scale, channels_per_sample))
+        return std::nullopt;
     describe(h, result);
     return result;
 }

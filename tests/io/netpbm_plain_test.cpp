@@ -13,6 +13,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
+#include "io/formats.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -141,38 +142,51 @@ TEST(NetpbmPlain, TheEarliestOfSeveralErrorsIsReported) {
     set_thread_limit(0);
 }
 
-// Files over 8 MiB are read in blocks of 8 MiB: a 19-digit sample across the first block's end,
-// and a last sample that ends the file without a newline.
-TEST(NetpbmPlain, FileReadInBlocksWithASampleAcrossTheBlockEnd) {
+// Files over 8 MiB are read in pieces of 1 MiB of raster (io::read_netpbm_file), each on its
+// own: every piece boundary falls inside a sample or between two, and the values are those of
+// the in-memory reader. Samples of 20 bytes (19 digits and a separator) after a first one of
+// `lead` bytes put the boundaries at 5 of the 20 positions of a sample; four leads cover all.
+// The last sample ends the file, without a newline.
+TEST(NetpbmPlain, BigFileReadInPiecesWithSamplesAcrossEveryBoundary) {
     const std::uint64_t c = std::numeric_limits<std::int64_t>::max();
-    auto s = [&](std::uint64_t i) {
-        return c - i * 7919;
-    };                                    // 19 digits each, 20 bytes with a space
     const int width = 500, height = 300;  // 450000 samples, 9 MB
-    std::string body;
-    for (std::uint64_t i = 0; i < 3u * width * height; ++i)
-        body += std::to_string(s(i)) + (i % 10 == 9 ? "\n" : " ");
-    body.pop_back();
-    std::string header = "P3\n#MAX=2.5\n" + std::to_string(width) + " " + std::to_string(height) +
-                         "\n" + std::to_string(c) + "\n";
-    const std::size_t block = std::size_t{8} << 20;
-    // A comment that puts byte `block` in the middle of a sample.
-    const std::size_t pad = (block - header.size() - 2 - 9) % 20;
-    header.insert(3, "#" + std::string(pad, '-') + "\n");
-    ASSERT_EQ((block - header.size()) % 20, 9u);
-    const std::string text = header + body;
-    ASSERT_GT(text.size(), block);
     test::TempDir dir;
-    test::write_bytes(dir / "big.ppm", text);
-    const Image from_memory = decode(text).image;
-    for (int threads : {1, 4}) {
-        set_thread_limit(threads);
-        const Image from_file = read_image(dir / "big.ppm").image;
-        set_thread_limit(0);
-        ASSERT_TRUE(from_file == from_memory) << threads << " threads";
+    for (std::size_t lead : {17, 18, 19, 20}) {
+        SCOPED_TRACE("first sample of " + std::to_string(lead) + " bytes");
+        auto s = [&](std::uint64_t i) {
+            return i == 0 ? std::stoull("1" + std::string(lead - 2, '0')) : c - i * 7919;
+        };
+        std::string text = "P3\n#MAX=2.5\n" + std::to_string(width) + " " + std::to_string(height) +
+                           "\n" + std::to_string(c) + "\n";
+        for (std::uint64_t i = 0; i < 3u * width * height; ++i)
+            text += std::to_string(s(i)) + (i % 10 == 9 ? "\n" : " ");
+        text.pop_back();
+        ASSERT_GT(text.size(), std::size_t{8} << 20);
+        test::write_bytes(dir / "big.ppm", text);
+        const Image from_memory = decode(text).image;
+        for (std::uint64_t i = 0; i < from_memory.value_count(); ++i)
+            ASSERT_EQ(from_memory.values()[i], value_of(s(i), 2.5, c)) << i;
+        for (int threads : {1, 4}) {
+            set_thread_limit(threads);
+            const auto from_file = io::read_netpbm_file(dir / "big.ppm", {});
+            set_thread_limit(0);
+            ASSERT_TRUE(from_file) << "not read in pieces";
+            ASSERT_TRUE(from_file->image == from_memory) << threads << " threads";
+        }
     }
-    for (std::uint64_t i = 0; i < from_memory.value_count(); ++i)
-        ASSERT_EQ(from_memory.values()[i], value_of(s(i), 2.5, c)) << i;
+}
+
+// A sample the fast path does not take (more than 19 digits, with leading zeros) sends the
+// whole file to the general reader, which reads it right.
+TEST(NetpbmPlain, BigFileWithALongSampleIsReadTheGeneralWay) {
+    std::string text = p3(1000, 1000, 1000, [](std::uint64_t i) { return std::to_string(i % 1000); });
+    const std::size_t at = text.find(" 500 ", text.size() / 2);
+    text.insert(at + 1, std::string(30, '0'));
+    ASSERT_GT(text.size(), std::size_t{8} << 20);
+    test::TempDir dir;
+    test::write_bytes(dir / "long.ppm", text);
+    EXPECT_FALSE(io::read_netpbm_file(dir / "long.ppm", {}));
+    EXPECT_TRUE(read_image(dir / "long.ppm").image == decode(text).image);
 }
 
 }  // namespace

@@ -72,7 +72,7 @@ TEST(ReadersWriters, PfmFromFileEqualsPfmFromMemory) {
     set_thread_limit(0);
 }
 
-// Plain files over 8 MiB are parsed in blocks (io::read_netpbm_file): the same values as the
+// Plain files over 8 MiB are parsed in pieces (io::read_netpbm_file): the same values as the
 // in-memory reader, and on a broken file the same message (the general path reports it).
 TEST(ReadersWriters, BigPlainPpmFromFileEqualsFromMemory) {
     test::TempDir dir;
