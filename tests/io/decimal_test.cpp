@@ -2,17 +2,18 @@
 // The decimal helpers of the plain netpbm rasters (src/io/decimal.hpp): formatting against
 // std::to_chars, scanning and parsing against a byte-by-byte reading of the same text.
 
-#include "io/decimal.hpp"
-
 #include <gtest/gtest.h>
 
 #include <charconv>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "io/decimal.hpp"
 
 namespace hdrtone::io {
 namespace {
@@ -143,10 +144,14 @@ TEST(DecimalScan, AgreesWithAByteByByteCountOnRandomText) {
 std::optional<std::vector<std::uint64_t>> parse(const std::string& text, std::uint64_t count,
                                                 std::uint64_t max = u64_max,
                                                 std::size_t readable = 0) {
-    std::string padded = text + std::string(std::max(readable, text.size()) - text.size(), ' ');
-    const auto* d = reinterpret_cast<const unsigned char*>(padded.data());
+    // An allocation of exactly the readable bytes, so that AddressSanitizer sees any read past.
+    const std::size_t size = std::max(readable, text.size());
+    const auto bytes = std::make_unique<unsigned char[]>(size);
+    std::fill(bytes.get(), bytes.get() + size, ' ');
+    std::copy(text.begin(), text.end(), bytes.get());
+    const unsigned char* d = bytes.get();
     std::vector<std::uint64_t> values;
-    if (!parse_clean_decimals(d, d + text.size(), d + padded.size(), count, max,
+    if (!parse_clean_decimals(d, d + text.size(), d + size, count, max,
                               [&](std::uint64_t v) { values.push_back(v); }))
         return std::nullopt;
     return values;
