@@ -9,36 +9,20 @@
 
 namespace hdrtone::bench {
 
-// The median time of f(), with setup() run untimed before each run.
-template <typename Setup, typename F>
-double median_seconds(int runs, Setup setup, F f) {
-    std::vector<double> t;
-    for (int i = 0; i < runs; ++i) {
-        setup();
-        const auto start = std::chrono::steady_clock::now();
-        f();
-        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    }
-    std::sort(t.begin(), t.end());
-    return t[t.size() / 2];
-}
-
-template <typename F>
-double median_seconds(int runs, F f) {
-    return median_seconds(runs, [] {}, f);
-}
-
-// Wall and CPU time (of the whole process, every thread) of one run, each the median of
-// `runs`. On a machine shared with other work the wall time includes waiting for a core;
-// CPU time does not.
+// Wall and CPU time (of the whole process, every thread: std::clock) of one run, each the
+// median of `runs`. On a machine shared with other work the wall time includes waiting for a
+// core; CPU time does not.
 struct Timing {
-    double wall, cpu;
+    double wall = 0;
+    double cpu = 0;
 };
 
-template <typename F>
-Timing median_timing(int runs, F f) {
+// The medians of f(), with setup() run untimed before each run.
+template <typename Setup, typename F>
+Timing median_timing(int runs, Setup setup, F f) {
     std::vector<double> wall, cpu;
     for (int i = 0; i < runs; ++i) {
+        setup();
         const auto start = std::chrono::steady_clock::now();
         const std::clock_t cpu_start = std::clock();
         f();
@@ -48,6 +32,21 @@ Timing median_timing(int runs, F f) {
     std::sort(wall.begin(), wall.end());
     std::sort(cpu.begin(), cpu.end());
     return {wall[wall.size() / 2], cpu[cpu.size() / 2]};
+}
+
+template <typename F>
+Timing median_timing(int runs, F f) {
+    return median_timing(runs, [] {}, f);
+}
+
+template <typename Setup, typename F>
+double median_seconds(int runs, Setup setup, F f) {
+    return median_timing(runs, setup, f).wall;
+}
+
+template <typename F>
+double median_seconds(int runs, F f) {
+    return median_timing(runs, f).wall;
 }
 
 }  // namespace hdrtone::bench
