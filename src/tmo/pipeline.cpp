@@ -4,6 +4,8 @@
 // the tests all see the same parameters for every operator.
 
 #include <array>
+#include <bit>
+#include <cstdint>
 #include <charconv>
 #include <algorithm>
 #include <cmath>
@@ -63,12 +65,20 @@ ToneMapReport count_invalid(const Image& image) {
     std::vector<ToneMapReport> partial(row_chunk_count(image.height(), image.width()));
     parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
         ToneMapReport r;
-        for (int y = c.y0; y < c.y1; ++y)
-            for (float v : image.row(y)) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const auto row = image.row(y);
+            // A quick screen first (it vectorises): as unsigned integers, the bits of every
+            // finite float >= +0 are below those of +inf; NaN, infinities and anything with the
+            // sign bit set (-0 too, which the exact count below does not count) are not.
+            std::uint32_t suspect = 0;
+            for (float v : row) suspect |= std::bit_cast<std::uint32_t>(v) >= 0x7f800000u;
+            if (!suspect) continue;
+            for (float v : row) {
                 const bool finite = std::isfinite(v);
                 r.non_finite += !finite;
                 r.negative += finite && v < 0.0f;
             }
+        }
         partial[c.index] = r;
     });
     ToneMapReport total;
