@@ -6,13 +6,16 @@
 // Floats are moved bit for bit (std::bit_cast), so round trips keep every value, negative
 // zero, infinities and NaN payloads included.
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hdrtone/parallel.hpp"
 #include "io/bytes.hpp"
@@ -198,10 +201,20 @@ std::optional<LoadedImage> read_pfm_file(const std::filesystem::path& path, cons
     Image& img = result.image;
     const int h = img.height();
     if (std::fseek(file.get(), static_cast<long>(hd.raster), SEEK_SET) != 0) return std::nullopt;
-    // Rows bottom to top; each stored row is the bytes of one image row.
-    for (int y = h - 1; y >= 0; --y) {
-        auto row = img.row(y);
-        if (std::fread(row.data(), 1, hd.row_bytes, file.get()) != hd.row_bytes) return std::nullopt;
+    // Rows bottom to top; each stored row is the bytes of one image row. They go through a
+    // small reused block and a memcpy, not straight from fread into the image: measured on this
+    // VM (shadow paging), a fresh page that the kernel fills costs a second fill at the
+    // program's first use of it, about 300 ms per 100 MB, and a page that memcpy fills does not.
+    constexpr std::uint64_t block_bytes = 1 << 20;
+    const std::uint64_t rows_per_block = std::max<std::uint64_t>(1, block_bytes / hd.row_bytes);
+    std::vector<unsigned char> block(rows_per_block * hd.row_bytes);
+    for (int top = h - 1; top >= 0;) {
+        const int count = static_cast<int>(std::min<std::uint64_t>(rows_per_block, static_cast<std::uint64_t>(top) + 1));
+        const std::uint64_t bytes = static_cast<std::uint64_t>(count) * hd.row_bytes;
+        if (std::fread(block.data(), 1, bytes, file.get()) != bytes) return std::nullopt;
+        for (int i = 0; i < count; ++i)
+            std::memcpy(img.row(top - i).data(), block.data() + i * hd.row_bytes, hd.row_bytes);
+        top -= count;
     }
     const bool little = hd.scale < 0;
     if (little != (std::endian::native == std::endian::little)) {

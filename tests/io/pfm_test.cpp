@@ -70,6 +70,20 @@ TEST(Pfm, RoundTripIsBitExactIncludingSpecialValues) {
     EXPECT_FALSE(back.info.ldr);
 }
 
+// read_image's file path reads the rows through a block of about 1 MiB: images of several
+// blocks, a last block that is not full, and rows longer than a block all read back exactly.
+TEST(Pfm, FilePathReadsEveryBlockSizeBitExact) {
+    test::TempDir dir;
+    std::mt19937 rng(11);
+    for (const auto [w, h] : {std::pair{1000, 211}, std::pair{90000, 3}, std::pair{1, 1}, std::pair{29127, 7}}) {
+        Image img(w, h);
+        for (float& v : img.values()) v = std::bit_cast<float>(static_cast<std::uint32_t>(rng()) & 0x7f7fffffu);
+        const auto path = dir.path() / "blocks.pfm";
+        write_image(path, img);
+        expect_bit_identical(img, read_image(path).image);
+    }
+}
+
 TEST(Pfm, RowsAreStoredBottomToTopAndTheScaleSignGivesTheByteOrder) {
     // 1x2 RGB big-endian, scale 2.5: the first stored row is the bottom one.
     std::string be = "PF\n1 2\n2.5\n";
