@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Colour building blocks shared by every operator: luminance, log-average, transfer functions.
+// Colour building blocks shared by every operator: luminance, value cleaning, transfer functions.
 
 #include <cmath>
 
@@ -15,9 +15,9 @@ inline constexpr float luma_b = 0.0722f;
 
 constexpr float luminance(float r, float g, float b) { return luma_r * r + luma_g * g + luma_b * b; }
 
-// exp(mean(ln(delta + Y))) over every pixel, accumulated in double, deterministic across
-// thread counts. Non-finite or negative luminance counts as 0.
-double log_average_luminance(const Image& image, double delta);
+// v for finite v > 0, else 0: how the luminance operators read a channel value (NaN, infinities
+// and negative values count as 0).
+inline float finite_non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; }
 
 // sRGB transfer functions (IEC 61966-2-1), named by direction.
 inline float encode_srgb(float linear) {

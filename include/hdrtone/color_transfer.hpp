@@ -33,8 +33,7 @@ struct ColorParams {
 // non-finite luminance as 0. luminance_plane, apply_color and map_luminance_curve all use this
 // one definition.
 inline float pixel_luminance(const float* rgb) {
-    auto clean = [](float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; };
-    const float l = luminance(clean(rgb[0]), clean(rgb[1]), clean(rgb[2]));
+    const float l = luminance(finite_non_negative(rgb[0]), finite_non_negative(rgb[1]), finite_non_negative(rgb[2]));
     return std::isfinite(l) ? l : 0.0f;
 }
 // The luminance of every pixel, row-major.
@@ -55,17 +54,16 @@ namespace detail {
 
 // One pixel of apply_color: C = (C / L_in)^s L_out (s == 1: plain ratio), black when L_in = 0.
 inline void recolor(float* p, float l_in, float l_out, float s) {
-    auto clean = [](float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; };
     if (!(l_in > 0.0f)) {  // black stays black (pfstmo writes NaN here)
         p[0] = p[1] = p[2] = 0.0f;
         return;
     }
     if (s == 1.0f) {
         const float k = l_out / l_in;
-        for (int ch = 0; ch < 3; ++ch) p[ch] = clean(p[ch]) * k;
+        for (int ch = 0; ch < 3; ++ch) p[ch] = finite_non_negative(p[ch]) * k;
         return;
     }
-    for (int ch = 0; ch < 3; ++ch) p[ch] = std::pow(clean(p[ch]) / l_in, s) * l_out;
+    for (int ch = 0; ch < 3; ++ch) p[ch] = std::pow(finite_non_negative(p[ch]) / l_in, s) * l_out;
 }
 
 }  // namespace detail

@@ -25,8 +25,9 @@ Rgb mul(const Mat3& m, const Rgb& v) {
 }
 
 inline float unit(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }
-inline float non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; }
-inline Rgb non_negative(const float* p) { return {non_negative(p[0]), non_negative(p[1]), non_negative(p[2])}; }
+inline Rgb non_negative(const float* p) {
+    return {finite_non_negative(p[0]), finite_non_negative(p[1]), finite_non_negative(p[2])};
+}
 
 // Runs a pixel curve over the image, clamping the result to [0, 1].
 template <typename F>
@@ -156,17 +157,17 @@ private:
 float lottes(float x, const LottesParams& p) { return LottesCurve(p)(x); }
 
 Image aces(Image image) {
-    return map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * non_negative(v))); });
+    return map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * finite_non_negative(v))); });
 }
 Image aces_hill(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return aces_hill(c); }); }
 Image hable(Image image, const HableParams& p) {
-    return map_values(std::move(image), [&](float v) { return unit(hable(non_negative(v), p)); });
+    return map_values(std::move(image), [&](float v) { return unit(hable(finite_non_negative(v), p)); });
 }
 Image agx(Image image, const AgxParams& p) { return map_rgb(std::move(image), [&](const Rgb& c) { return agx_minimal(c, p); }); }
 Image pbr_neutral(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return pbr_neutral(c); }); }
 Image lottes(Image image, const LottesParams& p) {
     const LottesCurve curve(p);
-    return map_values(std::move(image), [&](float v) { return unit(curve(non_negative(v))); });
+    return map_values(std::move(image), [&](float v) { return unit(curve(finite_non_negative(v))); });
 }
 
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {

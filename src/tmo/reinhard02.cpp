@@ -100,10 +100,6 @@ Scaling scaling(const LuminanceStats& stats, float key, const Reinhard02Params& 
     return {key, scale, p.white ? *p.white : static_cast<float>(scale * stats.max)};
 }
 
-float estimated_key(std::span<const float> lum, const LuminanceStats& stats, const Reinhard02Params& p) {
-    return p.auto_key ? reinhard02_estimate_key(lum, stats.log_average) : p.key;
-}
-
 }  // namespace
 
 void reinhard02_luminance(std::span<float> lum, int width, int height, const Reinhard02Params& p,
@@ -111,7 +107,7 @@ void reinhard02_luminance(std::span<float> lum, int width, int height, const Rei
     const std::size_t n = lum.size();
     if (n == 0) return;
     const LuminanceStats stats = luminance_stats(lum, width, height, log_delta);
-    const Scaling sc = scaling(stats, estimated_key(lum, stats, p), p);
+    const Scaling sc = scaling(stats, p.auto_key ? reinhard02_estimate_key(lum, stats.log_average) : p.key, p);
     // In place: the plane holds L_s from here on.
     for_each_pixel(width, height, [&](std::size_t k) { lum[k] *= sc.scale; });
     if (contrast) contrast->assign(n, 1.0f);
@@ -142,7 +138,7 @@ Image reinhard02(Image image, const Reinhard02Params& params) {
     // The global operator in one pass, without a luminance plane (one only for --auto-key's
     // percentiles); the same arithmetic as reinhard02_luminance.
     const LuminanceStats stats = luminance_stats(image, log_delta);
-    const float key = params.auto_key ? estimated_key(luminance_plane(image), stats, params) : params.key;
+    const float key = params.auto_key ? reinhard02_estimate_key(luminance_plane(image), stats.log_average) : params.key;
     const Scaling sc = scaling(stats, key, params);
     const ReinhardExtendedCurve curve(sc.white);
     return map_luminance_curve(

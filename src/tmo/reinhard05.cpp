@@ -23,7 +23,6 @@ namespace {
 
 constexpr double log_delta = 2.3e-5;  // offset of the log-average in the reference code
 
-inline float non_negative(float v) { return v > 0.0f && std::isfinite(v) ? v : 0.0f; }
 
 }  // namespace
 
@@ -38,7 +37,7 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
         std::array<double, 3> sum{};
         for (int y = c.y0; y < c.y1; ++y) {
             const float* px = image.row(y).data();
-            for (int x = 0; x < 3 * w; ++x) sum[x % 3] += non_negative(px[x]);
+            for (int x = 0; x < 3 * w; ++x) sum[x % 3] += finite_non_negative(px[x]);
         }
         partial[c.index] = sum;
     });
@@ -73,14 +72,14 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
             for (int x = 0; x < w; ++x) {
                 const double lx = pixel_luminance(px + 3 * x);
                 for (int ch = 0; ch < 3; ++ch) {
-                    const double col = non_negative(px[3 * x + ch]);
+                    const double col = finite_non_negative(px[3 * x + ch]);
                     const double ia = l * (c * col + (1.0 - c) * lx) + (1.0 - l) * global[ch];
                     adapted[3 * x + ch] = static_cast<float>(f * ia);
                 }
             }
             fast_pow_in_place(adapted, m_f);
             for (int i = 0; i < 3 * w; ++i) {
-                const float col = non_negative(px[i]);
+                const float col = finite_non_negative(px[i]);
                 const float rf = col > 0.0f ? static_cast<float>(col / (static_cast<double>(col) + adapted[i])) : 0.0f;
                 px[i] = rf;
                 lo = std::min(lo, rf);
