@@ -75,7 +75,7 @@ TEST(Pfm, RoundTripIsBitExactIncludingSpecialValues) {
 TEST(Pfm, FilePathReadsEveryBlockSizeBitExact) {
     test::TempDir dir;
     std::mt19937 rng(11);
-    for (const auto [w, h] : {std::pair{1000, 211}, std::pair{90000, 3}, std::pair{1, 1}, std::pair{29127, 7}}) {
+    for (const auto& [w, h] : {std::pair{1000, 211}, std::pair{90000, 3}, std::pair{1, 1}, std::pair{29127, 7}}) {
         Image img(w, h);
         for (float& v : img.values()) v = std::bit_cast<float>(static_cast<std::uint32_t>(rng()) & 0x7f7fffffu);
         const auto path = dir.path() / "blocks.pfm";
