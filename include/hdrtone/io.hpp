@@ -27,6 +27,17 @@ namespace hdrtone {
 // linear values: taken as they are (value / max), or decoded with the sRGB EOTF.
 enum class InputEncoding { linear, srgb };
 
+// OpenEXR reading: which part, which layer, which window.
+struct ExrReadOptions {
+    // "": the first part holding R, G, B or Y channels; else a part number (0-based) or name.
+    std::string part;
+    // "": the base layer (channels named R, G, B, Y, RY, BY); else a layer name such as
+    // "ViewLayer.Combined" (channels "ViewLayer.Combined.R", ...).
+    std::string layer;
+    // false: the image is the data window; true: the display window, zero outside the data.
+    bool display_window = false;
+};
+
 struct ReadOptions {
     // Files claiming more pixels than this are rejected before anything is allocated.
     std::uint64_t max_pixels = std::uint64_t{1} << 28;
@@ -36,6 +47,10 @@ struct ReadOptions {
     std::uint64_t max_memory = 0;
     std::uint64_t bytes_per_pixel = 3 * sizeof(float);
     InputEncoding input_encoding = InputEncoding::linear;
+    // Files that declare their primaries (OpenEXR `chromaticities`, Radiance `PRIMARIES=`) are
+    // converted to linear Rec. 709 / D65 unless this is set.
+    bool keep_primaries = false;
+    ExrReadOptions exr;
 };
 
 // What a reader found in the file besides the pixels, for `hdrtone info`.
@@ -59,6 +74,12 @@ struct LoadedImage {
 // (clamped to [0, 1] and quantised, for LDR outputs).
 enum class Range { hdr, ldr };
 
+// OpenEXR writing: scanline files of one part, R, G, B channels.
+struct ExrWriteOptions {
+    enum class Compression { none, rle, zips, zip, piz } compression = Compression::zip;
+    enum class PixelType { half, float32 } type = PixelType::half;  // half: round to nearest even
+};
+
 struct WriteOptions {
     Range range = Range::hdr;
     std::string format;                              // empty: from the file name's extension
@@ -67,6 +88,7 @@ struct WriteOptions {
     bool binary = false;  // PPM: P6 instead of P3
     int bits = 8;         // PNG: bits per sample, 8 or 16 (grey or few-colour images may be
                           // stored losslessly as greyscale or palette, in fewer bits)
+    ExrWriteOptions exr;
 };
 
 struct WriteReport {
