@@ -62,21 +62,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (cli::operator_help(*op, "fuzz").empty()) fail("empty help");
         return 0;
     }
-    ParamValues params = default_values(*op);
-    ParamValues in_values = default_values(cli::input_options());
-    ParamValues out_values = default_values(cli::output_options());
-    ParamValues hdr_values = default_values(cli::operator_output_options());
-    std::array<cli::OptionGroup, 5> groups{{{"", op->params, &params},
-                                            {"", pipeline_params(*op), &params},
-                                            {"", cli::input_options(), &in_values},
-                                            {"", cli::output_options(), &out_values},
-                                            {"", cli::operator_output_options(), &hdr_values}}};
+    ParamValues params = cli::operator_defaults(*op);
+    std::vector<cli::OptionGroup> groups = cli::operator_option_groups(*op, params);
     try {
         auto positional = cli::parse_args(args, groups);
-        WriteOptions out = cli::write_options(out_values, Range::ldr);
-        if (positional.size() == 2) cli::check_output(positional[1], out, out_values, positional[0]);
-        in_values.set_number("threads", 1);  // threads are not what this target is about
-        cli::read_options(in_values);
+        WriteOptions out = cli::write_options(params, Range::ldr);
+        if (positional.size() == 2) cli::check_output(positional[1], out, params, positional[0]);
+        params.set_number("threads", 1);  // threads are not what this target is about
+        cli::read_options(params);
     } catch (const UsageError& e) {
         if (std::string_view(e.what()).empty()) fail("empty usage message");
         return 0;

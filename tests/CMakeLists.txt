@@ -10,7 +10,7 @@ target_compile_definitions(hdrtone_test_support PRIVATE
     HDRTONE_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 
 # One test program per *_test.cpp under tests/ (mirroring src/ and tools/): test_<dir>_<name>.
-include(${PROJECT_SOURCE_DIR}/tools/operators.cmake)
+# HDRTONE_OPERATOR_NAMES: set by tools/CMakeLists.txt from src/tmo/operators.def.
 # The corpus tests have one test per file of tests/corpus and tests/fuzz/regressions: a new
 # file there rebuilds them, and so gtest_discover_tests finds its test.
 file(GLOB_RECURSE HDRTONE_CORPUS_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/corpus/*"

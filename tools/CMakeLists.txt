@@ -9,9 +9,16 @@ add_executable(hdrtone hdrtone.cpp)
 target_link_libraries(hdrtone PRIVATE hdrtone_cli)
 install(TARGETS hdrtone RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# One independent executable per operator (hdrtone-<name>), as the assignment asks.
-# tests/tools checks that this list and the registry name the same operators.
-include(operators.cmake)
+# One independent executable per operator (hdrtone-<name>), as the assignment asks, for every
+# line of the one operator list.
+file(STRINGS "${PROJECT_SOURCE_DIR}/src/tmo/operators.def" operator_lines REGEX "^HDRTONE_OPERATOR\\(")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/src/tmo/operators.def")
+set(HDRTONE_OPERATOR_NAMES)
+foreach(line IN LISTS operator_lines)
+    string(REGEX REPLACE "^HDRTONE_OPERATOR\\([a-z0-9_]+, \"([a-z0-9-]+)\"\\).*$" "\\1" op "${line}")
+    list(APPEND HDRTONE_OPERATOR_NAMES ${op})
+endforeach()
+set(HDRTONE_OPERATOR_NAMES ${HDRTONE_OPERATOR_NAMES} PARENT_SCOPE)
 foreach(op IN LISTS HDRTONE_OPERATOR_NAMES)
     add_executable(hdrtone-${op} operator_main.cpp)
     target_compile_definitions(hdrtone-${op} PRIVATE HDRTONE_OPERATOR="${op}")

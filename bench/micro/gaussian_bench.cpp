@@ -13,7 +13,7 @@
 
 #include "bench_util.hpp"
 #include "core/gaussian.hpp"
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 

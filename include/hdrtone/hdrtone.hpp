@@ -3,7 +3,7 @@
 // Everything a renderer or tool needs: #include <hdrtone/hdrtone.hpp>
 
 #include "hdrtone/color.hpp"
-#include "hdrtone/color_transfer.hpp"
+#include "hdrtone/tmo/color_params.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/image.hpp"
 #include "hdrtone/io.hpp"

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -80,14 +81,25 @@ struct ExrWriteOptions {
     enum class PixelType { half, float32 } type = PixelType::half;  // half: round to nearest even
 };
 
-struct WriteOptions {
-    Range range = Range::hdr;
-    std::string format;                              // empty: from the file name's extension
+// netpbm writing.
+struct NetpbmWriteOptions {
+    bool binary = false;  // P6 instead of P3
     // HDR PPM colour resolution c, 1 .. 2^63 - 1; 0 means the default: 2^30 for P3, 65535 for P6.
     std::uint64_t resolution = 0;
-    bool binary = false;  // PPM: P6 instead of P3
-    int bits = 8;         // PNG: bits per sample, 8 or 16 (grey or few-colour images may be
-                          // stored losslessly as greyscale or palette, in fewer bits)
+};
+
+// PNG writing.
+struct PngWriteOptions {
+    int bits = 8;  // bits per sample, 8 or 16 (grey or few-colour images may be stored
+                   // losslessly as greyscale or palette, in fewer bits)
+};
+
+// Each format reads its own member; the others are ignored.
+struct WriteOptions {
+    Range range = Range::hdr;
+    std::string format;  // empty: from the file name's extension
+    NetpbmWriteOptions netpbm;
+    PngWriteOptions png;
     ExrWriteOptions exr;
 };
 
@@ -103,22 +115,37 @@ public:
     virtual void write(std::span<const unsigned char> bytes) = 0;
 };
 
-// One entry of the format table.
+struct ParamSpec;
+
+// One entry of the format table. Every capability but the name and the sniffer is optional: a
+// read-only format has no write, a write-only one no read.
 struct Format {
     std::string_view name;
     std::string_view description;
     std::span<const std::string_view> extensions;  // lower case, with the dot: ".ppm"
     // True when the first bytes of a file (all of it when shorter than 64 bytes) are this format.
-    bool (*sniff)(std::span<const unsigned char> head);
+    bool (*sniff)(std::span<const unsigned char> head) = nullptr;
     LoadedImage (*read)(std::span<const unsigned char> bytes, const std::string& path,
-                        const ReadOptions& options);
-    WriteReport (*write)(const Image& image, const WriteOptions& options, ByteSink& out);
+                        const ReadOptions& options) = nullptr;
+    WriteReport (*write)(const Image& image, const WriteOptions& options, ByteSink& out) = nullptr;
+    // A faster whole-file path (e.g. reading the raster straight into the image, without a copy
+    // of the file in memory); nullopt when it does not apply, and read() takes over (it words
+    // the errors).
+    std::optional<LoadedImage> (*read_file)(const std::filesystem::path& path, const ReadOptions& options) = nullptr;
+    // The header only, for `hdrtone info` on files too big to decode; null: info decodes.
+    FileInfo (*read_info)(std::span<const unsigned char> bytes, const std::string& path,
+                          const ReadOptions& options) = nullptr;
+    // The format's own write options (members of WriteOptions), for the command line.
+    std::span<const ParamSpec> write_params;
+
+    bool can_read() const { return read != nullptr; }
+    bool can_write() const { return write != nullptr; }
 };
 
 std::span<const Format> formats();
 const Format* find_format(std::string_view name);
 // The format that writes files with this name's extension; throws UsageError naming the
-// supported extensions when there is none.
+// extensions of the formats that can be written when there is none.
 const Format& format_for_path(const std::filesystem::path& path);
 
 // Files. "path" in errors is the path as given.

@@ -47,17 +47,13 @@ void merge(Partial& into, const Partial& p) {
 template <typename Pick>
 float reduce_values(const Image& image, float start, Pick pick) {
     const int w = image.width(), h = image.height();
-    std::vector<float> partial(row_chunk_count(h, w), start);
-    parallel_for_rows(h, w, [&](const RowChunk& c) {
+    return parallel_reduce_rows(h, w, start, [&](const RowChunk& c) {
         float v = start;
         for (int y = c.y0; y < c.y1; ++y)
             for (float s : image.row(y))
                 if (std::isfinite(s)) v = pick(v, s);
-        partial[c.index] = v;
-    });
-    float v = start;
-    for (float p : partial) v = pick(v, p);
-    return v;
+        return v;
+    }, pick);
 }
 
 }  // namespace
@@ -76,9 +72,8 @@ float min_value(const Image& image) {
 
 ImageStats compute_stats(const Image& image) {
     const int w = image.width(), h = image.height();
-    std::vector<Partial> partial(row_chunk_count(h, w));
-    parallel_for_rows(h, w, [&](const RowChunk& chunk) {
-        Partial& p = partial[chunk.index];
+    const Partial all = parallel_reduce_rows(h, w, Partial{}, [&](const RowChunk& chunk) {
+        Partial p;
         for (int y = chunk.y0; y < chunk.y1; ++y) {
             auto row = image.row(y);
             for (int x = 0; x < w; ++x) {
@@ -108,9 +103,11 @@ ImageStats compute_stats(const Image& image) {
                 p.log_sum += std::log(1e-6 + std::max(l, 0.0));
             }
         }
+        return p;
+    }, [](Partial a, const Partial& p) {
+        merge(a, p);
+        return a;
     });
-    Partial all;
-    for (const Partial& p : partial) merge(all, p);
 
     ImageStats s;
     auto finite_or_zero = [](double v) { return std::isfinite(v) ? v : 0.0; };

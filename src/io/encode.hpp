@@ -27,16 +27,12 @@ inline unsigned quantise(float v, unsigned max_code) {
 template <typename Pred>
 std::uint64_t count_values(const Image& image, Pred pred) {
     const int w = image.width(), h = image.height();
-    std::vector<std::uint64_t> partial(row_chunk_count(h, w), 0);
-    parallel_for_rows(h, w, [&](const RowChunk& c) {
+    return parallel_reduce_rows(h, w, std::uint64_t{0}, [&](const RowChunk& c) {
         std::uint64_t n = 0;
         for (int y = c.y0; y < c.y1; ++y)
             for (float v : image.row(y)) n += pred(v);
-        partial[c.index] = n;
-    });
-    std::uint64_t total = 0;
-    for (auto n : partial) total += n;
-    return total;
+        return n;
+    }, [](std::uint64_t a, std::uint64_t b) { return a + b; });
 }
 
 // How many values an LDR writer clamps: below 0, above 1, or not finite.

@@ -152,34 +152,36 @@ LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string
     if (bytes.empty()) throw Error(name, FilePosition{0, 0}, "the file is empty");
     auto head = bytes.first(std::min<std::size_t>(bytes.size(), 64));
     for (const Format& f : formats()) {
-        if (!f.sniff(head)) continue;
+        if (!f.can_read() || !f.sniff(head)) continue;
         LoadedImage loaded = f.read(bytes, name, options);
         apply_input_encoding(loaded, options);
         return loaded;
     }
     std::string known;
-    for (const Format& f : formats()) known += (known.empty() ? "" : ", ") + std::string(f.name);
+    for (const Format& f : formats())
+        if (f.can_read()) known += (known.empty() ? "" : ", ") + std::string(f.name);
     std::string_view start(reinterpret_cast<const char*>(bytes.data()), std::min<std::size_t>(bytes.size(), 8));
     throw Error(name, FilePosition{0, 0},
                 "not an image in a known format (" + known + "); it starts with " + io::quote(start));
 }
 
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options) {
-    // PFM: the raster goes straight from the file into the image. Fresh memory costs a page
-    // fault per 4 KiB, so not holding a copy of the file halves the cost of reading one.
-    if (auto loaded = io::read_pfm_file(path, options)) {
-        apply_input_encoding(*loaded, options);
-        return std::move(*loaded);
-    }
-    if (auto loaded = io::read_netpbm_file(path, options)) {
-        apply_input_encoding(*loaded, options);
-        return std::move(*loaded);
+    // Formats with a whole-file path first (e.g. PFM: the raster goes straight from the file
+    // into the image; fresh memory costs a page fault per 4 KiB, so not holding a copy of the
+    // file halves the cost of reading one). Each declines files that are not its own.
+    for (const Format& f : formats()) {
+        if (!f.read_file) continue;
+        if (auto loaded = f.read_file(path, options)) {
+            apply_input_encoding(*loaded, options);
+            return std::move(*loaded);
+        }
     }
     return decode_image(read_file(path), path.string(), options);
 }
 
 std::vector<unsigned char> encode_image(const Image& image, const Format& format,
                                         const WriteOptions& options, WriteReport* report) {
+    if (!format.can_write()) throw UsageError("hdrtone cannot write " + std::string(format.name) + " files");
     std::vector<unsigned char> bytes;
     VectorSink sink(bytes);
     WriteReport r = write_finite(format, image, options, sink);
@@ -190,7 +192,7 @@ std::vector<unsigned char> encode_image(const Image& image, const Format& format
 WriteReport write_image(const std::filesystem::path& path, const Image& image,
                         const WriteOptions& options) {
     const Format* format = options.format.empty() ? &format_for_path(path) : find_format(options.format);
-    if (!format) throw UsageError("unknown output format \"" + options.format + "\"");
+    if (!format || !format->can_write()) throw UsageError("unknown output format \"" + options.format + "\"");
     AtomicFileSink sink(path);
     WriteReport report = write_finite(*format, image, options, sink);
     sink.commit();

@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The one table of formats: name, extensions, sniffer, reader, writer.
+// The one table of formats: name, extensions, sniffer, and the capabilities each has (reader,
+// writer, whole-file fast path, header-only read, its own write options).
 
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 
+#include "core/param_decl.hpp"
 #include "hdrtone/error.hpp"
 #include "io/formats.hpp"
 
@@ -16,20 +19,68 @@ constexpr std::array<std::string_view, 2> netpbm_extensions{".ppm", ".pnm"};
 constexpr std::array<std::string_view, 2> rgbe_extensions{".hdr", ".pic"};
 constexpr std::array<std::string_view, 1> pfm_extensions{".pfm"};
 constexpr std::array<std::string_view, 1> bmp_extensions{".bmp"};
-
 constexpr std::array<std::string_view, 1> png_extensions{".png"};
 
+// "" when `text` is a colour resolution in [1, 2^63 - 1] (beyond what a double holds exactly,
+// so it is parsed from the text), else what was expected.
+std::string check_resolution(std::string_view text) {
+    std::uint64_t c = 0;
+    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), c);
+    if (ec != std::errc() || end != text.data() + text.size() || c == 0 || c > 0x7fffffffffffffffULL)
+        return "an integer in [1, 2^63 - 1]";
+    return {};
+}
+
+const ParamSpec resolution_spec = [] {
+    ParamSpec p{.name = "resolution",
+                .type = ParamType::text,
+                .help = "colour resolution c of HDR PPM output",
+                .auto_default = "2^30 (P3), 65535 (P6)",
+                .text_syntax = "c",
+                .check_text = check_resolution};
+    p.assign = [](void* options, const ParamValues& values, const ParamSpec& self) {
+        const std::string& text = values.text(self.name);
+        std::uint64_t c = 0;
+        if (!text.empty()) std::from_chars(text.data(), text.data() + text.size(), c);
+        static_cast<WriteOptions*>(options)->netpbm.resolution = c;
+    };
+    p.owner = &decl::type_tag<WriteOptions>;
+    return p;
+}();
+
+const std::array<ParamSpec, 2> netpbm_params{
+    param<&WriteOptions::netpbm, &NetpbmWriteOptions::binary>(
+        {.name = "binary", .help = "PPM: write binary P6 instead of plain P3"}),
+    resolution_spec,
+};
+
+constexpr std::array<std::string_view, 2> bits_choices{"8", "16"};
+const std::array<ParamSpec, 1> png_params{[] {
+    ParamSpec p{.name = "bits", .type = ParamType::choice, .help = "PNG: bits per sample",
+                .choices = bits_choices, .default_choice = "8"};
+    p.assign = [](void* options, const ParamValues& values, const ParamSpec& self) {
+        static_cast<WriteOptions*>(options)->png.bits = values.choice(self.name) == "16" ? 16 : 8;
+    };
+    p.owner = &decl::type_tag<WriteOptions>;
+    return p;
+}()};
+
 const std::array<Format, 5> table{{
-    {"ppm", "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
-     netpbm_extensions, io::sniff_netpbm, io::read_netpbm, io::write_netpbm},
-    {"rgbe", "Radiance RGBE (HDR); writes new-style RLE, -Y N +X M", rgbe_extensions,
-     io::sniff_rgbe, io::read_rgbe, io::write_rgbe},
-    {"pfm", "Portable Float Map (HDR, bit-exact floats); writes little-endian RGB",
-     pfm_extensions, io::sniff_pfm, io::read_pfm, io::write_pfm},
-    {"bmp", "Windows BMP (LDR); writes 24-bit uncompressed", bmp_extensions, io::sniff_bmp,
-     io::read_bmp, io::write_bmp},
-    {"png", "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
-     png_extensions, io::sniff_png, io::read_png, io::write_png},
+    {.name = "ppm",
+     .description = "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
+     .extensions = netpbm_extensions, .sniff = io::sniff_netpbm, .read = io::read_netpbm,
+     .write = io::write_netpbm, .read_file = io::read_netpbm_file, .write_params = netpbm_params},
+    {.name = "rgbe", .description = "Radiance RGBE (HDR); writes new-style RLE, -Y N +X M",
+     .extensions = rgbe_extensions, .sniff = io::sniff_rgbe, .read = io::read_rgbe, .write = io::write_rgbe},
+    {.name = "pfm", .description = "Portable Float Map (HDR, bit-exact floats); writes little-endian RGB",
+     .extensions = pfm_extensions, .sniff = io::sniff_pfm, .read = io::read_pfm, .write = io::write_pfm,
+     .read_file = io::read_pfm_file},
+    {.name = "bmp", .description = "Windows BMP (LDR); writes 24-bit uncompressed",
+     .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp},
+    {.name = "png",
+     .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
+     .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
+     .write_params = png_params},
 }};
 
 std::string lower(std::string s) {
@@ -50,11 +101,13 @@ const Format* find_format(std::string_view name) {
 const Format& format_for_path(const std::filesystem::path& path) {
     const std::string ext = lower(path.extension().string());
     for (const Format& f : table)
-        for (std::string_view e : f.extensions)
-            if (e == ext) return f;
+        if (f.can_write())
+            for (std::string_view e : f.extensions)
+                if (e == ext) return f;
     std::string supported;
     for (const Format& f : table)
-        for (std::string_view e : f.extensions) supported += (supported.empty() ? "" : ", ") + std::string(e);
+        if (f.can_write())
+            for (std::string_view e : f.extensions) supported += (supported.empty() ? "" : ", ") + std::string(e);
     throw UsageError(path.string() + ": cannot tell the output format from the extension " +
                      (ext.empty() ? std::string("(none)") : "\"" + ext + "\"") +
                      "; supported: " + supported);

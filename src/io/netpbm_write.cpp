@@ -75,7 +75,7 @@ std::string shortest(float v) {
 }  // namespace
 
 WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out) {
-    const bool binary = options.binary;
+    const bool binary = options.netpbm.binary;
     const char* magic = binary ? "P6\n" : "P3\n";
     const std::string size = std::to_string(image.width()) + " " + std::to_string(image.height()) + "\n";
 
@@ -93,7 +93,7 @@ WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSi
         return report;
     }
 
-    std::uint64_t c = options.resolution;
+    std::uint64_t c = options.netpbm.resolution;
     if (c == 0) c = binary ? 65535 : default_p3_resolution;
     if (c > std::uint64_t(std::numeric_limits<std::int64_t>::max()))
         throw UsageError("PPM colour resolution must be at most 2^63 - 1");

@@ -198,22 +198,22 @@ void filter_row(std::span<const unsigned char> row, std::span<const unsigned cha
 }  // namespace
 
 WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink& out) {
-    if (options.bits != 8 && options.bits != 16)
-        throw UsageError("PNG bit depth must be 8 or 16, got " + std::to_string(options.bits));
+    if (options.png.bits != 8 && options.png.bits != 16)
+        throw UsageError("PNG bit depth must be 8 or 16, got " + std::to_string(options.png.bits));
     if (image.empty()) throw UsageError("cannot write an empty image as PNG");
     // PNG holds display values only: HDR input is clamped too, and the report says how much.
     WriteReport report = ldr_report(image, "PNG");
 
     const int width = image.width(), height = image.height();
     const std::size_t code_row =
-        static_cast<std::size_t>(3 * options.bits / 8) * static_cast<std::size_t>(width);
+        static_cast<std::size_t>(3 * options.png.bits / 8) * static_cast<std::size_t>(width);
     std::vector<unsigned char> codes(code_row * static_cast<std::size_t>(height));
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y)
-            quantise_row(image, y, options.bits,
+            quantise_row(image, y, options.png.bits,
                          codes.data() + code_row * static_cast<std::size_t>(y));
     });
-    const Layout layout = choose_layout(codes, options.bits);
+    const Layout layout = choose_layout(codes, options.png.bits);
 
     const std::size_t row_bytes = layout.row_bytes(width);
     const std::size_t bpp =

@@ -10,6 +10,7 @@
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/stats.hpp"
+#include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
 
 namespace hdrtone::tmo {
@@ -171,8 +172,7 @@ Image lottes(Image image, const LottesParams& p) {
 }
 
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
-    float white = p.white;
-    if (std::isnan(white)) white = image.empty() ? 1.0f : max_luminance(image);
+    const float white = p.white ? *p.white : image.empty() ? 1.0f : max_luminance(image);
     const ReinhardExtendedCurve curve(white);
     Image result = map_luminance_curve(
         std::move(image), p.color, [=](float l) { return curve(l); }, [=](float l) { return curve.slope(l); });

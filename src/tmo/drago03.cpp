@@ -9,6 +9,7 @@
 
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
+#include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
 
 namespace hdrtone::tmo {

@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 #include "hdrtone/parallel.hpp"
 
 namespace hdrtone::tmo {
@@ -20,8 +20,7 @@ LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
         double log_sum = 0, sum = 0, max = 0;
         double min_pos = std::numeric_limits<double>::infinity();
     };
-    std::vector<Partial> partial(row_chunk_count(height, width));
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
+    const Partial total = parallel_reduce_rows(height, width, Partial{}, [&](const RowChunk& c) {
         Partial p;
         const std::size_t end = static_cast<std::size_t>(c.y1) * width;
         for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
@@ -31,15 +30,14 @@ LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
             p.max = std::max(p.max, l);
             if (l > 0) p.min_pos = std::min(p.min_pos, l);
         }
-        partial[c.index] = p;
+        return p;
+    }, [](Partial a, const Partial& p) {
+        a.log_sum += p.log_sum;
+        a.sum += p.sum;
+        a.max = std::max(a.max, p.max);
+        a.min_pos = std::min(a.min_pos, p.min_pos);
+        return a;
     });
-    Partial total;
-    for (const Partial& p : partial) {
-        total.log_sum += p.log_sum;
-        total.sum += p.sum;
-        total.max = std::max(total.max, p.max);
-        total.min_pos = std::min(total.min_pos, p.min_pos);
-    }
     const double n = static_cast<double>(width) * height;
     LuminanceStats s;
     if (!(n > 0)) return s;
@@ -57,16 +55,14 @@ LuminanceStats luminance_stats(std::span<const float> lum, int width, int height
 }
 
 float max_luminance(const Image& image) {
-    std::vector<float> partial(row_chunk_count(image.height(), image.width()), 0.0f);
-    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+    return parallel_reduce_rows(image.height(), image.width(), 0.0f, [&](const RowChunk& c) {
         float m = 0.0f;
         for (int y = c.y0; y < c.y1; ++y) {
             const float* p = image.row(y).data();
             for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
         }
-        partial[c.index] = m;
-    });
-    return partial.empty() ? 0.0f : *std::max_element(partial.begin(), partial.end());
+        return m;
+    }, [](float a, float b) { return std::max(a, b); });
 }
 
 LuminanceStats luminance_stats(const Image& image, double delta) {

@@ -11,6 +11,7 @@
 #include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
+#include "tmo/color_transfer.hpp"
 #include "tmo/mantiuk08_model.hpp"
 
 namespace hdrtone::tmo {

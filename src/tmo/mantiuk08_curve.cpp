@@ -12,7 +12,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 #include "core/qp.hpp"
 #include "tmo/mantiuk08_model.hpp"
 
@@ -128,8 +128,8 @@ ToneCurve optimise_tone_curve(const ConditionalDensity& c, const Mantiuk08Params
         hi = std::max(hi, to - 1);
     });
     int white_node = -1;
-    if (params.white_y > 0) {
-        const double w = std::log10(params.white_y);
+    if (params.white_y && *params.white_y > 0) {
+        const double w = std::log10(*params.white_y);
         white_node = 0;
         for (int i = interval_count - 1; i >= 0; --i)
             if (node_log_luminance(i) <= w) {

@@ -1,17 +1,18 @@
 // SPDX-License-Identifier: MIT
 // Registry entry of Mantiuk 2008. Defaults come from Mantiuk08Params and DisplayModel, so they
-// are written once. The curve leaves the operator through Mantiuk08Result; this entry prints
-// it (--print-curve, to stderr so it never mixes with an image written to stdout) or draws it
-// (--plot-curve FILE) when asked.
+// are written once. On the command line a display is a preset with optional overrides, which
+// Mantiuk08Options holds; the tone curve leaves through the ToneMapReport (the command line
+// prints it with --print-curve and draws it with --plot-curve FILE).
 
+#include <algorithm>
 #include <array>
-#include <cmath>
-#include <iostream>
+#include <optional>
+#include <sstream>
 #include <utility>
 
 #include "hdrtone/error.hpp"
-#include "hdrtone/io.hpp"
 #include "hdrtone/tmo/mantiuk08.hpp"
+#include "tmo/spec_helpers.hpp"
 #include "tmo/specs.hpp"
 
 namespace hdrtone::specs {
@@ -21,137 +22,119 @@ namespace {
 constexpr tmo::Mantiuk08Params defaults{};
 constexpr std::string_view from_display = "from --display";
 
-const std::array<ParamSpec, 16>& mantiuk08_params() {
-    static const std::array<ParamSpec, 16> params{{
-        {.name = "display",
-         .type = ParamType::choice,
-         .help = "display preset: gamma, peak, black, reflectivity and ambient light",
-         .choices = tmo::display_preset_names(),
-         .default_choice = "lcd"},
-        {.name = "display-gamma",
-         .help = "display gamma",
-         .auto_default = from_display,
-         .min = 0,
-         .max = 10,
-         .min_exclusive = true},
-        {.name = "display-peak",
-         .help = "display luminance of white",
-         .unit = "cd/m^2",
-         .auto_default = from_display,
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "display-black",
-         .help = "display luminance of black (dark room)",
-         .unit = "cd/m^2",
-         .auto_default = from_display,
-         .min = 0},
-        {.name = "display-reflectivity",
-         .help = "fraction of ambient light the screen reflects",
-         .auto_default = from_display,
-         .min = 0,
-         .max = 1},
-        {.name = "ambient",
-         .help = "ambient illuminance on the screen",
-         .unit = "lux",
-         .auto_default = from_display,
-         .min = 0},
-        {.name = "ppd",
-         .help = "viewing geometry: image pixels per visual degree",
-         .unit = "pixels/degree",
-         .default_value = defaults.pixels_per_degree,
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "viewing-distance",
-         .help = "with --screen-height, instead of --ppd: distance to the screen, whose height "
-                 "shows the image's height",
-         .unit = "same unit as --screen-height",
-         .auto_default = "use --ppd",
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "screen-height",
-         .help = "height of the image on the screen (with --viewing-distance)",
-         .auto_default = "use --ppd",
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "contrast",
-         .help = "contrast enhancement e: scene contrasts times e (1.15 = +15 %)",
-         .default_value = defaults.contrast,
-         .min = 0,
-         .max = 10,
-         .min_exclusive = true},
-        {.name = "saturation",
-         .help = "colour saturation (1 keeps the appearance, Mantiuk 2009)",
-         .default_value = defaults.saturation,
-         .min = 0,
-         .max = 2},
-        {.name = "white-y",
-         .help = "scene luminance shown as display white",
-         .unit = "scene units",
-         .auto_default = "none: the curve's top is the image's maximum",
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "scene-adaptation",
-         .help = "adaptation luminance of the scene-side visual model",
-         .unit = "cd/m^2",
-         .default_value = defaults.scene_adaptation,
-         .min = 0,
-         .min_exclusive = true},
-        {.name = "print-curve",
-         .type = ParamType::flag,
-         .help = "print the tone curve as a table to stderr"},
-        {.name = "plot-curve",
-         .type = ParamType::text,
-         .help = "draw the tone curve into this image file (format by extension)",
-         .auto_default = "none",
-         .text_syntax = "FILE"},
-        {.name = "pfstmo-statistics",
-         .type = ParamType::flag,
-         .help = "reproduce pfstmo 2.2.0's statistics (its ~gradient_exist bug), for comparisons"},
+// The command line's form of Mantiuk08Params: a display preset (the index of its name in
+// display_preset_names()) with optional overrides, and the viewing geometry as --ppd or as a
+// screen height and distance.
+struct Mantiuk08Options {
+    std::size_t display = 1;  // "lcd"; checked against the names in mantiuk08_params()
+    std::optional<double> display_gamma, display_peak, display_black, display_reflectivity, ambient;
+    double ppd = defaults.pixels_per_degree;
+    std::optional<double> viewing_distance, screen_height;
+    double contrast = defaults.contrast;
+    double saturation = defaults.saturation;
+    std::optional<double> white_y;
+    double scene_adaptation = defaults.scene_adaptation;
+    bool pfstmo_statistics = false;
+};
+
+using O = Mantiuk08Options;
+
+ParamSpec display_spec() {
+    ParamSpec spec{.name = "display",
+                   .type = ParamType::choice,
+                   .help = "display preset: gamma, peak, black, reflectivity and ambient light",
+                   .choices = tmo::display_preset_names()};
+    spec.default_choice = spec.choices[O{}.display];
+    spec.assign = [](void* p, const ParamValues& v, const ParamSpec& self) {
+        const auto names = self.choices;
+        const auto at = std::find(names.begin(), names.end(), v.choice(self.name));
+        static_cast<O*>(p)->display = static_cast<std::size_t>(at - names.begin());
+    };
+    spec.owner = &decl::type_tag<O>;
+    return spec;
+}
+
+const std::array<ParamSpec, 14>& mantiuk08_params() {
+    static const std::array<ParamSpec, 14> params{{
+        display_spec(),
+        param<&O::display_gamma>({.name = "display-gamma", .help = "display gamma",
+                                  .auto_default = from_display, .min = 0, .max = 10, .min_exclusive = true}),
+        param<&O::display_peak>({.name = "display-peak", .help = "display luminance of white", .unit = "cd/m^2",
+                                 .auto_default = from_display, .min = 0, .min_exclusive = true}),
+        param<&O::display_black>({.name = "display-black", .help = "display luminance of black (dark room)",
+                                  .unit = "cd/m^2", .auto_default = from_display, .min = 0}),
+        param<&O::display_reflectivity>({.name = "display-reflectivity",
+                                         .help = "fraction of ambient light the screen reflects",
+                                         .auto_default = from_display, .min = 0, .max = 1}),
+        param<&O::ambient>({.name = "ambient", .help = "ambient illuminance on the screen", .unit = "lux",
+                            .auto_default = from_display, .min = 0}),
+        param<&O::ppd>({.name = "ppd", .help = "viewing geometry: image pixels per visual degree",
+                        .unit = "pixels/degree", .min = 0, .min_exclusive = true}),
+        param<&O::viewing_distance>({.name = "viewing-distance",
+                                     .help = "with --screen-height, instead of --ppd: distance to the screen, whose "
+                                             "height shows the image's height",
+                                     .unit = "same unit as --screen-height", .auto_default = "use --ppd",
+                                     .min = 0, .min_exclusive = true}),
+        param<&O::screen_height>({.name = "screen-height",
+                                  .help = "height of the image on the screen (with --viewing-distance)",
+                                  .auto_default = "use --ppd", .min = 0, .min_exclusive = true}),
+        param<&O::contrast>({.name = "contrast", .help = "contrast enhancement e: scene contrasts times e (1.15 = +15 %)",
+                             .min = 0, .max = 10, .min_exclusive = true}),
+        param<&O::saturation>(saturation_spec),
+        param<&O::white_y>({.name = "white-y", .help = "scene luminance shown as display white",
+                            .unit = "scene units", .auto_default = "none: the curve's top is the image's maximum",
+                            .min = 0, .min_exclusive = true}),
+        param<&O::scene_adaptation>({.name = "scene-adaptation",
+                                     .help = "adaptation luminance of the scene-side visual model",
+                                     .unit = "cd/m^2", .min = 0, .min_exclusive = true}),
+        param<&O::pfstmo_statistics>({.name = "pfstmo-statistics",
+                                      .help = "reproduce pfstmo 2.2.0's statistics (its ~gradient_exist bug), for "
+                                              "comparisons"}),
     }};
     return params;
 }
 
-tmo::Mantiuk08Params read_params(const Image& image, const ParamValues& v) {
+constexpr std::array mantiuk08_tunables{TunableParam{"contrast", 0.5, 2.0, true}};
+
+tmo::Mantiuk08Params library_params(const Image& image, const O& o) {
     tmo::Mantiuk08Params p;
-    p.display = tmo::display_preset(v.choice("display"));
-    if (auto x = v.optional_number("display-gamma")) p.display.gamma = *x;
-    if (auto x = v.optional_number("display-peak")) p.display.peak = *x;
-    if (auto x = v.optional_number("display-black")) p.display.black = *x;
-    if (auto x = v.optional_number("display-reflectivity")) p.display.reflectivity = *x;
-    if (auto x = v.optional_number("ambient")) p.display.ambient = *x;
+    p.display = tmo::display_preset(tmo::display_preset_names()[o.display]);
+    if (o.display_gamma) p.display.gamma = *o.display_gamma;
+    if (o.display_peak) p.display.peak = *o.display_peak;
+    if (o.display_black) p.display.black = *o.display_black;
+    if (o.display_reflectivity) p.display.reflectivity = *o.display_reflectivity;
+    if (o.ambient) p.display.ambient = *o.ambient;
     if (!(p.display.black < p.display.peak))
         throw UsageError("mantiuk08: the display's black (" + std::to_string(p.display.black) +
                          " cd/m^2) must be below its peak (" + std::to_string(p.display.peak) +
                          " cd/m^2)");
-    const auto distance = v.optional_number("viewing-distance");
-    const auto screen = v.optional_number("screen-height");
-    if (distance.has_value() != screen.has_value())
+    if (o.viewing_distance.has_value() != o.screen_height.has_value())
         throw UsageError("mantiuk08: --viewing-distance and --screen-height go together");
     p.pixels_per_degree =
-        distance ? tmo::pixels_per_degree(std::max(image.height(), 1), *screen, *distance)
-                 : v.number("ppd");
-    p.contrast = v.number("contrast");
-    p.saturation = v.number("saturation");
-    p.white_y = v.optional_number("white-y").value_or(0);
-    p.scene_adaptation = v.number("scene-adaptation");
-    p.pfstmo_statistics = v.flag("pfstmo-statistics");
+        o.viewing_distance
+            ? tmo::pixels_per_degree(std::max(image.height(), 1), *o.screen_height, *o.viewing_distance)
+            : o.ppd;
+    p.contrast = o.contrast;
+    p.saturation = o.saturation;
+    p.white_y = o.white_y;
+    p.scene_adaptation = o.scene_adaptation;
+    p.pfstmo_statistics = o.pfstmo_statistics;
     return p;
 }
 
-Image apply(Image image, const ParamValues& v) {
-    const tmo::Mantiuk08Params params = read_params(image, v);
+Image run(Image image, const O& o, ToneMapReport& report) {
+    const tmo::Mantiuk08Params params = library_params(image, o);
     tmo::Mantiuk08Result result = tmo::mantiuk08_with_curve(std::move(image), params);
-    if (v.flag("print-curve"))
-        std::cerr << tmo::tone_curve_table(result.curve, params.display) << std::flush;
-    if (const std::string& plot = v.text("plot-curve"); !plot.empty())
-        write_image(plot, tmo::plot_tone_curve(result.curve, params.display),
-                    {.range = Range::ldr});
+    report.curve_table = tmo::tone_curve_table(result.curve, params.display);
+    report.curve_plot = [curve = std::move(result.curve), display = params.display](int w, int h) {
+        return tmo::plot_tone_curve(curve, display, w, h);
+    };
     return std::move(result.image);
 }
 
 }  // namespace
 
-const OperatorSpec mantiuk08{
+const OperatorSpec mantiuk08 = typed_operator<Mantiuk08Options>({
     .name = "mantiuk08",
     .summary = "display adaptive tone mapping (Mantiuk, Daly, Kerofsky 2008)",
     .description =
@@ -165,8 +148,10 @@ const OperatorSpec mantiuk08{
         "SIGGRAPH 2008; colour: Mantiuk et al., \"Color Correction for Tone Mapping\", "
         "Eurographics 2009",
     .output = OutputKind::display_encoded,
+    .scope = Scope::global,
+    .has_curve = true,
     .params = mantiuk08_params(),
-    .apply = apply,
-};
+    .tunables = mantiuk08_tunables,
+}, [](Image img, const Mantiuk08Options& o, ToneMapReport& report) { return run(std::move(img), o, report); });
 
 }  // namespace hdrtone::specs

@@ -95,10 +95,9 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
     if (pixels == 0) return density;
 
     // l = log10 Y, with Y below the smallest positive luminance (or 1e-8) raised to it.
-    const int chunks = row_chunk_count(height, width);
-    std::vector<float> chunk_min(chunks, static_cast<float>(luminance_ceiling));
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        float m = chunk_min[c.index];
+    const float ceiling = static_cast<float>(luminance_ceiling);
+    const float smallest = parallel_reduce_rows(height, width, ceiling, [&](const RowChunk& c) {
+        float m = ceiling;
         for (int y = c.y0; y < c.y1; ++y) {
             auto row = image.row(y);
             for (int x = 0; x < width; ++x) {
@@ -106,10 +105,9 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
                 if (l > 0 && l < m) m = l;
             }
         }
-        chunk_min[c.index] = m;
-    });
-    const float floor_value = std::max(*std::min_element(chunk_min.begin(), chunk_min.end()),
-                                       static_cast<float>(luminance_floor));
+        return m;
+    }, [](float a, float b) { return std::min(a, b); });
+    const float floor_value = std::max(smallest, static_cast<float>(luminance_floor));
     Plane high(pixels), low(pixels), temp(pixels);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
@@ -126,12 +124,11 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
 
     // Per chunk and band: integer counts, combined in chunk order (exact, thread independent).
     const std::size_t band_size = static_cast<std::size_t>(contrast_bins) * node_count;
-    std::vector<std::uint32_t> partial(static_cast<std::size_t>(chunks) * band_size);
+    using Counts = std::vector<std::uint32_t>;
     for (int f = 0; f < density.bands; ++f) {
         atrous_filter(high, temp, low, width, height, 1 << f);
-        std::fill(partial.begin(), partial.end(), 0u);
-        parallel_for_rows(height, width, [&](const RowChunk& c) {
-            std::uint32_t* counts = partial.data() + static_cast<std::size_t>(c.index) * band_size;
+        const Counts counts_all = parallel_reduce_rows(height, width, Counts(band_size, 0u), [&](const RowChunk& c) {
+            Counts counts(band_size, 0u);
             for (int y = c.y0; y < c.y1; ++y) {
                 const std::size_t o = static_cast<std::size_t>(y) * width;
                 for (int x = 0; x < width; ++x) {
@@ -150,13 +147,13 @@ ConditionalDensity conditional_density(const Image& image, double pixels_per_deg
                     ++counts[static_cast<std::size_t>(gi) * node_count + xi];
                 }
             }
+            return counts;
+        }, [](Counts a, const Counts& b) {
+            for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
+            return a;
         });
-        for (int c = 0; c < chunks; ++c) {
-            const std::uint32_t* counts = partial.data() + static_cast<std::size_t>(c) * band_size;
-            for (int g = 0; g < contrast_bins; ++g)
-                for (int x = 0; x < node_count; ++x)
-                    density.at(x, g, f) += counts[g * node_count + x];
-        }
+        for (int g = 0; g < contrast_bins; ++g)
+            for (int x = 0; x < node_count; ++x) density.at(x, g, f) += counts_all[g * node_count + x];
         for (int x = 0; x < node_count; ++x) {
             if (density.at(x, contrast_centre, f) == 0) continue;
             bool gradient_exists = false;

@@ -56,6 +56,9 @@ const std::string& ParamValues::choice(std::string_view name) const { return fin
 const std::string& ParamValues::text(std::string_view name) const { return find(name).text; }
 void ParamValues::set_text(std::string_view name, std::string text) { find_or_add(name).text = std::move(text); }
 void ParamValues::set_number(std::string_view name, std::optional<double> value) { find_or_add(name).number = value; }
+void ParamValues::merge(const ParamValues& other) {
+    for (const Entry& e : other.entries_) find_or_add(e.name) = e;
+}
 void ParamValues::set_choice(std::string_view name, std::string value) { find_or_add(name).text = std::move(value); }
 
 const ParamSpec* find_param(const OperatorSpec& op, std::string_view name) {

@@ -15,51 +15,58 @@ namespace hdrtone::specs {
 
 namespace {
 
-constexpr tmo::Reinhard02Params r02{};
-constexpr std::array<ParamSpec, 9> reinhard02_params{{
-    {.name = "key", .help = "key a: the log-average luminance maps to a (eq. 2)",
-     .default_value = r02.key, .min = 0, .max = 1, .min_exclusive = true},
-    {.name = "white", .help = "white point L_white in scaled luminance (eq. 4); inf gives L/(1+L)",
-     .auto_default = "the largest scaled luminance (the brightest pixel maps to 1)",
-     .min = 0, .min_exclusive = true, .allow_infinity = true},
-    {.name = "auto-key", .type = ParamType::flag,
-     .help = "estimate the key from the image (Reinhard, JGT 2002), instead of --key"},
-    {.name = "local", .type = ParamType::flag,
-     .help = "automatic dodging and burning (local adaptation over --scales Gaussian scales)"},
-    {.name = "phi", .help = "sharpening phi of the activity normaliser (eq. 7; pfstmo uses 1)",
-     .default_value = r02.phi, .min = 0, .max = 100},
-    {.name = "epsilon", .help = "activity threshold epsilon of the scale selection (eq. 8)",
-     .default_value = r02.epsilon, .min = 0, .max = 1, .min_exclusive = true},
-    {.name = "scales", .type = ParamType::integer,
-     .help = "number of scales s_i = 1.6^i pixels (the paper uses 8)", .default_value = double(r02.scales),
-     .min = 1, .max = 16},
-    saturation_param,
-    color_param,
-}};
+using tmo::Drago03Params, tmo::Reinhard02Params, tmo::Reinhard05Params;
 
-constexpr tmo::Drago03Params d03{};
-constexpr std::array<ParamSpec, 3> drago03_params{{
-    {.name = "bias", .help = "bias b of the adaptive log base (lower: brighter, less contrast)",
-     .default_value = d03.bias, .min = 0, .max = 1, .min_exclusive = true},
-    saturation_param,
-    color_param,
-}};
+constexpr std::array reinhard02_params{
+    param<&Reinhard02Params::key>({.name = "key", .help = "key a: the log-average luminance maps to a (eq. 2)",
+                                   .min = 0, .max = 1, .min_exclusive = true}),
+    param<&Reinhard02Params::white>({.name = "white",
+                                     .help = "white point L_white in scaled luminance (eq. 4); inf gives L/(1+L)",
+                                     .auto_default = "the largest scaled luminance (the brightest pixel maps to 1)",
+                                     .min = 0, .min_exclusive = true, .allow_infinity = true}),
+    param<&Reinhard02Params::auto_key>({.name = "auto-key",
+                                        .help = "estimate the key from the image (Reinhard, JGT 2002), instead of --key"}),
+    param<&Reinhard02Params::local>({.name = "local",
+                                     .help = "automatic dodging and burning (local adaptation over --scales Gaussian scales)"}),
+    param<&Reinhard02Params::phi>({.name = "phi", .help = "sharpening phi of the activity normaliser (eq. 7; pfstmo uses 1)",
+                                   .min = 0, .max = 100}),
+    param<&Reinhard02Params::epsilon>({.name = "epsilon", .help = "activity threshold epsilon of the scale selection (eq. 8)",
+                                       .min = 0, .max = 1, .min_exclusive = true}),
+    param<&Reinhard02Params::scales>({.name = "scales", .help = "number of scales s_i = 1.6^i pixels (the paper uses 8)",
+                                      .min = 1, .max = 16}),
+    saturation_param<&Reinhard02Params::color>(),
+    color_param<&Reinhard02Params::color>(),
+};
 
-constexpr tmo::Reinhard05Params r05{};
-constexpr std::array<ParamSpec, 4> reinhard05_params{{
-    {.name = "brightness", .help = "brightness f (intensity f' = exp(-f)); higher is brighter",
-     .default_value = r05.brightness, .min = -20, .max = 20},
-    {.name = "chromatic", .help = "chromatic adaptation c: 0 adapts to luminance, 1 per channel",
-     .default_value = r05.chromatic, .min = 0, .max = 1},
-    {.name = "light", .help = "light adaptation l: 1 per pixel, 0 to the image average",
-     .default_value = r05.light, .min = 0, .max = 1},
-    {.name = "contrast", .help = "contrast m of the photoreceptor response",
-     .auto_default = "0.3 + 0.7 k^1.4 from the image key k", .min = 0.3, .max = 1},
-}};
+constexpr std::array drago03_params{
+    param<&Drago03Params::bias>({.name = "bias", .help = "bias b of the adaptive log base (lower: brighter, less contrast)",
+                                 .min = 0, .max = 1, .min_exclusive = true}),
+    saturation_param<&Drago03Params::color>(),
+    color_param<&Drago03Params::color>(),
+};
+
+constexpr std::array reinhard05_params{
+    param<&Reinhard05Params::brightness>({.name = "brightness",
+                                          .help = "brightness f (intensity f' = exp(-f)); higher is brighter",
+                                          .min = -20, .max = 20}),
+    param<&Reinhard05Params::chromatic>({.name = "chromatic",
+                                         .help = "chromatic adaptation c: 0 adapts to luminance, 1 per channel",
+                                         .min = 0, .max = 1}),
+    param<&Reinhard05Params::light>({.name = "light", .help = "light adaptation l: 1 per pixel, 0 to the image average",
+                                     .min = 0, .max = 1}),
+    param<&Reinhard05Params::contrast>({.name = "contrast", .help = "contrast m of the photoreceptor response",
+                                        .auto_default = "0.3 + 0.7 k^1.4 from the image key k", .min = 0.3, .max = 1}),
+};
+
+constexpr std::array reinhard02_tunables{TunableParam{"key", 0.02, 0.8, true},
+                                         TunableParam{"white", 0.5, 64, true}};
+constexpr std::array drago03_tunables{TunableParam{"bias", 0.5, 1.0, false}};
+constexpr std::array reinhard05_tunables{TunableParam{"brightness", -8, 8, false},
+                                         TunableParam{"contrast", 0.3, 1.0, false}};
 
 }  // namespace
 
-const OperatorSpec reinhard02{
+const OperatorSpec reinhard02 = typed_operator<Reinhard02Params>({
     .name = "reinhard02",
     .summary = "photographic tone reproduction, global or with dodging and burning",
     .description =
@@ -70,21 +77,14 @@ const OperatorSpec reinhard02{
                  "Digital Images, ACM TOG 21(3) 2002; E. Reinhard, Parameter Estimation for "
                  "Photographic Tone Reproduction, JGT 7(1) 2002",
     .output = OutputKind::display_linear,
+    .scope = Scope::global,
+    .local_switch = "local",
     .params = reinhard02_params,
-    .apply = [](Image img, const ParamValues& v) {
-        return tmo::reinhard02(std::move(img), {.key = real(v, "key"),
-                                     .white = optional_real(v, "white"),
-                                     .auto_key = v.flag("auto-key"),
-                                     .local = v.flag("local"),
-                                     .phi = real(v, "phi"),
-                                     .epsilon = real(v, "epsilon"),
-                                     .scales = static_cast<int>(v.number("scales")),
-                                     .color = color_params(v)});
-    },
+    .tunables = reinhard02_tunables,
     .work_bytes_per_pixel = 32,  // --local: the luminance, adaptation and three blur planes
-};
+}, [](Image img, const Reinhard02Params& p) { return tmo::reinhard02(std::move(img), p); });
 
-const OperatorSpec drago03{
+const OperatorSpec drago03 = typed_operator<Drago03Params>({
     .name = "drago03",
     .summary = "adaptive logarithmic mapping",
     .description =
@@ -94,13 +94,12 @@ const OperatorSpec drago03{
     .reference = "F. Drago, K. Myszkowski, T. Annen, N. Chiba, Adaptive Logarithmic Mapping for "
                  "Displaying High Contrast Scenes, Computer Graphics Forum 22(3) 2003",
     .output = OutputKind::display_linear,
+    .scope = Scope::global,
     .params = drago03_params,
-    .apply = [](Image img, const ParamValues& v) {
-        return tmo::drago03(std::move(img), {.bias = real(v, "bias"), .color = color_params(v)});
-    },
-};
+    .tunables = drago03_tunables,
+}, [](Image img, const Drago03Params& p) { return tmo::drago03(std::move(img), p); });
 
-const OperatorSpec reinhard05{
+const OperatorSpec reinhard05 = typed_operator<Reinhard05Params>({
     .name = "reinhard05",
     .summary = "photoreceptor model (Reinhard & Devlin), per channel",
     .description =
@@ -110,13 +109,9 @@ const OperatorSpec reinhard05{
     .reference = "E. Reinhard, K. Devlin, Dynamic Range Reduction Inspired by Photoreceptor "
                  "Physiology, IEEE TVCG 11(1) 2005",
     .output = OutputKind::display_encoded,
+    .scope = Scope::global,
     .params = reinhard05_params,
-    .apply = [](Image img, const ParamValues& v) {
-        return tmo::reinhard05(std::move(img), {.brightness = real(v, "brightness"),
-                                     .chromatic = real(v, "chromatic"),
-                                     .light = real(v, "light"),
-                                     .contrast = optional_real(v, "contrast")});
-    },
-};
+    .tunables = reinhard05_tunables,
+}, [](Image img, const Reinhard05Params& p) { return tmo::reinhard05(std::move(img), p); });
 
 }  // namespace hdrtone::specs

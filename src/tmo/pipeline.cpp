@@ -62,8 +62,7 @@ inline float unit_clamp(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0
 
 // NaN, infinite and negative values, counted with deterministic per-chunk partial sums.
 ToneMapReport count_invalid(const Image& image) {
-    std::vector<ToneMapReport> partial(row_chunk_count(image.height(), image.width()));
-    parallel_for_rows(image.height(), image.width(), [&](const RowChunk& c) {
+    return parallel_reduce_rows(image.height(), image.width(), ToneMapReport{}, [&](const RowChunk& c) {
         ToneMapReport r;
         for (int y = c.y0; y < c.y1; ++y) {
             const auto row = image.row(y);
@@ -79,14 +78,12 @@ ToneMapReport count_invalid(const Image& image) {
                 r.negative += finite && v < 0.0f;
             }
         }
-        partial[c.index] = r;
+        return r;
+    }, [](ToneMapReport a, const ToneMapReport& r) {
+        a.non_finite += r.non_finite;
+        a.negative += r.negative;
+        return a;
     });
-    ToneMapReport total;
-    for (const ToneMapReport& r : partial) {
-        total.non_finite += r.non_finite;
-        total.negative += r.negative;
-    }
-    return total;
 }
 
 }  // namespace
@@ -113,15 +110,16 @@ std::uint64_t tone_map_bytes_per_pixel(const OperatorSpec& op) {
 
 Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, ToneMapReport* report) {
     const double ev = values.number("exposure");
-    ToneMapReport found = count_invalid(image);
-    if (report) *report = found;
+    ToneMapReport local;
+    ToneMapReport& found = report ? *report : local;
+    found = count_invalid(image);
     if (ev != 0.0 || found.non_finite || found.negative) {
         // NaN, infinities and negative values become 0; exposure never overflows to infinity.
         const float scale = static_cast<float>(std::exp2(ev));
         constexpr float largest = std::numeric_limits<float>::max();
         map_values_in_place(image, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
     }
-    Image result = op.apply(std::move(image), values);
+    Image result = op.apply(std::move(image), values, op.params, found);
     if (op.output == OutputKind::display_encoded || values.text("encode") == "linear") {
         // The operators are written for finite inputs; keep their rare overflows out of files.
         map_values_in_place(result, [](float v) { return std::isfinite(v) ? v : 0.0f; });

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: MIT
-// The list of every operator, in the order `hdrtone list` shows them, and the one entry point
-// that runs an operator (tone_map, in pipeline.cpp).
+// The list of every operator (operators.def), in the order `hdrtone list` shows them.
 
 #include <array>
 
@@ -12,10 +11,9 @@ namespace hdrtone {
 namespace {
 
 const std::array all{
-    &specs::clamp, &specs::equalize, &specs::equalize_clamp, &specs::gamma, &specs::clamp_gamma,
-    &specs::reinhard02, &specs::drago03, &specs::reinhard05,
-    &specs::aces, &specs::aces_hill, &specs::hable, &specs::agx, &specs::pbr_neutral, &specs::lottes,
-    &specs::reinhard_extended, &specs::mantiuk08,
+#define HDRTONE_OPERATOR(id, name) &specs::id,
+#include "tmo/operators.def"
+#undef HDRTONE_OPERATOR
 };
 
 }  // namespace
@@ -26,6 +24,20 @@ const OperatorSpec* find_operator(std::string_view name) {
     for (const OperatorSpec* op : all)
         if (op->name == name) return op;
     return nullptr;
+}
+
+Scope scope_of(const OperatorSpec& op, const ParamValues& values) {
+    if (!op.local_switch.empty() && values.flag(op.local_switch)) return Scope::local;
+    return op.scope;
+}
+
+std::string_view scope_name(Scope scope) {
+    switch (scope) {
+        case Scope::pointwise: return "pointwise";
+        case Scope::global: return "global";
+        case Scope::local: return "local";
+    }
+    return "?";
 }
 
 }  // namespace hdrtone

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "hdrtone/color.hpp"
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 #include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
@@ -32,18 +32,18 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
     const LuminanceStats stats = luminance_stats(image, log_delta);  // no plane: L is recomputed per pixel
 
     // Channel means, deterministic per-chunk partials.
-    std::vector<std::array<double, 3>> partial(row_chunk_count(h, w));
-    parallel_for_rows(h, w, [&](const RowChunk& c) {
-        std::array<double, 3> sum{};
+    using Sums = std::array<double, 3>;
+    Sums c_av = parallel_reduce_rows(h, w, Sums{}, [&](const RowChunk& c) {
+        Sums sum{};
         for (int y = c.y0; y < c.y1; ++y) {
             const float* px = image.row(y).data();
             for (int x = 0; x < 3 * w; ++x) sum[x % 3] += finite_non_negative(px[x]);
         }
-        partial[c.index] = sum;
+        return sum;
+    }, [](Sums a, const Sums& b) {
+        for (int ch = 0; ch < 3; ++ch) a[ch] += b[ch];
+        return a;
     });
-    std::array<double, 3> c_av{};
-    for (const auto& s : partial)
-        for (int ch = 0; ch < 3; ++ch) c_av[ch] += s[ch];
     for (double& v : c_av) v /= static_cast<double>(image.pixel_count());
 
     // Key k = (ln L_max - L_log) / (ln L_max - ln L_min), contrast m = 0.3 + 0.7 k^1.4.
@@ -60,12 +60,13 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
     for (int ch = 0; ch < 3; ++ch) global[ch] = c * c_av[ch] + (1.0 - c) * stats.mean;
 
     // Adaptation I_a = l (c C + (1 - c) L) + (1 - l) I_global; response C / (C + (f I_a)^m).
-    std::vector<std::array<float, 2>> range(row_chunk_count(h, w));
+    using Range = std::array<float, 2>;  // the smallest and largest response
+    constexpr float inf = std::numeric_limits<float>::infinity();
     // Per row, in place: the values (f I_a) first, then their m-th powers in one array pass
     // (fast_math.hpp, within 0.55 ulp of pow in double), then the responses.
     const float m_f = static_cast<float>(m);
-    parallel_for_rows(h, w, [&](const RowChunk& rc) {
-        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+    const auto [lo, hi] = parallel_reduce_rows(h, w, Range{inf, -inf}, [&](const RowChunk& rc) {
+        float lo = inf, hi = -inf;
         std::vector<float> adapted(3 * static_cast<std::size_t>(w));
         for (int y = rc.y0; y < rc.y1; ++y) {
             float* px = image.row(y).data();
@@ -86,13 +87,8 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
                 hi = std::max(hi, rf);
             }
         }
-        range[rc.index] = {lo, hi};
-    });
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (const auto& r : range) {
-        lo = std::min(lo, r[0]);
-        hi = std::max(hi, r[1]);
-    }
+        return Range{lo, hi};
+    }, [](Range a, const Range& b) { return Range{std::min(a[0], b[0]), std::max(a[1], b[1])}; });
     // Normalise the responses of all three channels together to [0, 1].
     if (!(hi > lo)) return image;
     const float inv = 1.0f / (hi - lo);

@@ -1,46 +1,40 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Pieces shared by the registry entries of luminance operators: the colour re-application
-// parameters (declared once for every operator that uses apply_color) and value readers.
+// Pieces shared by registry entries: the colour re-application parameters of luminance
+// operators, declared once with one meaning and one range for every operator that has them.
 
 #include <array>
-#include <optional>
 #include <string_view>
 
-#include "hdrtone/color_transfer.hpp"
-#include "hdrtone/registry.hpp"
+#include "core/param_decl.hpp"
+#include "hdrtone/tmo/color_params.hpp"
+#include "tmo/operator_decl.hpp"
 
 namespace hdrtone::specs {
 
 inline constexpr std::array<std::string_view, 2> color_mode_names{"ratio", "mantiuk09"};
 
-inline constexpr ParamSpec saturation_param{
+inline constexpr ParamSpec saturation_spec{
     .name = "saturation",
-    .help = "colour saturation s: C_out = (C / L)^s L_out; 1 keeps the input's ratios",
-    .default_value = ColorParams{}.saturation,
+    .help = "colour saturation s: C_out = (C / L)^s L_out (with mantiuk09, s multiplies its "
+            "contrast-dependent exponent); 1 keeps the input's ratios, 0 is grey",
     .min = 0,
     .max = 4,
-    .min_exclusive = true,
-};
-inline constexpr ParamSpec color_param{
-    .name = "color",
-    .type = ParamType::choice,
-    .help = "colour re-application: plain ratio, or Mantiuk et al. 2009 (s follows the local "
-            "contrast compression, times --saturation)",
-    .choices = color_mode_names,
-    .default_choice = "ratio",
 };
 
-inline ColorParams color_params(const ParamValues& v) {
-    return {.mode = v.choice("color") == "mantiuk09" ? ColorMode::mantiuk09 : ColorMode::ratio,
-            .saturation = static_cast<float>(v.number("saturation"))};
+// --saturation and --color, bound to the ColorParams member at Path of the operator's struct.
+template <auto... Path>
+constexpr ParamSpec saturation_param() {
+    return param<Path..., &ColorParams::saturation>(saturation_spec);
 }
-
-inline float real(const ParamValues& v, std::string_view name) { return static_cast<float>(v.number(name)); }
-
-inline std::optional<float> optional_real(const ParamValues& v, std::string_view name) {
-    if (auto n = v.optional_number(name)) return static_cast<float>(*n);
-    return std::nullopt;
+template <auto... Path>
+constexpr ParamSpec color_param() {
+    return param<Path..., &ColorParams::mode>({
+        .name = "color",
+        .help = "colour re-application: plain ratio, or Mantiuk et al. 2009 (s follows the local "
+                "contrast compression, times --saturation)",
+        .choices = color_mode_names,
+    });
 }
 
 }  // namespace hdrtone::specs

@@ -174,7 +174,7 @@ TEST(Bmp, NetpbmPpmtobmpFilesReadLikeTheSourcePpm) {
     std::mt19937 rng(11);
     Image img(13, 5);
     for (float& v : img.values()) v = static_cast<float>(rng() % 4) / 3.0f;  // few colours
-    write_image(tmp / "src.ppm", img, {.range = Range::ldr, .binary = true});
+    write_image(tmp / "src.ppm", img, {.range = Range::ldr, .netpbm = {.binary = true}});
     const Image ppm = read_image(tmp / "src.ppm").image;
     for (int bpp : {24, 8}) {
         SCOPED_TRACE(bpp);

@@ -34,7 +34,7 @@ TEST(NetpbmFull, EveryVariantAgreesWithNetpbmsOwnConverters) {
     std::mt19937 rng(5);
     Image img(17, 6);
     for (float& v : img.values()) v = static_cast<float>(rng() % 256) / 255.0f;
-    write_image(tmp / "p6.ppm", img, {.range = Range::ldr, .binary = true});
+    write_image(tmp / "p6.ppm", img, {.range = Range::ldr, .netpbm = {.binary = true}});
     run("pnmtoplainpnm " + q(tmp / "p6.ppm") + " > " + q(tmp / "p3.ppm"));
     run("ppmtopgm " + q(tmp / "p6.ppm") + " > " + q(tmp / "p5.pgm"));
     run("pnmtoplainpnm " + q(tmp / "p5.pgm") + " > " + q(tmp / "p2.pgm"));
@@ -89,7 +89,7 @@ TEST(NetpbmFull, LdrRoundTripWithinHalfACodeStep) {
     Image img(9, 4);
     for (float& v : img.values()) v = unit(rng);
     for (bool binary : {false, true}) {
-        auto bytes = encode_image(img, *find_format("ppm"), {.range = Range::ldr, .binary = binary});
+        auto bytes = encode_image(img, *find_format("ppm"), {.range = Range::ldr, .netpbm = {.binary = binary}});
         const Image back = decode_image(bytes, "rt.ppm").image;
         for (std::size_t i = 0; i < img.values().size(); ++i)
             ASSERT_NEAR(back.values()[i], img.values()[i], 0.5 / 255 + 1e-7) << i;

@@ -219,8 +219,8 @@ TEST(NetpbmWrite, HdrRoundTripOnRealImages) {
                              "ppm/prueba3.ppm"}) {
         Image img = read_image(data_file(file)).image;
         expect_round_trip(img, {}, std::uint64_t{1} << 30, std::string(file) + " P3 c=2^30");
-        expect_round_trip(img, {.resolution = 1000}, 1000, std::string(file) + " P3 c=1000");
-        expect_round_trip(img, {.binary = true}, 65535, std::string(file) + " P6 c=65535");
+        expect_round_trip(img, {.netpbm = {.resolution = 1000}}, 1000, std::string(file) + " P3 c=1000");
+        expect_round_trip(img, {.netpbm = {.binary = true}}, 65535, std::string(file) + " P6 c=65535");
     }
 }
 
@@ -312,7 +312,7 @@ TEST(NetpbmWrite, PlainTextIsExactlyTheReference) {
         const std::string expect = reference_p3(img, c);
         for (int threads : {1, 4}) {
             set_thread_limit(threads);
-            const auto bytes = encode_image(img, *find_format("ppm"), {.resolution = c});
+            const auto bytes = encode_image(img, *find_format("ppm"), {.netpbm = {.resolution = c}});
             set_thread_limit(0);
             ASSERT_EQ(std::string(bytes.begin(), bytes.end()), expect)
                 << "c = " << c << ", " << threads << " threads";

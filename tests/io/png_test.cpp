@@ -216,7 +216,7 @@ Image gradient(int w, int h, bool noise = true) {
 void expect_round_trip(const Image& img, int bits, const std::string& name) {
     const Format& png = *find_format("png");
     WriteReport report;
-    const Bytes file = encode_image(img, png, {.range = Range::ldr, .bits = bits}, &report);
+    const Bytes file = encode_image(img, png, {.range = Range::ldr, .png = {.bits = bits}}, &report);
     const LoadedImage back = decode_image(file, name);
     ASSERT_EQ(back.image.width(), img.width());
     ASSERT_EQ(back.image.height(), img.height());
@@ -234,7 +234,7 @@ void expect_round_trip(const Image& img, int bits, const std::string& name) {
 
 // The header fields of `img` written as PNG: bit depth, colour type.
 std::pair<std::string, std::string> written_layout(const Image& img, int bits) {
-    const Bytes file = encode_image(img, *find_format("png"), {.range = Range::ldr, .bits = bits});
+    const Bytes file = encode_image(img, *find_format("png"), {.range = Range::ldr, .png = {.bits = bits}});
     expect_round_trip(img, bits, "layout");
     const LoadedImage back = decode_image(file, "layout.png");
     return {back.info.fields[0].second, back.info.fields[1].second};
@@ -293,7 +293,7 @@ TEST(Png, HdrOutputIsClampedWithOneWarningCountingTheClippedValues) {
     EXPECT_EQ(back.at(0, 0)[0], 1.0f);
     EXPECT_EQ(back.at(1, 0)[1], 0.0f);
     EXPECT_NEAR(back.at(2, 0)[2], 0.5f, 0.5f / 255 + 1e-6f);
-    EXPECT_THROW(encode_image(img, *find_format("png"), {.bits = 12}), UsageError);
+    EXPECT_THROW(encode_image(img, *find_format("png"), {.png = {.bits = 12}}), UsageError);
 }
 
 TEST(Png, WriterUsesFiltersAndCompresses) {

@@ -37,7 +37,7 @@ struct Case {
 TEST(ReadersWriters, IdenticalWithOneAndManyThreads) {
     const Image img = test_image();
     WriteOptions p6;
-    p6.binary = true;
+    p6.netpbm.binary = true;
     WriteOptions ldr;
     ldr.range = Range::ldr;
     const Case cases[] = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"pfm", {}}, {"rgbe", {}}, {"bmp", ldr}};

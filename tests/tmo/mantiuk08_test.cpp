@@ -178,19 +178,23 @@ TEST(Mantiuk08, TableAndPlotShowTheCurve) {
     EXPECT_GT(blue, 200);  // a curve across the plot, 1.5 pixels thick
 }
 
-TEST(Mantiuk08Registry, EntryRunsWritesThePlotAndChecksOptions) {
+// The entry returns the curve (the library prints and writes nothing: the command line does).
+TEST(Mantiuk08Registry, EntryRunsReturnsTheCurveAndChecksOptions) {
     const OperatorSpec* op = find_operator("mantiuk08");
     ASSERT_NE(op, nullptr);
     EXPECT_EQ(op->output, OutputKind::display_encoded);
-    test::TempDir dir;
+    EXPECT_TRUE(op->has_curve);
+    EXPECT_EQ(find_param(*op, "plot-curve"), nullptr);
     ParamValues v = default_values(*op);
     set_param(*op, v, "display", "crt");
-    set_param(*op, v, "plot-curve", (dir / "curve.ppm").string());
     const Image img = textured_ramp(3, 64, 32);
-    const Image out = tone_map(*op, img, v);
-    EXPECT_TRUE(out == mantiuk08(img, {.display = display_preset("crt")}));
-    const Image plot = read_image(dir / "curve.ppm").image;
-    EXPECT_EQ(plot.width(), 640);
+    ToneMapReport report;
+    const Image out = tone_map(*op, img, v, &report);
+    const Mantiuk08Result direct = mantiuk08_with_curve(img, {.display = display_preset("crt")});
+    EXPECT_TRUE(out == direct.image);
+    EXPECT_EQ(report.curve_table, tone_curve_table(direct.curve, display_preset("crt")));
+    ASSERT_TRUE(report.curve_plot);
+    EXPECT_TRUE(report.curve_plot(320, 200) == plot_tone_curve(direct.curve, display_preset("crt"), 320, 200));
 
     ParamValues bad = default_values(*op);
     set_param(*op, bad, "viewing-distance", "0.5");

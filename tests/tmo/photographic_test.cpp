@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 #include "hdrtone/tmo/drago03.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "hdrtone/tmo/reinhard05.hpp"

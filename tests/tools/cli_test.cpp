@@ -122,7 +122,7 @@ TEST(Cli, PerOperatorExecutablesGiveByteIdenticalOutput) {
 TEST(Cli, EveryRegistryOperatorHasItsOwnExecutable) {
     for (const OperatorSpec* op : operators()) {
         EXPECT_TRUE(std::filesystem::exists(test::bin_dir() / ("hdrtone-" + std::string(op->name))))
-            << op->name << ": add it to tools/operators.cmake";
+            << op->name << ": tools/CMakeLists.txt builds one per line of src/tmo/operators.def";
     }
     for (const auto& entry : std::filesystem::directory_iterator(test::bin_dir())) {
         const std::string file = entry.path().filename().string();

@@ -51,8 +51,8 @@ TEST(HardeningCli, InvalidInputValuesGiveOneWarningAndFiniteOutput) {
         const auto out = tmp / (op + ".pfm");
         auto r = run_tool("hdrtone", {op, in.string(), out.string(), "--hdr-output"});
         ASSERT_EQ(r.status, 0) << r.err;
-        EXPECT_EQ(r.err, "hdrtone " + op +
-                             ": warning: 2 NaN or infinite and 1 negative input values were treated as 0\n");
+        EXPECT_EQ(r.err, "hdrtone " + op + ": warning: " + in.string() +
+                             ": 2 NaN or infinite and 1 negative input values were treated as 0\n");
         const Image result = read_image(out).image;  // a range-for over a temporary's span dangles
         for (float v : result.values()) ASSERT_TRUE(std::isfinite(v));
     }

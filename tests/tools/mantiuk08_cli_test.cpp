@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <utility>
+#include <vector>
+
 #include "hdrtone/io.hpp"
 #include "support/test_support.hpp"
 
@@ -29,6 +33,35 @@ TEST(Mantiuk08Cli, OwnExecutableWritesImageAndPlot) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(read_image(dir / "out.ppm").image.width(), 1024);
     EXPECT_EQ(read_image(dir / "curve.ppm").image.height(), 480);
+}
+
+// --plot-curve is an output like OUT: it may not be the input (under any name, through either
+// program) without --force, nor the same file as OUT; nothing is written when it is refused.
+TEST(Mantiuk08Cli, PlotCurveNeverOverwritesTheInputOrOut) {
+    TempDir dir;
+    const auto in = dir / "in.ppm";
+    std::filesystem::copy_file(data_file("ppm/mpi_atrium_3.ppm"), in);
+    const auto before = read_bytes(in);
+    const std::string out = (dir / "out.png").string();
+    const std::string dot_in = (dir / "." / "in.ppm").string();
+    for (const auto& [program, args] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"hdrtone", {"mantiuk08", in.string(), out, "--plot-curve", in.string()}},
+             {"hdrtone", {"mantiuk08", in.string(), out, "--plot-curve", dot_in}},
+             {"hdrtone-mantiuk08", {in.string(), out, "--plot-curve", in.string()}}}) {
+        RunResult r = run_tool(program, args);
+        EXPECT_EQ(r.status, 2) << r.err;
+        EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
+    }
+    EXPECT_EQ(read_bytes(in), before);
+    EXPECT_FALSE(std::filesystem::exists(out));
+    RunResult r = run_tool("hdrtone", {"mantiuk08", in.string(), out, "--plot-curve", (dir / "." / "out.png").string()});
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("are the same file"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    // With --force the plot may replace the input (the user asked for it), atomically.
+    r = run_tool("hdrtone", {"mantiuk08", in.string(), out, "--plot-curve", (dir / "plot.png").string(), "--force"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(read_image(dir / "plot.png").image.width(), 640);
 }
 
 TEST(Mantiuk08Cli, UsageErrorsExitWithTwo) {

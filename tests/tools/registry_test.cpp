@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The tools agree with the registry: one hdrtone-<name> executable per operator and no
-// other, tools/operators.cmake names exactly the registry's operators, `hdrtone list` and
+// other (the build and the registry read the one list, src/tmo/operators.def), `hdrtone list` and
 // `hdrtone help` show every parameter (the operator's and the pipeline's) and the output
 // kind, and bad pipeline values are usage errors (exit status 2).
 
@@ -33,21 +33,6 @@ TEST(Registry, OneExecutablePerOperatorAndViceVersa) {
         if (file.rfind("hdrtone-", 0) == 0) executables.insert(file.substr(8));
     }
     EXPECT_EQ(executables, registry_names()) << "build/bin/hdrtone-<name> must match the registry";
-}
-
-TEST(Registry, OperatorsCmakeListsTheRegistry) {
-    std::ifstream in(std::string(HDRTONE_SOURCE_DIR) + "/tools/operators.cmake");
-    ASSERT_TRUE(in) << "tools/operators.cmake";
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string s = text.str();
-    const auto start = s.find("set(HDRTONE_OPERATOR_NAMES");
-    ASSERT_NE(start, std::string::npos);
-    const std::string list = s.substr(start + 26, s.find(')', start) - start - 26);
-    std::set<std::string> names;
-    std::istringstream words(list);
-    for (std::string w; words >> w;) names.insert(w);
-    EXPECT_EQ(names, registry_names());
 }
 
 TEST(Registry, ListMentionsEveryParameterOfEveryOperator) {

@@ -65,41 +65,35 @@ constexpr std::array<ParamSpec, 4> input_specs{{
      .text_syntax = "BYTES[K|M|G|T]", .check_text = check_bytes},
 }};
 
-// The names of the format table, for --format.
+// The names of the formats that can be written, for --format.
 std::span<const std::string_view> format_names() {
     static const std::vector<std::string_view> names = [] {
         std::vector<std::string_view> n;
-        for (const Format& f : formats()) n.push_back(f.name);
+        for (const Format& f : formats())
+            if (f.can_write()) n.push_back(f.name);
         return n;
     }();
     return names;
 }
 
-constexpr std::array<std::string_view, 2> bits_choices{"8", "16"};
-
-const std::array<ParamSpec, 4>& output_specs() {
-    static const std::array<ParamSpec, 4> specs{{
-        {.name = "force", .type = ParamType::flag, .help = "allow writing over the input file"},
-        {.name = "format", .type = ParamType::choice,
-         .help = "output format (needed when OUT is -)",
-         .auto_default = "from OUT's extension", .choices = format_names()},
-        {.name = "binary", .type = ParamType::flag, .help = "PPM: write binary P6 instead of plain P3"},
-        {.name = "bits", .type = ParamType::choice, .help = "PNG: bits per sample",
-         .choices = bits_choices, .default_choice = "8"},
-    }};
+// --force, --format, then every format's own write options (--binary, --bits, ...).
+const std::vector<ParamSpec>& output_specs() {
+    static const std::vector<ParamSpec> specs = [] {
+        std::vector<ParamSpec> v{
+            {.name = "force", .type = ParamType::flag, .help = "allow writing over the input file"},
+            {.name = "format", .type = ParamType::choice, .help = "output format (needed when OUT is -)",
+             .auto_default = "from OUT's extension", .choices = format_names()},
+        };
+        for (const Format& f : formats()) v.insert(v.end(), f.write_params.begin(), f.write_params.end());
+        return v;
+    }();
     return specs;
 }
-
-constexpr ParamSpec resolution_spec{
-    .name = "resolution", .type = ParamType::integer,
-    .help = "colour resolution c of HDR PPM output",
-    .auto_default = "2^30 (P3), 65535 (P6)", .min = 1, .max = 9.2233720368547758e18};
 
 }  // namespace
 
 std::span<const ParamSpec> input_options() { return input_specs; }
 std::span<const ParamSpec> output_options() { return output_specs(); }
-const ParamSpec& resolution_option() { return resolution_spec; }
 
 ReadOptions read_options(const ParamValues& values, std::uint64_t bytes_per_pixel) {
     if (auto t = values.optional_number("threads")) set_thread_limit(static_cast<int>(*t));
@@ -116,26 +110,60 @@ WriteOptions write_options(const ParamValues& values, Range range) {
     WriteOptions w;
     w.range = range;
     w.format = values.choice("format");
-    w.binary = values.flag("binary");
-    w.bits = values.choice("bits") == "16" ? 16 : 8;
+    // Every format's own options, through their declarations (they are bound to WriteOptions).
+    for (const ParamSpec& p : output_specs())
+        if (p.assign) p.assign(&w, values, p);
     return w;
+}
+
+namespace {
+
+// Whether two paths name the same file: the same inode when both exist, else the same
+// absolute path once "." and ".." and symbolic links of the existing part are resolved.
+bool same_file(const std::string& a, const std::string& b) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(a, b, ec) && !ec) return true;
+    const auto ca = std::filesystem::weakly_canonical(std::filesystem::absolute(a, ec), ec);
+    if (ec) return false;
+    const auto cb = std::filesystem::weakly_canonical(std::filesystem::absolute(b, ec), ec);
+    return !ec && ca == cb;
+}
+
+}  // namespace
+
+void check_outputs(std::span<const std::string> inputs, std::span<const std::string> outputs, bool force) {
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+        const std::string& out = outputs[i];
+        const std::string out_file = out == "-" ? "/dev/stdout" : out;
+        for (const std::string& in : inputs) {
+            if (force || (in == "-" && out == "-")) continue;
+            const std::string in_file = in == "-" ? "/dev/stdin" : in;
+            // Through "-" only the inode counts (stdin or stdout redirected from or to the file).
+            const bool same = in == "-" || out == "-" ? [&] {
+                std::error_code ec;
+                return std::filesystem::equivalent(in_file, out_file, ec) && !ec;
+            }() : same_file(in_file, out_file);
+            if (same) {
+                throw UsageError("output " + out + " is the input file" +
+                                 (in == "-" || out == "-" ? " (through a redirection)" : "") +
+                                 "; refusing to overwrite it (use --force)");
+            }
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+            if (out == "-" ? outputs[j] == "-" : outputs[j] != "-" && same_file(outputs[j], out))
+                throw UsageError("outputs " + outputs[j] + " and " + out + " are the same file; each output needs its own");
+        }
+    }
 }
 
 void check_output(const std::string& path, const WriteOptions& options, const ParamValues& values,
                   const std::string& input_path) {
     if (path == "-" && options.format.empty()) throw UsageError("writing to stdout (-) needs --format");
     if (options.format.empty()) format_for_path(path);
-    // The same file by another name (hard link, symbolic link, "./x"), or through "-" when stdin
-    // or stdout is redirected from or to the other file (/dev/stdin and /dev/stdout name them).
-    const std::string in_file = input_path == "-" ? "/dev/stdin" : input_path;
-    const std::string out_file = path == "-" ? "/dev/stdout" : path;
-    std::error_code ec;
-    if (!values.flag("force") && std::filesystem::equivalent(in_file, out_file, ec) && !ec &&
-        !(input_path == "-" && path == "-")) {
-        throw UsageError("output " + path + " is the input file" +
-                         (input_path == "-" || path == "-" ? " (through a redirection)" : "") +
-                         "; refusing to overwrite it (use --force)");
-    }
+    const std::string inputs[] = {input_path};
+    const std::string outputs[] = {path};
+    check_outputs(input_path.empty() ? std::span<const std::string>() : std::span<const std::string>(inputs),
+                  outputs, values.flag("force"));
 }
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program) {

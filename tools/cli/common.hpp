@@ -8,7 +8,9 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "cli/args.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
 
@@ -16,9 +18,12 @@ namespace hdrtone::cli {
 
 // --threads, --max-pixels, --force, --format, --binary, --bits, --resolution (as each command needs).
 std::span<const ParamSpec> input_options();   // --threads --max-pixels --input-encoding
-std::span<const ParamSpec> output_options();  // --force --format --binary --bits
-const ParamSpec& resolution_option();
-std::span<const ParamSpec> operator_output_options();  // --hdr-output (operator.cpp)
+std::span<const ParamSpec> output_options();  // --force --format and each format's own (--binary --bits ...)
+// --hdr-output, and --print-curve --plot-curve for operators with a tone curve (operator.cpp).
+std::span<const ParamSpec> operator_output_options(const OperatorSpec& op);
+// Every option group of `hdrtone OP`, all filling `values`, and their defaults.
+std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamValues& values);
+ParamValues operator_defaults(const OperatorSpec& op);
 
 // Bytes per pixel a command needs besides tone mapping: the decoded image and the encoded
 // output (plain-text PPM needs up to ~40 bytes per pixel).
@@ -33,6 +38,10 @@ WriteOptions write_options(const ParamValues& values, Range range);
 // naming the input (unless --force in `values`).
 void check_output(const std::string& path, const WriteOptions& options, const ParamValues& values,
                   const std::string& input_path);
+// The same for every file one run writes (OUT, --plot-curve, --map, ...): none may be an input
+// (unless `force`) or the same file as another output of the run, under any name (hard or
+// symbolic links, "./x", "-" redirected). "-" is stdin for inputs, stdout for outputs.
+void check_outputs(std::span<const std::string> inputs, std::span<const std::string> outputs, bool force);
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program);
 // Refuses to write over the input (unless --force) and writes atomically; "-" is stdout.

@@ -17,18 +17,6 @@ namespace hdrtone::cli {
 
 namespace {
 
-// --resolution exactly as given (it may exceed what a double holds exactly).
-void apply_resolution(const ParamValues& values, WriteOptions& options) {
-    const std::string& text = values.text("resolution");
-    if (text.empty()) return;
-    std::uint64_t c = 0;
-    auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), c);
-    if (ec != std::errc() || end != text.data() + text.size() || c == 0 || c > 0x7fffffffffffffffULL) {
-        throw UsageError("--resolution expects an integer in [1, 2^63 - 1], got \"" + text + "\"");
-    }
-    options.resolution = c;
-}
-
 constexpr std::array<ParamSpec, 2> scene_specs{{
     {.name = "width", .type = ParamType::integer, .help = "image width", .unit = "pixels",
      .default_value = 640, .min = 1, .max = 65536},
@@ -41,24 +29,20 @@ constexpr std::array<ParamSpec, 2> scene_specs{{
 int run_convert(std::span<char* const> args) {
     constexpr std::string_view program = "hdrtone convert";
     return guarded(program, [&] {
-        std::array<ParamSpec, 1> res{resolution_option()};
         if (wants_help(args)) {
             std::cout << "usage: hdrtone convert IN OUT [options]\n\nRewrites IN in the format of OUT's "
                          "extension, keeping the HDR values\n(HDR PPM: #MAX= and colour resolution c).\n\n"
                          "options:\n"
-                      << options_help(res) << options_help(input_options()) << options_help(output_options());
+                      << options_help(input_options()) << options_help(output_options());
             return 0;
         }
-        ParamValues res_values = default_values(res);
         ParamValues in_values = default_values(input_options());
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{"", res, &res_values},
-                                           {"", input_options(), &in_values},
+        std::array<OptionGroup, 2> groups{{{"", input_options(), &in_values},
                                            {"", output_options(), &out_values}}};
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "IN OUT [--resolution c] [--binary]");
-        WriteOptions out_options = write_options(out_values, Range::hdr);
-        apply_resolution(res_values, out_options);
+        const WriteOptions out_options = write_options(out_values, Range::hdr);
         check_output(positional[1], out_options, out_values, positional[0]);
         LoadedImage in = load(positional[0], read_options(in_values), program);
         save(positional[1], in.image, out_options, out_values, positional[0], program);
@@ -69,24 +53,20 @@ int run_convert(std::span<char* const> args) {
 int run_scene(std::span<char* const> args) {
     constexpr std::string_view program = "hdrtone scene";
     return guarded(program, [&] {
-        std::array<ParamSpec, 1> res{resolution_option()};
         if (wants_help(args)) {
             std::cout << "usage: hdrtone scene OUT [options]\n\nWrites the bundled sample: a room lit by "
                          "a lamp, a window with dark mullions,\nand a sky with a sun about 10^4 times "
                          "brighter than the interior.\n\noptions:\n"
-                      << options_help(scene_specs) << options_help(res) << options_help(output_options());
+                      << options_help(scene_specs) << options_help(output_options());
             return 0;
         }
         ParamValues scene_values = default_values(scene_specs);
-        ParamValues res_values = default_values(res);
         ParamValues out_values = default_values(output_options());
-        std::array<OptionGroup, 3> groups{{{"", scene_specs, &scene_values},
-                                           {"", res, &res_values},
+        std::array<OptionGroup, 2> groups{{{"", scene_specs, &scene_values},
                                            {"", output_options(), &out_values}}};
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 1, "OUT [--width W] [--height H]");
-        WriteOptions out_options = write_options(out_values, Range::hdr);
-        apply_resolution(res_values, out_options);
+        const WriteOptions out_options = write_options(out_values, Range::hdr);
         Image img = make_sample_scene(static_cast<int>(scene_values.number("width")),
                                       static_cast<int>(scene_values.number("height")));
         save(positional[0], img, out_options, out_values, "", program);

@@ -57,7 +57,7 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     if (!op.params.empty()) out << "\noperator options:\n" << options_help(op.params);
     out << "\npipeline options (every operator):\n" << options_help(pipeline_params(op));
     out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options())
-        << options_help(operator_output_options());
+        << options_help(operator_output_options(op));
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
            "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1], unless\n"
            "--hdr-output keeps them (with --encode linear: the operator's own values).\n";
@@ -66,15 +66,14 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
 
 std::string main_help() {
     std::ostringstream out;
-    out << version_text() << ": HDR image I/O and tone mapping\n\n"
-        << "usage:\n"
-        << "  hdrtone <operator> IN OUT [--name value | --name=value]...   tone-map IN into LDR OUT\n"
-        << "  hdrtone convert IN OUT [--resolution c] [--binary]          convert, keeping HDR values\n"
-        << "  hdrtone info IN                                             size, format, statistics\n"
-        << "  hdrtone scene OUT [--width W] [--height H]                  write the sample HDR scene\n"
-        << "  hdrtone list                                                operators and parameters\n"
-        << "  hdrtone help <operator|command>                             help on one of them\n"
-        << "  hdrtone --version\n\noperators:\n";
+    out << version_text() << ": HDR image I/O and tone mapping\n\nusage:\n";
+    auto line = [&](std::string usage, std::string_view what) {
+        out << "  " << usage << std::string(usage.size() < 60 ? 60 - usage.size() : 1, ' ') << what << '\n';
+    };
+    line("hdrtone <operator> IN OUT [--name value | --name=value]...", "tone-map IN into LDR OUT");
+    for (const Command& c : commands())
+        if (c.listed) line("hdrtone " + std::string(c.name) + (c.usage.empty() ? "" : " ") + std::string(c.usage), c.summary);
+    out << "\noperators:\n";
     for (const OperatorSpec* op : operators()) {
         std::string name = "  " + std::string(op->name);
         out << name << std::string(name.size() < 20 ? 20 - name.size() : 1, ' ') << op->summary << '\n';
@@ -119,13 +118,11 @@ int run_help(std::span<char* const> args) {
         }
         char help_flag[] = "--help";
         char* help_args[] = {help_flag};
-        if (name == "info") return run_info(help_args);
-        if (name == "convert") return run_convert(help_args);
-        if (name == "scene") return run_scene(help_args);
-        if (name == "list" || name == "help") {
+        if (name == "list" || name == "help" || name == "version") {
             std::cout << main_help();
             return 0;
         }
+        if (const Command* command = find_command(name)) return command->run(std::span<char* const>(help_args));
         throw UsageError("no operator or command named \"" + std::string(name) + "\" (see hdrtone list)");
     });
 }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Dispatch of the umbrella tool: hdrtone <command|operator> ...
+// The command table and the dispatch of the umbrella tool: hdrtone <command|operator> ...
 
+#include <array>
 #include <iostream>
 #include <string>
 
@@ -9,28 +10,46 @@
 
 namespace hdrtone::cli {
 
+namespace {
+
+const std::array command_table{
+    Command{"convert", "IN OUT [options]", "convert, keeping the HDR values", run_convert},
+    Command{"info", "IN [options]", "size, format, header fields, statistics", run_info},
+    Command{"scene", "OUT [--width W] [--height H]", "write the bundled sample HDR scene", run_scene},
+    Command{"list", "[--names]", "every operator with its parameters", run_list},
+    Command{"help", "[operator|command]", "help on one operator or command", run_help},
+    Command{"version", "", "the version", run_version},
+    Command{"tile", "IN OUT --width W --height H", "tile an image (benchmarks)", run_tile, false},
+};
+
+}  // namespace
+
+std::span<const Command> commands() { return command_table; }
+
+const Command* find_command(std::string_view name) {
+    for (const Command& c : command_table)
+        if (c.name == name) return &c;
+    return nullptr;
+}
+
+int run_version(std::span<char* const>) {
+    std::cout << version_text() << '\n';
+    return 0;
+}
+
 int hdrtone_main(int argc, char** argv) {
     std::span<char* const> all(argv + 1, argc - 1);
     if (all.empty()) {
         std::cerr << main_help();
         return 2;
     }
-    std::string_view command = all[0];
-    std::span<char* const> args = all.subspan(1);
-    if (command == "--version" || command == "version") {
-        std::cout << version_text() << '\n';
-        return 0;
-    }
-    if (command == "--help" || command == "-h" || command == "help") return run_help(args);
-    if (command == "list") return run_list(args);
-    if (command == "info") return run_info(args);
-    if (command == "convert") return run_convert(args);
-    if (command == "scene") return run_scene(args);
-    if (command == "tile") return run_tile(args);
-    if (const OperatorSpec* op = find_operator(command)) {
-        return run_operator(*op, "hdrtone " + std::string(command), args);
-    }
-    std::cerr << "hdrtone: unknown command or operator \"" << command << "\" (see hdrtone help)\n";
+    std::string_view name = all[0];
+    const std::span<char* const> args = all.subspan(1);
+    if (name == "--version") name = "version";
+    if (name == "--help" || name == "-h") name = "help";
+    if (const Command* command = find_command(name)) return command->run(args);
+    if (const OperatorSpec* op = find_operator(name)) return run_operator(*op, "hdrtone " + std::string(name), args);
+    std::cerr << "hdrtone: unknown command or operator \"" << name << "\" (see hdrtone help)\n";
     return 2;
 }
 

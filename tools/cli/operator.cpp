@@ -14,15 +14,40 @@ namespace hdrtone::cli {
 namespace {
 
 // For checking results against other tools: keep the values as they are (--encode linear
-// gives the operator's own values) and write them with the format's HDR range.
-constexpr std::array<ParamSpec, 1> hdr_output_specs{{
-    {.name = "hdr-output", .type = ParamType::flag,
-     .help = "write unclamped values with the format's HDR range (HDR PPM #MAX=), for validation"},
+// gives the operator's own values) and write them with the format's HDR range. Operators with a
+// tone curve also print or draw it.
+constexpr ParamSpec hdr_output_spec{
+    .name = "hdr-output", .type = ParamType::flag,
+    .help = "write unclamped values with the format's HDR range (HDR PPM #MAX=), for validation"};
+constexpr std::array<ParamSpec, 1> plain_specs{hdr_output_spec};
+constexpr std::array<ParamSpec, 3> curve_specs{{
+    hdr_output_spec,
+    {.name = "print-curve", .type = ParamType::flag, .help = "print the tone curve as a table to stderr"},
+    {.name = "plot-curve", .type = ParamType::text,
+     .help = "draw the tone curve into this image file (format by extension)",
+     .auto_default = "none", .text_syntax = "FILE"},
 }};
 
 }  // namespace
 
-std::span<const ParamSpec> operator_output_options() { return hdr_output_specs; }
+std::span<const ParamSpec> operator_output_options(const OperatorSpec& op) {
+    if (op.has_curve) return curve_specs;
+    return plain_specs;
+}
+
+std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamValues& values) {
+    return {{"", op.params, &values},
+            {"", pipeline_params(op), &values},
+            {"", input_options(), &values},
+            {"", output_options(), &values},
+            {"", operator_output_options(op), &values}};
+}
+
+ParamValues operator_defaults(const OperatorSpec& op) {
+    ParamValues values = default_values(op);
+    for (auto specs : {input_options(), output_options(), operator_output_options(op)}) values.merge(default_values(specs));
+    return values;
+}
 
 int run_operator(const OperatorSpec& op, std::string_view program, std::span<char* const> args) {
     return guarded(program, [&] {
@@ -30,29 +55,32 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
             std::cout << operator_help(op, program);
             return 0;
         }
-        ParamValues params = default_values(op);
-        ParamValues in_values = default_values(input_options());
-        ParamValues out_values = default_values(output_options());
-        ParamValues hdr_values = default_values(hdr_output_specs);
-        std::array<OptionGroup, 5> groups{{{"", op.params, &params},
-                                           {"", pipeline_params(op), &params},
-                                           {"", input_options(), &in_values},
-                                           {"", output_options(), &out_values},
-                                           {"", hdr_output_specs, &hdr_values}}};
+        ParamValues values = operator_defaults(op);
+        std::vector<OptionGroup> groups = operator_option_groups(op, values);
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
         const WriteOptions out_options =
-            write_options(out_values, hdr_values.flag("hdr-output") ? Range::hdr : Range::ldr);
-        check_output(positional[1], out_options, out_values, positional[0]);
+            write_options(values, values.flag("hdr-output") ? Range::hdr : Range::ldr);
+        check_output(positional[1], out_options, values, positional[0]);
+        const std::string plot = op.has_curve ? values.text("plot-curve") : std::string();
+        const WriteOptions plot_options{.range = Range::ldr};
+        if (!plot.empty()) {
+            format_for_path(plot);
+            const std::string outputs[] = {positional[1], plot};
+            check_outputs(std::span(&positional[0], 1), outputs, values.flag("force"));
+        }
         const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
-        LoadedImage in = load(positional[0], read_options(in_values, memory), program);
+        LoadedImage in = load(positional[0], read_options(values, memory), program);
         ToneMapReport found;
-        Image result = tone_map(op, std::move(in.image), params, &found);
+        Image result = tone_map(op, std::move(in.image), values, &found);
         if (found.non_finite + found.negative > 0) {
-            warn(program, std::to_string(found.non_finite) + " NaN or infinite and " +
+            warn(program, positional[0] + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
                               std::to_string(found.negative) + " negative input values were treated as 0");
         }
-        save(positional[1], result, out_options, out_values, positional[0], program);
+        if (op.has_curve && values.flag("print-curve")) std::cerr << found.curve_table << std::flush;
+        save(positional[1], result, out_options, values, positional[0], program);
+        if (!plot.empty() && found.curve_plot)
+            save(plot, found.curve_plot(640, 480), plot_options, values, positional[0], program);
         return 0;
     });
 }

@@ -10,8 +10,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
-#include "hdrtone/color_transfer.hpp"
+#include "hdrtone/tmo/color_params.hpp"
 #include "hdrtone/image.hpp"
 
 namespace hdrtone::tmo {
@@ -48,8 +49,8 @@ struct LottesParams {
 float lottes(float x, const LottesParams& params = {});
 
 struct ReinhardExtendedParams {
-    // L_w; NaN: the largest luminance of the image; infinity: x / (1 + x).
-    float white = std::numeric_limits<float>::quiet_NaN();
+    // L_w; nullopt: the largest luminance of the image; infinity: x / (1 + x).
+    std::optional<float> white;
     ColorParams color{};
 };
 // Reinhard et al. 2002 eq. 4 as a display curve: x (1 + x / L_w^2) / (1 + x).

@@ -7,7 +7,7 @@
 #include <span>
 #include <vector>
 
-#include "hdrtone/color_transfer.hpp"
+#include "hdrtone/tmo/color_params.hpp"
 #include "hdrtone/image.hpp"
 
 namespace hdrtone::tmo {

@@ -52,7 +52,7 @@ struct Mantiuk08Params {
     double pixels_per_degree = 30;   // viewing geometry: sets the bands and their frequencies
     double contrast = 1;             // e: scene contrasts are multiplied by it (1.15 = +15 %)
     double saturation = 1;           // multiplies the Mantiuk09 colour exponent; 0 = grey
-    double white_y = 0;              // scene luminance shown as display white; <= 0: none
+    std::optional<double> white_y;   // scene luminance shown as display white; nullopt: none
     double scene_adaptation = 1000;  // cd/m^2, adaptation luminance of the scene-side CSF
     // Reproduces pfstmo 2.2.0's statistics: its `if (~gradient_exist)` adds the +-1 "fake
     // gradient" counts to every background bin (the paper: only to bins without contrast),

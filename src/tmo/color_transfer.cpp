@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "hdrtone/color_transfer.hpp"
+#include "tmo/color_transfer.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,15 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Colour re-application for luminance operators (operators.md section 0.5), written once and
-// used by every operator that tone-maps luminance only: the operator maps L_in to L_out per
-// pixel, and this puts the colour back.
-//
-//   ratio:     C_out = (C_in / L_in)^s * L_out                       (s = 1: plain ratio)
-//   mantiuk09: the same with s = saturation * s(c), where c is the local contrast compression
-//              (the log-log slope of the tone curve at the pixel) and
-//              s(c) = (1 + k1) c^k2 / (1 + k1 c^k2), k1 = 1.48, k2 = 0.82
-//              (Mantiuk, Mantiuk, Tomaszewska, Heidrich, "Color Correction for Tone Mapping",
-//              Eurographics 2009, eq. 5 with the fitted constants of section 4).
+// The colour adapter of luminance operators, written once (the rule is in
+// include/hdrtone/tmo/color_params.hpp): luminance planes, apply_color, and the one-pass
+// map_luminance_curve of global operators. Internal to the operators.
 
 #include <cmath>
 #include <span>
@@ -19,15 +12,9 @@
 #include "hdrtone/color.hpp"
 #include "hdrtone/image.hpp"
 #include "hdrtone/parallel.hpp"
+#include "hdrtone/tmo/color_params.hpp"
 
 namespace hdrtone {
-
-enum class ColorMode { ratio, mantiuk09 };
-
-struct ColorParams {
-    ColorMode mode = ColorMode::ratio;
-    float saturation = 1.0f;  // s > 0; s < 1 desaturates
-};
 
 // The luminance of one pixel; non-finite and negative channel values count as 0 and a
 // non-finite luminance as 0. luminance_plane, apply_color and map_luminance_curve all use this

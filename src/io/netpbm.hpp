@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The netpbm reader's parts, one file per strategy: the header (netpbm_header.cpp), plain
+// rasters held in memory (netpbm_plain.cpp), big plain files read in pieces without holding them
+// (netpbm_plain_file.cpp), binary rasters (netpbm_binary.cpp); netpbm_read.cpp chooses.
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "io/formats.hpp"
+#include "io/input.hpp"
+
+namespace hdrtone::io::netpbm {
+
+// Netpbm whitespace: space, tab, CR, LF, VT, FF; a table because the raster loops ask per byte.
+constexpr std::array<bool, 256> space_table = [] {
+    std::array<bool, 256> t{};
+    for (unsigned char c : {' ', '\t', '\r', '\n', '\v', '\f'}) t[c] = true;
+    return t;
+}();
+constexpr bool is_space(unsigned char c) { return space_table[c]; }
+
+struct Header {
+    char kind = 0;        // '1' .. '6'
+    std::uint64_t width = 0, height = 0;
+    std::uint64_t maxval = 1;  // colour resolution c
+    std::optional<double> max;  // #MAX=
+    std::string max_text;
+    std::size_t raster = 0;     // offset of the first raster byte
+};
+
+// The header of a P1-P6 file (with #MAX= from its comments); fails through `in`.
+Header parse_header(const Input& in);
+// "plain RGB (P3)" and the like, and the header fields for `hdrtone info`.
+std::string_view variant_name(char kind);
+void describe(const Header& h, LoadedImage& result);
+
+// Samples [first, last) of a plain raster from clean text (decimal.hpp), stored once (P3,
+// channels_per_sample 1) or three times (P2, 3: grey to RGB), v = s * scale; false when the fast
+// path gives up (a number of more than 19 digits, or above maxval).
+bool parse_clean_samples(const unsigned char* begin, const unsigned char* end,
+                         const unsigned char* readable_end, std::uint64_t first, std::uint64_t last,
+                         std::uint64_t maxval, double scale, float* out, int channels_per_sample);
+// The plain raster of P2/P3 held in `in`: count samples into out (see channels_per_sample).
+void read_plain_raster(const Input& in, const Header& h, float* out, std::uint64_t count, double scale,
+                       int channels_per_sample);
+void read_plain_bits(const Input& in, const Header& h, Image& img);
+// A big P2/P3 file read in pieces by every thread; false on any problem (the caller then
+// reads the file whole, which words the error).
+bool read_plain_file(const std::filesystem::path& path, const Header& h, std::uint64_t file_size,
+                     float* out, std::uint64_t samples, double scale, int channels_per_sample);
+
+void check_binary_raster(const Input& in, const Header& h);
+void read_binary(const Input& in, const Header& h, Image& img, double scale);
+
+}  // namespace hdrtone::io::netpbm
