@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: MIT
+// TMQI (Yeganeh & Wang, IEEE TIP 2013): luminance, scales, naturalness and the final score.
+// The structural fidelity of one scale is in tmqi_structure.cpp.
+
+#include "hdrtone/tmqi.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "hdrtone/parallel.hpp"
+#include "quality/tmqi_internal.hpp"
+
+namespace hdrtone {
+
+namespace tmqi_detail {
+
+namespace {
+
+// Eq. 7-8: brightness is Gaussian, contrast Beta-distributed (parameters fitted in the paper).
+constexpr double brightness_mean = 115.94, brightness_sd = 27.99;
+constexpr double contrast_scale = 64.29, beta_a = 4.4, beta_b = 10.1;
+constexpr double q_a = 0.8012, q_alpha = 0.3046, q_beta = 0.7088;  // eq. 10
+
+}  // namespace
+
+Luma hdr_luminance(const Image& hdr) {
+    Luma y{hdr.width(), hdr.height(), std::vector<double>(hdr.pixel_count())};
+    const int chunks = row_chunk_count(hdr.height(), hdr.width());
+    struct Range {
+        double min = std::numeric_limits<double>::infinity();
+        double max = -std::numeric_limits<double>::infinity();
+        long bad = -1;  // first pixel with a non-finite value in this chunk
+    };
+    std::vector<Range> ranges(static_cast<std::size_t>(chunks));
+    parallel_for_rows(hdr.height(), hdr.width(), [&](const RowChunk& chunk) {
+        Range r;
+        for (int row = chunk.y0; row < chunk.y1; ++row) {
+            const auto v = hdr.row(row);
+            double* out = y.values.data() + static_cast<std::size_t>(row) * y.width;
+            for (int x = 0; x < y.width; ++x) {
+                const double lum = weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
+                if (!std::isfinite(v[3 * x]) || !std::isfinite(v[3 * x + 1]) ||
+                    !std::isfinite(v[3 * x + 2])) {
+                    if (r.bad < 0) r.bad = static_cast<long>(row) * y.width + x;
+                    continue;
+                }
+                out[x] = lum;
+                r.min = std::min(r.min, lum);
+                r.max = std::max(r.max, lum);
+            }
+        }
+        ranges[static_cast<std::size_t>(chunk.index)] = r;
+    });
+    Range all;
+    for (const Range& r : ranges) {
+        if (r.bad >= 0) {
+            throw std::invalid_argument("tmqi: the HDR image has a non-finite value at pixel (" +
+                                        std::to_string(r.bad % y.width) + ", " +
+                                        std::to_string(r.bad / y.width) + ")");
+        }
+        all.min = std::min(all.min, r.min);
+        all.max = std::max(all.max, r.max);
+    }
+    // Step 1: Y <- round((2^32 - 1) / (max - min)) (Y - min); a constant image becomes 0.
+    const double factor = all.max > all.min ? std::round(4294967295.0 / (all.max - all.min)) : 0.0;
+    const double min = all.min;
+    parallel_for_rows(y.height, y.width, [&](const RowChunk& chunk) {
+        const std::size_t begin = static_cast<std::size_t>(chunk.y0) * y.width;
+        const std::size_t end = static_cast<std::size_t>(chunk.y1) * y.width;
+        for (std::size_t i = begin; i < end; ++i) y.values[i] = factor * (y.values[i] - min);
+    });
+    return y;
+}
+
+Luma ldr_luminance(std::span<const std::uint8_t> rgb, int width, int height) {
+    Luma y{width, height, std::vector<double>(static_cast<std::size_t>(width) * height)};
+    for (std::size_t i = 0; i < y.values.size(); ++i)
+        y.values[i] = weight_r * rgb[3 * i] + weight_g * rgb[3 * i + 1] + weight_b * rgb[3 * i + 2];
+    return y;
+}
+
+Luma reduce_half(const Luma& in) {
+    Luma out{(in.width + 1) / 2, (in.height + 1) / 2, {}};
+    out.values.resize(static_cast<std::size_t>(out.width) * out.height);
+    const std::size_t w = static_cast<std::size_t>(in.width);
+    parallel_for_rows(out.height, out.width, [&](const RowChunk& chunk) {
+        for (int y = chunk.y0; y < chunk.y1; ++y) {
+            // Symmetric padding: a missing row or column is the last one repeated.
+            const double* r0 = in.values.data() + static_cast<std::size_t>(2 * y) * w;
+            const double* r1 = in.values.data() + static_cast<std::size_t>(std::min(2 * y + 1, in.height - 1)) * w;
+            double* o = out.values.data() + static_cast<std::size_t>(y) * out.width;
+            for (int x = 0; x < out.width; ++x) {
+                const int x0 = 2 * x, x1 = std::min(2 * x + 1, in.width - 1);
+                o[x] = ((r0[x0] + r0[x1]) + (r1[x0] + r1[x1])) * 0.25;
+            }
+        }
+    });
+    return out;
+}
+
+const std::array<double, window>& gaussian_taps() {
+    static const std::array<double, window> taps = [] {
+        std::array<double, window> t{};
+        double sum = 0;
+        for (int k = 0; k < window; ++k) {
+            const double d = k - radius;
+            t[k] = std::exp(-d * d / (2 * 1.5 * 1.5));
+            sum += t[k];
+        }
+        for (double& v : t) v /= sum;
+        return t;
+    }();
+    return taps;
+}
+
+double csf(double f) {
+    return 100 * 2.6 * (0.0192 + 0.114 * f) * std::exp(-std::pow(0.114 * f, 1.1));
+}
+
+double visibility_threshold(double f) { return 128 / (1.4 * csf(f)); }
+
+double visibility(double sigma, double tau) {
+    const double z = (sigma - tau) / (tau / 3);
+    // Above z = 8.3, 0.5 erfc(-z / sqrt 2) rounds to 1: skip the erfc (most HDR windows).
+    if (z > 8.5) return 1.0;
+    return 0.5 * std::erfc(-z / std::sqrt(2.0));
+}
+
+Naturalness naturalness(const Luma& l) {
+    const int bw = (l.width + window - 1) / window, bh = (l.height + window - 1) / window;
+    const std::size_t w = static_cast<std::size_t>(l.width);
+    // Per row of blocks: the sum of the luminance and the sum of block deviations weighted by the
+    // real pixels each block covers; combined in order below.
+    std::vector<double> sums(static_cast<std::size_t>(bh)), weighted(static_cast<std::size_t>(bh));
+    parallel_for(bh, [&](int by) {
+        const int y0 = by * window, y1 = std::min(l.height, y0 + window);
+        double row_sum = 0, row_weighted = 0;
+        for (int bx = 0; bx < bw; ++bx) {
+            const int x0 = bx * window, x1 = std::min(l.width, x0 + window);
+            double s = 0;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) s += l.values[y * w + x];
+            const double mean = s / (window * window);
+            const int real = (y1 - y0) * (x1 - x0);
+            // The zero padding counts as (window^2 - real) values of 0.
+            double ss = (window * window - real) * mean * mean;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const double d = l.values[y * w + x] - mean;
+                    ss += d * d;
+                }
+            row_sum += s;
+            row_weighted += real * std::sqrt(ss / (window * window - 1));
+        }
+        sums[static_cast<std::size_t>(by)] = row_sum;
+        weighted[static_cast<std::size_t>(by)] = row_weighted;
+    });
+    double total = 0, total_weighted = 0;
+    for (int by = 0; by < bh; ++by) {
+        total += sums[static_cast<std::size_t>(by)];
+        total_weighted += weighted[static_cast<std::size_t>(by)];
+    }
+    const double pixels = static_cast<double>(l.width) * l.height;
+    Naturalness n;
+    n.mean = total / pixels;
+    n.contrast = total_weighted / pixels;
+    const double dm = n.mean - brightness_mean;
+    n.p_m = std::exp(-dm * dm / (2 * brightness_sd * brightness_sd));
+    // Beta density over its value at the mode: the Beta function cancels.
+    const double mode = (beta_a - 1) / (beta_a + beta_b - 2);
+    const double x = n.contrast / contrast_scale;
+    n.p_c = x > 0 && x < 1 ? std::pow(x / mode, beta_a - 1) * std::pow((1 - x) / (1 - mode), beta_b - 1) : 0.0;
+    n.n = n.p_m * n.p_c;
+    return n;
+}
+
+double combine(double s, double n) { return q_a * std::pow(s, q_alpha) + (1 - q_a) * std::pow(n, q_beta); }
+
+}  // namespace tmqi_detail
+
+namespace {
+
+using namespace tmqi_detail;
+
+void check_sizes(int width, int height) {
+    if (width < window || height < window) {
+        throw std::invalid_argument("tmqi: the images are " + std::to_string(width) + "x" +
+                                    std::to_string(height) + ", smaller than the 11x11 window");
+    }
+}
+
+// Replicates the valid region's map (out_width x out_height) into a width x height plane.
+void expand_map(const std::vector<float>& valid, int width, int height, std::vector<float>& map) {
+    const int out_width = width - (window - 1), out_height = height - (window - 1);
+    map.resize(static_cast<std::size_t>(width) * height);
+    for (int y = 0; y < height; ++y) {
+        const int vy = std::clamp(y - radius, 0, out_height - 1);
+        for (int x = 0; x < width; ++x) {
+            const int vx = std::clamp(x - radius, 0, out_width - 1);
+            map[static_cast<std::size_t>(y) * width + x] = valid[static_cast<std::size_t>(vy) * out_width + vx];
+        }
+    }
+}
+
+}  // namespace
+
+TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::vector<float>* s_map) {
+    check_sizes(hdr.width(), hdr.height());
+    if (ldr_rgb.size() != 3 * hdr.pixel_count()) {
+        throw std::invalid_argument("tmqi: the LDR image has " + std::to_string(ldr_rgb.size()) +
+                                    " values, the HDR image " + std::to_string(hdr.width()) + "x" +
+                                    std::to_string(hdr.height()) + " needs " +
+                                    std::to_string(3 * hdr.pixel_count()));
+    }
+    Luma h = hdr_luminance(hdr);
+    Luma l = ldr_luminance(ldr_rgb, hdr.width(), hdr.height());
+    TmqiResult result;
+    result.n = naturalness(l).n;
+    double log_s = 0, weight_sum = 0;
+    for (int scale = 0; scale < 5; ++scale) {
+        if (scale > 0) {
+            h = reduce_half(h);
+            l = reduce_half(l);
+        }
+        if (h.width < window || h.height < window) {
+            result.s_scales[scale] = std::numeric_limits<double>::quiet_NaN();
+            continue;
+        }
+        std::vector<float> valid;
+        const double sf = structural_fidelity(h, l, frequencies[scale], scale == 0 && s_map ? &valid : nullptr);
+        if (scale == 0 && s_map) expand_map(valid, hdr.width(), hdr.height(), *s_map);
+        result.s_scales[scale] = sf;
+        ++result.scale_count;
+        weight_sum += scale_weights[scale];
+        log_s += sf > 0 ? scale_weights[scale] * std::log(sf) : -std::numeric_limits<double>::infinity();
+    }
+    result.s = std::exp(log_s / weight_sum);
+    result.q = combine(result.s, result.n);
+    return result;
+}
+
+TmqiResult tmqi(const Image& hdr, const Image& ldr, std::vector<float>* s_map) {
+    if (hdr.width() != ldr.width() || hdr.height() != ldr.height()) {
+        throw std::invalid_argument("tmqi: the HDR image is " + std::to_string(hdr.width()) + "x" +
+                                    std::to_string(hdr.height()) + " but the LDR image is " +
+                                    std::to_string(ldr.width()) + "x" + std::to_string(ldr.height()));
+    }
+    check_sizes(hdr.width(), hdr.height());
+    const std::vector<std::uint8_t> codes = ldr_code_values(ldr);
+    return tmqi(hdr, codes, s_map);
+}
+
+std::vector<std::uint8_t> ldr_code_values(const Image& ldr) {
+    const auto values = ldr.values();
+    std::vector<std::uint8_t> codes(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const double v = static_cast<double>(values[i]) * 255.0;
+        const double k = std::round(v);
+        if (!(std::abs(v - k) <= 1e-3) || k < 0 || k > 255) {
+            const std::size_t pixel = i / 3;
+            throw std::invalid_argument(
+                "tmqi: the LDR image is not 8-bit: value " + std::to_string(values[i]) +
+                " at pixel (" + std::to_string(pixel % static_cast<std::size_t>(ldr.width())) + ", " +
+                std::to_string(pixel / static_cast<std::size_t>(ldr.width())) + "), channel " +
+                std::to_string(i % 3) + " is not k/255 for an integer k in [0, 255]");
+        }
+        codes[i] = static_cast<std::uint8_t>(k);
+    }
+    return codes;
+}
+
+std::vector<std::uint8_t> quantise_8bit(const Image& encoded) {
+    const auto values = encoded.values();
+    std::vector<std::uint8_t> codes(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+        const float v = values[i] > 0.0f ? std::min(values[i], 1.0f) : 0.0f;  // NaN -> 0
+        codes[i] = static_cast<std::uint8_t>(std::lround(v * 255.0f));
+    }
+    return codes;
+}
+
+}  // namespace hdrtone

@@ -1,0 +1,63 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Internal: the steps of TMQI (hdrtone/tmqi.hpp), exposed so tests can pin each one.
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "hdrtone/image.hpp"
+
+namespace hdrtone::tmqi_detail {
+
+// The paper's luminance weights at double precision (the same numbers as luma_* of color.hpp,
+// which are floats: TMQI works on 2^32-scaled values, where float weights would shift Y).
+inline constexpr double weight_r = 0.2126;
+inline constexpr double weight_g = 0.7152;
+inline constexpr double weight_b = 0.0722;
+
+inline constexpr int window = 11;  // Gaussian window side, sigma 1.5
+inline constexpr int radius = 5;
+inline constexpr std::array<double, 5> frequencies{16, 8, 4, 2, 1};  // cycles/degree, eq. 4
+inline constexpr std::array<double, 5> scale_weights{0.0448, 0.2856, 0.3001, 0.2363, 0.1333};
+
+// A luminance plane: width * height doubles, row-major.
+struct Luma {
+    int width = 0;
+    int height = 0;
+    std::vector<double> values;
+};
+
+// HDR Y, rescaled to [0, 2^32 - 1] with the rounded factor. Throws on non-finite values.
+Luma hdr_luminance(const Image& hdr);
+// LDR Y of 8-bit RGB code values (3 per pixel).
+Luma ldr_luminance(std::span<const std::uint8_t> rgb, int width, int height);
+// The 2x2 mean (symmetric padding at the bottom and right), decimated by 2:
+// ceil(width / 2) x ceil(height / 2).
+Luma reduce_half(const Luma& in);
+
+// The 1-D Gaussian (sigma 1.5, 11 taps) normalised to sum 1; the 2-D window is its outer product.
+const std::array<double, window>& gaussian_taps();
+// Mannos-Sakrison CSF (eq. 4) and the visibility threshold tau = 128 / (1.4 CSF(f)).
+double csf(double f);
+double visibility_threshold(double f);
+// Phi((sigma - tau) / (tau / 3)): the signal-visibility mapping of a local deviation (eq. 3).
+double visibility(double sigma, double tau);
+
+// S_f of one scale (eq. 5 averaged over the valid region); h and l are the same size, at least
+// 11x11. map (optional): the valid region's s values, (width - 10) * (height - 10) floats.
+double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map);
+
+struct Naturalness {
+    double mean = 0;      // m
+    double contrast = 0;  // c
+    double p_m = 0, p_c = 0;
+    double n = 0;
+};
+Naturalness naturalness(const Luma& l);
+
+// Eq. 10.
+double combine(double s, double n);
+
+}  // namespace hdrtone::tmqi_detail

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// TMQI structural fidelity of one scale (Yeganeh & Wang 2013, eqs. 1-5): local Gaussian moments
+// of the HDR and LDR luminance over the valid region, the CSF-based visibility mapping of the
+// deviations, and the mean of the local map.
+//
+// The moments come from separable passes in double precision: per output row a vertical pass
+// (11 input rows -> 5 running rows: h, l, h^2, l^2, h l), then a horizontal pass. HDR values
+// reach 2^32, so E[h^2] - mu^2 cancels: with double sums its error is a few 1e-16 E[h^2]. A window
+// whose variance is below 1e-9 E[h^2] (relative error above ~1e-5) is recomputed directly with
+// centred sums, and a constant window gets exactly zero deviation and covariance.
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "hdrtone/parallel.hpp"
+#include "quality/tmqi_internal.hpp"
+
+namespace hdrtone::tmqi_detail {
+
+namespace {
+
+constexpr double c1 = 0.01;  // eq. 5
+constexpr double c2 = 10.0;
+constexpr double cancellation_guard = 1e-9;
+
+struct Moments {
+    double mu_h, mu_l, var_h, var_l, cov;
+};
+
+// The moments of the window whose top-left input pixel is (x, y), directly with centred sums;
+// a constant HDR window keeps the LDR moments of the separable pass (`fast`, exact enough for
+// values <= 255) and gets exactly zero HDR deviation and covariance.
+Moments exact_moments(const Luma& h, const Luma& l, int x, int y, const Moments& fast) {
+    const auto& g = gaussian_taps();
+    const std::size_t w = static_cast<std::size_t>(h.width);
+    const double* hp = h.values.data() + y * w + x;
+    const double* lp = l.values.data() + y * w + x;
+    const double first = hp[0];
+    bool constant = true;
+    for (int i = 0; i < window && constant; ++i)
+        for (int j = 0; j < window; ++j)
+            if (hp[i * w + j] != first) {
+                constant = false;
+                break;
+            }
+    if (constant) return {first, fast.mu_l, 0.0, fast.var_l, 0.0};
+    double mu_h = 0, mu_l = 0;
+    for (int i = 0; i < window; ++i)
+        for (int j = 0; j < window; ++j) {
+            mu_h += g[i] * g[j] * hp[i * w + j];
+            mu_l += g[i] * g[j] * lp[i * w + j];
+        }
+    double var_h = 0, var_l = 0, cov = 0;
+    for (int i = 0; i < window; ++i)
+        for (int j = 0; j < window; ++j) {
+            const double wij = g[i] * g[j];
+            const double dh = hp[i * w + j] - mu_h, dl = lp[i * w + j] - mu_l;
+            var_h += wij * dh * dh;
+            var_l += wij * dl * dl;
+            cov += wij * dh * dl;
+        }
+    return {mu_h, mu_l, var_h, var_l, cov};
+}
+
+// out[x] = sum_k g[k] in[x + k] for x < count, using the symmetry g[k] = g[10 - k].
+void horizontal(const double* in, double* out, int count, const std::array<double, window>& g) {
+    for (int x = 0; x < count; ++x) out[x] = g[radius] * in[x + radius];
+    for (int k = 0; k < radius; ++k) {
+        const double gk = g[k];
+        for (int x = 0; x < count; ++x) out[x] += gk * (in[x + k] + in[x + window - 1 - k]);
+    }
+}
+
+}  // namespace
+
+double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map) {
+    const int width = h.width;
+    const int out_width = width - (window - 1), out_height = h.height - (window - 1);
+    const double tau = visibility_threshold(f);
+    const auto& g = gaussian_taps();
+    const std::size_t w = static_cast<std::size_t>(width);
+    if (map) map->assign(static_cast<std::size_t>(out_width) * out_height, 0.0f);
+
+    std::vector<double> partial(static_cast<std::size_t>(row_chunk_count(out_height, out_width)));
+    parallel_for_rows(out_height, out_width, [&](const RowChunk& chunk) {
+        // Vertical sums (5 rows of width) then horizontal results (5 rows of out_width).
+        std::vector<double> vertical(5 * w), result(5 * static_cast<std::size_t>(out_width));
+        double* vh = vertical.data();
+        double* vl = vh + w;
+        double* vhh = vl + w;
+        double* vll = vhh + w;
+        double* vhl = vll + w;
+        double sum = 0;
+        for (int y = chunk.y0; y < chunk.y1; ++y) {
+            const double* hc = h.values.data() + (y + radius) * w;
+            const double* lc = l.values.data() + (y + radius) * w;
+            const double gc = g[radius];
+            for (std::size_t x = 0; x < w; ++x) {
+                const double a = hc[x], b = lc[x];
+                vh[x] = gc * a;
+                vl[x] = gc * b;
+                vhh[x] = gc * (a * a);
+                vll[x] = gc * (b * b);
+                vhl[x] = gc * (a * b);
+            }
+            for (int k = 0; k < radius; ++k) {
+                const double gk = g[k];
+                const double* h0 = h.values.data() + (y + k) * w;
+                const double* h1 = h.values.data() + (y + window - 1 - k) * w;
+                const double* l0 = l.values.data() + (y + k) * w;
+                const double* l1 = l.values.data() + (y + window - 1 - k) * w;
+                for (std::size_t x = 0; x < w; ++x) {
+                    const double a0 = h0[x], a1 = h1[x], b0 = l0[x], b1 = l1[x];
+                    vh[x] += gk * (a0 + a1);
+                    vl[x] += gk * (b0 + b1);
+                    vhh[x] += gk * (a0 * a0 + a1 * a1);
+                    vll[x] += gk * (b0 * b0 + b1 * b1);
+                    vhl[x] += gk * (a0 * b0 + a1 * b1);
+                }
+            }
+            for (int m = 0; m < 5; ++m)
+                horizontal(vertical.data() + m * w, result.data() + m * out_width, out_width, g);
+            const double* mh = result.data();
+            const double* ml = mh + out_width;
+            const double* ehh = ml + out_width;
+            const double* ell = ehh + out_width;
+            const double* ehl = ell + out_width;
+            float* map_row = map ? map->data() + static_cast<std::size_t>(y) * out_width : nullptr;
+            for (int x = 0; x < out_width; ++x) {
+                Moments m{mh[x], ml[x], ehh[x] - mh[x] * mh[x], ell[x] - ml[x] * ml[x],
+                          ehl[x] - mh[x] * ml[x]};
+                if (m.var_h <= cancellation_guard * ehh[x]) m = exact_moments(h, l, x, y, m);
+                const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
+                const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
+                const double vis_h = visibility(sigma_h, tau), vis_l = visibility(sigma_l, tau);
+                const double s = (2 * vis_h * vis_l + c1) / (vis_h * vis_h + vis_l * vis_l + c1) *
+                                 ((m.cov + c2) / (sigma_h * sigma_l + c2));
+                sum += s;
+                if (map_row) map_row[x] = static_cast<float>(s);
+            }
+        }
+        partial[static_cast<std::size_t>(chunk.index)] = sum;
+    });
+    double total = 0;
+    for (double p : partial) total += p;
+    return total / (static_cast<double>(out_width) * out_height);
+}
+
+}  // namespace hdrtone::tmqi_detail
