@@ -237,7 +237,9 @@ TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::ve
         weight_sum += scale_weights[scale];
         log_s += sf > 0 ? scale_weights[scale] * std::log(sf) : -std::numeric_limits<double>::infinity();
     }
-    result.s = std::exp(log_s / weight_sum);
+    // All five scales: prod S_f^w exactly (the paper's weights sum to 1.0001, not 1). With scales
+    // left out, the remaining weights are renormalised to sum 1.
+    result.s = std::exp(result.scale_count == 5 ? log_s : log_s / weight_sum);
     result.q = combine(result.s, result.n);
     return result;
 }
