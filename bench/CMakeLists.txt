@@ -9,3 +9,8 @@ endforeach()
 target_include_directories(hdrtone_fast_math_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The Gaussian is an internal building block: its header lives under src/.
 target_include_directories(hdrtone_gaussian_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# tmqi_bench: TMQI of a 2 MP pair (the shared data folder's mpi_atrium_3.hdr, resized).
+add_executable(hdrtone_tmqi_bench micro/tmqi_bench.cpp)
+target_link_libraries(hdrtone_tmqi_bench PRIVATE hdrtone::hdrtone)
+target_compile_options(hdrtone_tmqi_bench PRIVATE -Wall -Wextra)
+target_compile_definitions(hdrtone_tmqi_bench PRIVATE HDRTONE_BENCH_DATA="${HDRTONE_DATA}")

@@ -4,7 +4,7 @@
 // deviations, and the mean of the local map.
 //
 // The moments come from separable passes in double precision: per output row a vertical pass
-// (11 input rows -> 5 running rows: h, l, h^2, l^2, h l), then a horizontal pass. HDR values
+// (11 input rows -> 5 rows: h, l, h^2, l^2, h l), then a horizontal pass. HDR values
 // reach 2^32, so E[h^2] - mu^2 cancels: with double sums its error is a few 1e-16 E[h^2]. A window
 // whose variance is below 1e-9 E[h^2] (relative error above ~1e-5) is recomputed directly with
 // centred sums, and a constant window gets exactly zero deviation and covariance.
@@ -84,60 +84,58 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
 
     std::vector<double> partial(static_cast<std::size_t>(row_chunk_count(out_height, out_width)));
     parallel_for_rows(out_height, out_width, [&](const RowChunk& chunk) {
-        // Vertical sums (5 rows of width) then horizontal results (5 rows of out_width).
-        std::vector<double> vertical(5 * w), result(5 * static_cast<std::size_t>(out_width));
-        double* vh = vertical.data();
-        double* vl = vh + w;
-        double* vhh = vl + w;
-        double* vll = vhh + w;
-        double* vhl = vll + w;
+        // Blocks of `block` output columns: the vertical sums of the block's 10 + block input
+        // columns (5 rows: h, l, h^2, l^2, h l) and the horizontal results stay in local arrays,
+        // in L1 and visibly unaliased, so both passes vectorise.
+        constexpr int block = 256;
+        double vertical[5][block + window - 1];
+        double result[5][block];
         double sum = 0;
         for (int y = chunk.y0; y < chunk.y1; ++y) {
-            const double* hc = h.values.data() + (y + radius) * w;
-            const double* lc = l.values.data() + (y + radius) * w;
-            const double gc = g[radius];
-            for (std::size_t x = 0; x < w; ++x) {
-                const double a = hc[x], b = lc[x];
-                vh[x] = gc * a;
-                vl[x] = gc * b;
-                vhh[x] = gc * (a * a);
-                vll[x] = gc * (b * b);
-                vhl[x] = gc * (a * b);
-            }
-            for (int k = 0; k < radius; ++k) {
-                const double gk = g[k];
-                const double* h0 = h.values.data() + (y + k) * w;
-                const double* h1 = h.values.data() + (y + window - 1 - k) * w;
-                const double* l0 = l.values.data() + (y + k) * w;
-                const double* l1 = l.values.data() + (y + window - 1 - k) * w;
-                for (std::size_t x = 0; x < w; ++x) {
-                    const double a0 = h0[x], a1 = h1[x], b0 = l0[x], b1 = l1[x];
-                    vh[x] += gk * (a0 + a1);
-                    vl[x] += gk * (b0 + b1);
-                    vhh[x] += gk * (a0 * a0 + a1 * a1);
-                    vll[x] += gk * (b0 * b0 + b1 * b1);
-                    vhl[x] += gk * (a0 * b0 + a1 * b1);
-                }
-            }
-            for (int m = 0; m < 5; ++m)
-                horizontal(vertical.data() + m * w, result.data() + m * out_width, out_width, g);
-            const double* mh = result.data();
-            const double* ml = mh + out_width;
-            const double* ehh = ml + out_width;
-            const double* ell = ehh + out_width;
-            const double* ehl = ell + out_width;
             float* map_row = map ? map->data() + static_cast<std::size_t>(y) * out_width : nullptr;
-            for (int x = 0; x < out_width; ++x) {
-                Moments m{mh[x], ml[x], ehh[x] - mh[x] * mh[x], ell[x] - ml[x] * ml[x],
-                          ehl[x] - mh[x] * ml[x]};
-                if (m.var_h <= cancellation_guard * ehh[x]) m = exact_moments(h, l, x, y, m);
-                const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
-                const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
-                const double vis_h = visibility(sigma_h, tau), vis_l = visibility(sigma_l, tau);
-                const double s = (2 * vis_h * vis_l + c1) / (vis_h * vis_h + vis_l * vis_l + c1) *
-                                 ((m.cov + c2) / (sigma_h * sigma_l + c2));
-                sum += s;
-                if (map_row) map_row[x] = static_cast<float>(s);
+            for (int x0 = 0; x0 < out_width; x0 += block) {
+                const int count = std::min(block, out_width - x0);
+                const int inputs = count + window - 1;
+                const double* hc = h.values.data() + (y + radius) * w + x0;
+                const double* lc = l.values.data() + (y + radius) * w + x0;
+                const double gc = g[radius];
+                for (int x = 0; x < inputs; ++x) {
+                    const double a = hc[x], b = lc[x];
+                    vertical[0][x] = gc * a;
+                    vertical[1][x] = gc * b;
+                    vertical[2][x] = gc * (a * a);
+                    vertical[3][x] = gc * (b * b);
+                    vertical[4][x] = gc * (a * b);
+                }
+                for (int k = 0; k < radius; ++k) {
+                    const double gk = g[k];
+                    const double* h0 = h.values.data() + (y + k) * w + x0;
+                    const double* h1 = h.values.data() + (y + window - 1 - k) * w + x0;
+                    const double* l0 = l.values.data() + (y + k) * w + x0;
+                    const double* l1 = l.values.data() + (y + window - 1 - k) * w + x0;
+                    for (int x = 0; x < inputs; ++x) {
+                        const double a0 = h0[x], a1 = h1[x], b0 = l0[x], b1 = l1[x];
+                        vertical[0][x] += gk * (a0 + a1);
+                        vertical[1][x] += gk * (b0 + b1);
+                        vertical[2][x] += gk * (a0 * a0 + a1 * a1);
+                        vertical[3][x] += gk * (b0 * b0 + b1 * b1);
+                        vertical[4][x] += gk * (a0 * b0 + a1 * b1);
+                    }
+                }
+                for (int m = 0; m < 5; ++m) horizontal(vertical[m], result[m], count, g);
+                for (int i = 0; i < count; ++i) {
+                    const int x = x0 + i;
+                    const double mh = result[0][i], ml = result[1][i], ehh = result[2][i];
+                    Moments m{mh, ml, ehh - mh * mh, result[3][i] - ml * ml, result[4][i] - mh * ml};
+                    if (m.var_h <= cancellation_guard * ehh) m = exact_moments(h, l, x, y, m);
+                    const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
+                    const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
+                    const double vis_h = visibility(sigma_h, tau), vis_l = visibility(sigma_l, tau);
+                    const double s = (2 * vis_h * vis_l + c1) / (vis_h * vis_h + vis_l * vis_l + c1) *
+                                     ((m.cov + c2) / (sigma_h * sigma_l + c2));
+                    sum += s;
+                    if (map_row) map_row[x] = static_cast<float>(s);
+                }
             }
         }
         partial[static_cast<std::size_t>(chunk.index)] = sum;
