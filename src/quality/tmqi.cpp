@@ -9,6 +9,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "hdrtone/parallel.hpp"
 #include "quality/tmqi_internal.hpp"
@@ -26,8 +27,7 @@ constexpr double q_a = 0.8012, q_alpha = 0.3046, q_beta = 0.7088;  // eq. 10
 
 }  // namespace
 
-Luma hdr_luminance(const Image& hdr) {
-    Luma y{hdr.width(), hdr.height(), std::vector<double>(hdr.pixel_count())};
+HdrScale hdr_scale(const Image& hdr) {
     const int chunks = row_chunk_count(hdr.height(), hdr.width());
     struct Range {
         double min = std::numeric_limits<double>::infinity();
@@ -39,15 +39,12 @@ Luma hdr_luminance(const Image& hdr) {
         Range r;
         for (int row = chunk.y0; row < chunk.y1; ++row) {
             const auto v = hdr.row(row);
-            double* out = y.values.data() + static_cast<std::size_t>(row) * y.width;
-            for (int x = 0; x < y.width; ++x) {
-                const double lum = weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
-                if (!std::isfinite(v[3 * x]) || !std::isfinite(v[3 * x + 1]) ||
-                    !std::isfinite(v[3 * x + 2])) {
-                    if (r.bad < 0) r.bad = static_cast<long>(row) * y.width + x;
+            for (int x = 0; x < hdr.width(); ++x) {
+                if (!std::isfinite(v[3 * x]) || !std::isfinite(v[3 * x + 1]) || !std::isfinite(v[3 * x + 2])) {
+                    if (r.bad < 0) r.bad = static_cast<long>(row) * hdr.width() + x;
                     continue;
                 }
-                out[x] = lum;
+                const double lum = weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
                 r.min = std::min(r.min, lum);
                 r.max = std::max(r.max, lum);
             }
@@ -58,20 +55,50 @@ Luma hdr_luminance(const Image& hdr) {
     for (const Range& r : ranges) {
         if (r.bad >= 0) {
             throw std::invalid_argument("tmqi: the HDR image has a non-finite value at pixel (" +
-                                        std::to_string(r.bad % y.width) + ", " +
-                                        std::to_string(r.bad / y.width) + ")");
+                                        std::to_string(r.bad % hdr.width()) + ", " +
+                                        std::to_string(r.bad / hdr.width()) + ")");
         }
         all.min = std::min(all.min, r.min);
         all.max = std::max(all.max, r.max);
     }
     // Step 1: Y <- round((2^32 - 1) / (max - min)) (Y - min); a constant image becomes 0.
-    const double factor = all.max > all.min ? std::round(4294967295.0 / (all.max - all.min)) : 0.0;
-    const double min = all.min;
-    parallel_for_rows(y.height, y.width, [&](const RowChunk& chunk) {
-        const std::size_t begin = static_cast<std::size_t>(chunk.y0) * y.width;
-        const std::size_t end = static_cast<std::size_t>(chunk.y1) * y.width;
-        for (std::size_t i = begin; i < end; ++i) y.values[i] = factor * (y.values[i] - min);
-    });
+    return {all.min, all.max > all.min ? std::round(4294967295.0 / (all.max - all.min)) : 0.0};
+}
+
+Source::Source(const Image& hdr, std::span<const std::uint8_t> codes)
+    : hdr_(hdr), scale_(hdr_scale(hdr)), codes_(codes.data()) {}
+
+Source::Source(const Image& hdr, const Image& ldr) : hdr_(hdr), scale_(hdr_scale(hdr)), ldr_(&ldr) {}
+
+void Source::hdr_row(int y, double* out) const {
+    const auto v = hdr_.row(y);
+    for (int x = 0; x < hdr_.width(); ++x) {
+        const double lum = weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
+        out[x] = scale_.factor * (lum - scale_.min);
+    }
+}
+
+void Source::ldr_row(int y, double* out) const {
+    const int width = hdr_.width();
+    if (codes_) {
+        const std::uint8_t* c = codes_ + 3 * static_cast<std::size_t>(y) * width;
+        for (int x = 0; x < width; ++x) out[x] = weight_r * c[3 * x] + weight_g * c[3 * x + 1] + weight_b * c[3 * x + 2];
+        return;
+    }
+    // The code values k of k/255 (checked by the caller), as ldr_code_values reads them.
+    const auto v = ldr_->row(y);
+    for (int x = 0; x < width; ++x) {
+        const double r = std::round(v[3 * x] * 255.0), g = std::round(v[3 * x + 1] * 255.0);
+        const double b = std::round(v[3 * x + 2] * 255.0);
+        out[x] = weight_r * r + weight_g * g + weight_b * b;
+    }
+}
+
+Luma hdr_luminance(const Image& hdr) {
+    const std::vector<std::uint8_t> none(3 * hdr.pixel_count());
+    const Source source(hdr, none);
+    Luma y{hdr.width(), hdr.height(), std::vector<double>(hdr.pixel_count())};
+    for (int row = 0; row < hdr.height(); ++row) source.hdr_row(row, y.values.data() + static_cast<std::size_t>(row) * y.width);
     return y;
 }
 
@@ -99,6 +126,34 @@ Luma reduce_half(const Luma& in) {
         }
     });
     return out;
+}
+
+std::pair<Luma, Luma> reduce_half(const Source& source) {
+    const int width = source.width(), height = source.height();
+    Luma h{(width + 1) / 2, (height + 1) / 2, {}};
+    h.values.resize(static_cast<std::size_t>(h.width) * h.height);
+    Luma l = h;
+    const std::size_t w = static_cast<std::size_t>(width);
+    parallel_for_rows(h.height, h.width, [&](const RowChunk& chunk) {
+        std::vector<double> rows(4 * w);  // HDR rows 2y, 2y + 1, then LDR rows 2y, 2y + 1
+        for (int y = chunk.y0; y < chunk.y1; ++y) {
+            const int y1 = std::min(2 * y + 1, height - 1);
+            source.hdr_row(2 * y, rows.data());
+            source.hdr_row(y1, rows.data() + w);
+            source.ldr_row(2 * y, rows.data() + 2 * w);
+            source.ldr_row(y1, rows.data() + 3 * w);
+            for (int plane = 0; plane < 2; ++plane) {
+                const double* r0 = rows.data() + 2 * plane * w;
+                const double* r1 = r0 + w;
+                double* o = (plane == 0 ? h : l).values.data() + static_cast<std::size_t>(y) * h.width;
+                for (int x = 0; x < h.width; ++x) {
+                    const int x0 = 2 * x, x1 = std::min(2 * x + 1, width - 1);
+                    o[x] = ((r0[x0] + r0[x1]) + (r1[x0] + r1[x1])) * 0.25;
+                }
+            }
+        }
+    });
+    return {std::move(h), std::move(l)};
 }
 
 const std::array<double, window>& gaussian_taps() {
@@ -129,27 +184,31 @@ double visibility(double sigma, double tau) {
     return 0.5 * std::erfc(-z / std::sqrt(2.0));
 }
 
-Naturalness naturalness(const Luma& l) {
-    const int bw = (l.width + window - 1) / window, bh = (l.height + window - 1) / window;
-    const std::size_t w = static_cast<std::size_t>(l.width);
+// rows(y0, count, buffer) gives a pointer to LDR rows y0 .. y0 + count - 1 (stride width).
+template <typename Rows>
+Naturalness naturalness_of(int width, int height, const Rows& rows) {
+    const int bw = (width + window - 1) / window, bh = (height + window - 1) / window;
+    const std::size_t w = static_cast<std::size_t>(width);
     // Per row of blocks: the sum of the luminance and the sum of block deviations weighted by the
     // real pixels each block covers; combined in order below.
     std::vector<double> sums(static_cast<std::size_t>(bh)), weighted(static_cast<std::size_t>(bh));
     parallel_for(bh, [&](int by) {
-        const int y0 = by * window, y1 = std::min(l.height, y0 + window);
+        const int y0 = by * window, y1 = std::min(height, y0 + window);
+        std::vector<double> buffer;
+        const double* values = rows(y0, y1 - y0, buffer);
         double row_sum = 0, row_weighted = 0;
         for (int bx = 0; bx < bw; ++bx) {
-            const int x0 = bx * window, x1 = std::min(l.width, x0 + window);
+            const int x0 = bx * window, x1 = std::min(width, x0 + window);
             double s = 0;
             for (int y = y0; y < y1; ++y)
-                for (int x = x0; x < x1; ++x) s += l.values[y * w + x];
+                for (int x = x0; x < x1; ++x) s += values[(y - y0) * w + x];
             const double mean = s / (window * window);
             const int real = (y1 - y0) * (x1 - x0);
             // The zero padding counts as (window^2 - real) values of 0.
             double ss = (window * window - real) * mean * mean;
             for (int y = y0; y < y1; ++y)
                 for (int x = x0; x < x1; ++x) {
-                    const double d = l.values[y * w + x] - mean;
+                    const double d = values[(y - y0) * w + x] - mean;
                     ss += d * d;
                 }
             row_sum += s;
@@ -163,7 +222,7 @@ Naturalness naturalness(const Luma& l) {
         total += sums[static_cast<std::size_t>(by)];
         total_weighted += weighted[static_cast<std::size_t>(by)];
     }
-    const double pixels = static_cast<double>(l.width) * l.height;
+    const double pixels = static_cast<double>(width) * height;
     Naturalness n;
     n.mean = total / pixels;
     n.contrast = total_weighted / pixels;
@@ -175,6 +234,21 @@ Naturalness naturalness(const Luma& l) {
     n.p_c = x > 0 && x < 1 ? std::pow(x / mode, beta_a - 1) * std::pow((1 - x) / (1 - mode), beta_b - 1) : 0.0;
     n.n = n.p_m * n.p_c;
     return n;
+}
+
+Naturalness naturalness(const Luma& l) {
+    return naturalness_of(l.width, l.height, [&](int y0, int, std::vector<double>&) {
+        return l.values.data() + static_cast<std::size_t>(y0) * l.width;
+    });
+}
+
+Naturalness naturalness(const Source& source) {
+    const std::size_t w = static_cast<std::size_t>(source.width());
+    return naturalness_of(source.width(), source.height(), [&](int y0, int count, std::vector<double>& buffer) {
+        buffer.resize(count * w);
+        for (int r = 0; r < count; ++r) source.ldr_row(y0 + r, buffer.data() + r * w);
+        return static_cast<const double*>(buffer.data());
+    });
 }
 
 double combine(double s, double n) { return q_a * std::pow(s, q_alpha) + (1 - q_a) * std::pow(n, q_beta); }
@@ -205,33 +279,32 @@ void expand_map(const std::vector<float>& valid, int width, int height, std::vec
     }
 }
 
-}  // namespace
-
-TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::vector<float>* s_map) {
-    check_sizes(hdr.width(), hdr.height());
-    if (ldr_rgb.size() != 3 * hdr.pixel_count()) {
-        throw std::invalid_argument("tmqi: the LDR image has " + std::to_string(ldr_rgb.size()) +
-                                    " values, the HDR image " + std::to_string(hdr.width()) + "x" +
-                                    std::to_string(hdr.height()) + " needs " +
-                                    std::to_string(3 * hdr.pixel_count()));
-    }
-    Luma h = hdr_luminance(hdr);
-    Luma l = ldr_luminance(ldr_rgb, hdr.width(), hdr.height());
+TmqiResult score(const Source& source, std::vector<float>* s_map) {
     TmqiResult result;
-    result.n = naturalness(l).n;
+    result.n = naturalness(source).n;
     double log_s = 0, weight_sum = 0;
+    Luma h, l;
     for (int scale = 0; scale < 5; ++scale) {
-        if (scale > 0) {
+        if (scale == 1) {
+            std::tie(h, l) = reduce_half(source);
+        } else if (scale > 1) {
             h = reduce_half(h);
             l = reduce_half(l);
         }
-        if (h.width < window || h.height < window) {
+        const int width = scale == 0 ? source.width() : h.width;
+        const int height = scale == 0 ? source.height() : h.height;
+        if (width < window || height < window) {
             result.s_scales[scale] = std::numeric_limits<double>::quiet_NaN();
             continue;
         }
-        std::vector<float> valid;
-        const double sf = structural_fidelity(h, l, frequencies[scale], scale == 0 && s_map ? &valid : nullptr);
-        if (scale == 0 && s_map) expand_map(valid, hdr.width(), hdr.height(), *s_map);
+        double sf = 0;
+        if (scale == 0) {
+            std::vector<float> valid;
+            sf = structural_fidelity(source, frequencies[0], s_map ? &valid : nullptr);
+            if (s_map) expand_map(valid, width, height, *s_map);
+        } else {
+            sf = structural_fidelity(h, l, frequencies[scale], nullptr);
+        }
         result.s_scales[scale] = sf;
         ++result.scale_count;
         weight_sum += scale_weights[scale];
@@ -244,6 +317,34 @@ TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::ve
     return result;
 }
 
+// The code value k of an LDR value v = k / 255 (within 1e-3 of a code step), else throws.
+std::uint8_t code_value(const Image& ldr, std::size_t index) {
+    const float value = ldr.values()[index];
+    const double v = static_cast<double>(value) * 255.0;
+    const double k = std::round(v);
+    if (!(std::abs(v - k) <= 1e-3) || k < 0 || k > 255) {
+        const std::size_t pixel = index / 3, width = static_cast<std::size_t>(ldr.width());
+        throw std::invalid_argument("tmqi: the LDR image is not 8-bit: value " + std::to_string(value) +
+                                    " at pixel (" + std::to_string(pixel % width) + ", " +
+                                    std::to_string(pixel / width) + "), channel " + std::to_string(index % 3) +
+                                    " is not k/255 for an integer k in [0, 255]");
+    }
+    return static_cast<std::uint8_t>(k);
+}
+
+}  // namespace
+
+TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::vector<float>* s_map) {
+    check_sizes(hdr.width(), hdr.height());
+    if (ldr_rgb.size() != 3 * hdr.pixel_count()) {
+        throw std::invalid_argument("tmqi: the LDR image has " + std::to_string(ldr_rgb.size()) +
+                                    " values, the HDR image " + std::to_string(hdr.width()) + "x" +
+                                    std::to_string(hdr.height()) + " needs " +
+                                    std::to_string(3 * hdr.pixel_count()));
+    }
+    return score(Source(hdr, ldr_rgb), s_map);
+}
+
 TmqiResult tmqi(const Image& hdr, const Image& ldr, std::vector<float>* s_map) {
     if (hdr.width() != ldr.width() || hdr.height() != ldr.height()) {
         throw std::invalid_argument("tmqi: the HDR image is " + std::to_string(hdr.width()) + "x" +
@@ -251,26 +352,14 @@ TmqiResult tmqi(const Image& hdr, const Image& ldr, std::vector<float>* s_map) {
                                     std::to_string(ldr.width()) + "x" + std::to_string(ldr.height()));
     }
     check_sizes(hdr.width(), hdr.height());
-    const std::vector<std::uint8_t> codes = ldr_code_values(ldr);
-    return tmqi(hdr, codes, s_map);
+    // Checked here in order (the first bad value is reported); Source reads the codes again.
+    for (std::size_t i = 0; i < ldr.value_count(); ++i) code_value(ldr, i);
+    return score(Source(hdr, ldr), s_map);
 }
 
 std::vector<std::uint8_t> ldr_code_values(const Image& ldr) {
-    const auto values = ldr.values();
-    std::vector<std::uint8_t> codes(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        const double v = static_cast<double>(values[i]) * 255.0;
-        const double k = std::round(v);
-        if (!(std::abs(v - k) <= 1e-3) || k < 0 || k > 255) {
-            const std::size_t pixel = i / 3;
-            throw std::invalid_argument(
-                "tmqi: the LDR image is not 8-bit: value " + std::to_string(values[i]) +
-                " at pixel (" + std::to_string(pixel % static_cast<std::size_t>(ldr.width())) + ", " +
-                std::to_string(pixel / static_cast<std::size_t>(ldr.width())) + "), channel " +
-                std::to_string(i % 3) + " is not k/255 for an integer k in [0, 255]");
-        }
-        codes[i] = static_cast<std::uint8_t>(k);
-    }
+    std::vector<std::uint8_t> codes(ldr.value_count());
+    for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = code_value(ldr, i);
     return codes;
 }
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "hdrtone/image.hpp"
@@ -29,13 +30,41 @@ struct Luma {
     std::vector<double> values;
 };
 
-// HDR Y, rescaled to [0, 2^32 - 1] with the rounded factor. Throws on non-finite values.
+// Step 1's rescale of the HDR luminance: Y <- factor (Y - min). Throws on non-finite values.
+struct HdrScale {
+    double min = 0;
+    double factor = 0;  // round((2^32 - 1) / (max - min)); 0 for a constant image
+};
+HdrScale hdr_scale(const Image& hdr);
+
+// The full-resolution luminance of a pair, a row at a time (no full-size planes: on a 2 MP
+// pair two double planes are 32 MB of fresh memory, whose page faults cost more than the
+// arithmetic here). The LDR is 8-bit codes (3 per pixel) or an image of checked k/255 values.
+class Source {
+public:
+    Source(const Image& hdr, std::span<const std::uint8_t> codes);
+    Source(const Image& hdr, const Image& ldr);
+    int width() const { return hdr_.width(); }
+    int height() const { return hdr_.height(); }
+    void hdr_row(int y, double* out) const;  // rescaled HDR Y of row y
+    void ldr_row(int y, double* out) const;  // LDR Y of row y
+
+private:
+    const Image& hdr_;
+    HdrScale scale_;
+    const std::uint8_t* codes_ = nullptr;
+    const Image* ldr_ = nullptr;
+};
+
+// HDR Y, rescaled to [0, 2^32 - 1] with the rounded factor, as a plane (for tests).
 Luma hdr_luminance(const Image& hdr);
 // LDR Y of 8-bit RGB code values (3 per pixel).
 Luma ldr_luminance(std::span<const std::uint8_t> rgb, int width, int height);
 // The 2x2 mean (symmetric padding at the bottom and right), decimated by 2:
 // ceil(width / 2) x ceil(height / 2).
 Luma reduce_half(const Luma& in);
+// The same of both luminances of a source: {HDR, LDR}.
+std::pair<Luma, Luma> reduce_half(const Source& source);
 
 // The 1-D Gaussian (sigma 1.5, 11 taps) normalised to sum 1; the 2-D window is its outer product.
 const std::array<double, window>& gaussian_taps();
@@ -48,6 +77,7 @@ double visibility(double sigma, double tau);
 // S_f of one scale (eq. 5 averaged over the valid region); h and l are the same size, at least
 // 11x11. map (optional): the valid region's s values, (width - 10) * (height - 10) floats.
 double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map);
+double structural_fidelity(const Source& source, double f, std::vector<float>* map);
 
 struct Naturalness {
     double mean = 0;      // m
@@ -56,6 +86,7 @@ struct Naturalness {
     double n = 0;
 };
 Naturalness naturalness(const Luma& l);
+Naturalness naturalness(const Source& source);
 
 // Eq. 10.
 double combine(double s, double n);

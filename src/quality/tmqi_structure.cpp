@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "hdrtone/parallel.hpp"
@@ -28,14 +29,11 @@ struct Moments {
     double mu_h, mu_l, var_h, var_l, cov;
 };
 
-// The moments of the window whose top-left input pixel is (x, y), directly with centred sums;
+// The moments of the window whose top-left input pixel is at hp (row stride w), directly with centred sums;
 // a constant HDR window keeps the LDR moments of the separable pass (`fast`, exact enough for
 // values <= 255) and gets exactly zero HDR deviation and covariance.
-Moments exact_moments(const Luma& h, const Luma& l, int x, int y, const Moments& fast) {
+Moments exact_moments(const double* hp, const double* lp, std::size_t w, const Moments& fast) {
     const auto& g = gaussian_taps();
-    const std::size_t w = static_cast<std::size_t>(h.width);
-    const double* hp = h.values.data() + y * w + x;
-    const double* lp = l.values.data() + y * w + x;
     const double first = hp[0];
     bool constant = true;
     for (int i = 0; i < window && constant; ++i)
@@ -72,18 +70,26 @@ void horizontal(const double* in, double* out, int count, const std::array<doubl
     }
 }
 
-}  // namespace
-
-double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map) {
-    const int width = h.width;
-    const int out_width = width - (window - 1), out_height = h.height - (window - 1);
+// S_f over the valid region of a width x height pair. rows(y0, count, h_buffer, l_buffer) gives
+// pointers to input rows y0 .. y0 + count - 1 of both images (row stride width), either into
+// existing planes or into the buffers it fills.
+template <typename Rows>
+double fidelity(int width, int height, double f, const Rows& rows, std::vector<float>* map) {
+    const int out_width = width - (window - 1), out_height = height - (window - 1);
     const double tau = visibility_threshold(f);
     const auto& g = gaussian_taps();
     const std::size_t w = static_cast<std::size_t>(width);
     if (map) map->assign(static_cast<std::size_t>(out_width) * out_height, 0.0f);
 
-    std::vector<double> partial(static_cast<std::size_t>(row_chunk_count(out_height, out_width)));
-    parallel_for_rows(out_height, out_width, [&](const RowChunk& chunk) {
+    // Chunks of output rows fixed by the size alone (deterministic sums); about 64k outputs
+    // each, so a streamed source recomputes few of the 10 rows chunks share.
+    const int rows_per_chunk = std::max(1, 65536 / out_width);
+    const int chunks = (out_height + rows_per_chunk - 1) / rows_per_chunk;
+    std::vector<double> partial(static_cast<std::size_t>(chunks));
+    parallel_for(chunks, [&](int index) {
+        const int y0 = index * rows_per_chunk, y1 = std::min(out_height, y0 + rows_per_chunk);
+        std::vector<double> h_buffer, l_buffer;
+        const auto [h_rows, l_rows] = rows(y0, y1 - y0 + window - 1, h_buffer, l_buffer);
         // Blocks of `block` output columns: the vertical sums of the block's 10 + block input
         // columns (5 rows: h, l, h^2, l^2, h l) and the horizontal results stay in local arrays,
         // in L1 and visibly unaliased, so both passes vectorise.
@@ -91,13 +97,15 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
         double vertical[5][block + window - 1];
         double result[5][block];
         double sum = 0;
-        for (int y = chunk.y0; y < chunk.y1; ++y) {
+        for (int y = y0; y < y1; ++y) {
+            const double* h_top = h_rows + (y - y0) * w;
+            const double* l_top = l_rows + (y - y0) * w;
             float* map_row = map ? map->data() + static_cast<std::size_t>(y) * out_width : nullptr;
             for (int x0 = 0; x0 < out_width; x0 += block) {
                 const int count = std::min(block, out_width - x0);
                 const int inputs = count + window - 1;
-                const double* hc = h.values.data() + (y + radius) * w + x0;
-                const double* lc = l.values.data() + (y + radius) * w + x0;
+                const double* hc = h_top + radius * w + x0;
+                const double* lc = l_top + radius * w + x0;
                 const double gc = g[radius];
                 for (int x = 0; x < inputs; ++x) {
                     const double a = hc[x], b = lc[x];
@@ -109,10 +117,10 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
                 }
                 for (int k = 0; k < radius; ++k) {
                     const double gk = g[k];
-                    const double* h0 = h.values.data() + (y + k) * w + x0;
-                    const double* h1 = h.values.data() + (y + window - 1 - k) * w + x0;
-                    const double* l0 = l.values.data() + (y + k) * w + x0;
-                    const double* l1 = l.values.data() + (y + window - 1 - k) * w + x0;
+                    const double* h0 = h_top + k * w + x0;
+                    const double* h1 = h_top + (window - 1 - k) * w + x0;
+                    const double* l0 = l_top + k * w + x0;
+                    const double* l1 = l_top + (window - 1 - k) * w + x0;
                     for (int x = 0; x < inputs; ++x) {
                         const double a0 = h0[x], a1 = h1[x], b0 = l0[x], b1 = l1[x];
                         vertical[0][x] += gk * (a0 + a1);
@@ -127,7 +135,7 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
                     const int x = x0 + i;
                     const double mh = result[0][i], ml = result[1][i], ehh = result[2][i];
                     Moments m{mh, ml, ehh - mh * mh, result[3][i] - ml * ml, result[4][i] - mh * ml};
-                    if (m.var_h <= cancellation_guard * ehh) m = exact_moments(h, l, x, y, m);
+                    if (m.var_h <= cancellation_guard * ehh) m = exact_moments(h_top + x, l_top + x, w, m);
                     const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
                     const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
                     const double vis_h = visibility(sigma_h, tau), vis_l = visibility(sigma_l, tau);
@@ -138,11 +146,37 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
                 }
             }
         }
-        partial[static_cast<std::size_t>(chunk.index)] = sum;
+        partial[static_cast<std::size_t>(index)] = sum;
     });
     double total = 0;
     for (double p : partial) total += p;
     return total / (static_cast<double>(out_width) * out_height);
+}
+
+using RowPair = std::pair<const double*, const double*>;
+
+}  // namespace
+
+double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map) {
+    const std::size_t w = static_cast<std::size_t>(h.width);
+    auto rows = [&](int y0, int, std::vector<double>&, std::vector<double>&) {
+        return RowPair{h.values.data() + y0 * w, l.values.data() + y0 * w};
+    };
+    return fidelity(h.width, h.height, f, rows, map);
+}
+
+double structural_fidelity(const Source& source, double f, std::vector<float>* map) {
+    const std::size_t w = static_cast<std::size_t>(source.width());
+    auto rows = [&](int y0, int count, std::vector<double>& h, std::vector<double>& l) {
+        h.resize(count * w);
+        l.resize(count * w);
+        for (int r = 0; r < count; ++r) {
+            source.hdr_row(y0 + r, h.data() + r * w);
+            source.ldr_row(y0 + r, l.data() + r * w);
+        }
+        return RowPair{h.data(), l.data()};
+    };
+    return fidelity(source.width(), source.height(), f, rows, map);
 }
 
 }  // namespace hdrtone::tmqi_detail
