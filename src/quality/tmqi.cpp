@@ -85,13 +85,12 @@ void Source::ldr_row(int y, double* out) const {
         for (int x = 0; x < width; ++x) out[x] = weight_r * c[3 * x] + weight_g * c[3 * x + 1] + weight_b * c[3 * x + 2];
         return;
     }
-    // The code values k of k/255 (checked by the caller), as ldr_code_values reads them.
+    // The code values k of k/255 (checked by the caller: in [-0.5, 255.5) after * 255), as
+    // ldr_code_values reads them.
     const auto v = ldr_->row(y);
-    for (int x = 0; x < width; ++x) {
-        const double r = std::round(v[3 * x] * 255.0), g = std::round(v[3 * x + 1] * 255.0);
-        const double b = std::round(v[3 * x + 2] * 255.0);
-        out[x] = weight_r * r + weight_g * g + weight_b * b;
-    }
+    auto code = [](float value) { return static_cast<double>(static_cast<int>(value * 255.0 + 0.5)); };
+    for (int x = 0; x < width; ++x)
+        out[x] = weight_r * code(v[3 * x]) + weight_g * code(v[3 * x + 1]) + weight_b * code(v[3 * x + 2]);
 }
 
 Luma hdr_luminance(const Image& hdr) {
@@ -176,13 +175,6 @@ double csf(double f) {
 }
 
 double visibility_threshold(double f) { return 128 / (1.4 * csf(f)); }
-
-double visibility(double sigma, double tau) {
-    const double z = (sigma - tau) / (tau / 3);
-    // Above z = 8.3, 0.5 erfc(-z / sqrt 2) rounds to 1: skip the erfc (most HDR windows).
-    if (z > 8.5) return 1.0;
-    return 0.5 * std::erfc(-z / std::sqrt(2.0));
-}
 
 // rows(y0, count, buffer) gives a pointer to LDR rows y0 .. y0 + count - 1 (stride width).
 template <typename Rows>
@@ -318,11 +310,13 @@ TmqiResult score(const Source& source, std::vector<float>* s_map) {
 }
 
 // The code value k of an LDR value v = k / 255 (within 1e-3 of a code step), else throws.
+// std::round is a library call without SSE4.1: a truncating cast of x + 0.5 rounds the same
+// for the x >= -0.5 that get there.
 std::uint8_t code_value(const Image& ldr, std::size_t index) {
     const float value = ldr.values()[index];
     const double v = static_cast<double>(value) * 255.0;
-    const double k = std::round(v);
-    if (!(std::abs(v - k) <= 1e-3) || k < 0 || k > 255) {
+    const double k = v >= -0.5 && v < 255.5 ? static_cast<double>(static_cast<int>(v + 0.5)) : -1.0;
+    if (!(std::abs(v - k) <= 1e-3)) {
         const std::size_t pixel = index / 3, width = static_cast<std::size_t>(ldr.width());
         throw std::invalid_argument("tmqi: the LDR image is not 8-bit: value " + std::to_string(value) +
                                     " at pixel (" + std::to_string(pixel % width) + ", " +

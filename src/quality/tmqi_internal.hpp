@@ -71,7 +71,8 @@ const std::array<double, window>& gaussian_taps();
 // Mannos-Sakrison CSF (eq. 4) and the visibility threshold tau = 128 / (1.4 CSF(f)).
 double csf(double f);
 double visibility_threshold(double f);
-// Phi((sigma - tau) / (tau / 3)): the signal-visibility mapping of a local deviation (eq. 3).
+// Phi((sigma - tau) / (tau / 3)): the signal-visibility mapping of a local deviation (eq. 3),
+// from a cubic Hermite table of Phi (|error| < 1e-10).
 double visibility(double sigma, double tau);
 
 // S_f of one scale (eq. 5 averaged over the valid region); h and l are the same size, at least

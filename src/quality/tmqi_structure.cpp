@@ -25,6 +25,40 @@ constexpr double c1 = 0.01;  // eq. 5
 constexpr double c2 = 10.0;
 constexpr double cancellation_guard = 1e-9;
 
+// Phi(z) on [-3, 8.5] (sigma >= 0 gives z >= -3; above 8.3 Phi rounds to 1) as a cubic Hermite
+// table of Phi and its derivative, built once from std::erfc: |error| < 1e-10 (h = 11.5 / 1024;
+// the bound is h^4 / 384 times the largest fourth derivative), at a fraction of erfc's cost.
+class PhiTable {
+public:
+    static constexpr double z_min = -3.0, z_max = 8.5;
+    static constexpr int intervals = 1024;
+    PhiTable() {
+        for (int i = 0; i <= intervals; ++i) {
+            const double z = z_min + i * step;
+            value_[i] = 0.5 * std::erfc(-z / std::sqrt(2.0));
+            slope_[i] = step * std::exp(-0.5 * z * z) / std::sqrt(2 * 3.14159265358979323846);
+        }
+    }
+    double operator()(double z) const {
+        if (z >= z_max) return 1.0;
+        if (z < z_min) return 0.5 * std::erfc(-z / std::sqrt(2.0));  // not reached from sigma >= 0
+        const double t = (z - z_min) / step;
+        const int i = std::min(static_cast<int>(t), intervals - 1);
+        const double u = t - i, u2 = u * u, u3 = u2 * u;
+        return (2 * u3 - 3 * u2 + 1) * value_[i] + (u3 - 2 * u2 + u) * slope_[i] +
+               (-2 * u3 + 3 * u2) * value_[i + 1] + (u3 - u2) * slope_[i + 1];
+    }
+
+private:
+    static constexpr double step = (z_max - z_min) / intervals;
+    std::array<double, intervals + 1> value_{}, slope_{};  // slope_: dPhi/dz times step
+};
+
+const PhiTable& phi_table() {
+    static const PhiTable table;
+    return table;
+}
+
 struct Moments {
     double mu_h, mu_l, var_h, var_l, cov;
 };
@@ -78,6 +112,7 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
     const int out_width = width - (window - 1), out_height = height - (window - 1);
     const double tau = visibility_threshold(f);
     const auto& g = gaussian_taps();
+    const PhiTable& phi = phi_table();
     const std::size_t w = static_cast<std::size_t>(width);
     if (map) map->assign(static_cast<std::size_t>(out_width) * out_height, 0.0f);
 
@@ -138,7 +173,7 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                     if (m.var_h <= cancellation_guard * ehh) m = exact_moments(h_top + x, l_top + x, w, m);
                     const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
                     const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
-                    const double vis_h = visibility(sigma_h, tau), vis_l = visibility(sigma_l, tau);
+                    const double vis_h = phi((sigma_h - tau) / (tau / 3)), vis_l = phi((sigma_l - tau) / (tau / 3));
                     const double s = (2 * vis_h * vis_l + c1) / (vis_h * vis_h + vis_l * vis_l + c1) *
                                      ((m.cov + c2) / (sigma_h * sigma_l + c2));
                     sum += s;
@@ -156,6 +191,8 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
 using RowPair = std::pair<const double*, const double*>;
 
 }  // namespace
+
+double visibility(double sigma, double tau) { return phi_table()((sigma - tau) / (tau / 3)); }
 
 double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map) {
     const std::size_t w = static_cast<std::size_t>(h.width);

@@ -51,10 +51,15 @@ TEST(TmqiSteps, ConstantsOfThePaper) {
     EXPECT_NEAR(sum, 1.0, 1e-15);
     EXPECT_NEAR(g[4] / g[5], std::exp(-1 / 4.5), 1e-15);
     EXPECT_NEAR(g[0] / g[5], std::exp(-25 / 4.5), 1e-15);
-    // The visibility mapping is Phi((sigma - tau) / (tau / 3)), also where erfc is skipped.
-    for (double sigma : {0.0, 0.5, 1.0, 2.0, 4.0, 5.0, 10.0, 1e6}) {
-        EXPECT_EQ(visibility(sigma, 1.3), phi((sigma - 1.3) / (1.3 / 3))) << sigma;
+    // The visibility mapping is Phi((sigma - tau) / (tau / 3)) (tabulated: within 1e-10), on a
+    // fine sweep over the tabulated range and beyond it.
+    double worst = 0;
+    for (double sigma = 0; sigma < 6; sigma += 0.000731) {
+        worst = std::max(worst, std::abs(visibility(sigma, 1.3) - phi((sigma - 1.3) / (1.3 / 3))));
     }
+    EXPECT_LT(worst, 1e-10);
+    EXPECT_EQ(visibility(0, 1.3), phi(-3));
+    EXPECT_EQ(visibility(1e6, 1.3), 1.0);
     EXPECT_NEAR(combine(1, 1), 1.0, 1e-12);
     EXPECT_NEAR(combine(0.5, 0.25), 0.8012 * std::pow(0.5, 0.3046) + 0.1988 * std::pow(0.25, 0.7088), 1e-15);
 }
