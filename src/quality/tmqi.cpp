@@ -85,10 +85,9 @@ void Source::ldr_row(int y, double* out) const {
         for (int x = 0; x < width; ++x) out[x] = weight_r * c[3 * x] + weight_g * c[3 * x + 1] + weight_b * c[3 * x + 2];
         return;
     }
-    // The code values k of k/255 (checked by the caller: in [-0.5, 255.5) after * 255), as
-    // ldr_code_values reads them.
+    // The code values k of k/255 (checked by the caller), as ldr_code_values reads them.
     const auto v = ldr_->row(y);
-    auto code = [](float value) { return static_cast<double>(static_cast<int>(value * 255.0 + 0.5)); };
+    auto code = [](float value) { return nearest_integer(value * 255.0); };
     for (int x = 0; x < width; ++x)
         out[x] = weight_r * code(v[3 * x]) + weight_g * code(v[3 * x + 1]) + weight_b * code(v[3 * x + 2]);
 }
@@ -309,14 +308,18 @@ TmqiResult score(const Source& source, std::vector<float>* s_map) {
     return result;
 }
 
+// Whether v * 255 is within 1e-3 of an integer k in [0, 255] (false for NaN).
+bool is_code_value(float value) {
+    const double v = static_cast<double>(value) * 255.0;
+    const double k = nearest_integer(v);
+    return std::abs(v - k) <= 1e-3 && k >= 0 && k <= 255;
+}
+
 // The code value k of an LDR value v = k / 255 (within 1e-3 of a code step), else throws.
-// std::round is a library call without SSE4.1: a truncating cast of x + 0.5 rounds the same
-// for the x >= -0.5 that get there.
 std::uint8_t code_value(const Image& ldr, std::size_t index) {
     const float value = ldr.values()[index];
-    const double v = static_cast<double>(value) * 255.0;
-    const double k = v >= -0.5 && v < 255.5 ? static_cast<double>(static_cast<int>(v + 0.5)) : -1.0;
-    if (!(std::abs(v - k) <= 1e-3)) {
+    const double k = nearest_integer(static_cast<double>(value) * 255.0);
+    if (!is_code_value(value)) {
         const std::size_t pixel = index / 3, width = static_cast<std::size_t>(ldr.width());
         throw std::invalid_argument("tmqi: the LDR image is not 8-bit: value " + std::to_string(value) +
                                     " at pixel (" + std::to_string(pixel % width) + ", " +
@@ -324,6 +327,19 @@ std::uint8_t code_value(const Image& ldr, std::size_t index) {
                                     " is not k/255 for an integer k in [0, 255]");
     }
     return static_cast<std::uint8_t>(k);
+}
+
+// Throws unless every LDR value is a code value; the message names the first that is not.
+void check_code_values(const Image& ldr) {
+    std::vector<char> bad(static_cast<std::size_t>(row_chunk_count(ldr.height(), ldr.width())), 0);
+    parallel_for_rows(ldr.height(), ldr.width(), [&](const RowChunk& chunk) {
+        bool ok = true;
+        for (int y = chunk.y0; y < chunk.y1; ++y)
+            for (float v : ldr.row(y)) ok &= is_code_value(v);  // no early exit: vectorises
+        bad[static_cast<std::size_t>(chunk.index)] = !ok;
+    });
+    if (std::find(bad.begin(), bad.end(), 1) == bad.end()) return;
+    for (std::size_t i = 0; i < ldr.value_count(); ++i) code_value(ldr, i);  // throws at the first
 }
 
 }  // namespace
@@ -346,8 +362,7 @@ TmqiResult tmqi(const Image& hdr, const Image& ldr, std::vector<float>* s_map) {
                                     std::to_string(ldr.width()) + "x" + std::to_string(ldr.height()));
     }
     check_sizes(hdr.width(), hdr.height());
-    // Checked here in order (the first bad value is reported); Source reads the codes again.
-    for (std::size_t i = 0; i < ldr.value_count(); ++i) code_value(ldr, i);
+    check_code_values(ldr);  // Source reads the codes again, row by row
     return score(Source(hdr, ldr), s_map);
 }
 

@@ -23,6 +23,14 @@ inline constexpr int radius = 5;
 inline constexpr std::array<double, 5> frequencies{16, 8, 4, 2, 1};  // cycles/degree, eq. 4
 inline constexpr std::array<double, 5> scale_weights{0.0448, 0.2856, 0.3001, 0.2363, 0.1333};
 
+// x rounded to the nearest integer (ties to even) for |x| < 2^51: adding and subtracting
+// 1.5 * 2^52 rounds in the FPU's default mode. std::round is a library call without SSE4.1, and
+// this vectorises. NaN stays NaN.
+inline double nearest_integer(double x) {
+    constexpr double magic = 6755399441055744.0;
+    return (x + magic) - magic;
+}
+
 // A luminance plane: width * height doubles, row-major.
 struct Luma {
     int width = 0;
