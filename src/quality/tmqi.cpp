@@ -126,20 +126,43 @@ Luma reduce_half(const Luma& in) {
     return out;
 }
 
-std::pair<Luma, Luma> reduce_half(const Source& source) {
-    const int width = source.width(), height = source.height();
+void Source::rows(int level, int y, double* h, double* l, std::vector<double>& scratch) const {
+    if (level == 0) {
+        hdr_row(y, h);
+        ldr_row(y, l);
+        return;
+    }
+    // Level 1: the 2x2 mean of rows 2y and 2y + 1 (the last row repeated when missing).
+    const int width = hdr_.width(), y1 = std::min(2 * y + 1, hdr_.height() - 1);
+    const std::size_t w = static_cast<std::size_t>(width);
+    scratch.resize(4 * w);
+    hdr_row(2 * y, scratch.data());
+    hdr_row(y1, scratch.data() + w);
+    ldr_row(2 * y, scratch.data() + 2 * w);
+    ldr_row(y1, scratch.data() + 3 * w);
+    for (int plane = 0; plane < 2; ++plane) {
+        const double* r0 = scratch.data() + 2 * plane * w;
+        const double* r1 = r0 + w;
+        double* o = plane == 0 ? h : l;
+        for (int x = 0; x < (width + 1) / 2; ++x) {
+            const int x0 = 2 * x, x1 = std::min(2 * x + 1, width - 1);
+            o[x] = ((r0[x0] + r0[x1]) + (r1[x0] + r1[x1])) * 0.25;
+        }
+    }
+}
+
+std::pair<Luma, Luma> reduce_level1(const Source& source) {
+    const int width = source.width(1), height = source.height(1);
     Luma h{(width + 1) / 2, (height + 1) / 2, {}};
     h.values.resize(static_cast<std::size_t>(h.width) * h.height);
     Luma l = h;
     const std::size_t w = static_cast<std::size_t>(width);
     parallel_for_rows(h.height, h.width, [&](const RowChunk& chunk) {
-        std::vector<double> rows(4 * w);  // HDR rows 2y, 2y + 1, then LDR rows 2y, 2y + 1
+        std::vector<double> rows(4 * w), scratch;  // level-1 HDR rows 2y, 2y + 1, then LDR rows
         for (int y = chunk.y0; y < chunk.y1; ++y) {
             const int y1 = std::min(2 * y + 1, height - 1);
-            source.hdr_row(2 * y, rows.data());
-            source.hdr_row(y1, rows.data() + w);
-            source.ldr_row(2 * y, rows.data() + 2 * w);
-            source.ldr_row(y1, rows.data() + 3 * w);
+            source.rows(1, 2 * y, rows.data(), rows.data() + 2 * w, scratch);
+            source.rows(1, y1, rows.data() + w, rows.data() + 3 * w, scratch);
             for (int plane = 0; plane < 2; ++plane) {
                 const double* r0 = rows.data() + 2 * plane * w;
                 const double* r1 = r0 + w;
@@ -274,25 +297,27 @@ TmqiResult score(const Source& source, std::vector<float>* s_map) {
     TmqiResult result;
     result.n = naturalness(source).n;
     double log_s = 0, weight_sum = 0;
+    // Scales 0 and 1 are streamed from the images; from scale 2 on (1/16 of the pixels) planes.
     Luma h, l;
     for (int scale = 0; scale < 5; ++scale) {
-        if (scale == 1) {
-            std::tie(h, l) = reduce_half(source);
-        } else if (scale > 1) {
+        if (scale == 2) {
+            std::tie(h, l) = reduce_level1(source);
+        } else if (scale > 2) {
             h = reduce_half(h);
             l = reduce_half(l);
         }
-        const int width = scale == 0 ? source.width() : h.width;
-        const int height = scale == 0 ? source.height() : h.height;
+        const int width = scale < 2 ? source.width(scale) : h.width;
+        const int height = scale < 2 ? source.height(scale) : h.height;
         if (width < window || height < window) {
             result.s_scales[scale] = std::numeric_limits<double>::quiet_NaN();
             continue;
         }
         double sf = 0;
-        if (scale == 0) {
+        if (scale < 2) {
             std::vector<float> valid;
-            sf = structural_fidelity(source, frequencies[0], s_map ? &valid : nullptr);
-            if (s_map) expand_map(valid, width, height, *s_map);
+            const bool want_map = scale == 0 && s_map;
+            sf = structural_fidelity(source, scale, frequencies[scale], want_map ? &valid : nullptr);
+            if (want_map) expand_map(valid, width, height, *s_map);
         } else {
             sf = structural_fidelity(h, l, frequencies[scale], nullptr);
         }

@@ -52,10 +52,13 @@ class Source {
 public:
     Source(const Image& hdr, std::span<const std::uint8_t> codes);
     Source(const Image& hdr, const Image& ldr);
-    int width() const { return hdr_.width(); }
-    int height() const { return hdr_.height(); }
+    int width(int level = 0) const { return level == 0 ? hdr_.width() : (hdr_.width() + 1) / 2; }
+    int height(int level = 0) const { return level == 0 ? hdr_.height() : (hdr_.height() + 1) / 2; }
     void hdr_row(int y, double* out) const;  // rescaled HDR Y of row y
     void ldr_row(int y, double* out) const;  // LDR Y of row y
+    // Row y of both luminances at level 0 (full resolution) or 1 (one reduce_half step);
+    // scratch is resized as needed.
+    void rows(int level, int y, double* h, double* l, std::vector<double>& scratch) const;
 
 private:
     const Image& hdr_;
@@ -71,8 +74,8 @@ Luma ldr_luminance(std::span<const std::uint8_t> rgb, int width, int height);
 // The 2x2 mean (symmetric padding at the bottom and right), decimated by 2:
 // ceil(width / 2) x ceil(height / 2).
 Luma reduce_half(const Luma& in);
-// The same of both luminances of a source: {HDR, LDR}.
-std::pair<Luma, Luma> reduce_half(const Source& source);
+// Both luminances of a source after two reduce_half steps (level 2): {HDR, LDR}.
+std::pair<Luma, Luma> reduce_level1(const Source& source);
 
 // The 1-D Gaussian (sigma 1.5, 11 taps) normalised to sum 1; the 2-D window is its outer product.
 const std::array<double, window>& gaussian_taps();
@@ -86,7 +89,7 @@ double visibility(double sigma, double tau);
 // S_f of one scale (eq. 5 averaged over the valid region); h and l are the same size, at least
 // 11x11. map (optional): the valid region's s values, (width - 10) * (height - 10) floats.
 double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<float>* map);
-double structural_fidelity(const Source& source, double f, std::vector<float>* map);
+double structural_fidelity(const Source& source, int level, double f, std::vector<float>* map);
 
 struct Naturalness {
     double mean = 0;      // m

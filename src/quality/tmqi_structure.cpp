@@ -202,18 +202,16 @@ double structural_fidelity(const Luma& h, const Luma& l, double f, std::vector<f
     return fidelity(h.width, h.height, f, rows, map);
 }
 
-double structural_fidelity(const Source& source, double f, std::vector<float>* map) {
-    const std::size_t w = static_cast<std::size_t>(source.width());
+double structural_fidelity(const Source& source, int level, double f, std::vector<float>* map) {
+    const std::size_t w = static_cast<std::size_t>(source.width(level));
     auto rows = [&](int y0, int count, std::vector<double>& h, std::vector<double>& l) {
         h.resize(count * w);
         l.resize(count * w);
-        for (int r = 0; r < count; ++r) {
-            source.hdr_row(y0 + r, h.data() + r * w);
-            source.ldr_row(y0 + r, l.data() + r * w);
-        }
+        std::vector<double> scratch;
+        for (int r = 0; r < count; ++r) source.rows(level, y0 + r, h.data() + r * w, l.data() + r * w, scratch);
         return RowPair{h.data(), l.data()};
     };
-    return fidelity(source.width(), source.height(), f, rows, map);
+    return fidelity(source.width(level), source.height(level), f, rows, map);
 }
 
 }  // namespace hdrtone::tmqi_detail
