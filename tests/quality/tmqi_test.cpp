@@ -288,9 +288,61 @@ TEST(Tmqi, RefusesBadInputs) {
     }
     ldr.at(3, 4)[2] = 1.5f;
     EXPECT_THROW(tmqi(hdr, ldr), std::invalid_argument);
+    ldr.at(3, 4)[2] = std::nanf("");
+    EXPECT_THROW(tmqi(hdr, ldr), std::invalid_argument);
+    ldr.at(3, 4)[2] = -1.0f / 255;
+    EXPECT_THROW(tmqi(hdr, ldr), std::invalid_argument);
+    // Two bad values: the message names the first in row-major order.
+    ldr.at(3, 4)[2] = 0.5f;
+    ldr.at(11, 2)[0] = 0.3f;
+    try {
+        tmqi(hdr, ldr);
+        FAIL() << "no exception";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("(11, 2), channel 0"), std::string::npos) << e.what();
+    }
+    ldr.at(11, 2)[0] = 0.0f;
     ldr.at(3, 4)[2] = 128.0f / 255.0f;  // as an 8-bit file loads
     EXPECT_NO_THROW(tmqi(hdr, ldr));
     EXPECT_EQ(ldr_code_values(ldr)[3 * (4 * 12 + 3) + 2], 128);
+}
+
+TEST(Tmqi, ImageAndCodeOverloadsAgree) {
+    // A pair big enough for all five scales and odd-sized at every reduce: 173 -> 87 -> 44 -> 22 -> 11.
+    const int w = 173, h = 181;
+    Image hdr(w, h), ldr(w, h);
+    std::vector<std::uint8_t> codes(3 * static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const double v = std::exp(4 * std::sin(0.05 * x + c) * std::cos(0.07 * y)) * (1 + ((x * 7 + y * 3) % 5) * 0.1);
+                hdr.at(x, y)[c] = static_cast<float>(v);
+                const int code = static_cast<int>(255 * v / (1 + v));
+                codes[3 * (static_cast<std::size_t>(y) * w + x) + c] = static_cast<std::uint8_t>(code);
+                ldr.at(x, y)[c] = code / 255.0f;
+            }
+    std::vector<float> map_a, map_b;
+    const TmqiResult a = tmqi(hdr, ldr, &map_a);
+    const TmqiResult b = tmqi(hdr, codes, &map_b);
+    EXPECT_EQ(a.scale_count, 5);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(a.s_scales, b.s_scales);
+    EXPECT_EQ(a.n, b.n);
+    EXPECT_EQ(map_a, map_b);
+    EXPECT_EQ(ldr_code_values(ldr), codes);
+    // The streamed scales agree with the plane path of the same definition.
+    const Luma hl = hdr_luminance(hdr), ll = ldr_luminance(codes, w, h);
+    std::vector<float> valid;
+    EXPECT_EQ(structural_fidelity(hl, ll, 16, &valid), a.s_scales[0]);
+    EXPECT_EQ(valid[0], map_a[0]);
+    const Luma h1 = reduce_half(hl), l1 = reduce_half(ll);
+    EXPECT_EQ(structural_fidelity(h1, l1, 8, nullptr), a.s_scales[1]);
+    EXPECT_EQ(structural_fidelity(reduce_half(h1), reduce_half(l1), 4, nullptr), a.s_scales[2]);
+    EXPECT_EQ(naturalness(ll).n, a.n);
+    // S is the weighted product of the five.
+    double s = 1;
+    for (int k = 0; k < 5; ++k) s *= std::pow(a.s_scales[k], scale_weights[k]);
+    EXPECT_NEAR(a.s, s, 1e-14);
 }
 
 TEST(Tmqi, QuantiseMatchesAnEightBitWriter) {
