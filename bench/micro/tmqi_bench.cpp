@@ -62,9 +62,11 @@ int main(int argc, char** argv) {
             const auto t2 = clock::now();
             const TmqiResult r = tmqi(hdr, ldr);
             const auto t3 = clock::now();
-            auto ms = [](auto a, auto b) { return 1e3 * std::chrono::duration<double>(b - a).count(); };
-            std::printf("Q %.6f S %.6f N %.6f (read HDR %.1f ms, read LDR %.1f ms, tmqi %.1f ms)\n", r.q, r.s,
-                        r.n, ms(t0, t1), ms(t1, t2), ms(t2, t3));
+            auto ms = [](auto a, auto b) {
+                return 1e3 * std::chrono::duration<double>(b - a).count();
+            };
+            std::printf("Q %.6f S %.6f N %.6f (read HDR %.1f ms, read LDR %.1f ms, tmqi %.1f ms)\n",
+                        r.q, r.s, r.n, ms(t0, t1), ms(t1, t2), ms(t2, t3));
             return 0;
         }
         if (first == "--write" && argc >= 4) {
@@ -80,8 +82,8 @@ int main(int argc, char** argv) {
         for (int threads : {1, 2}) {
             set_thread_limit(threads);
             const bench::Timing t = bench::median_timing(runs, [&] { r = tmqi(hdr, ldr); });
-            std::printf("tmqi 2048x1024, %d thread(s): wall %.1f ms, cpu %.1f ms\n", threads, 1e3 * t.wall,
-                        1e3 * t.cpu);
+            std::printf("tmqi 2048x1024, %d thread(s): wall %.1f ms, cpu %.1f ms\n", threads,
+                        1e3 * t.wall, 1e3 * t.cpu);
         }
         std::printf("Q %.6f S %.6f N %.6f\n", r.q, r.s, r.n);
     } catch (const std::exception& e) {

@@ -49,7 +49,8 @@ MaximiseResult maximise_detailed(std::span<const TuneParam> params,
                                  const std::function<double(std::span<const double>)>& score,
                                  int budget);
 std::vector<double> maximise(std::span<const TuneParam> params,
-                             const std::function<double(std::span<const double>)>& score, int budget);
+                             const std::function<double(std::span<const double>)>& score,
+                             int budget);
 
 // Produces the 8-bit RGB result (3 * proxy.pixel_count() code values, e.g. quantise_8bit of
 // the display-encoded output) of the operator with the given parameter values on `proxy`.
@@ -68,7 +69,8 @@ struct TmqiTuneResult {
 // max_pixels) over the box `params` with maximise(). best.q >= start.q always.
 // The proxy must be at least 11x11 (tmqi's minimum): throws std::invalid_argument otherwise,
 // and for a render of the wrong size; exceptions of render propagate.
-TmqiTuneResult tune_tmqi(const Image& hdr, std::span<const TuneParam> params, const LdrRenderer& render,
-                         int budget = 40, std::uint64_t max_pixels = 500000);
+TmqiTuneResult tune_tmqi(const Image& hdr, std::span<const TuneParam> params,
+                         const LdrRenderer& render, int budget = 40,
+                         std::uint64_t max_pixels = 500000);
 
 }  // namespace hdrtone

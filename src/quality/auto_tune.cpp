@@ -1,24 +1,26 @@
 // SPDX-License-Identifier: MIT
 // tune_tmqi: the parameter search of `--auto`, TMQI Q on a proxy of the image.
 
+#include "hdrtone/auto_tune.hpp"
+
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "hdrtone/auto_tune.hpp"
-
 namespace hdrtone {
 
-TmqiTuneResult tune_tmqi(const Image& hdr, std::span<const TuneParam> params, const LdrRenderer& render,
-                         int budget, std::uint64_t max_pixels) {
+TmqiTuneResult tune_tmqi(const Image& hdr, std::span<const TuneParam> params,
+                         const LdrRenderer& render, int budget, std::uint64_t max_pixels) {
     const Image proxy = reduce_for_proxy(hdr, max_pixels);
     if (proxy.width() < 11 || proxy.height() < 11) {
-        throw std::invalid_argument("tune_tmqi: the proxy is " + std::to_string(proxy.width()) + "x" +
-                                    std::to_string(proxy.height()) +
+        throw std::invalid_argument("tune_tmqi: the proxy is " + std::to_string(proxy.width()) +
+                                    "x" + std::to_string(proxy.height()) +
                                     ", smaller than TMQI's 11x11 window (raise max_pixels)");
     }
-    auto score_of = [&](std::span<const double> values) { return tmqi(proxy, render(proxy, values)); };
+    auto score_of = [&](std::span<const double> values) {
+        return tmqi(proxy, render(proxy, values));
+    };
     // The search keeps the best point's values; its TmqiResult is remembered alongside so the
     // chosen render is not scored twice. The first evaluation is the start point.
     TmqiTuneResult result;

@@ -21,38 +21,45 @@ constexpr double min_step = 1e-4;  // in unit coordinates: below this a search s
 
 void check(std::span<const TuneParam> params, int budget) {
     if (params.empty() || params.size() > 3) {
-        throw std::invalid_argument("maximise: needs 1 to 3 parameters, got " + std::to_string(params.size()));
+        throw std::invalid_argument("maximise: needs 1 to 3 parameters, got " +
+                                    std::to_string(params.size()));
     }
-    if (budget < 1) throw std::invalid_argument("maximise: the budget must be at least 1, got " + std::to_string(budget));
+    if (budget < 1)
+        throw std::invalid_argument("maximise: the budget must be at least 1, got " +
+                                    std::to_string(budget));
     for (std::size_t i = 0; i < params.size(); ++i) {
         const TuneParam& p = params[i];
         const std::string name = "maximise: parameter " + std::to_string(i) + ": ";
         if (!std::isfinite(p.min) || !std::isfinite(p.max) || !std::isfinite(p.start))
             throw std::invalid_argument(name + "min, max and start must be finite");
         if (p.min > p.max) throw std::invalid_argument(name + "min is above max");
-        if (p.start < p.min || p.start > p.max) throw std::invalid_argument(name + "start is outside [min, max]");
-        if (p.log_scale && p.min <= 0) throw std::invalid_argument(name + "a log-scale range needs min > 0");
+        if (p.start < p.min || p.start > p.max)
+            throw std::invalid_argument(name + "start is outside [min, max]");
+        if (p.log_scale && p.min <= 0)
+            throw std::invalid_argument(name + "a log-scale range needs min > 0");
     }
 }
 
 double to_value(const TuneParam& p, double u) {
     if (p.min == p.max) return p.min;
-    const double v = p.log_scale ? std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)))
-                                 : p.min + u * (p.max - p.min);
+    const double v = p.log_scale
+                         ? std::exp(std::log(p.min) + u * (std::log(p.max) - std::log(p.min)))
+                         : p.min + u * (p.max - p.min);
     return std::clamp(v, p.min, p.max);
 }
 
 double to_unit(const TuneParam& p, double v) {
     if (p.min == p.max) return 0.5;
-    const double u = p.log_scale ? (std::log(v) - std::log(p.min)) / (std::log(p.max) - std::log(p.min))
-                                 : (v - p.min) / (p.max - p.min);
+    const double u = p.log_scale
+                         ? (std::log(v) - std::log(p.min)) / (std::log(p.max) - std::log(p.min))
+                         : (v - p.min) / (p.max - p.min);
     return std::clamp(u, 0.0, 1.0);
 }
 
 class Search {
-public:
-    Search(std::span<const TuneParam> params, const std::function<double(std::span<const double>)>& score,
-           int budget)
+  public:
+    Search(std::span<const TuneParam> params,
+           const std::function<double(std::span<const double>)>& score, int budget)
         : params_(params), score_(score), budget_(budget) {}
 
     bool exhausted() const { return evaluations_ >= budget_; }
@@ -62,7 +69,8 @@ public:
     bool try_point(const std::vector<double>& u, const std::vector<double>* exact = nullptr) {
         if (exhausted() || seen_.count(u)) return false;
         std::vector<double> values(params_.size());
-        for (std::size_t i = 0; i < params_.size(); ++i) values[i] = exact ? (*exact)[i] : to_value(params_[i], u[i]);
+        for (std::size_t i = 0; i < params_.size(); ++i)
+            values[i] = exact ? (*exact)[i] : to_value(params_[i], u[i]);
         double s = score_(values);
         if (std::isnan(s)) s = -std::numeric_limits<double>::infinity();
         ++evaluations_;
@@ -79,7 +87,7 @@ public:
     const std::vector<double>& best_u() const { return best_u_; }
     MaximiseResult result() const { return {best_values_, best_score_, evaluations_}; }
 
-private:
+  private:
     std::span<const TuneParam> params_;
     const std::function<double(std::span<const double>)>& score_;
     int budget_;
@@ -92,7 +100,8 @@ private:
 }  // namespace
 
 MaximiseResult maximise_detailed(std::span<const TuneParam> params,
-                                 const std::function<double(std::span<const double>)>& score, int budget) {
+                                 const std::function<double(std::span<const double>)>& score,
+                                 int budget) {
     check(params, budget);
     const int d = static_cast<int>(params.size());
     Search search(params, score, budget);
@@ -149,7 +158,8 @@ MaximiseResult maximise_detailed(std::span<const TuneParam> params,
 }
 
 std::vector<double> maximise(std::span<const TuneParam> params,
-                             const std::function<double(std::span<const double>)>& score, int budget) {
+                             const std::function<double(std::span<const double>)>& score,
+                             int budget) {
     return maximise_detailed(params, score, budget).values;
 }
 

@@ -40,11 +40,13 @@ HdrScale hdr_scale(const Image& hdr) {
         for (int row = chunk.y0; row < chunk.y1; ++row) {
             const auto v = hdr.row(row);
             for (int x = 0; x < hdr.width(); ++x) {
-                if (!std::isfinite(v[3 * x]) || !std::isfinite(v[3 * x + 1]) || !std::isfinite(v[3 * x + 2])) {
+                if (!std::isfinite(v[3 * x]) || !std::isfinite(v[3 * x + 1]) ||
+                    !std::isfinite(v[3 * x + 2])) {
                     if (r.bad < 0) r.bad = static_cast<long>(row) * hdr.width() + x;
                     continue;
                 }
-                const double lum = weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
+                const double lum =
+                    weight_r * v[3 * x] + weight_g * v[3 * x + 1] + weight_b * v[3 * x + 2];
                 r.min = std::min(r.min, lum);
                 r.max = std::max(r.max, lum);
             }
@@ -68,7 +70,8 @@ HdrScale hdr_scale(const Image& hdr) {
 Source::Source(const Image& hdr, std::span<const std::uint8_t> codes)
     : hdr_(hdr), scale_(hdr_scale(hdr)), codes_(codes.data()) {}
 
-Source::Source(const Image& hdr, const Image& ldr) : hdr_(hdr), scale_(hdr_scale(hdr)), ldr_(&ldr) {}
+Source::Source(const Image& hdr, const Image& ldr)
+    : hdr_(hdr), scale_(hdr_scale(hdr)), ldr_(&ldr) {}
 
 void Source::hdr_row(int y, double* out) const {
     const auto v = hdr_.row(y);
@@ -82,21 +85,24 @@ void Source::ldr_row(int y, double* out) const {
     const int width = hdr_.width();
     if (codes_) {
         const std::uint8_t* c = codes_ + 3 * static_cast<std::size_t>(y) * width;
-        for (int x = 0; x < width; ++x) out[x] = weight_r * c[3 * x] + weight_g * c[3 * x + 1] + weight_b * c[3 * x + 2];
+        for (int x = 0; x < width; ++x)
+            out[x] = weight_r * c[3 * x] + weight_g * c[3 * x + 1] + weight_b * c[3 * x + 2];
         return;
     }
     // The code values k of k/255 (checked by the caller), as ldr_code_values reads them.
     const auto v = ldr_->row(y);
     auto code = [](float value) { return nearest_integer(value * 255.0); };
     for (int x = 0; x < width; ++x)
-        out[x] = weight_r * code(v[3 * x]) + weight_g * code(v[3 * x + 1]) + weight_b * code(v[3 * x + 2]);
+        out[x] = weight_r * code(v[3 * x]) + weight_g * code(v[3 * x + 1]) +
+                 weight_b * code(v[3 * x + 2]);
 }
 
 Luma hdr_luminance(const Image& hdr) {
     const std::vector<std::uint8_t> none(3 * hdr.pixel_count());
     const Source source(hdr, none);
     Luma y{hdr.width(), hdr.height(), std::vector<double>(hdr.pixel_count())};
-    for (int row = 0; row < hdr.height(); ++row) source.hdr_row(row, y.values.data() + static_cast<std::size_t>(row) * y.width);
+    for (int row = 0; row < hdr.height(); ++row)
+        source.hdr_row(row, y.values.data() + static_cast<std::size_t>(row) * y.width);
     return y;
 }
 
@@ -115,7 +121,8 @@ Luma reduce_half(const Luma& in) {
         for (int y = chunk.y0; y < chunk.y1; ++y) {
             // Symmetric padding: a missing row or column is the last one repeated.
             const double* r0 = in.values.data() + static_cast<std::size_t>(2 * y) * w;
-            const double* r1 = in.values.data() + static_cast<std::size_t>(std::min(2 * y + 1, in.height - 1)) * w;
+            const double* r1 =
+                in.values.data() + static_cast<std::size_t>(std::min(2 * y + 1, in.height - 1)) * w;
             double* o = out.values.data() + static_cast<std::size_t>(y) * out.width;
             for (int x = 0; x < out.width; ++x) {
                 const int x0 = 2 * x, x1 = std::min(2 * x + 1, in.width - 1);
@@ -166,7 +173,8 @@ std::pair<Luma, Luma> reduce_level1(const Source& source) {
             for (int plane = 0; plane < 2; ++plane) {
                 const double* r0 = rows.data() + 2 * plane * w;
                 const double* r1 = r0 + w;
-                double* o = (plane == 0 ? h : l).values.data() + static_cast<std::size_t>(y) * h.width;
+                double* o =
+                    (plane == 0 ? h : l).values.data() + static_cast<std::size_t>(y) * h.width;
                 for (int x = 0; x < h.width; ++x) {
                     const int x0 = 2 * x, x1 = std::min(2 * x + 1, width - 1);
                     o[x] = ((r0[x0] + r0[x1]) + (r1[x0] + r1[x1])) * 0.25;
@@ -245,7 +253,9 @@ Naturalness naturalness_of(int width, int height, const Rows& rows) {
     // Beta density over its value at the mode: the Beta function cancels.
     const double mode = (beta_a - 1) / (beta_a + beta_b - 2);
     const double x = n.contrast / contrast_scale;
-    n.p_c = x > 0 && x < 1 ? std::pow(x / mode, beta_a - 1) * std::pow((1 - x) / (1 - mode), beta_b - 1) : 0.0;
+    n.p_c = x > 0 && x < 1
+                ? std::pow(x / mode, beta_a - 1) * std::pow((1 - x) / (1 - mode), beta_b - 1)
+                : 0.0;
     n.n = n.p_m * n.p_c;
     return n;
 }
@@ -258,14 +268,18 @@ Naturalness naturalness(const Luma& l) {
 
 Naturalness naturalness(const Source& source) {
     const std::size_t w = static_cast<std::size_t>(source.width());
-    return naturalness_of(source.width(), source.height(), [&](int y0, int count, std::vector<double>& buffer) {
-        buffer.resize(count * w);
-        for (int r = 0; r < count; ++r) source.ldr_row(y0 + r, buffer.data() + r * w);
-        return static_cast<const double*>(buffer.data());
-    });
+    return naturalness_of(source.width(), source.height(),
+                          [&](int y0, int count, std::vector<double>& buffer) {
+                              buffer.resize(count * w);
+                              for (int r = 0; r < count; ++r)
+                                  source.ldr_row(y0 + r, buffer.data() + r * w);
+                              return static_cast<const double*>(buffer.data());
+                          });
 }
 
-double combine(double s, double n) { return q_a * std::pow(s, q_alpha) + (1 - q_a) * std::pow(n, q_beta); }
+double combine(double s, double n) {
+    return q_a * std::pow(s, q_alpha) + (1 - q_a) * std::pow(n, q_beta);
+}
 
 }  // namespace tmqi_detail
 
@@ -288,7 +302,8 @@ void expand_map(const std::vector<float>& valid, int width, int height, std::vec
         const int vy = std::clamp(y - radius, 0, out_height - 1);
         for (int x = 0; x < width; ++x) {
             const int vx = std::clamp(x - radius, 0, out_width - 1);
-            map[static_cast<std::size_t>(y) * width + x] = valid[static_cast<std::size_t>(vy) * out_width + vx];
+            map[static_cast<std::size_t>(y) * width + x] =
+                valid[static_cast<std::size_t>(vy) * out_width + vx];
         }
     }
 }
@@ -316,7 +331,8 @@ TmqiResult score(const Source& source, std::vector<float>* s_map) {
         if (scale < 2) {
             std::vector<float> valid;
             const bool want_map = scale == 0 && s_map;
-            sf = structural_fidelity(source, scale, frequencies[scale], want_map ? &valid : nullptr);
+            sf =
+                structural_fidelity(source, scale, frequencies[scale], want_map ? &valid : nullptr);
             if (want_map) expand_map(valid, width, height, *s_map);
         } else {
             sf = structural_fidelity(h, l, frequencies[scale], nullptr);
@@ -324,7 +340,8 @@ TmqiResult score(const Source& source, std::vector<float>* s_map) {
         result.s_scales[scale] = sf;
         ++result.scale_count;
         weight_sum += scale_weights[scale];
-        log_s += sf > 0 ? scale_weights[scale] * std::log(sf) : -std::numeric_limits<double>::infinity();
+        log_s +=
+            sf > 0 ? scale_weights[scale] * std::log(sf) : -std::numeric_limits<double>::infinity();
     }
     // All five scales: prod S_f^w exactly (the paper's weights sum to 1.0001, not 1). With scales
     // left out, the remaining weights are renormalised to sum 1.
@@ -346,10 +363,10 @@ std::uint8_t code_value(const Image& ldr, std::size_t index) {
     const double k = nearest_integer(static_cast<double>(value) * 255.0);
     if (!is_code_value(value)) {
         const std::size_t pixel = index / 3, width = static_cast<std::size_t>(ldr.width());
-        throw std::invalid_argument("tmqi: the LDR image is not 8-bit: value " + std::to_string(value) +
-                                    " at pixel (" + std::to_string(pixel % width) + ", " +
-                                    std::to_string(pixel / width) + "), channel " + std::to_string(index % 3) +
-                                    " is not k/255 for an integer k in [0, 255]");
+        throw std::invalid_argument(
+            "tmqi: the LDR image is not 8-bit: value " + std::to_string(value) + " at pixel (" +
+            std::to_string(pixel % width) + ", " + std::to_string(pixel / width) + "), channel " +
+            std::to_string(index % 3) + " is not k/255 for an integer k in [0, 255]");
     }
     return static_cast<std::uint8_t>(k);
 }
@@ -369,7 +386,8 @@ void check_code_values(const Image& ldr) {
 
 }  // namespace
 
-TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb, std::vector<float>* s_map) {
+TmqiResult tmqi(const Image& hdr, std::span<const std::uint8_t> ldr_rgb,
+                std::vector<float>* s_map) {
     check_sizes(hdr.width(), hdr.height());
     if (ldr_rgb.size() != 3 * hdr.pixel_count()) {
         throw std::invalid_argument("tmqi: the LDR image has " + std::to_string(ldr_rgb.size()) +
@@ -384,7 +402,8 @@ TmqiResult tmqi(const Image& hdr, const Image& ldr, std::vector<float>* s_map) {
     if (hdr.width() != ldr.width() || hdr.height() != ldr.height()) {
         throw std::invalid_argument("tmqi: the HDR image is " + std::to_string(hdr.width()) + "x" +
                                     std::to_string(hdr.height()) + " but the LDR image is " +
-                                    std::to_string(ldr.width()) + "x" + std::to_string(ldr.height()));
+                                    std::to_string(ldr.width()) + "x" +
+                                    std::to_string(ldr.height()));
     }
     check_sizes(hdr.width(), hdr.height());
     check_code_values(ldr);  // Source reads the codes again, row by row

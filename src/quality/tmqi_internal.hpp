@@ -49,7 +49,7 @@ HdrScale hdr_scale(const Image& hdr);
 // pair two double planes are 32 MB of fresh memory, whose page faults cost more than the
 // arithmetic here). The LDR is 8-bit codes (3 per pixel) or an image of checked k/255 values.
 class Source {
-public:
+  public:
     Source(const Image& hdr, std::span<const std::uint8_t> codes);
     Source(const Image& hdr, const Image& ldr);
     int width(int level = 0) const { return level == 0 ? hdr_.width() : (hdr_.width() + 1) / 2; }
@@ -60,7 +60,7 @@ public:
     // scratch is resized as needed.
     void rows(int level, int y, double* h, double* l, std::vector<double>& scratch) const;
 
-private:
+  private:
     const Image& hdr_;
     HdrScale scale_;
     const std::uint8_t* codes_ = nullptr;

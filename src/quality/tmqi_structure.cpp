@@ -29,7 +29,7 @@ constexpr double cancellation_guard = 1e-9;
 // table of Phi and its derivative, built once from std::erfc: |error| < 1e-10 (h = 11.5 / 1024;
 // the bound is h^4 / 384 times the largest fourth derivative), at a fraction of erfc's cost.
 class PhiTable {
-public:
+  public:
     static constexpr double z_min = -3.0, z_max = 8.5;
     static constexpr int intervals = 1024;
     PhiTable() {
@@ -49,7 +49,7 @@ public:
                (-2 * u3 + 3 * u2) * value_[i + 1] + (u3 - u2) * slope_[i + 1];
     }
 
-private:
+  private:
     static constexpr double step = (z_max - z_min) / intervals;
     std::array<double, intervals + 1> value_{}, slope_{};  // slope_: dPhi/dz times step
 };
@@ -63,9 +63,9 @@ struct Moments {
     double mu_h, mu_l, var_h, var_l, cov;
 };
 
-// The moments of the window whose top-left input pixel is at hp (row stride w), directly with centred sums;
-// a constant HDR window keeps the LDR moments of the separable pass (`fast`, exact enough for
-// values <= 255) and gets exactly zero HDR deviation and covariance.
+// The moments of the window whose top-left input pixel is at hp (row stride w), directly with
+// centred sums; a constant HDR window keeps the LDR moments of the separable pass (`fast`, exact
+// enough for values <= 255) and gets exactly zero HDR deviation and covariance.
 Moments exact_moments(const double* hp, const double* lp, std::size_t w, const Moments& fast) {
     const auto& g = gaussian_taps();
     const double first = hp[0];
@@ -169,12 +169,16 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                 for (int i = 0; i < count; ++i) {
                     const int x = x0 + i;
                     const double mh = result[0][i], ml = result[1][i], ehh = result[2][i];
-                    Moments m{mh, ml, ehh - mh * mh, result[3][i] - ml * ml, result[4][i] - mh * ml};
-                    if (m.var_h <= cancellation_guard * ehh) m = exact_moments(h_top + x, l_top + x, w, m);
+                    Moments m{mh, ml, ehh - mh * mh, result[3][i] - ml * ml,
+                              result[4][i] - mh * ml};
+                    if (m.var_h <= cancellation_guard * ehh)
+                        m = exact_moments(h_top + x, l_top + x, w, m);
                     const double sigma_h = std::sqrt(std::max(0.0, m.var_h));
                     const double sigma_l = std::sqrt(std::max(0.0, m.var_l));
-                    const double vis_h = phi((sigma_h - tau) / (tau / 3)), vis_l = phi((sigma_l - tau) / (tau / 3));
-                    const double s = (2 * vis_h * vis_l + c1) / (vis_h * vis_h + vis_l * vis_l + c1) *
+                    const double vis_h = phi((sigma_h - tau) / (tau / 3)),
+                                 vis_l = phi((sigma_l - tau) / (tau / 3));
+                    const double s = (2 * vis_h * vis_l + c1) /
+                                     (vis_h * vis_h + vis_l * vis_l + c1) *
                                      ((m.cov + c2) / (sigma_h * sigma_l + c2));
                     sum += s;
                     if (map_row) map_row[x] = static_cast<float>(s);
@@ -208,7 +212,8 @@ double structural_fidelity(const Source& source, int level, double f, std::vecto
         h.resize(count * w);
         l.resize(count * w);
         std::vector<double> scratch;
-        for (int r = 0; r < count; ++r) source.rows(level, y0 + r, h.data() + r * w, l.data() + r * w, scratch);
+        for (int r = 0; r < count; ++r)
+            source.rows(level, y0 + r, h.data() + r * w, l.data() + r * w, scratch);
         return RowPair{h.data(), l.data()};
     };
     return fidelity(source.width(level), source.height(level), f, rows, map);

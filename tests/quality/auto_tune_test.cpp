@@ -69,7 +69,13 @@ TEST(ReduceForProxy, SameAtOneAndFourThreads) {
 TEST(Maximise, OneParameterQuadratic) {
     const std::vector<TuneParam> box{{.min = 0, .max = 1, .start = 0.9}};
     int calls = 0;
-    const auto best = maximise(box, [&](std::span<const double> v) { ++calls; return -(v[0] - 0.3) * (v[0] - 0.3); }, 40);
+    const auto best = maximise(
+        box,
+        [&](std::span<const double> v) {
+            ++calls;
+            return -(v[0] - 0.3) * (v[0] - 0.3);
+        },
+        40);
     ASSERT_EQ(best.size(), 1u);
     EXPECT_NEAR(best[0], 0.3, 1e-3);
     EXPECT_LE(calls, 40);
@@ -99,7 +105,8 @@ TEST(Maximise, ThreeParameters) {
                                      {.min = -1, .max = 1, .start = 0},
                                      {.min = 1, .max = 1000, .start = 10, .log_scale = true}};
     auto f = [](std::span<const double> v) {
-        return -std::pow(v[0] - 0.4, 2) - 2 * std::pow(v[1] + 0.6, 2) - std::pow(std::log10(v[2]) - 2.5, 2);
+        return -std::pow(v[0] - 0.4, 2) - 2 * std::pow(v[1] + 0.6, 2) -
+               std::pow(std::log10(v[2]) - 2.5, 2);
     };
     const MaximiseResult r = maximise_detailed(box, f, 60);
     EXPECT_NEAR(r.values[0], 0.4, 0.03);
@@ -112,13 +119,18 @@ TEST(Maximise, ThreeParameters) {
 TEST(Maximise, NeverBelowTheStartAndTiesKeepIt) {
     // Constant: every point ties, the start wins.
     const std::vector<TuneParam> box{{.min = 0, .max = 10, .start = 7.25}};
-    EXPECT_EQ(maximise(box, [](std::span<const double>) { return 1.0; }, 30), std::vector<double>{7.25});
+    EXPECT_EQ(maximise(
+                  box, [](std::span<const double>) { return 1.0; }, 30),
+              std::vector<double>{7.25});
     // The start is a narrow peak no grid point comes near: kept.
     auto spike = [](std::span<const double> v) { return std::abs(v[0] - 7.25) < 1e-9 ? 1.0 : 0.0; };
     EXPECT_EQ(maximise(box, spike, 30), std::vector<double>{7.25});
     // NaN scores never win; a budget of 1 scores the start only.
     int calls = 0;
-    auto nan_elsewhere = [&](std::span<const double> v) { ++calls; return v[0] == 7.25 ? 0.0 : std::nan(""); };
+    auto nan_elsewhere = [&](std::span<const double> v) {
+        ++calls;
+        return v[0] == 7.25 ? 0.0 : std::nan("");
+    };
     EXPECT_EQ(maximise(box, nan_elsewhere, 20), std::vector<double>{7.25});
     calls = 0;
     EXPECT_EQ(maximise(box, nan_elsewhere, 1), std::vector<double>{7.25});
@@ -130,10 +142,23 @@ TEST(Maximise, FindsTheBetterOfTwoPeaksAndIsDeterministic) {
     const std::vector<TuneParam> box{{.min = 0, .max = 1, .start = 0.1}};
     std::vector<double> seen1, seen2;
     auto f = [](std::span<const double> v) {
-        return 0.5 * std::exp(-std::pow((v[0] - 0.1) / 0.1, 2)) + std::exp(-std::pow((v[0] - 0.75) / 0.08, 2));
+        return 0.5 * std::exp(-std::pow((v[0] - 0.1) / 0.1, 2)) +
+               std::exp(-std::pow((v[0] - 0.75) / 0.08, 2));
     };
-    const auto a = maximise(box, [&](std::span<const double> v) { seen1.push_back(v[0]); return f(v); }, 40);
-    const auto b = maximise(box, [&](std::span<const double> v) { seen2.push_back(v[0]); return f(v); }, 40);
+    const auto a = maximise(
+        box,
+        [&](std::span<const double> v) {
+            seen1.push_back(v[0]);
+            return f(v);
+        },
+        40);
+    const auto b = maximise(
+        box,
+        [&](std::span<const double> v) {
+            seen2.push_back(v[0]);
+            return f(v);
+        },
+        40);
     EXPECT_NEAR(a[0], 0.75, 1e-3);
     EXPECT_EQ(seen1, seen2);
     EXPECT_EQ(a, b);
@@ -183,7 +208,8 @@ TEST(TuneTmqi, ImprovesOnAPoorStartOnARealImage) {
     EXPECT_EQ(r.start.q, tmqi(proxy, reinhard_ldr(proxy, 0.02)).q);
     // No key of a fine sweep scores much above the one found.
     double sweep_best = 0;
-    for (double lk = -2; lk <= 0; lk += 0.1) sweep_best = std::max(sweep_best, tmqi(proxy, reinhard_ldr(proxy, std::pow(10, lk))).q);
+    for (double lk = -2; lk <= 0; lk += 0.1)
+        sweep_best = std::max(sweep_best, tmqi(proxy, reinhard_ldr(proxy, std::pow(10, lk))).q);
     EXPECT_GE(r.best.q, sweep_best - 1e-3);
     // A proxy below 11x11 is refused.
     EXPECT_THROW(tune_tmqi(hdr, box, render, 5, 100), std::invalid_argument);

@@ -79,8 +79,8 @@ Reference reference_tmqi(const Image& hdr, const std::vector<std::uint8_t>& ldr)
     c /= static_cast<double>(w) * h;
     const double pm = std::exp(-(mean - 115.94) * (mean - 115.94) / (2 * 27.99 * 27.99));
     auto beta = [](double x) {
-        return std::exp(3.4 * std::log(x) + 9.1 * std::log(1 - x) + std::lgamma(14.5) - std::lgamma(4.4) -
-                        std::lgamma(10.1));
+        return std::exp(3.4 * std::log(x) + 9.1 * std::log(1 - x) + std::lgamma(14.5) -
+                        std::lgamma(4.4) - std::lgamma(10.1));
     };
     const double pc = c / 64.29 > 0 && c / 64.29 < 1 ? beta(c / 64.29) / beta(3.4 / 12.5) : 0.0;
 
@@ -105,7 +105,8 @@ Reference reference_tmqi(const Image& hdr, const std::vector<std::uint8_t>& ldr)
                         double sum = 0;
                         for (int dy = 0; dy < 2; ++dy)
                             for (int dx = 0; dx < 2; ++dx)
-                                sum += in.at(std::min(2 * x + dx, in.width - 1), std::min(2 * y + dy, in.height - 1));
+                                sum += in.at(std::min(2 * x + dx, in.width - 1),
+                                             std::min(2 * y + dy, in.height - 1));
                         out.v.push_back(sum / 4);
                     }
                 return out;
@@ -160,7 +161,8 @@ struct Case {
 const std::vector<Case>& cases() {
     static const std::vector<Case> list{
         {"reinhard02", [](const Image& img) { return encode_8bit(tmo::reinhard02(img)); }},
-        {"reinhard02_local", [](const Image& img) { return encode_8bit(tmo::reinhard02(img, {.local = true})); }},
+        {"reinhard02_local",
+         [](const Image& img) { return encode_8bit(tmo::reinhard02(img, {.local = true})); }},
         {"drago03", [](const Image& img) { return encode_8bit(tmo::drago03(img)); }},
         // clamp_gamma's output is already display-encoded (gamma 2.2): quantised as it is.
         {"clamp_gamma", [](const Image& img) { return quantise_8bit(tmo::clamp_gamma(img)); }},
@@ -179,18 +181,19 @@ TEST_P(TmqiReference, FastPathAgreesWithDirectDoubleSums) {
         EXPECT_NEAR(fast.q, ref.q, 0.002) << c.name;
         EXPECT_NEAR(fast.s, ref.s, 0.002) << c.name;
         EXPECT_NEAR(fast.n, ref.n, 0.005) << c.name;
-        for (int k = 0; k < 5; ++k) EXPECT_NEAR(fast.s_scales[k], ref.s_scales[k], 0.002) << c.name << " " << k;
+        for (int k = 0; k < 5; ++k)
+            EXPECT_NEAR(fast.s_scales[k], ref.s_scales[k], 0.002) << c.name << " " << k;
         // How close it really is (the tolerances above are the requirement).
-        std::printf("%-28s %-17s Q %.6f S %.6f N %.6f | dQ %.1e dS %.1e dN %.1e\n", GetParam(), c.name,
-                    fast.q, fast.s, fast.n, fast.q - ref.q, fast.s - ref.s, fast.n - ref.n);
+        std::printf("%-28s %-17s Q %.6f S %.6f N %.6f | dQ %.1e dS %.1e dN %.1e\n", GetParam(),
+                    c.name, fast.q, fast.s, fast.n, fast.q - ref.q, fast.s - ref.s, fast.n - ref.n);
         EXPECT_GT(fast.q, 0.0);
         EXPECT_LE(fast.q, 1.0);
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(RealImages, TmqiReference,
-                         ::testing::Values("mpi_atrium_3.hdr", "kiara_1_dawn_1k.hdr", "studio_small_03_1k.hdr",
-                                           "forest_slope_1k.hdr"));
+                         ::testing::Values("mpi_atrium_3.hdr", "kiara_1_dawn_1k.hdr",
+                                           "studio_small_03_1k.hdr", "forest_slope_1k.hdr"));
 
 TEST(TmqiThreads, BitIdenticalAtOneAndFourThreads) {
     const Image hdr = read_image(test::data_file("hdr/adams_place_bridge_1k.hdr")).image;

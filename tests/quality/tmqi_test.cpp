@@ -30,7 +30,8 @@ Image grey(int width, int height, const std::vector<float>& values) {
     Image img(width, height);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
-            for (int c = 0; c < 3; ++c) img.at(x, y)[c] = values[static_cast<std::size_t>(y) * width + x];
+            for (int c = 0; c < 3; ++c)
+                img.at(x, y)[c] = values[static_cast<std::size_t>(y) * width + x];
     return img;
 }
 
@@ -44,7 +45,8 @@ std::vector<std::uint8_t> grey_codes(const std::vector<int>& codes) {
 TEST(TmqiSteps, ConstantsOfThePaper) {
     // CSF(16) = 260 (0.0192 + 1.824) exp(-1.824^1.1), by hand.
     EXPECT_NEAR(csf(16), 260 * 1.8432 * std::exp(-std::pow(1.824, 1.1)), 1e-12);
-    EXPECT_NEAR(visibility_threshold(1), 128 / (1.4 * 260 * 0.1332 * std::exp(-std::pow(0.114, 1.1))), 1e-12);
+    EXPECT_NEAR(visibility_threshold(1),
+                128 / (1.4 * 260 * 0.1332 * std::exp(-std::pow(0.114, 1.1))), 1e-12);
     const auto& g = gaussian_taps();
     double sum = 0;
     for (double v : g) sum += v;
@@ -61,7 +63,8 @@ TEST(TmqiSteps, ConstantsOfThePaper) {
     EXPECT_EQ(visibility(0, 1.3), phi(-3));
     EXPECT_EQ(visibility(1e6, 1.3), 1.0);
     EXPECT_NEAR(combine(1, 1), 1.0, 1e-12);
-    EXPECT_NEAR(combine(0.5, 0.25), 0.8012 * std::pow(0.5, 0.3046) + 0.1988 * std::pow(0.25, 0.7088), 1e-15);
+    EXPECT_NEAR(combine(0.5, 0.25),
+                0.8012 * std::pow(0.5, 0.3046) + 0.1988 * std::pow(0.25, 0.7088), 1e-15);
 }
 
 TEST(TmqiSteps, HdrLuminanceIsRescaledWithARoundedFactor) {
@@ -193,7 +196,8 @@ TEST(Tmqi, ElevenByElevenHasOneValidPixel) {
     const double tau = 128 / (1.4 * csf(16));
     const double sh = std::sqrt(vh), sl = std::sqrt(vl);
     const double ph = phi((sh - tau) / (tau / 3)), pl = phi((sl - tau) / (tau / 3));
-    const double s = (2 * ph * pl + 0.01) / (ph * ph + pl * pl + 0.01) * (cov + 10) / (sh * sl + 10);
+    const double s =
+        (2 * ph * pl + 0.01) / (ph * ph + pl * pl + 0.01) * (cov + 10) / (sh * sl + 10);
 
     std::vector<float> map;
     const TmqiResult r = tmqi(hdr, ldr, &map);
@@ -266,7 +270,8 @@ TEST(Tmqi, MapBorderReplicatesTheNearestValidValue) {
     auto at = [&](int x, int y) { return map[static_cast<std::size_t>(y) * w + x]; };
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            EXPECT_EQ(at(x, y), at(std::clamp(x, 5, w - 6), std::clamp(y, 5, h - 6))) << x << "," << y;
+            EXPECT_EQ(at(x, y), at(std::clamp(x, 5, w - 6), std::clamp(y, 5, h - 6)))
+                << x << "," << y;
     // Not all the same: the valid values vary.
     EXPECT_NE(at(5, 5), at(w - 6, h - 6));
 }
@@ -275,7 +280,8 @@ TEST(Tmqi, RefusesBadInputs) {
     const Image hdr = grey(12, 12, std::vector<float>(144, 1.0f));
     EXPECT_THROW(tmqi(hdr, Image(12, 11)), std::invalid_argument);
     EXPECT_THROW(tmqi(hdr, std::vector<std::uint8_t>(3 * 143)), std::invalid_argument);
-    EXPECT_THROW(tmqi(grey(10, 12, std::vector<float>(120, 1.0f)), Image(10, 12)), std::invalid_argument);
+    EXPECT_THROW(tmqi(grey(10, 12, std::vector<float>(120, 1.0f)), Image(10, 12)),
+                 std::invalid_argument);
     EXPECT_THROW(tmqi(grey(12, 10, std::vector<float>(120, 1.0f)), std::vector<std::uint8_t>(360)),
                  std::invalid_argument);
     Image ldr(12, 12);
@@ -308,17 +314,20 @@ TEST(Tmqi, RefusesBadInputs) {
 }
 
 TEST(Tmqi, ImageAndCodeOverloadsAgree) {
-    // A pair big enough for all five scales and odd-sized at every reduce: 173 -> 87 -> 44 -> 22 -> 11.
+    // A pair big enough for all five scales and odd-sized at every reduce: 173 -> 87 -> 44 -> 22
+    // -> 11.
     const int w = 173, h = 181;
     Image hdr(w, h), ldr(w, h);
     std::vector<std::uint8_t> codes(3 * static_cast<std::size_t>(w) * h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
             for (int c = 0; c < 3; ++c) {
-                const double v = std::exp(4 * std::sin(0.05 * x + c) * std::cos(0.07 * y)) * (1 + ((x * 7 + y * 3) % 5) * 0.1);
+                const double v = std::exp(4 * std::sin(0.05 * x + c) * std::cos(0.07 * y)) *
+                                 (1 + ((x * 7 + y * 3) % 5) * 0.1);
                 hdr.at(x, y)[c] = static_cast<float>(v);
                 const int code = static_cast<int>(255 * v / (1 + v));
-                codes[3 * (static_cast<std::size_t>(y) * w + x) + c] = static_cast<std::uint8_t>(code);
+                codes[3 * (static_cast<std::size_t>(y) * w + x) + c] =
+                    static_cast<std::uint8_t>(code);
                 ldr.at(x, y)[c] = code / 255.0f;
             }
     std::vector<float> map_a, map_b;
@@ -347,8 +356,8 @@ TEST(Tmqi, ImageAndCodeOverloadsAgree) {
 
 TEST(Tmqi, QuantiseMatchesAnEightBitWriter) {
     Image img(4, 1);
-    const float values[12] = {0.0f, 1.0f, 0.5f, -1.0f, 2.0f, std::nanf(""), 0.2f, 0.998f, 0.001f,
-                              1.0f / 255, 0.25f, 0.75f};
+    const float values[12] = {0.0f, 1.0f,   0.5f,   -1.0f,      2.0f,  std::nanf(""),
+                              0.2f, 0.998f, 0.001f, 1.0f / 255, 0.25f, 0.75f};
     for (int i = 0; i < 12; ++i) img.values()[i] = values[i];
     const auto q = quantise_8bit(img);
     const int expected[12] = {0, 255, 128, 0, 255, 0, 51, 254, 0, 1, 64, 191};
