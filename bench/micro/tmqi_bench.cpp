@@ -2,7 +2,7 @@
 // hdrtone_tmqi_bench [IMAGE] [RUNS]: times tmqi() on a 2048 x 1024 pair (2.1 MP): IMAGE (default
 // the shared data's mpi_atrium_3.hdr) resized by nearest neighbour to 2048 x 1024, tone-mapped
 // with reinhard02 and sRGB-encoded to 8 bits. Prints the median wall and CPU time at 1 and 2
-// threads, and the score.
+// threads, and the score; then times tune_tmqi on reinhard02's key (budget 40).
 // hdrtone_tmqi_bench --write HDR_OUT LDR_OUT [IMAGE]: writes that pair to files instead.
 // hdrtone_tmqi_bench --score HDR LDR: reads a pair and prints Q S N (time the whole process).
 
@@ -13,6 +13,7 @@
 #include <string>
 
 #include "bench_util.hpp"
+#include "hdrtone/auto_tune.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
@@ -72,7 +73,9 @@ int main(int argc, char** argv) {
         if (first == "--write" && argc >= 4) {
             const Image hdr = resized(read_image(argc > 4 ? argv[4] : default_image()).image);
             write_image(argv[2], hdr);
-            write_image(argv[3], tone_mapped(hdr), {.range = Range::ldr, .format = {}});
+            WriteOptions options;
+            options.range = Range::ldr;
+            write_image(argv[3], tone_mapped(hdr), options);
             return 0;
         }
         const Image hdr = resized(read_image(argc > 1 ? argv[1] : default_image()).image);
@@ -86,6 +89,23 @@ int main(int argc, char** argv) {
                         1e3 * t.wall, 1e3 * t.cpu);
         }
         std::printf("Q %.6f S %.6f N %.6f\n", r.q, r.s, r.n);
+
+        // --auto's search: reinhard02's key on the 500k-pixel proxy, 40 evaluations.
+        set_thread_limit(0);
+        const std::vector<TuneParam> box{{.min = 0.02, .max = 1.0, .start = 0.18, .log_scale = true}};
+        const LdrRenderer render = [](const Image& proxy, std::span<const double> v) {
+            tmo::Reinhard02Params params;
+            params.key = static_cast<float>(v[0]);
+            Image out = tmo::reinhard02(proxy, params);
+            for (float& x : out.values()) x = encode_srgb(std::clamp(x, 0.0f, 1.0f));
+            return quantise_8bit(out);
+        };
+        TmqiTuneResult tuned;
+        const bench::Timing t = bench::median_timing(3, [&] { tuned = tune_tmqi(hdr, box, render, 40); });
+        std::printf("tune_tmqi reinhard02 key, budget 40, proxy %dx%d: wall %.1f ms, cpu %.1f ms; "
+                    "key %.4f Q %.6f (start 0.18: Q %.6f), %d evaluations\n",
+                    tuned.proxy_width, tuned.proxy_height, 1e3 * t.wall, 1e3 * t.cpu, tuned.values[0],
+                    tuned.best.q, tuned.start.q, tuned.evaluations);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "hdrtone_tmqi_bench: %s\n", e.what());
         return 1;
