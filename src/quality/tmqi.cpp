@@ -64,6 +64,7 @@ HdrScale hdr_scale(const Image& hdr) {
         all.max = std::max(all.max, r.max);
     }
     // Step 1: Y <- round((2^32 - 1) / (max - min)) (Y - min); a constant image becomes 0.
+    // The factor is finite: float inputs give max - min >= 0.0722 * 2^-149 when it is not 0.
     return {all.min, all.max > all.min ? std::round(4294967295.0 / (all.max - all.min)) : 0.0};
 }
 
