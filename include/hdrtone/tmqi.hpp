@@ -8,7 +8,8 @@
 //
 // Definition used (written from the paper):
 //  - HDR luminance Y = 0.2126 R + 0.7152 G + 0.0722 B of the linear values, rescaled as
-//    Y <- round((2^32 - 1) / (max - min)) * (Y - min) (a constant HDR image gives Y = 0).
+//    Y <- round((2^32 - 1) / (max - min)) * (Y - min) (a constant HDR image gives Y = 0; so does
+//    a luminance range above 2 (2^32 - 1), where the rounded factor is 0: scale such images down).
 //    LDR luminance: the same weights applied to the 8-bit code values 0..255 (no linearisation).
 //  - S_f, f = 16, 8, 4, 2, 1 cycles/degree: the mean over the "valid" region (no padding) of the
 //    local map s of eq. 5 with an 11x11 Gaussian window (sigma 1.5); between scales both images
