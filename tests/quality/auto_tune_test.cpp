@@ -164,6 +164,30 @@ TEST(Maximise, FindsTheBetterOfTwoPeaksAndIsDeterministic) {
     EXPECT_EQ(a, b);
 }
 
+TEST(Maximise, AFixedParameterStaysAndSmallBudgetsAreKept) {
+    // min == max: the parameter is passed through unchanged while the other is searched.
+    const std::vector<TuneParam> box{{.min = 2.5, .max = 2.5, .start = 2.5},
+                                     {.min = 0, .max = 1, .start = 0}};
+    for (int budget : {1, 2, 3, 5, 8, 13}) {
+        int calls = 0;
+        const MaximiseResult r = maximise_detailed(
+            box,
+            [&](std::span<const double> v) {
+                ++calls;
+                EXPECT_EQ(v[0], 2.5);
+                return -std::abs(v[1] - 0.6);
+            },
+            budget);
+        EXPECT_EQ(calls, r.evaluations);
+        EXPECT_LE(calls, budget);
+        EXPECT_EQ(r.values[0], 2.5);
+        EXPECT_GE(r.score, -0.6);  // never below the start
+        if (budget >= 8) {
+            EXPECT_NEAR(r.values[1], 0.6, 0.2) << budget;
+        }
+    }
+}
+
 TEST(Maximise, RefusesBadBoxes) {
     auto f = [](std::span<const double>) { return 0.0; };
     EXPECT_THROW(maximise({}, f, 10), std::invalid_argument);
