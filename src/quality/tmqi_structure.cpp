@@ -4,10 +4,16 @@
 // deviations, and the mean of the local map.
 //
 // The moments come from separable passes in double precision: per output row a vertical pass
-// (11 input rows -> 5 rows: h, l, h^2, l^2, h l), then a horizontal pass. HDR values
-// reach 2^32, so E[h^2] - mu^2 cancels: with double sums its error is a few 1e-16 E[h^2]. A window
-// whose variance is below 1e-9 E[h^2] (relative error above ~1e-5) is recomputed directly with
-// centred sums, and a constant window gets exactly zero deviation and covariance.
+// (11 input rows -> 5 rows: h, l, h^2, l^2, h l), then a horizontal pass. HDR values reach 2^32,
+// so E[h^2] - mu^2 cancels: its error is a few 1e-16 E[h^2]. Two defences:
+//  - the HDR values are shifted by an offset c, one per output row and block of 256 columns
+//    (the input at the block's centre): variance and covariance do not change, and the error
+//    becomes a few 1e-16 E[(h - c)^2], small wherever the neighbourhood is smooth;
+//  - a window whose variance is still below 1e-9 E[(h - c)^2] (relative error above ~1e-5) is
+//    recomputed directly with centred sums, and a constant window gets exactly zero deviation
+//    and covariance.
+// Without the offset, a bright near-flat region (every window on the direct path) took 15x
+// the time of a natural image.
 
 #include <algorithm>
 #include <cmath>
@@ -141,9 +147,10 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                 const int inputs = count + window - 1;
                 const double* hc = h_top + radius * w + x0;
                 const double* lc = l_top + radius * w + x0;
+                const double offset = hc[inputs / 2];
                 const double gc = g[radius];
                 for (int x = 0; x < inputs; ++x) {
-                    const double a = hc[x], b = lc[x];
+                    const double a = hc[x] - offset, b = lc[x];
                     vertical[0][x] = gc * a;
                     vertical[1][x] = gc * b;
                     vertical[2][x] = gc * (a * a);
@@ -157,7 +164,8 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                     const double* l0 = l_top + k * w + x0;
                     const double* l1 = l_top + (window - 1 - k) * w + x0;
                     for (int x = 0; x < inputs; ++x) {
-                        const double a0 = h0[x], a1 = h1[x], b0 = l0[x], b1 = l1[x];
+                        const double a0 = h0[x] - offset, a1 = h1[x] - offset;
+                        const double b0 = l0[x], b1 = l1[x];
                         vertical[0][x] += gk * (a0 + a1);
                         vertical[1][x] += gk * (b0 + b1);
                         vertical[2][x] += gk * (a0 * a0 + a1 * a1);
@@ -168,6 +176,7 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                 for (int m = 0; m < 5; ++m) horizontal(vertical[m], result[m], count, g);
                 for (int i = 0; i < count; ++i) {
                     const int x = x0 + i;
+                    // mh and ehh are moments of h - offset; the variance and covariance are not.
                     const double mh = result[0][i], ml = result[1][i], ehh = result[2][i];
                     Moments m{mh, ml, ehh - mh * mh, result[3][i] - ml * ml,
                               result[4][i] - mh * ml};

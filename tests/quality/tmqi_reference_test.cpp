@@ -195,6 +195,34 @@ INSTANTIATE_TEST_SUITE_P(RealImages, TmqiReference,
                          ::testing::Values("mpi_atrium_3.hdr", "kiara_1_dawn_1k.hdr",
                                            "studio_small_03_1k.hdr", "forest_slope_1k.hdr"));
 
+TEST(TmqiReferenceSynthetic, NearFlatBrightRegionsAndConstantPatches) {
+    // A bright region with relative variations of 1e-6 (E[h^2] - mu^2 loses everything in
+    // double without the offset), constant patches at several levels, and a textured LDR.
+    const int w = 190, h = 170;
+    Image hdr(w, h);
+    std::vector<std::uint8_t> ldr(3 * static_cast<std::size_t>(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const unsigned hash =
+                (static_cast<unsigned>(x) * 73856093u) ^ (static_cast<unsigned>(y) * 19349663u);
+            float v = 1000.0f * (1.0f + 1e-6f * static_cast<float>(hash % 16));
+            if (x < 40) v = 0.25f;                        // constant, dark
+            if (y > 120 && x > 100) v = 1000.0f;          // constant, bright
+            if (x >= 40 && x < 60) v = 1.0f + 0.01f * x;  // ramp
+            for (int c = 0; c < 3; ++c) {
+                hdr.at(x, y)[c] = v;
+                ldr[3 * (static_cast<std::size_t>(y) * w + x) + c] =
+                    static_cast<std::uint8_t>((hash >> 8) % 256);
+            }
+        }
+    const TmqiResult fast = tmqi(hdr, ldr);
+    const Reference ref = reference_tmqi(hdr, ldr);
+    // Measured: 1.5e-8 at worst (windows just above the direct-path threshold keep a relative
+    // error of ~1e-6 in their variance); the requirement is 0.002.
+    for (int k = 0; k < 5; ++k) EXPECT_NEAR(fast.s_scales[k], ref.s_scales[k], 1e-7) << k;
+    EXPECT_NEAR(fast.q, ref.q, 1e-7);
+}
+
 TEST(TmqiThreads, BitIdenticalAtOneAndFourThreads) {
     const Image hdr = read_image(test::data_file("hdr/adams_place_bridge_1k.hdr")).image;
     const auto ldr = encode_8bit(tmo::reinhard02(hdr, {.local = true}));
