@@ -217,8 +217,8 @@ TEST(TmqiReferenceSynthetic, NearFlatBrightRegionsAndConstantPatches) {
         }
     const TmqiResult fast = tmqi(hdr, ldr);
     const Reference ref = reference_tmqi(hdr, ldr);
-    // Measured: 1.5e-8 at worst (windows just above the direct-path threshold keep a relative
-    // error of ~1e-6 in their variance); the requirement is 0.002.
+    // Measured here: 1.5e-8 at worst (the real images above agree to 1e-9); the requirement
+    // is 0.002.
     for (int k = 0; k < 5; ++k) EXPECT_NEAR(fast.s_scales[k], ref.s_scales[k], 1e-7) << k;
     EXPECT_NEAR(fast.q, ref.q, 1e-7);
 }
