@@ -239,5 +239,22 @@ TEST(TuneTmqi, ImprovesOnAPoorStartOnARealImage) {
     EXPECT_THROW(tune_tmqi(hdr, box, render, 5, 100), std::invalid_argument);
 }
 
+TEST(TuneTmqi, SameChoiceAtOneAndFourThreads) {
+    const Image hdr = read_image(test::data_file("hdr/studio_small_03_1k.hdr")).image;
+    const std::vector<TuneParam> box{{.min = 0.02, .max = 1.0, .start = 0.18, .log_scale = true}};
+    const LdrRenderer render = [](const Image& proxy, std::span<const double> v) {
+        return reinhard_ldr(proxy, v[0]);
+    };
+    set_thread_limit(1);
+    const TmqiTuneResult one = tune_tmqi(hdr, box, render, 15, 60000);
+    set_thread_limit(4);
+    const TmqiTuneResult four = tune_tmqi(hdr, box, render, 15, 60000);
+    set_thread_limit(0);
+    EXPECT_EQ(one.values, four.values);
+    EXPECT_EQ(one.best.q, four.best.q);
+    EXPECT_EQ(one.evaluations, four.evaluations);
+    EXPECT_GE(one.best.q, one.start.q);
+}
+
 }  // namespace
 }  // namespace hdrtone
