@@ -34,6 +34,12 @@ struct DefaultInitAllocator : std::allocator<T> {
 
 }  // namespace detail
 
+// What the values of an image are: scene-referred linear light (renderers, HDR files), linear
+// display light in [0, 1] (a tone mapper's result before the display's transfer function), or
+// display-encoded values ready to be stored (LDR files hold code / max). Writing display-linear
+// values to an LDR file is refused: encode them first (hdrtone::to_display in display.hpp).
+enum class ImageKind { scene_linear, display_linear, display_encoded };
+
 class Image {
 public:
     static constexpr int channels = 3;
@@ -67,7 +73,13 @@ public:
                                          3);
     }
 
-    friend bool operator==(const Image&, const Image&) = default;
+    ImageKind kind() const { return kind_; }
+    void set_kind(ImageKind kind) { kind_ = kind; }
+
+    // The same size and values (the kind is not compared).
+    friend bool operator==(const Image& a, const Image& b) {
+        return a.width_ == b.width_ && a.height_ == b.height_ && a.data_ == b.data_;
+    }
 
 private:
     std::size_t row_size() const { return 3 * static_cast<std::size_t>(width_); }
@@ -75,7 +87,14 @@ private:
 
     int width_ = 0;
     int height_ = 0;
+    ImageKind kind_ = ImageKind::scene_linear;
     std::vector<float, detail::DefaultInitAllocator<float>> data_;
 };
+
+// `image` marked as holding values of `kind` (for returning from operators).
+inline Image with_kind(Image image, ImageKind kind) {
+    image.set_kind(kind);
+    return image;
+}
 
 }  // namespace hdrtone

@@ -137,6 +137,7 @@ struct Format {
                           const ReadOptions& options) = nullptr;
     // The format's own write options (members of WriteOptions), for the command line.
     std::span<const ParamSpec> write_params;
+    bool ldr = false;  // stores display values only (8/16-bit codes): PNG, BMP
 
     bool can_read() const { return read != nullptr; }
     bool can_write() const { return write != nullptr; }

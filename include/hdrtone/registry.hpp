@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hdrtone/display.hpp"
 #include "hdrtone/image.hpp"
 
 namespace hdrtone {
@@ -138,13 +139,7 @@ struct OperatorSpec {
 // tone_map() applies exposure -> op.apply -> encoding.
 std::span<const ParamSpec> pipeline_params(const OperatorSpec& op);
 
-// The display transfer of a display-linear result, parsed from --encode.
-struct Encoding {
-    enum class Kind { srgb, gamma, linear } kind = Kind::srgb;
-    double gamma = 2.2;  // for Kind::gamma: v' = v^(1/gamma)
-};
-// Throws UsageError for a text check_text would reject.
-Encoding parse_encoding(std::string_view text);
+
 
 // Every operator, in the order `hdrtone list` shows them.
 std::span<const OperatorSpec* const> operators();

@@ -85,8 +85,11 @@ private:
 
 // The one place where LDR inputs are decoded to linear: every LDR reader only sets info.ldr.
 void apply_input_encoding(LoadedImage& loaded, const ReadOptions& options) {
-    if (!loaded.info.ldr || options.input_encoding != InputEncoding::srgb) return;
+    if (!loaded.info.ldr) return;
     Image& img = loaded.image;
+    img.set_kind(ImageKind::display_encoded);  // code / max, as stored
+    if (options.input_encoding != InputEncoding::srgb) return;
+    img.set_kind(ImageKind::scene_linear);
     parallel_for_rows(img.height(), img.width(), [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y)
             for (float& v : img.row(y)) v = decode_srgb(v);
@@ -110,6 +113,11 @@ const Image& finite_values(const Image& image, Image& copy, WriteReport& report)
 // format.write with finite values, its warnings after the one about non-finite values.
 WriteReport write_finite(const Format& format, const Image& image, const WriteOptions& options,
                          ByteSink& sink) {
+    if (image.kind() == ImageKind::display_linear && (format.ldr || options.range == Range::ldr)) {
+        throw UsageError("the image holds display-linear values (a tone mapper's result before the display "
+                         "transfer): encode them first, e.g. hdrtone::to_display(image, hdrtone::Encoding{}) "
+                         "for sRGB, or they are written as they are and look dark");
+    }
     WriteReport before;
     Image copy;
     const Image& finite = finite_values(image, copy, before);

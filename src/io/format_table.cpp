@@ -76,11 +76,12 @@ const std::array<Format, 5> table{{
      .extensions = pfm_extensions, .sniff = io::sniff_pfm, .read = io::read_pfm, .write = io::write_pfm,
      .read_file = io::read_pfm_file},
     {.name = "bmp", .description = "Windows BMP (LDR); writes 24-bit uncompressed",
-     .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp},
+     .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp,
+     .ldr = true},
     {.name = "png",
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
-     .write_params = png_params},
+     .write_params = png_params, .ldr = true},
 }};
 
 std::string lower(std::string s) {

@@ -158,17 +158,17 @@ private:
 float lottes(float x, const LottesParams& p) { return LottesCurve(p)(x); }
 
 Image aces(Image image) {
-    return map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * finite_non_negative(v))); });
+    return with_kind(map_values(std::move(image), [](float v) { return unit(aces_narkowicz(0.6f * finite_non_negative(v))); }), ImageKind::display_linear);
 }
-Image aces_hill(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return aces_hill(c); }); }
+Image aces_hill(Image image) { return with_kind(map_rgb(std::move(image), [](const Rgb& c) { return aces_hill(c); }), ImageKind::display_linear); }
 Image hable(Image image, const HableParams& p) {
-    return map_values(std::move(image), [&](float v) { return unit(hable(finite_non_negative(v), p)); });
+    return with_kind(map_values(std::move(image), [&](float v) { return unit(hable(finite_non_negative(v), p)); }), ImageKind::display_linear);
 }
-Image agx(Image image, const AgxParams& p) { return map_rgb(std::move(image), [&](const Rgb& c) { return agx_minimal(c, p); }); }
-Image pbr_neutral(Image image) { return map_rgb(std::move(image), [](const Rgb& c) { return pbr_neutral(c); }); }
+Image agx(Image image, const AgxParams& p) { return with_kind(map_rgb(std::move(image), [&](const Rgb& c) { return agx_minimal(c, p); }), ImageKind::display_encoded); }
+Image pbr_neutral(Image image) { return with_kind(map_rgb(std::move(image), [](const Rgb& c) { return pbr_neutral(c); }), ImageKind::display_linear); }
 Image lottes(Image image, const LottesParams& p) {
     const LottesCurve curve(p);
-    return map_values(std::move(image), [&](float v) { return unit(curve(finite_non_negative(v))); });
+    return with_kind(map_values(std::move(image), [&](float v) { return unit(curve(finite_non_negative(v))); }), ImageKind::display_linear);
 }
 
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
@@ -177,7 +177,7 @@ Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
     Image result = map_luminance_curve(
         std::move(image), p.color, [=](float l) { return curve(l); }, [=](float l) { return curve.slope(l); });
     map_values_in_place(result, [](float v) { return unit(v); });
-    return result;
+    return with_kind(std::move(result), ImageKind::display_linear);
 }
 
 }  // namespace hdrtone::tmo

@@ -98,7 +98,7 @@ const OperatorSpec lottes = typed_operator<NoParams>({
     .description = "f(x) = x^a / (x^(a d) b + c) with b, c such that f(0.18) = 0.267 and f(8) = 1, "
                    "clamped.",
     .reference = "T. Lottes, Advanced Techniques and Optimization of HDR Color Pipelines, GDC 2016; "
-                 "../shared/docs/operators.md section 3.7",
+                 "operators.md section 3.7",
     .output = OutputKind::display_linear,
     .scope = Scope::pointwise,
 }, [](Image img, const NoParams&) { return tmo::lottes(std::move(img)); });

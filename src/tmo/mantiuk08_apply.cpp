@@ -93,7 +93,7 @@ Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& 
         }
         fast_pow_in_place(row, inv_gamma);
     });
-    return image;
+    return with_kind(std::move(image), ImageKind::display_encoded);
 }
 
 }  // namespace m08

@@ -120,14 +120,20 @@ Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, T
         map_values_in_place(image, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
     }
     Image result = op.apply(std::move(image), values, op.params, found);
-    if (op.output == OutputKind::display_encoded || values.text("encode") == "linear") {
+    if (op.output == OutputKind::display_encoded) {
         // The operators are written for finite inputs; keep their rare overflows out of files.
         map_values_in_place(result, [](float v) { return std::isfinite(v) ? v : 0.0f; });
+        result.set_kind(ImageKind::display_encoded);
         return result;
     }
-    const Encoding e = parse_encoding(values.text("encode"));
+    return to_display(std::move(result), parse_encoding(values.text("encode")));
+}
+
+Image to_display(Image result, const Encoding& e) {
     switch (e.kind) {
-        case Encoding::Kind::linear: break;
+        case Encoding::Kind::linear:
+            map_values_in_place(result, [](float v) { return std::isfinite(v) ? v : 0.0f; });
+            break;
         // fast_math.hpp's array versions, within 0.55 ulp of the formulas in double; NaN,
         // negative and zero values give 0, and the clamp takes +inf to 1.
         case Encoding::Kind::srgb:
@@ -145,6 +151,7 @@ Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, T
             break;
         }
     }
+    result.set_kind(ImageKind::display_encoded);
     return result;
 }
 

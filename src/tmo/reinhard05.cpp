@@ -93,7 +93,7 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
     if (!(hi > lo)) return image;
     const float inv = 1.0f / (hi - lo);
     map_values_in_place(image, [=](float v) { return std::clamp((v - lo) * inv, 0.0f, 1.0f); });
-    return image;
+    return with_kind(std::move(image), ImageKind::display_encoded);
 }
 
 }  // namespace hdrtone::tmo
