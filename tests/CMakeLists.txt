@@ -44,3 +44,12 @@ add_test(NAME package.find_package_consumer
         -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test
         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600)
+
+# OpenEXR's own library, for the reference decoder the EXR tests compare with (test-only).
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+    pkg_check_modules(OPENEXR IMPORTED_TARGET OpenEXR)
+endif()
+if(OPENEXR_FOUND)
+    add_subdirectory(exr_reference)
+endif()

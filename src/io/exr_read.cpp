@@ -355,7 +355,7 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
     });
     for (std::size_t i = 0; i < level0; ++i) {
         if (errors[i]) {
-            in.fail_binary(chunks[i].at, "corrupt " + compression_name(part.compression) + " block " + std::to_string(i) + " (" +
+            in.fail_binary(chunks[i].at, compression_name(part.compression) + " block " + std::to_string(i) + " (" +
                                              (part.tiled ? "tile" : "lines from " + std::to_string(chunks[i].shape.y0)) + "): " + *errors[i]);
         }
     }
