@@ -30,7 +30,8 @@ std::array<double, 3> mul_vec(const Matrix3& m, const std::array<double, 3>& v) 
             m[2][0] * v[0] + m[2][1] * v[1] + m[2][2] * v[2]};
 }
 
-bool valid_xy(double x, double y) { return std::isfinite(x) && std::isfinite(y) && y > 1e-9; }
+// y may be negative (ACES AP0 blue is at y = -0.077), never 0.
+bool valid_xy(double x, double y) { return std::isfinite(x) && std::isfinite(y) && std::fabs(y) > 1e-9; }
 
 std::array<double, 3> xy_to_xyz(double x, double y) { return {x / y, 1.0, (1.0 - x - y) / y}; }
 

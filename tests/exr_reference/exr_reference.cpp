@@ -106,22 +106,24 @@ int make(int argc, char** argv) {
     const std::string kind = argv[2];
     const char* out = argv[3];
     const Imf::Compression comp = compression_of(argc > 4 ? argv[4] : "zip");
-    const int w = 67, h = 45;
     if (kind == "yc") {
+        const int w = 68, h = 46;  // chroma is sampled 2 x 2: even sizes
         Imf::RgbaOutputFile file(out, w, h, Imf::WRITE_YC, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y, comp);
         std::vector<Imf::Rgba> px(static_cast<size_t>(w) * h);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 Imf::Rgba& p = px[static_cast<size_t>(y) * w + x];
-                p.r = std::fabs(pattern(x, y, 0));
-                p.g = std::fabs(pattern(x, y, 1));
-                p.b = std::fabs(pattern(x, y, 2));
+                // Smooth and positive: the chroma filter rings at spikes.
+                p.r = 0.6f + 0.3f * std::sin(0.11f * x) * std::cos(0.07f * y);
+                p.g = 0.5f + 0.2f * std::cos(0.05f * x + 0.09f * y);
+                p.b = 0.4f + 0.3f * std::sin(0.06f * y + 1.0f);
                 p.a = 1;
             }
         file.setFrameBuffer(px.data(), 1, w);
         file.writePixels(h);
         return 0;
     }
+    const int w = 67, h = 45;
     Imath::Box2i data(Imath::V2i(0, 0), Imath::V2i(w - 1, h - 1));
     Imath::Box2i display = data;
     if (kind == "window") {
@@ -144,6 +146,7 @@ int make(int argc, char** argv) {
     const size_t n = static_cast<size_t>(w) * h;
     std::vector<std::vector<float>> planes(names.size(), std::vector<float>(n));
     std::vector<std::vector<uint32_t>> uplanes(names.size(), std::vector<uint32_t>(n));
+    std::vector<std::vector<half>> hplanes(names.size(), std::vector<half>(n));
     Imf::FrameBuffer fb;
     for (size_t c = 0; c < names.size(); ++c) {
         const char last = names[c].back();
@@ -154,10 +157,15 @@ int make(int argc, char** argv) {
                 const size_t i = static_cast<size_t>(y) * w + x;
                 planes[c][i] = pattern(x, y, k) * layer_scale;
                 uplanes[c][i] = static_cast<uint32_t>(x * 1000 + y * 7 + k);
+                hplanes[c][i] = half(planes[c][i]);
             }
-        char* base = type == Imf::UINT ? reinterpret_cast<char*>(uplanes[c].data()) : reinterpret_cast<char*>(planes[c].data());
-        base -= 4 * (data.min.x + static_cast<ptrdiff_t>(data.min.y) * w);
-        fb.insert(names[c], Imf::Slice(type == Imf::UINT ? Imf::UINT : Imf::FLOAT, base, 4, 4 * static_cast<size_t>(w)));
+        // OutputFile does not convert: the frame buffer has the channel's type.
+        const size_t size = type == Imf::HALF ? 2 : 4;
+        char* base = type == Imf::UINT ? reinterpret_cast<char*>(uplanes[c].data())
+                     : type == Imf::HALF ? reinterpret_cast<char*>(hplanes[c].data())
+                                         : reinterpret_cast<char*>(planes[c].data());
+        base -= size * (data.min.x + static_cast<ptrdiff_t>(data.min.y) * w);
+        fb.insert(names[c], Imf::Slice(type, base, size, size * static_cast<size_t>(w)));
     }
     file.setFrameBuffer(fb);
     file.writePixels(h);
