@@ -227,10 +227,39 @@ std::optional<LoadedImage> read_pfm_file(const std::filesystem::path& path, cons
     return result;
 }
 
+namespace {
+
+// True when R, G and B are the same bits at every pixel (so a "Pf" file loses nothing).
+bool is_grey(const Image& image) {
+    for (int y = 0; y < image.height(); ++y) {
+        const auto row = image.row(y);
+        for (std::size_t i = 0; i + 2 < row.size(); i += 3) {
+            const auto g = std::bit_cast<std::uint32_t>(row[i + 1]);
+            if (std::bit_cast<std::uint32_t>(row[i]) != g || std::bit_cast<std::uint32_t>(row[i + 2]) != g) return false;
+        }
+    }
+    return true;
+}
+
+}  // namespace
+
 WriteReport write_pfm(const Image& image, const WriteOptions&, ByteSink& out) {
     const int w = image.width(), h = image.height();
-    const std::string header = "PF\n" + std::to_string(w) + " " + std::to_string(h) + "\n-1\n";
+    // A grey image (a "Pf" read back, or a grey EXR) is written as "Pf": a third of the size.
+    const bool grey = !image.empty() && is_grey(image);
+    const std::string header = std::string(grey ? "Pf" : "PF") + "\n" + std::to_string(w) + " " + std::to_string(h) + "\n-1\n";
     out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
+    if (grey) {
+        std::string row;
+        row.reserve(4 * static_cast<std::size_t>(w));
+        for (int y = h - 1; y >= 0; --y) {
+            row.clear();
+            const auto values = image.row(y);
+            for (int x = 0; x < w; ++x) append_le32(row, std::bit_cast<std::uint32_t>(values[3 * static_cast<std::size_t>(x)]));
+            out.write({reinterpret_cast<const unsigned char*>(row.data()), row.size()});
+        }
+        return {};
+    }
     // Rows bottom to top: write row h - 1 - y at position y. On little-endian machines the
     // floats in memory are the bytes of the file: no copy.
     if constexpr (std::endian::native == std::endian::little) {

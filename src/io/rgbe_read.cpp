@@ -11,11 +11,13 @@
 // rejected before the image is allocated; the checked scanlines are then decoded in parallel.
 
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "core/primaries.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
@@ -32,6 +34,9 @@ struct Header {
     bool has_exposure = false, has_colorcorr = false;
     std::string format = "absent (32-bit_rle_rgbe assumed)";
     std::vector<std::pair<std::string, std::string>> others;  // other variables and lines
+    bool has_magic = false;               // a "#?" line or a FORMAT= line was seen
+    bool has_primaries = false;           // PRIMARIES= with eight usable numbers
+    Chromaticities primaries;
     // Orientation (Radiance resolu.h): the first axis is the slow one, scanlines run along the
     // second; "-Y" means top row first, "-X" right column first.
     bool y_major = true, x_decreasing = false, y_decreasing = true;
@@ -66,7 +71,6 @@ bool parse_numbers(std::string_view text, std::array<double, N>& out) {
 void parse_variables(const Input& in, Header& h, std::vector<std::string>& warnings) {
     const auto* d = reinterpret_cast<const char*>(in.data());
     std::size_t pos = 0;
-    bool first = true;
     for (;;) {
         std::size_t end = pos;
         while (end < in.size() && d[end] != '\n') ++end;
@@ -77,11 +81,12 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
         const std::size_t at = pos;
         std::string_view line = trim(std::string_view(d + pos, end - pos));
         pos = end + 1;
-        if (first) {  // the magic line, checked by the sniffer
-            first = false;
-            continue;
+        if (line.empty()) {
+            if (!h.has_magic)
+                in.fail_text(at, "expected a #?RADIANCE line or a FORMAT= line in the header, found neither");
+            break;
         }
-        if (line.empty()) break;
+        if (line.substr(0, 2) == "#?") h.has_magic = true;  // the magic line, first or after others
         if (line.front() == '#') continue;  // comments, and repeated magic lines
         const std::size_t eq = line.find('=');
         if (eq == std::string_view::npos || line.substr(0, eq).find(' ') != std::string_view::npos) {
@@ -90,6 +95,7 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
         }
         const std::string_view name = line.substr(0, eq), value = trim(line.substr(eq + 1));
         if (name == "FORMAT") {
+            h.has_magic = true;
             if (value == "32-bit_rle_xyze") {
                 h.xyze = true;
             } else if (value != "32-bit_rle_rgbe") {
@@ -117,13 +123,25 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
                 h.has_colorcorr = true;
             }
         } else if (name == "PRIMARIES") {
+            // Eight CIE xy values: red, green, blue, white. All zero (Poly Haven's files) means
+            // unspecified: Rec. 709 is assumed, silently.
             std::array<double, 8> p{};
-            bool zero = parse_numbers(value, p);
+            const bool numbers = parse_numbers(value, p);
+            bool zero = numbers;
             for (double v : p) zero = zero && v == 0.0;
             if (zero) {
-                warnings.push_back(in.path() + ": PRIMARIES=" + std::string(value) +
-                                   " are all zero; ignored (Rec. 709 primaries assumed)");
+                h.others.emplace_back(std::string(name), std::string(value) + " (unspecified: Rec. 709 assumed)");
+                continue;
             }
+            const Chromaticities c{p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]};
+            if (!numbers || !to_rec709(c)) {
+                warnings.push_back(in.path() + ": PRIMARIES=" + std::string(value) +
+                                   " are not eight chromaticities of a colour space; ignored (Rec. 709 assumed)");
+                h.others.emplace_back(std::string(name), std::string(value) + " (ignored)");
+                continue;
+            }
+            h.has_primaries = true;
+            h.primaries = c;
             h.others.emplace_back(std::string(name), std::string(value));
         } else {
             h.others.emplace_back(std::string(name), std::string(value));
@@ -296,12 +314,39 @@ constexpr double xyz_to_rgb[3][3] = {{3.2404542, -1.5371385, -0.4985314},
 
 }  // namespace
 
+// Radiance writes "#?RADIANCE" first, but other programs put lines before it (a VIEW= line, a
+// FORMAT= line first). The sniffer sees 64 bytes: it accepts a head whose lines, up to the
+// first one that decides, are header-like (a comment "#...", or NAME=value with NAME made of
+// letters, digits and '_'), and where the deciding line is "#?RADIANCE"/"#?RGBE" (the
+// program-name line) or FORMAT=32-bit_rle_rgbe / 32-bit_rle_xyze. A line cut by the 64-byte
+// limit decides only when its decisive text is complete. Anything else (a blank line, a
+// control byte, a line of another shape before the decision) is not Radiance, so binary
+// formats and the netpbm/PFM magic lines ("P3", "PF") are never taken for it.
 bool sniff_rgbe(std::span<const unsigned char> head) {
-    auto starts = [&](std::string_view magic) {
-        return head.size() >= magic.size() &&
-               std::string_view(reinterpret_cast<const char*>(head.data()), magic.size()) == magic;
-    };
-    return starts("#?RADIANCE") || starts("#?RGBE");
+    const std::string_view text(reinterpret_cast<const char*>(head.data()), head.size());
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        const bool complete = end != std::string_view::npos;
+        if (!complete) end = text.size();
+        std::string_view line = text.substr(pos, end - pos);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        for (char c : line)
+            if (static_cast<unsigned char>(c) < 0x20 && c != '\t') return false;
+        if (line.rfind("#?RADIANCE", 0) == 0 || line.rfind("#?RGBE", 0) == 0) return true;
+        for (std::string_view f : {"FORMAT=32-bit_rle_rgbe", "FORMAT=32-bit_rle_xyze"})
+            if (line.rfind(f, 0) == 0 && (complete || line.size() >= f.size())) return true;
+        if (!complete) return false;  // undecided within the head
+        if (line.empty()) return false;
+        if (line.front() != '#') {
+            const std::size_t eq = line.find('=');
+            if (eq == 0 || eq == std::string_view::npos) return false;
+            for (char c : line.substr(0, eq))
+                if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+        }
+        pos = end + 1;
+    }
+    return false;
 }
 
 LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& path,
@@ -364,6 +409,9 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
             }
         }
     });
+
+    if (h.has_primaries && !h.xyze && !options.keep_primaries && !is_rec709(h.primaries, 1e-3))
+        apply_matrix(img, *to_rec709(h.primaries));
 
     result.info.format = "rgbe";
     auto& f = result.info.fields;

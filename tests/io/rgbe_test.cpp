@@ -115,16 +115,16 @@ TEST(Rgbe, ExposureAndColorcorrAreDividedOut) {
     EXPECT_TRUE(img.warnings.empty());
 }
 
-TEST(Rgbe, UnusableExposureAndZeroPrimariesAreIgnoredWithAWarning) {
+TEST(Rgbe, UnusableExposureIsIgnoredWithAWarningZeroPrimariesSilently) {
     const std::string px{char(128), char(128), char(128), char(129)};
     for (std::string bad : {"0", "-2", "abc", "1.5x"}) {
         SCOPED_TRACE(bad);
         LoadedImage img = decode(rgbe_header("EXPOSURE=" + bad + "\nPRIMARIES=0 0 0 0 0 0 0 0\n",
                                              "-Y 1 +X 1") + px);
         EXPECT_FLOAT_EQ(img.image.at(0, 0)[0], 128.5f / 128);
-        ASSERT_EQ(img.warnings.size(), 2u);
+        ASSERT_EQ(img.warnings.size(), 1u);  // all-zero PRIMARIES (Poly Haven) mean "unspecified"
         EXPECT_NE(img.warnings[0].find("EXPOSURE=" + bad), std::string::npos) << img.warnings[0];
-        EXPECT_NE(img.warnings[1].find("PRIMARIES"), std::string::npos) << img.warnings[1];
+        EXPECT_NE(field(img, "PRIMARIES").find("unspecified"), std::string::npos) << field(img, "PRIMARIES");
         EXPECT_EQ(field(img, "EXPOSURE"), "absent (1)");
     }
 }
