@@ -26,7 +26,7 @@ std::string compression_name(int c) {
                                   "DWAA", "DWAB", "HTJ2K256", "HTJ2K32"};
     if (c >= 0 && c < 12) return names[c];
     if (c == 12) return "ZSTD";
-    return "unknown compression " + std::to_string(c);
+    return "number " + std::to_string(c);
 }
 
 std::string pixel_type_name(PixelType t) {
