@@ -9,3 +9,7 @@ endforeach()
 target_include_directories(hdrtone_fast_math_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 # The Gaussian is an internal building block: its header lives under src/.
 target_include_directories(hdrtone_gaussian_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# EXR -> PFM through io::read_exr (an internal header), until the CLI reads EXR.
+add_executable(hdrtone_exr_to_pfm micro/exr_to_pfm.cpp)
+target_link_libraries(hdrtone_exr_to_pfm PRIVATE hdrtone::hdrtone)
+target_include_directories(hdrtone_exr_to_pfm PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -13,6 +13,14 @@ command -v ppmtobmp >/dev/null || need+=(netpbm)
 # The PNG tests check our files with pngcheck and ImageMagick's compare (convert may be a stand-in).
 command -v pngcheck >/dev/null || need+=(pngcheck)
 command -v compare >/dev/null || need+=(imagemagick)
+# The OpenEXR tests: OpenEXR's library for the reference decoder (tests/exr_reference, found
+# with pkg-config), its tools (exrheader, exrmaketiled, exrmultipart, exrstdattr) and OpenCV's
+# Python module, which make the test files; bench/exr_speed.sh also times ImageMagick's EXR coder.
+command -v pkg-config >/dev/null || need+=(pkg-config)
+pkg-config --exists OpenEXR 2>/dev/null || need+=(libopenexr-dev)
+command -v exrmaketiled >/dev/null || need+=(openexr)
+/usr/bin/python3 -c "import cv2" 2>/dev/null || need+=(python3-opencv)
+[ -n "$(find /usr/lib -path '*coders/exr.so' 2>/dev/null | head -1)" ] || need+=(libmagickcore-6.q16-6-extra)
 if [ ${#need[@]} -gt 0 ]; then
     echo "installing: ${need[*]}"
     sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo

@@ -39,5 +39,8 @@ std::vector<unsigned char> zlib_compress(std::span<const unsigned char> data, in
 // size against max_pixels and against what the compressed size can possibly hold).
 std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
                                            std::size_t expected_size);
+// The same into a buffer the caller owns (of exactly the expected size), for readers that
+// inflate many blocks into one reused buffer (OpenEXR's ZIP blocks).
+void zlib_decompress_into(std::span<const unsigned char> in, std::span<unsigned char> out);
 
 }  // namespace hdrtone::io

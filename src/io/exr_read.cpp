@@ -311,7 +311,17 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
 
     // Decode.
     LoadedImage result;
-    result.image = Image(width, height);
+    // Zero-filled only when some value is not written by the blocks (a missing R, G or B, or
+    // chroma): the fill costs as much as a fast decode.
+    bool full[3] = {false, false, false};
+    for (std::size_t k = 0; k < part.channels.size(); ++k) {
+        const Channel& ch = part.channels[k];
+        if (ch.x_sampling != 1 || ch.y_sampling != 1) continue;
+        if (roles[k] >= role_r && roles[k] <= role_b) full[roles[k]] = true;
+        if (roles[k] == role_y && !has_rgb && !yc) full[0] = full[1] = full[2] = true;  // G, copied to R and B
+    }
+    const bool every_value = full[0] && full[1] && full[2];
+    result.image = every_value ? Image(width, height, Image::Uninitialized{}) : Image(width, height);
     Image& img = result.image;
     float* base = img.values().data();
     const std::size_t row_floats = 3 * static_cast<std::size_t>(width);

@@ -16,6 +16,14 @@ namespace hdrtone::io::exr {
 
 namespace {
 
+// A per-thread buffer reused by every block the thread decodes: a fresh allocation per block
+// (blocks of 100s of KiB are mmapped) costs a page fault per page and a zero fill.
+std::span<unsigned char> scratch(std::size_t size) {
+    thread_local std::vector<unsigned char> buffer;
+    if (buffer.size() < size) buffer.resize(size);
+    return {buffer.data(), size};
+}
+
 // Undoes the predictor in place, then interleaves the two halves into `out`.
 void unpredict_and_interleave(std::span<unsigned char> t, std::span<unsigned char> out) {
     const std::size_t n = t.size();
@@ -56,7 +64,7 @@ std::vector<unsigned char> deinterleave_and_predict(std::span<const unsigned cha
 }  // namespace
 
 void decompress_rle(std::span<const unsigned char> in, std::span<unsigned char> out) {
-    std::vector<unsigned char> t(out.size());
+    const std::span<unsigned char> t = scratch(out.size());
     std::size_t i = 0, o = 0;
     while (i < in.size()) {
         const auto count = static_cast<signed char>(in[i++]);
@@ -117,9 +125,9 @@ std::vector<unsigned char> compress_rle(std::span<const unsigned char> raw) {
 }
 
 void decompress_zip(std::span<const unsigned char> in, std::span<unsigned char> out) {
-    std::vector<unsigned char> t;
+    const std::span<unsigned char> t = scratch(out.size());
     try {
-        t = zlib_decompress(in, out.size());
+        zlib_decompress_into(in, t);
     } catch (const ZlibError& e) {
         throw CodecError(std::string("zlib data at byte ") + std::to_string(e.offset()) + " of the block: " + e.what());
     }

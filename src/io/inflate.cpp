@@ -161,10 +161,10 @@ class Huffman {
 
 class Inflater {
   public:
-    Inflater(std::span<const unsigned char> in, std::size_t expected)
-        : in_(in, 2), out_(expected), expected_(expected) {}
+    Inflater(std::span<const unsigned char> in, std::span<unsigned char> out)
+        : in_(in, 2), out_(out), expected_(out.size()) {}
 
-    std::vector<unsigned char> run() {
+    void run() {
         bool last = false;
         while (!last) {
             in_.refill();
@@ -198,7 +198,6 @@ class Inflater {
         if (stored != computed) {
             fail(pos, "Adler-32 checksum is " + hex(stored) + ", the data's is " + hex(computed));
         }
-        return std::move(out_);
     }
 
   private:
@@ -365,7 +364,7 @@ class Inflater {
     }
 
     BitReader in_;
-    std::vector<unsigned char> out_;
+    std::span<unsigned char> out_;
     std::size_t expected_;
     std::size_t written_ = 0;
     std::size_t block_start_ = 0;
@@ -374,8 +373,7 @@ class Inflater {
 
 }  // namespace
 
-std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
-                                           std::size_t expected_size) {
+void zlib_decompress_into(std::span<const unsigned char> in, std::span<unsigned char> out) {
     // RFC 1950 section 2.2: CMF (method and window), FLG (check bits, FDICT, level).
     if (in.size() < 2)
         throw ZlibError(in.size(), "zlib stream is truncated: the 2-byte header is missing");
@@ -389,7 +387,14 @@ std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
     if ((cmf * 256 + flg) % 31 != 0)
         throw ZlibError(1, "zlib header check bits (FCHECK) are wrong");
     if (flg & 0x20) throw ZlibError(1, "zlib preset dictionary (FDICT) is not allowed");
-    return Inflater(in, expected_size).run();
+    Inflater(in, out).run();
+}
+
+std::vector<unsigned char> zlib_decompress(std::span<const unsigned char> in,
+                                           std::size_t expected_size) {
+    std::vector<unsigned char> out(expected_size);
+    zlib_decompress_into(in, out);
+    return out;
 }
 
 }  // namespace hdrtone::io
