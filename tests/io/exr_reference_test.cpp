@@ -289,6 +289,34 @@ TEST_P(Written, ReadBackByOpenEXRAndOpenCV) {
     test::expect_images_match(read_pfm_file(pfm), want, 0, "OpenCV");
 }
 
+// Sizes against OpenEXR's own writer (through OpenCV) for the same pixels, compression and type.
+TEST(ExrReference, WrittenSizesAreWithinTenPercentOfOpenEXR) {
+    test::TempDir dir;
+    const auto src = test::data_file("exr/KernerEnvLatLong.exr");
+    const LoadedImage loaded = test::read_exr_file(src, keep());
+    const auto script = dir / "sizes.py";
+    std::ofstream(script) << "import sys, cv2\n"
+                             "img = cv2.imread(sys.argv[1], cv2.IMREAD_UNCHANGED)[:, :, :3].copy()\n"
+                             "for c in range(4):\n"
+                             "    for t, tn in ((cv2.IMWRITE_EXR_TYPE_HALF, 'half'), (cv2.IMWRITE_EXR_TYPE_FLOAT, 'float')):\n"
+                             "        cv2.imwrite('%s/cv_%d_%s.exr' % (sys.argv[2], c, tn), img,\n"
+                             "                    [cv2.IMWRITE_EXR_TYPE, t, cv2.IMWRITE_EXR_COMPRESSION, c])\n";
+    ASSERT_EQ(test::shell("OPENCV_IO_ENABLE_OPENEXR=1 /usr/bin/python3 " + q(script) + " " + q(src) + " " + q(dir.path())), 0);
+    for (int c = 0; c < 4; ++c) {
+        for (bool half : {true, false}) {
+            const std::string name = std::string(compression_names[c]) + (half ? "_half" : "_float");
+            const auto theirs = std::filesystem::file_size(dir / ("cv_" + std::to_string(c) + (half ? "_half" : "_float") + ".exr"));
+            const auto ours = test::exr_bytes(loaded.image, {.compression = static_cast<ExrWriteOptions::Compression>(c),
+                                                             .type = half ? ExrWriteOptions::PixelType::half
+                                                                          : ExrWriteOptions::PixelType::float32})
+                                  .size();
+            std::cout << "  " << name << ": hdrtone " << ours << " bytes, OpenEXR " << theirs << " bytes ("
+                      << 100.0 * static_cast<double>(ours) / static_cast<double>(theirs) << " %)\n";
+            EXPECT_LE(static_cast<double>(ours), 1.10 * static_cast<double>(theirs)) << name;
+        }
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(Exr, Written, testing::Combine(testing::Range(0, 5), testing::Bool()), [](const auto& info) {
     return std::string(compression_names[std::get<0>(info.param)]) + (std::get<1>(info.param) ? "_half" : "_float");
 });
