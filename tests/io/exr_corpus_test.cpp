@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "exr_support.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
@@ -49,6 +51,49 @@ INSTANTIATE_TEST_SUITE_P(Files, ExrCorpus, testing::ValuesIn(exr_corpus()),
                          [](const auto& info) { return test::corpus_test_name(info.param); });
 
 TEST(ExrCorpusFolder, HasEnoughFiles) { EXPECT_GE(exr_corpus().size(), 12u); }
+
+}  // namespace
+}  // namespace hdrtone
+
+namespace hdrtone {
+namespace {
+
+// Random byte edits of valid files (every writable compression, and a tiled ZIP file): each
+// read either succeeds or throws hdrtone::Error; anything else, or a crash, fails.
+void mutate_and_read(const std::vector<unsigned char>& original, int rounds, unsigned seed) {
+    std::mt19937 rng(seed);
+    int errors = 0;
+    for (int r = 0; r < rounds; ++r) {
+        std::vector<unsigned char> b = original;
+        const int edits = 1 + static_cast<int>(rng() % 4);
+        for (int e = 0; e < edits; ++e) {
+            // Mostly the header and offset table (the first 1 KiB), sometimes anywhere.
+            const std::size_t span = rng() % 2 ? std::min<std::size_t>(b.size(), 1024) : b.size();
+            b[rng() % span] = static_cast<unsigned char>(rng());
+        }
+        if (rng() % 8 == 0) b.resize(rng() % b.size());
+        try {
+            io::read_exr(b, "mutated.exr", {});
+        } catch (const Error& e) {
+            ++errors;
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+        }
+    }
+    EXPECT_GT(errors, 0);
+}
+
+TEST(ExrMutations, NeverCrash) {
+    Image img(61, 37);
+    for (int y = 0; y < 37; ++y)
+        for (int x = 0; x < 61; ++x)
+            for (int c = 0; c < 3; ++c) img.at(x, y)[c] = 0.01f * static_cast<float>(x * (c + 1) + y);
+    unsigned seed = 1;
+    for (int c = 0; c < 4; ++c)
+        for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32})
+            mutate_and_read(test::exr_bytes(img, {.compression = static_cast<ExrWriteOptions::Compression>(c), .type = t}), 400, seed++);
+    const std::string tiled = test::read_bytes(test::data_file("exr/KernerEnvLatLong.exr"));
+    mutate_and_read(std::vector<unsigned char>(tiled.begin(), tiled.end()), 60, 99);
+}
 
 }  // namespace
 }  // namespace hdrtone
