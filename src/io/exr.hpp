@@ -26,6 +26,8 @@ bool sniff_exr(std::span<const unsigned char> head);
 LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& path,
                      const ReadOptions& options);
 WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink& out);
+// The header fields alone (what `hdrtone info` shows), without decoding any pixel.
+FileInfo read_exr_info(std::span<const unsigned char> bytes, const std::string& path, const ReadOptions& options);
 
 namespace exr {
 

@@ -342,4 +342,13 @@ std::vector<std::pair<std::string, std::string>> describe(const FileHeader& h) {
 }
 
 }  // namespace exr
+
+FileInfo read_exr_info(std::span<const unsigned char> bytes, const std::string& path, const ReadOptions& options) {
+    const Input in(bytes, path, options);
+    FileInfo info;
+    info.format = "exr";
+    info.fields = exr::describe(exr::parse_header(in));
+    return info;
+}
+
 }  // namespace hdrtone::io

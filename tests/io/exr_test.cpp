@@ -284,6 +284,12 @@ TEST(ExrRead, ShowsHeaderFields) {
     EXPECT_TRUE(has("dataWindow", "(0 0) - (4 3)"));
     EXPECT_TRUE(has("chromaticities", "0.3127"));
     EXPECT_TRUE(has("lineOrder", "increasing"));
+    // The header-only reader gives the same header fields.
+    const auto bytes = exr_bytes(test_image(5, 4, 1), {});
+    const FileInfo info = io::read_exr_info(bytes, "a.exr", {});
+    ASSERT_LE(info.fields.size(), loaded.info.fields.size());
+    for (std::size_t i = 0; i < info.fields.size(); ++i) EXPECT_EQ(info.fields[i], loaded.info.fields[i]);
+    EXPECT_GT(info.fields.size(), 10u);
 }
 
 // Every file of ../shared/data/exr: decoded (or, for codecs not yet in this build, skipped while
