@@ -326,6 +326,15 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
     float* base = img.values().data();
     const std::size_t row_floats = 3 * static_cast<std::size_t>(width);
     std::vector<std::optional<std::string>> errors(level0);
+    bool rgb_half = !yc;  // exactly one R, one G and one B, HALF, full resolution
+    int rgb_count[3] = {0, 0, 0};
+    for (std::size_t k = 0; k < part.channels.size(); ++k) {
+        if (roles[k] < role_r || roles[k] > role_b) continue;
+        ++rgb_count[roles[k]];
+        const Channel& ch = part.channels[k];
+        rgb_half = rgb_half && ch.type == PixelType::half && ch.x_sampling == 1 && ch.y_sampling == 1;
+    }
+    rgb_half = rgb_half && rgb_count[0] == 1 && rgb_count[1] == 1 && rgb_count[2] == 1;
     parallel_for(static_cast<int>(level0), [&](int i) {
         const Chunk& c = chunks[static_cast<std::size_t>(i)];
         thread_local std::vector<unsigned char> buffer;
@@ -348,18 +357,31 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
         }
         const unsigned char* p = raw.data();
         for (int y = c.shape.y0; y < c.shape.y0 + c.shape.height; ++y) {
-            float* row = base + static_cast<std::size_t>(y - dw.y_min) * row_floats;
+            float* dst = base + static_cast<std::size_t>(y - dw.y_min) * row_floats + 3 * static_cast<std::size_t>(c.shape.x0 - dw.x_min);
+            // The usual case, R, G and B all HALF at full resolution: one sequential pass that
+            // writes whole pixels, instead of three strided passes over the row.
+            const unsigned char* rgb[3] = {nullptr, nullptr, nullptr};
             for (std::size_t k = 0; k < part.channels.size(); ++k) {
                 const Channel& ch = part.channels[k];
                 if (y % ch.y_sampling != 0) continue;
                 const std::size_t n = static_cast<std::size_t>(sampled_count(c.shape.x0, c.shape.width, ch.x_sampling));
                 const Role r = roles[k];
-                if (r != role_none) {
-                    float* dst = row + 3 * static_cast<std::size_t>(c.shape.x0 - dw.x_min);
+                if (rgb_half && r >= role_r && r <= role_b) {
+                    rgb[r] = p;
+                } else if (r != role_none) {
                     const int slot = r == role_y ? 1 : r == role_ry ? 0 : r == role_by ? 2 : r;
                     convert(p, n, ch.type, dst + slot, 3 * static_cast<std::size_t>(ch.x_sampling));
                 }
                 p += n * type_size(ch.type);
+            }
+            if (rgb_half) {
+                const float* table = half_table();
+                const unsigned char *r = rgb[0], *g = rgb[1], *b = rgb[2];
+                for (int x = 0; x < c.shape.width; ++x) {
+                    dst[3 * x] = table[load_le16(r + 2 * x)];
+                    dst[3 * x + 1] = table[load_le16(g + 2 * x)];
+                    dst[3 * x + 2] = table[load_le16(b + 2 * x)];
+                }
             }
         }
     });
