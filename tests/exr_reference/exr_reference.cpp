@@ -7,7 +7,7 @@
 //     KIND: layered (pbrt-style Albedo.R... plus a base layer), blender (ViewLayer.Combined.*
 //     only), yc (RgbaOutputFile WRITE_YC, chroma subsampled), window (data window offset
 //     inside a larger display window), decreasing (DECREASING_Y line order), uint (R,G,B UINT),
-//     float (R,G,B FLOAT), chroma (non-Rec.709 chromaticities, XYZ-like, white E).
+//     float (R,G,B FLOAT), depth (Z only), chroma (non-Rec.709 chromaticities, XYZ-like, white E).
 //     COMPRESSION: none rle zips zip piz pxr24 b44 b44a (default zip).
 #include <ImfChannelList.h>
 #include <ImfChromaticities.h>
@@ -135,6 +135,7 @@ int make(int argc, char** argv) {
     Imf::PixelType type = kind == "uint" ? Imf::UINT : kind == "float" || kind == "chroma" ? Imf::FLOAT : Imf::HALF;
     std::vector<std::string> names;
     if (kind == "layered") names = {"Albedo.B", "Albedo.G", "Albedo.R", "B", "G", "R", "Z"};
+    else if (kind == "depth") names = {"Z"};
     else if (kind == "blender") names = {"ViewLayer.Combined.A", "ViewLayer.Combined.B", "ViewLayer.Combined.G", "ViewLayer.Combined.R", "ViewLayer.Depth.Z"};
     else names = {"A", "B", "G", "R"};
     for (const auto& n : names) header.channels().insert(n, Imf::Channel(type));

@@ -148,6 +148,14 @@ TEST(ExrReference, MultiPartByIndexNameAndDefault) {
     compare(dir, multi, second, 0, "--part 1");
     second.exr.part = "second";
     compare(dir, multi, second, 0, "--part 1");
+    // A first part without colour (depth only) is passed over for the first part with RGB.
+    const auto depth = dir / "depth.exr", multi2 = dir / "multi2.exr";
+    make(depth, "depth");
+    ASSERT_EQ(test::shell("exrmultipart -combine -i " + q(depth) + "::depth " + q(b) + "::colour -o " + q(multi2) + " -override 1 > /dev/null"), 0);
+    compare(dir, multi2, keep(), 0, "--part 1");
+    ReadOptions zero = keep();
+    zero.exr.part = "0";
+    EXPECT_THROW(test::read_exr_file(multi2, zero), Error);  // asked for, and has no R, G, B or Y
     ReadOptions bad = keep();
     bad.exr.part = "third";
     EXPECT_THROW(test::read_exr_file(multi, bad), Error);
@@ -165,6 +173,9 @@ TEST(ExrReference, LayersWindowsLineOrderTypes) {
         ReadOptions albedo = keep();
         albedo.exr.layer = "Albedo";
         compare(dir, layered, albedo, 0, "--layer Albedo");
+        ReadOptions missing = keep();
+        missing.exr.layer = "Normal";
+        EXPECT_THROW(test::read_exr_file(layered, missing), Error);
         const auto blender = dir / "blender.exr";
         make(blender, "blender", compression);
         compare(dir, blender, keep(), 0, "--layer ViewLayer.Combined");  // the default: the first layer with RGB

@@ -304,6 +304,14 @@ TEST_P(DataFiles, Decode) {
         std::size_t finite = 0;
         for (float v : loaded.image.values()) finite += std::isfinite(v);
         EXPECT_GT(finite, loaded.image.values().size() / 2);
+        bool has_compression = false;
+        for (const auto& [name, value] : loaded.info.fields) has_compression |= name == "compression";
+        EXPECT_TRUE(has_compression);
+        if (GetParam() == "KernerEnvLatLong.exr") {
+            bool tiles = false;
+            for (const auto& [name, value] : loaded.info.fields) tiles |= name == "tiles" && value.find("tiledesc") == 0;
+            EXPECT_TRUE(tiles);
+        }
     } catch (const Error& e) {
         if (std::string(e.what()).find("not built") != std::string::npos) GTEST_SKIP() << e.what();
         throw;
