@@ -153,6 +153,18 @@ TEST(ExrRead, IsIdenticalAtEveryThreadCount) {
     test::expect_images_match(four, one, 0, "1 vs 4 threads");
 }
 
+TEST(ExrWrite, SameBytesAtEveryThreadCount) {
+    const Image img = test_image(150, 260, 9);
+    for (auto c : {ExrWriteOptions::Compression::rle, ExrWriteOptions::Compression::zip}) {
+        set_thread_limit(1);
+        const auto one = exr_bytes(img, {.compression = c});
+        set_thread_limit(3);
+        const auto three = exr_bytes(img, {.compression = c});
+        set_thread_limit(0);
+        EXPECT_EQ(one, three);
+    }
+}
+
 TEST(ExrRead, ReportsTheLowestBrokenBlockAtEveryThreadCount) {
     const Image img = test_image(64, 200, 3);
     auto bytes = exr_bytes(img, {.compression = ExrWriteOptions::Compression::zip});
