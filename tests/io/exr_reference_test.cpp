@@ -213,28 +213,10 @@ TEST(ExrReference, LuminanceChromaWithinHalfPrecision) {
         const auto f = dir / "yc.exr";
         make(f, "yc", compression);
         SCOPED_TRACE(compression);
-        // OpenEXR rounds each step to half, pads the filter at the edges its own way and clamps
-        // saturation against neighbours; we do not. Compared away from the edges (the filter's
-        // half-width, 13 pixels), within a few half steps.
-        const Image want = openexr_decode(dir, f, "--rgba");
-        Image got;
-        try {
-            got = test::read_exr_file(f, keep()).image;
-        } catch (const Error& e) {
-            if (std::string(e.what()).find("not built") != std::string::npos) continue;
-            throw;
-        }
-        ASSERT_EQ(got.width(), want.width());
-        ASSERT_EQ(got.height(), want.height());
-        double worst = 0;
-        for (int y = 14; y < got.height() - 14; ++y)
-            for (int x = 14; x < got.width() - 14; ++x)
-                for (int c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(double(got.at(x, y)[c]) - want.at(x, y)[c]) / want.at(x, y)[c]);
-        EXPECT_LT(worst, 4.0 / 1024) << "largest relative difference inside";
-        // The edges, looser.
-        double edge = 0;
-        for (float v : got.values()) edge = std::max(edge, double(std::isfinite(v) ? 0 : 1));
-        EXPECT_EQ(edge, 0);
+        // OpenEXR rounds each step to half (its Rgba is half) and clamps saturation against
+        // neighbours (which this smooth image does not trigger); we compute in float. Within
+        // two half steps everywhere, the edges (where the filter is padded) included.
+        compare(dir, f, keep(), 2.0 / 1024, "--rgba");
     }
 }
 
