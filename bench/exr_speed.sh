@@ -24,36 +24,40 @@ for name, c in (("zip", cv2.IMWRITE_EXR_COMPRESSION_ZIP), ("piz", cv2.IMWRITE_EX
                 [cv2.IMWRITE_EXR_TYPE, cv2.IMWRITE_EXR_TYPE_HALF, cv2.IMWRITE_EXR_COMPRESSION, c])
 PY
 
-ours() {
-    if "$build/bin/hdrtone" convert "$1" "$2" >/dev/null 2>&1; then
-        "$build/bin/hdrtone" convert "$1" "$2"
-    else
-        "$build/bin/hdrtone_exr_to_pfm" "$1" "$2"
-    fi
-}
+# hdrtone: the CLI when it reads EXR, else the bench program (decided once, outside the timing).
+probe=$work/probe.exr
+cp "$work/big_zip.exr" "$probe"
+if [ -x "$build/bin/hdrtone" ] && "$build/bin/hdrtone" convert "$probe" "$work/probe.pfm" >/dev/null 2>&1; then
+    ours=("$build/bin/hdrtone" convert)
+else
+    ours=("$build/bin/hdrtone_exr_to_pfm")
+fi
+echo "hdrtone: ${ours[*]}"
 
-best() {  # best wall time in seconds of $runs runs of "$@"
-    local best=999999 t
+best() {  # "wall cpu": the best wall and the best user + system time (s) of $runs runs of "$@"
+    local best=999999 cpu=999999 t
     for _ in $(seq "$runs"); do
-        /usr/bin/time -o "$work/time" -f "%e" "$@" >/dev/null 2>&1
-        t=$(tail -1 "$work/time")
+        /usr/bin/time -o "$work/time" -f "%e %U %S" "$@" >/dev/null 2>&1
+        read -r t u s < <(tail -1 "$work/time")
         best=$(python3 -c "print(min($best, $t))")
+        cpu=$(python3 -c "print(round(min($cpu, $u + $s), 2))")
     done
-    echo "$best"
+    echo "$best $cpu"
 }
 
-export -f ours
-export build
-printf "| file | hdrtone | convert | pfsinexr + pfsoutpfm | speed-up |\n|---|---|---|---|---|\n"
+# On a loaded machine the wall time measures the scheduler; CPU time (user + system) is shown
+# too. pfstools' CPU time is that of /usr/bin/time's child, sh, which includes both processes.
+printf "| file | hdrtone wall / CPU | convert wall / CPU | pfsinexr + pfsoutpfm wall / CPU | wall speed-up |\n|---|---|---|---|---|\n"
 for c in zip piz; do
     in=$work/big_$c.exr
-    if ! ours "$in" "$work/ours.pfm" 2>"$work/err"; then
+    if ! "${ours[@]}" "$in" "$work/ours.pfm" 2>"$work/err"; then
         printf "| %s | (%s) | | | |\n" "$c" "$(head -c 80 "$work/err")"
         continue
     fi
-    h=$(best bash -c 'ours "$0" "$1"' "$in" "$work/ours.pfm")
-    m=$(best /usr/bin/convert "$in" "$work/im.pfm")
-    p=$(best sh -c 'pfsinexr "$0" | pfsoutpfm "$1"' "$in" "$work/pfs.pfm")
-    printf "| %s | %s s | %s s | %s s | %.2fx |\n" "$c" "$h" "$m" "$p" "$(python3 -c "print(min($m, $p) / $h)")"
+    read -r h hc < <(best "${ours[@]}" "$in" "$work/ours.pfm")
+    read -r m mc < <(best /usr/bin/convert "$in" "$work/im.pfm")
+    read -r p pc < <(best sh -c 'pfsinexr "$0" | pfsoutpfm "$1"' "$in" "$work/pfs.pfm")
+    printf "| %s | %s / %s s | %s / %s s | %s / %s s | %.2fx |\n" "$c" "$h" "$hc" "$m" "$mc" "$p" "$pc" \
+        "$(python3 -c "print(min($m, $p) / $h)")"
 done
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"

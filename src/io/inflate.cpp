@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <bit>
 #include <cstring>
 #include <string>
 
@@ -32,7 +33,11 @@ class BitReader {
     void refill() {
         if (next_ + 8 <= size_) {
             std::uint64_t word = 0;
-            for (int k = 7; k >= 0; --k) word = word << 8 | data_[next_ + k];
+            if constexpr (std::endian::native == std::endian::little) {
+                std::memcpy(&word, data_ + next_, 8);  // one load instead of eight
+            } else {
+                for (int k = 7; k >= 0; --k) word = word << 8 | data_[next_ + k];
+            }
             // Bits above count_ already hold the same upcoming bytes, so OR-ing them again is
             // harmless; only whole bytes are counted as loaded.
             buffer_ |= word << count_;
