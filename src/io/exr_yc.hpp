@@ -5,8 +5,9 @@
 // on luminance/chroma images): the missing chroma samples are interpolated with the library's
 // 27-tap reconstruction filter, horizontally then vertically, and
 //   R = (RY + 1) Y, B = (BY + 1) Y, G = (Y - R yw_r - B yw_b) / yw_g
-// with the luminance weights yw of the file's chromaticities (row Y of RGB -> XYZ, normalised).
-// The library's last step, a saturation clamp against neighbouring pixels, is not done.
+// with the luminance weights yw of the file's chromaticities (row Y of RGB -> XYZ, normalised),
+// then the library's clamp of pixels far more saturated than their neighbours. Computed in
+// float where the library rounds every step to half.
 
 #include "core/primaries.hpp"
 #include "hdrtone/image.hpp"

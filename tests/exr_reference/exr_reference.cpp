@@ -4,7 +4,7 @@
 //     R, G, B (missing channels 0; a file with Y and no R, G, B reads Y into all three), or
 //     with --rgba Imf::RgbaInputFile (luminance/chroma files). Written as a little-endian PFM.
 // exr_reference make KIND OUT.exr [COMPRESSION]
-//     KIND: layered (pbrt-style Albedo.R... plus a base layer), blender (ViewLayer.Combined.*
+//     KIND: yc-edges (luminance/chroma with saturated sharp edges), layered (pbrt-style Albedo.R... plus a base layer), blender (ViewLayer.Combined.*
 //     only), yc (RgbaOutputFile WRITE_YC, chroma subsampled), window (data window offset
 //     inside a larger display window), decreasing (DECREASING_Y line order), uint (R,G,B UINT),
 //     float (R,G,B FLOAT), depth (Z only), chroma (non-Rec.709 chromaticities, XYZ-like, white E).
@@ -106,17 +106,23 @@ int make(int argc, char** argv) {
     const std::string kind = argv[2];
     const char* out = argv[3];
     const Imf::Compression comp = compression_of(argc > 4 ? argv[4] : "zip");
-    if (kind == "yc") {
+    if (kind == "yc" || kind == "yc-edges") {
         const int w = 68, h = 46;  // chroma is sampled 2 x 2: even sizes
         Imf::RgbaOutputFile file(out, w, h, Imf::WRITE_YC, 1.0f, Imath::V2f(0, 0), 1.0f, Imf::INCREASING_Y, comp);
         std::vector<Imf::Rgba> px(static_cast<size_t>(w) * h);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x) {
                 Imf::Rgba& p = px[static_cast<size_t>(y) * w + x];
-                // Smooth and positive: the chroma filter rings at spikes.
+                // yc: smooth and positive. yc-edges: saturated blocks with sharp edges, where the
+                // chroma filter rings and the library's saturation clamp acts.
                 p.r = 0.6f + 0.3f * std::sin(0.11f * x) * std::cos(0.07f * y);
                 p.g = 0.5f + 0.2f * std::cos(0.05f * x + 0.09f * y);
                 p.b = 0.4f + 0.3f * std::sin(0.06f * y + 1.0f);
+                if (kind == "yc-edges" && ((x / 9 + y / 7) % 3 == 0)) {
+                    p.r = 4.0f;
+                    p.g = 0.05f;
+                    p.b = 0.01f * (x % 5);
+                }
                 p.a = 1;
             }
         file.setFrameBuffer(px.data(), 1, w);

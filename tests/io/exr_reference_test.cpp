@@ -209,14 +209,16 @@ TEST(ExrReference, DisplayWindowHasZerosOutsideTheData) {
 
 TEST(ExrReference, LuminanceChromaWithinHalfPrecision) {
     test::TempDir dir;
-    for (const char* compression : {"none", "zip", "piz"}) {
-        const auto f = dir / "yc.exr";
-        make(f, "yc", compression);
-        SCOPED_TRACE(compression);
-        // OpenEXR rounds each step to half (its Rgba is half) and clamps saturation against
-        // neighbours (which this smooth image does not trigger); we compute in float. Within
-        // two half steps everywhere, the edges (where the filter is padded) included.
-        compare(dir, f, keep(), 2.0 / 1024, "--rgba");
+    for (const char* kind : {"yc", "yc-edges"}) {
+        for (const char* compression : {"none", "zip", "piz"}) {
+            const auto f = dir / (std::string(kind) + ".exr");
+            make(f, kind, compression);
+            SCOPED_TRACE(std::string(kind) + " " + compression);
+            // OpenEXR rounds each step to half (its Rgba is half); we compute in float. Within
+            // two half steps everywhere: edges of the image (the filter's padding) and sharp
+            // saturated edges (ringing, and the saturation clamp) included.
+            compare(dir, f, keep(), 2.0 / 1024, "--rgba");
+        }
     }
 }
 
