@@ -118,7 +118,6 @@ TEST_P(RoundTrip, ReadsBackWhatWasWritten) {
 
 TEST_P(RoundTrip, SmoothImagesCompress) {
     const auto& p = GetParam();
-    if (p.compression == ExrWriteOptions::Compression::none) GTEST_SKIP() << "NONE does not compress";
     Image img(256, 64);
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 256; ++x)
@@ -127,7 +126,12 @@ TEST_P(RoundTrip, SmoothImagesCompress) {
     const std::size_t raw = 256 * 64 * 3 * (p.type == ExrWriteOptions::PixelType::half ? 2 : 4);
     // RLE sees FLOAT's four bytes interleaved two by two: only the zero half makes runs.
     const bool rle_float = p.compression == ExrWriteOptions::Compression::rle && p.type == ExrWriteOptions::PixelType::float32;
-    EXPECT_LT(bytes.size(), rle_float ? raw * 6 / 10 : raw / 4) << p.name;
+    if (p.compression == ExrWriteOptions::Compression::none) {
+        EXPECT_GT(bytes.size(), raw) << "NONE stores every sample";  // plus header and offsets
+        EXPECT_LT(bytes.size(), raw + 1024);
+    } else {
+        EXPECT_LT(bytes.size(), rle_float ? raw * 6 / 10 : raw / 4) << p.name;
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(
