@@ -128,7 +128,7 @@ TEST_P(RoundTrip, SmoothImagesCompress) {
     const bool rle_float = p.compression == ExrWriteOptions::Compression::rle && p.type == ExrWriteOptions::PixelType::float32;
     if (p.compression == ExrWriteOptions::Compression::none) {
         EXPECT_GT(bytes.size(), raw) << "NONE stores every sample";  // plus header and offsets
-        EXPECT_LT(bytes.size(), raw + 1024);
+        EXPECT_LT(bytes.size(), raw + 16 * 64 + 512);  // 64 one-line blocks: offset + chunk header each
     } else {
         EXPECT_LT(bytes.size(), rle_float ? raw * 6 / 10 : raw / 4) << p.name;
     }
