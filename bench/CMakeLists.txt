@@ -14,3 +14,7 @@ add_executable(hdrtone_tmqi_bench micro/tmqi_bench.cpp)
 target_link_libraries(hdrtone_tmqi_bench PRIVATE hdrtone::hdrtone)
 target_compile_options(hdrtone_tmqi_bench PRIVATE -Wall -Wextra)
 target_compile_definitions(hdrtone_tmqi_bench PRIVATE HDRTONE_BENCH_DATA="${HDRTONE_DATA}")
+# EXR -> PFM through io::read_exr (an internal header), until the CLI reads EXR.
+add_executable(hdrtone_exr_to_pfm micro/exr_to_pfm.cpp)
+target_link_libraries(hdrtone_exr_to_pfm PRIVATE hdrtone::hdrtone)
+target_include_directories(hdrtone_exr_to_pfm PRIVATE ${PROJECT_SOURCE_DIR}/src)
