@@ -44,3 +44,12 @@ add_test(NAME package.find_package_consumer
         -DWORK_DIR=${PROJECT_BINARY_DIR}/package-test
         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600)
+
+# OpenEXR as a reference for the EXR codec tests, when Debian's libopenexr-dev is installed.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+    pkg_check_modules(OpenEXR QUIET IMPORTED_TARGET OpenEXR)
+endif()
+if(OpenEXR_FOUND)
+    add_subdirectory(exr_chunks)
+endif()
