@@ -146,6 +146,8 @@ int dump(const std::string& in, const std::string& dir) {
         write_file(dir + "/" + std::to_string(i) + ".packed", packed.data(), packed.size());
         exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
         check(exr_decoding_initialize(ctxt, 0, &c.info, &decode), "decoding init");
+        // No channel outputs: only the read and decompress steps run.
+        check(exr_decoding_choose_default_routines(ctxt, 0, &decode), "decoding routines");
         check(exr_decoding_run(ctxt, 0, &decode), "decoding run");
         const void* unpacked = decode.unpacked_buffer ? decode.unpacked_buffer : decode.packed_buffer;
         write_file(dir + "/" + std::to_string(i) + ".unpacked", unpacked, c.info.unpacked_size);

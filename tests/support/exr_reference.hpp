@@ -104,6 +104,44 @@ inline bool dump_reference(const std::filesystem::path& file, const std::filesys
     return true;
 }
 
+// Fails the test when the OpenEXR helper was not built.
+inline bool need_openexr() {
+    if (exr_chunks_tool().empty()) {
+        ADD_FAILURE() << "OpenEXR (libopenexr-dev) was not found at configure time: the OpenEXR "
+                         "comparisons cannot run";
+        return false;
+    }
+    return true;
+}
+
+// Decodes every compressed chunk of `ref` and compares with OpenEXR's bytes; returns the
+// number of chunks compared.
+inline std::size_t compare_chunks(const RefFile& ref, const std::string& what) {
+    std::size_t compared = 0;
+    for (std::size_t i = 0; i < ref.chunks.size(); ++i) {
+        const auto& c = ref.chunks[i];
+        if (c.packed.size() >= c.unpacked_size) continue;  // stored raw
+        std::vector<unsigned char> out(c.unpacked_size, 0xcd);
+        switch (ref.compression) {
+            case io::exr::Compression::piz: io::exr::decompress_piz(c.packed, out, ref.channels, c.shape); break;
+            case io::exr::Compression::pxr24: io::exr::decompress_pxr24(c.packed, out, ref.channels, c.shape); break;
+            case io::exr::Compression::b44:
+            case io::exr::Compression::b44a: io::exr::decompress_b44(c.packed, out, ref.channels, c.shape); break;
+            default: ADD_FAILURE() << what << ": unexpected compression"; return compared;
+        }
+        if (out != c.unpacked) {
+            std::size_t k = 0;
+            while (out[k] == c.unpacked[k]) ++k;
+            ADD_FAILURE() << what << " chunk " << i << " (" << c.shape.x0 << "," << c.shape.y0 << " "
+                          << c.shape.width << "x" << c.shape.height << "): first difference at byte "
+                          << k << ": ours " << int(out[k]) << ", OpenEXR " << int(c.unpacked[k]);
+            return compared;
+        }
+        ++compared;
+    }
+    return compared;
+}
+
 // Whether OpenCV with OpenEXR support is available (python3-opencv).
 inline bool have_opencv() {
     return run_shell("OPENCV_IO_ENABLE_OPENEXR=1 /usr/bin/python3 -c 'import cv2'") == 0;
