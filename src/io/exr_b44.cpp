@@ -13,9 +13,10 @@
 // (r << shift) - (32 << shift), modulo 2^16; the first column from top to bottom, then each
 // row from left to right. A 3-byte block holds value 0 and the shift 13.
 //
-// pLinear HALF channels were stored as 8 * ln(x) to make them perceptually uniform; the decoder
-// maps back with exp(x / 8), rounded to HALF, as OpenEXR's table does (0 for non-finite and
-// negative results, HALF_MAX above 8 ln(HALF_MAX)).
+// pLinear HALF channels hold perceptually uniform values x; the encoder stores exp(x / 8) so
+// that B44's quantisation, uniform in log space, suits them, and the decoder maps back with
+// 8 ln(y), rounded to HALF, as OpenEXR's table does (0 for non-finite and negative y;
+// 8 ln(+-0) is -infinity).
 
 #include <array>
 #include <bit>
@@ -64,19 +65,18 @@ std::uint16_t float_to_half(float f) {
     return static_cast<std::uint16_t>(sign | (rounded >> 13));
 }
 
-// exp(x / 8) for every HALF x, as a HALF.
-const std::array<std::uint16_t, 65536>& exp_table() {
+// 8 ln(y) for every HALF y, as a HALF (in float arithmetic, as OpenEXR's table generator).
+const std::array<std::uint16_t, 65536>& log_table() {
     static const std::array<std::uint16_t, 65536> table = [] {
         std::array<std::uint16_t, 65536> t{};
-        const float limit = 8.0f * std::log(65504.0f);
         for (std::size_t i = 0; i < t.size(); ++i) {
             const auto bits = static_cast<std::uint16_t>(i);
-            if ((bits & 0x7c00u) == 0x7c00u) {
-                t[i] = 0;  // infinity or NaN
+            const float y = half_to_float(bits);
+            if ((bits & 0x7c00u) == 0x7c00u || y < 0.0f) {
+                t[i] = 0;  // infinity, NaN, negative
                 continue;
             }
-            const float x = half_to_float(bits);
-            t[i] = x >= limit ? std::uint16_t{0x7bff} : float_to_half(std::exp(x / 8.0f));
+            t[i] = float_to_half(8.0f * std::log(y));
         }
         return t;
     }();
@@ -140,7 +140,7 @@ void decompress_b44(std::span<const unsigned char> in, std::span<unsigned char> 
             pos += 2 * n;
             continue;
         }
-        const auto* exp8 = p.p_linear ? &exp_table() : nullptr;
+        const auto* log8 = p.p_linear ? &log_table() : nullptr;
         for (std::size_t y = 0; y < p.ny; y += 4) {
             for (std::size_t x = 0; x < p.nx; x += 4) {
                 std::uint16_t s[16];
@@ -163,8 +163,8 @@ void decompress_b44(std::span<const unsigned char> in, std::span<unsigned char> 
                     unpack14(b, s);
                     pos += 14;
                 }
-                if (exp8) {
-                    for (std::uint16_t& v : s) v = (*exp8)[v];
+                if (log8) {
+                    for (std::uint16_t& v : s) v = (*log8)[v];
                 }
                 const std::size_t w = p.nx - x < 4 ? p.nx - x : 4;
                 const std::size_t h = p.ny - y < 4 ? p.ny - y : 4;

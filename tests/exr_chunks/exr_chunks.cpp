@@ -8,6 +8,12 @@
 //                                  OUT = IN's header with PIZ compression and the chunks
 //                                  DIR/i.piz (in dump's order); a chunk not smaller than the
 //                                  raw block is stored raw from DIR/i.unpacked, as OpenEXR does
+//   exr_chunks write IN.exr DIR OUT.exr COMPRESSION EXT
+//                                  the same with another compression number and DIR/i.EXT
+//   exr_chunks plinear OUT.exr COMPRESSION [single]
+//                                  a 38x46 file (Imf::OutputFile) with a pLinear HALF channel
+//                                  "Y", a FLOAT "Z", a HALF "a" and a 2x2-sampled HALF "c", of
+//                                  varied values; "single": 1024x1024, "Y" only
 //   exr_chunks pixels IN.exr OUT.bin
 //                                  every channel of level 0 read with Imf::InputFile (the C++
 //                                  library's own decoders), native types, channel after channel
@@ -20,6 +26,7 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfOutputFile.h>
 #include <openexr.h>
 
 #include <cstdio>
@@ -144,14 +151,20 @@ int dump(const std::string& in, const std::string& dir) {
         std::vector<unsigned char> packed(c.info.packed_size);
         check(exr_read_chunk(ctxt, 0, &c.info, packed.data()), "read chunk");
         write_file(dir + "/" + std::to_string(i) + ".packed", packed.data(), packed.size());
-        exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
-        check(exr_decoding_initialize(ctxt, 0, &c.info, &decode), "decoding init");
-        // No channel outputs: only the read and decompress steps run.
-        check(exr_decoding_choose_default_routines(ctxt, 0, &decode), "decoding routines");
-        check(exr_decoding_run(ctxt, 0, &decode), "decoding run");
-        const void* unpacked = decode.unpacked_buffer ? decode.unpacked_buffer : decode.packed_buffer;
-        write_file(dir + "/" + std::to_string(i) + ".unpacked", unpacked, c.info.unpacked_size);
-        exr_decoding_destroy(ctxt, &decode);
+        if (c.info.packed_size == c.info.unpacked_size) {
+            // Stored raw (OpenEXR stores a block raw when compression does not shrink it);
+            // OpenEXRCore 3.1 tries to B44-decode such tiny tiles and fails.
+            write_file(dir + "/" + std::to_string(i) + ".unpacked", packed.data(), packed.size());
+        } else {
+            exr_decode_pipeline_t decode = EXR_DECODE_PIPELINE_INITIALIZER;
+            check(exr_decoding_initialize(ctxt, 0, &c.info, &decode), "decoding init");
+            // No channel outputs: only the read and decompress steps run.
+            check(exr_decoding_choose_default_routines(ctxt, 0, &decode), "decoding routines");
+            check(exr_decoding_run(ctxt, 0, &decode), "decoding run");
+            write_file(dir + "/" + std::to_string(i) + ".unpacked", decode.unpacked_buffer,
+                       c.info.unpacked_size);
+            exr_decoding_destroy(ctxt, &decode);
+        }
         m << x0 << " " << y0 << " " << c.info.width << " " << c.info.height << " "
           << c.info.packed_size << " " << c.info.unpacked_size << " " << c.level_x << " "
           << c.level_y << " " << c.tile_x << " " << c.tile_y << "\n";
@@ -162,7 +175,8 @@ int dump(const std::string& in, const std::string& dir) {
     return 0;
 }
 
-int write(const std::string& in, const std::string& dir, const std::string& out) {
+int write(const std::string& in, const std::string& dir, const std::string& out,
+          int compression = EXR_COMPRESSION_PIZ, const std::string& ext = "piz") {
     exr_context_t src;
     check(exr_start_read(&src, in.c_str(), nullptr), "open");
     exr_storage_t storage;
@@ -173,11 +187,11 @@ int write(const std::string& in, const std::string& dir, const std::string& out)
     int part;
     check(exr_add_part(dst, "", storage, &part), "add part");
     check(exr_copy_unset_attributes(dst, part, src, 0), "copy header");
-    check(exr_set_compression(dst, part, EXR_COMPRESSION_PIZ), "set compression");
+    check(exr_set_compression(dst, part, static_cast<exr_compression_t>(compression)), "set compression");
     check(exr_write_header(dst), "write header");
     for (std::size_t i = 0; i < chunks.size(); ++i) {
         const ChunkRef& c = chunks[i];
-        std::vector<char> data = read_file(dir + "/" + std::to_string(i) + ".piz");
+        std::vector<char> data = read_file(dir + "/" + std::to_string(i) + "." + ext);
         if (data.size() >= c.info.unpacked_size) data = read_file(dir + "/" + std::to_string(i) + ".unpacked");
         if (storage == EXR_STORAGE_SCANLINE) {
             check(exr_write_scanline_chunk(dst, part, c.info.start_y, data.data(), data.size()), "write chunk");
@@ -188,6 +202,45 @@ int write(const std::string& in, const std::string& dir, const std::string& out)
     }
     check(exr_finish(&dst), "finish");
     exr_finish(&src);
+    return 0;
+}
+
+int plinear(const std::string& out, int compression, bool single) {
+    const int width = single ? 1024 : 38, height = single ? 1024 : 46;
+    Imf::Header header(width, height);
+    header.compression() = static_cast<Imf::Compression>(compression);
+    header.channels().insert("Y", Imf::Channel(Imf::HALF, 1, 1, true));
+    if (!single) {
+        header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+        header.channels().insert("a", Imf::Channel(Imf::HALF));
+        header.channels().insert("c", Imf::Channel(Imf::HALF, 2, 2));
+    }
+    std::vector<half> y(static_cast<std::size_t>(width) * height), a(y.size()), c(y.size());
+    std::vector<float> z(y.size());
+    for (std::size_t i = 0; i < y.size(); ++i) {
+        const int px = static_cast<int>(i % width), py = static_cast<int>(i / width);
+        // Smooth areas (flat blocks for B44A), ramps over many magnitudes, and every pattern
+        // of bits now and then.
+        float v = py < 8 ? 2.0f : std::exp2(static_cast<float>(px - 18) * 0.7f + py * 0.05f);
+        if ((px * 7 + py * 13) % 11 == 0) v = -v;
+        y[i] = v;
+        half h;
+        h.setBits(static_cast<unsigned short>(i * 40503u));
+        a[i] = (px / 4 + py / 4) % 3 == 0 ? h : half(static_cast<float>(px - py));
+        c[i] = half(static_cast<float>(px * py) * 0.01f);
+        z[i] = static_cast<float>(i) * 1.5f - 100.0f;
+    }
+    Imf::FrameBuffer fb;
+    fb.insert("Y", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(y.data()), 2, 2 * width));
+    if (!single) {
+        fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * width));
+        fb.insert("a", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(a.data()), 2, 2 * width));
+        // Sampled channels are addressed as (x / 2, y / 2) of a half-size buffer.
+        fb.insert("c", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), 2, 2 * (width / 2), 2, 2));
+    }
+    Imf::OutputFile file(out.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(height);
     return 0;
 }
 
@@ -220,6 +273,8 @@ int main(int argc, char** argv) {
     try {
         if (a.size() == 3 && a[0] == "dump") return dump(a[1], a[2]);
         if (a.size() == 4 && a[0] == "write") return write(a[1], a[2], a[3]);
+        if (a.size() == 6 && a[0] == "write") return write(a[1], a[2], a[3], std::stoi(a[4]), a[5]);
+        if ((a.size() == 3 || a.size() == 4) && a[0] == "plinear") return plinear(a[1], std::stoi(a[2]), a.size() == 4);
         if (a.size() == 3 && a[0] == "pixels") return pixels(a[1], a[2]);
     } catch (const std::exception& e) {
         std::cerr << "exr_chunks: " << e.what() << "\n";
