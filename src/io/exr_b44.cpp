@@ -175,23 +175,7 @@ void decompress_b44(std::span<const unsigned char> in, std::span<unsigned char> 
             }
         }
     }
-    // Back to lines: each line holds, per channel sampled on it, one line of its plane.
-    std::vector<std::size_t> at(planes.size());
-    for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
-    unsigned char* dst = out.data();
-    for (int y = shape.y0; y < shape.y0 + shape.height; ++y) {
-        for (std::size_t c = 0; c < planes.size(); ++c) {
-            if (!has_line(y, planes[c].y_sampling)) continue;
-            const std::size_t n = planes[c].nx * planes[c].words;
-            for (std::size_t i = 0; i < n; ++i) {
-                const std::uint16_t v = words[at[c] + i];
-                dst[2 * i] = static_cast<unsigned char>(v);
-                dst[2 * i + 1] = static_cast<unsigned char>(v >> 8);
-            }
-            at[c] += n;
-            dst += 2 * n;
-        }
-    }
+    from_planes(words, out, planes, shape);
 }
 
 }  // namespace hdrtone::io::exr

@@ -201,6 +201,10 @@ void huffman_pack_lengths(std::span<const std::uint8_t> lengths, std::size_t im,
 
 void huffman_unpack_lengths(std::span<const unsigned char> in, std::size_t& pos, std::size_t im,
                             std::size_t iM, std::span<std::uint8_t> lengths) {
+    if (lengths.size() != huffman_symbols || im > iM || iM >= huffman_symbols) {
+        throw CodecError("expected a Huffman code length table of symbols im <= iM < 65537, found " +
+                         num(im) + ".." + num(iM) + " for " + num(lengths.size()) + " lengths");
+    }
     std::fill(lengths.begin(), lengths.end(), std::uint8_t{0});
     if (pos > in.size()) throw CodecError("expected the Huffman code length table inside the data");
     std::size_t bitpos = pos * 8;

@@ -30,33 +30,6 @@ constexpr std::size_t bitmap_bytes = 8192;  // 65536 bits
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
 
-// Moves the block's bytes into the planes (words) or back, line by line.
-template <bool ToPlanes>
-void regroup(std::span<unsigned char> bytes, std::span<std::uint16_t> words,
-             std::vector<ChannelPlane>& planes, const BlockShape& shape) {
-    std::vector<std::size_t> at(planes.size());
-    for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
-    std::size_t b = 0;
-    for (int y = shape.y0; y < shape.y0 + shape.height; ++y) {
-        for (std::size_t c = 0; c < planes.size(); ++c) {
-            if (!has_line(y, planes[c].y_sampling)) continue;
-            const std::size_t n = planes[c].nx * planes[c].words;
-            std::uint16_t* w = words.data() + at[c];
-            unsigned char* p = bytes.data() + b;
-            for (std::size_t i = 0; i < n; ++i) {
-                if constexpr (ToPlanes) {
-                    w[i] = load_le16(p + 2 * i);
-                } else {
-                    p[2 * i] = static_cast<unsigned char>(w[i]);
-                    p[2 * i + 1] = static_cast<unsigned char>(w[i] >> 8);
-                }
-            }
-            at[c] += n;
-            b += 2 * n;
-        }
-    }
-}
-
 void wavelet_planes(std::span<std::uint16_t> words, const std::vector<ChannelPlane>& planes,
                     std::uint16_t max_value, bool encode) {
     for (const ChannelPlane& p : planes) {
@@ -127,7 +100,7 @@ void decompress_piz(std::span<const unsigned char> in, std::span<unsigned char> 
     // A hostile stream can produce ranks above max_value; those map to 0, as in OpenEXR
     // (its table is zero beyond the last rank).
     for (std::uint16_t& w : words) w = lut[w];
-    regroup<false>(out, words, planes, shape);
+    from_planes(words, out, planes, shape);
 }
 
 std::vector<unsigned char> compress_piz(std::span<const unsigned char> raw,
@@ -138,9 +111,7 @@ std::vector<unsigned char> compress_piz(std::span<const unsigned char> raw,
     std::vector<unsigned char> out;
     if (raw.empty()) return out;
     std::vector<std::uint16_t> words(total);
-    // regroup reads through a mutable span; the bytes are not changed when ToPlanes.
-    std::span<unsigned char> bytes(const_cast<unsigned char*>(raw.data()), raw.size());
-    regroup<true>(bytes, words, planes, shape);
+    to_planes(raw, words, planes, shape);
 
     std::vector<unsigned char> bitmap(bitmap_bytes, 0);
     for (std::uint16_t w : words) bitmap[w >> 3] |= static_cast<unsigned char>(1u << (w & 7));

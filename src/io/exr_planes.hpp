@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "io/bytes.hpp"
 #include "io/exr_codec.hpp"
 
 namespace hdrtone::io::exr {
@@ -48,7 +49,8 @@ inline std::vector<ChannelPlane> channel_planes(std::span<const Channel> channel
         p.ny = static_cast<std::size_t>(sampled_count(shape.y0, shape.height, c.y_sampling));
         p.words = type_size(c.type) / 2;
         p.start = words;
-        words += p.nx * p.ny * p.words;
+        words += p.nx * p.ny * p.words;  // each term < 2^63: nx, ny < 2^31
+        if (words > block_bytes / 2) break;  // the check below reports it, before any wrap
         planes.push_back(p);
     }
     if (words * 2 != block_bytes) {
@@ -63,6 +65,45 @@ inline std::vector<ChannelPlane> channel_planes(std::span<const Channel> channel
 inline bool has_line(int y, int y_sampling) {
     const int r = y % y_sampling;
     return r == 0;  // also right for negative y: -4 % 2 == 0, -3 % 2 == -1
+}
+
+// The block's bytes, line by line, to the channel planes (16-bit words)...
+inline void to_planes(std::span<const unsigned char> bytes, std::span<std::uint16_t> words,
+               const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
+    std::vector<std::size_t> at(planes.size());
+    for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
+    const unsigned char* p = bytes.data();
+    for (int y = shape.y0; y < shape.y0 + shape.height; ++y) {
+        for (std::size_t c = 0; c < planes.size(); ++c) {
+            if (!has_line(y, planes[c].y_sampling)) continue;
+            const std::size_t n = planes[c].nx * planes[c].words;
+            std::uint16_t* w = words.data() + at[c];
+            for (std::size_t i = 0; i < n; ++i) w[i] = load_le16(p + 2 * i);
+            at[c] += n;
+            p += 2 * n;
+        }
+    }
+}
+
+// ... and back.
+inline void from_planes(std::span<const std::uint16_t> words, std::span<unsigned char> bytes,
+                 const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
+    std::vector<std::size_t> at(planes.size());
+    for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
+    unsigned char* p = bytes.data();
+    for (int y = shape.y0; y < shape.y0 + shape.height; ++y) {
+        for (std::size_t c = 0; c < planes.size(); ++c) {
+            if (!has_line(y, planes[c].y_sampling)) continue;
+            const std::size_t n = planes[c].nx * planes[c].words;
+            const std::uint16_t* w = words.data() + at[c];
+            for (std::size_t i = 0; i < n; ++i) {
+                p[2 * i] = static_cast<unsigned char>(w[i]);
+                p[2 * i + 1] = static_cast<unsigned char>(w[i] >> 8);
+            }
+            at[c] += n;
+            p += 2 * n;
+        }
+    }
 }
 
 }  // namespace hdrtone::io::exr

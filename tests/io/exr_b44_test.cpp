@@ -159,6 +159,17 @@ TEST(ExrB44, CorruptBlocksThrow) {
     EXPECT_NO_THROW(dec(v));
     std::vector<unsigned char> small(out.size() - 2);
     expect_codec_error([&] { decompress_b44(v, small, ch, s); }, "fill the block");
+    // Random bytes and lengths: an error or some output, never a read or write outside (the
+    // sanitizer build checks).
+    std::mt19937 rng(46);
+    for (int trial = 0; trial < 3000; ++trial) {
+        std::vector<unsigned char> r(rng() % 300);
+        for (auto& x : r) x = static_cast<unsigned char>(rng());
+        try {
+            dec(r);
+        } catch (const CodecError&) {
+        }
+    }
 }
 
 std::size_t check_file(const fs::path& file, const fs::path& dir) {

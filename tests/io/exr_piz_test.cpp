@@ -178,7 +178,9 @@ TEST(ExrPiz, DecodesAnEightMegapixelHalfImageQuickly) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "PIZ decode of 4096x2048 HALF RGB on one thread: " << seconds << " s\n";
     RecordProperty("piz_decode_8mp_seconds", std::to_string(seconds));
+#ifndef __SANITIZE_ADDRESS__
     EXPECT_LT(seconds, 2.0);  // loose: the machine is shared; typical is far below 1 s
+#endif
 }
 
 // --- Against OpenEXR -----------------------------------------------------------------------

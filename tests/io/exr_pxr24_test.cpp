@@ -145,6 +145,16 @@ TEST(ExrPxr24, CorruptBlocksThrow) {
     // The block's size disagrees with its channels.
     std::vector<unsigned char> small(out.size() + 2);
     expect_codec_error([&] { decompress_pxr24(smp.packed, small, ch, s); }, "fill the block");
+    // Random damage: an error or some output, never a crash (the sanitizer build checks).
+    for (int trial = 0; trial < 2000; ++trial) {
+        auto d = smp.packed;
+        d[rng() % d.size()] ^= static_cast<unsigned char>(1 << (rng() % 8));
+        if (trial % 3 == 0) d.resize(rng() % d.size());
+        try {
+            dec(d);
+        } catch (const CodecError&) {
+        }
+    }
 }
 
 TEST(ExrPxr24OpenExr, RealAndGeneratedFilesDecodeAsOpenExrDoes) {
