@@ -358,16 +358,50 @@ void huffman_decompress(std::span<const unsigned char> in, std::span<std::uint16
     const std::size_t data_size = (std::size_t{nbits} + 7) / 8;
     const std::uint32_t rlc = iM;
     const std::size_t n = out.size();
+
+    // A 64-bit window on the stream, most significant bit next, refilled 8 bytes at a time
+    // (zeros past the end; every code is checked against nbits before it is used).
+    std::uint64_t acc = 0;
+    int avail = 0;  // valid bits in acc
+    std::size_t byte_pos = 0;
+    auto refill = [&] {  // afterwards avail >= 56
+        if (byte_pos + 8 <= data_size) {
+            std::uint64_t v;
+            std::memcpy(&v, data + byte_pos, 8);
+            if constexpr (std::endian::native == std::endian::little) v = __builtin_bswap64(v);
+            acc |= v >> avail;  // bits past the whole bytes taken are loaded again next time
+            const int take = (63 - avail) >> 3;
+            byte_pos += static_cast<std::size_t>(take);
+            avail += 8 * take;
+        } else {
+            while (avail <= 56) {
+                const std::uint64_t byte = byte_pos < data_size ? data[byte_pos] : 0;
+                acc |= byte << (56 - avail);
+                avail += 8;
+                ++byte_pos;
+            }
+        }
+    };
+    auto seek = [&](std::size_t bit) {
+        acc = 0;
+        avail = 0;
+        byte_pos = bit >> 3;
+        refill();
+        acc <<= bit & 7;
+        avail -= static_cast<int>(bit & 7);
+    };
+
     std::size_t bit = 0, o = 0;
     while (bit < nbits) {
-        const std::uint64_t v = peek64(data, data_size, bit);
-        std::uint32_t entry = fast[v >> (64 - fast_bits)];
+        if (avail < 32) refill();  // >= 14 bits for the table, most codes and runs
+        const std::uint32_t entry = fast[acc >> (64 - fast_bits)];
         int len;
         std::uint32_t symbol;
         if (entry != 0) {
             len = static_cast<int>(entry & 63);
             symbol = entry >> 6;
         } else {
+            const std::uint64_t v = peek64(data, data_size, bit);  // all 58 bits, rarely needed
             len = 0;
             symbol = 0;
             for (const LongRange& r : ranges) {
@@ -388,12 +422,21 @@ void huffman_decompress(std::span<const unsigned char> in, std::span<std::uint16
                              ", found the end of the " + num(nbits) + "-bit stream");
         }
         bit += static_cast<std::size_t>(len);
+        if (len <= avail) {
+            acc <<= len;
+            avail -= len;
+        } else {
+            seek(bit);
+        }
         if (symbol == rlc) {
             if (bit + 8 > nbits) {
                 throw CodecError("expected an 8-bit run length at bit " + num(bit) +
                                  ", found the end of the " + num(nbits) + "-bit stream");
             }
-            const std::size_t repeats = peek64(data, data_size, bit) >> 56;
+            if (avail < 8) refill();
+            const std::size_t repeats = acc >> 56;
+            acc <<= 8;
+            avail -= 8;
             bit += 8;
             if (o == 0) throw CodecError("expected a value before the first Huffman run, found none");
             if (repeats > n - o) {
