@@ -51,11 +51,13 @@ std::uint16_t float_to_half(float f) {
     const std::uint32_t bits = std::bit_cast<std::uint32_t>(f);
     const std::uint16_t sign = static_cast<std::uint16_t>((bits >> 16) & 0x8000u);
     const std::uint32_t abs = bits & 0x7fffffffu;
-    if (abs >= 0x7f800000u) return static_cast<std::uint16_t>(sign | 0x7c00u | (abs > 0x7f800000u ? 0x200u : 0));
-    if (abs >= 0x477ff000u) return static_cast<std::uint16_t>(sign | 0x7c00u);  // rounds past HALF_MAX
+    if (abs >= 0x7f800000u)
+        return static_cast<std::uint16_t>(sign | 0x7c00u | (abs > 0x7f800000u ? 0x200u : 0));
+    if (abs >= 0x477ff000u)
+        return static_cast<std::uint16_t>(sign | 0x7c00u);  // rounds past HALF_MAX
     if (abs < 0x38800000u) {  // below 2^-14: a subnormal half, units of 2^-24
         const float a = std::bit_cast<float>(abs);
-        const float scaled = a * 0x1p24f;  // exact (power of two)
+        const float scaled = a * 0x1p24f;        // exact (power of two)
         const float r = std::nearbyint(scaled);  // default rounding: ties to even
         return static_cast<std::uint16_t>(sign | static_cast<std::uint16_t>(r));
     }
@@ -89,7 +91,7 @@ inline std::uint16_t unorder(std::uint16_t v) {
 }
 
 void unpack14(const unsigned char* b, std::uint16_t s[16]) {
-    const unsigned shift = b[2] >> 2;  // < 13 here
+    const unsigned shift = b[2] >> 2;                  // < 13 here
     const unsigned bias = (0x20u << shift) & 0xffffu;  // OpenEXR keeps it in 16 bits
     auto next = [&](std::uint16_t from, unsigned r) {
         return static_cast<std::uint16_t>(from + ((r & 0x3fu) << shift) - bias);
@@ -136,7 +138,8 @@ void decompress_b44(std::span<const unsigned char> in, std::span<unsigned char> 
                                  " bytes of an uncompressed channel in B44 data, found " +
                                  std::to_string(in.size() - pos));
             }
-            for (std::size_t i = 0; i < n; ++i) words[p.start + i] = load_le16(in.data() + pos + 2 * i);
+            for (std::size_t i = 0; i < n; ++i)
+                words[p.start + i] = load_le16(in.data() + pos + 2 * i);
             pos += 2 * n;
             continue;
         }

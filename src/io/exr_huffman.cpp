@@ -29,7 +29,7 @@ std::string num(std::uint64_t v) { return std::to_string(v); }
 
 // Writes bits most significant first.
 class BitWriter {
-public:
+  public:
     explicit BitWriter(std::vector<unsigned char>& out) : out_(out) {}
     void put(std::uint64_t bits, int n) {  // n <= 64, bits < 2^n
         if (n > 32) {
@@ -50,7 +50,7 @@ public:
         count_ = 0;
     }
 
-private:
+  private:
     std::vector<unsigned char>& out_;
     std::uint64_t acc_ = 0;
     int count_ = 0;
@@ -202,8 +202,9 @@ void huffman_pack_lengths(std::span<const std::uint8_t> lengths, std::size_t im,
 void huffman_unpack_lengths(std::span<const unsigned char> in, std::size_t& pos, std::size_t im,
                             std::size_t iM, std::span<std::uint8_t> lengths) {
     if (lengths.size() != huffman_symbols || im > iM || iM >= huffman_symbols) {
-        throw CodecError("expected a Huffman code length table of symbols im <= iM < 65537, found " +
-                         num(im) + ".." + num(iM) + " for " + num(lengths.size()) + " lengths");
+        throw CodecError(
+            "expected a Huffman code length table of symbols im <= iM < 65537, found " + num(im) +
+            ".." + num(iM) + " for " + num(lengths.size()) + " lengths");
     }
     std::fill(lengths.begin(), lengths.end(), std::uint8_t{0});
     if (pos > in.size()) throw CodecError("expected the Huffman code length table inside the data");
@@ -276,9 +277,9 @@ void huffman_compress(std::span<const std::uint16_t> words, std::vector<unsigned
     if (nbits > 0xffffffffu) {
         throw CodecError("expected a Huffman stream below 2^32 bits, found " + num(nbits));
     }
-    const std::uint32_t fields[5] = {static_cast<std::uint32_t>(im), static_cast<std::uint32_t>(rlc),
-                                     static_cast<std::uint32_t>(table_bytes),
-                                     static_cast<std::uint32_t>(nbits), 0};
+    const std::uint32_t fields[5] = {
+        static_cast<std::uint32_t>(im), static_cast<std::uint32_t>(rlc),
+        static_cast<std::uint32_t>(table_bytes), static_cast<std::uint32_t>(nbits), 0};
     for (int f = 0; f < 5; ++f) {
         for (int b = 0; b < 4; ++b) {
             out[header_at + 4 * f + b] = static_cast<unsigned char>(fields[f] >> (8 * b));
@@ -322,7 +323,8 @@ void huffman_decompress(std::span<const unsigned char> in, std::span<std::uint16
         if (l <= fast_bits) {
             const std::uint64_t first = codes[s] << (fast_bits - l);
             const std::uint64_t n = std::uint64_t{1} << (fast_bits - l);
-            const std::uint32_t entry = static_cast<std::uint32_t>(s) << 6 | static_cast<unsigned>(l);
+            const std::uint32_t entry =
+                static_cast<std::uint32_t>(s) << 6 | static_cast<unsigned>(l);
             std::fill_n(fast.begin() + static_cast<std::ptrdiff_t>(first), n, entry);
         } else {
             ++long_count[l];
@@ -438,7 +440,8 @@ void huffman_decompress(std::span<const unsigned char> in, std::span<std::uint16
             acc <<= 8;
             avail -= 8;
             bit += 8;
-            if (o == 0) throw CodecError("expected a value before the first Huffman run, found none");
+            if (o == 0)
+                throw CodecError("expected a value before the first Huffman run, found none");
             if (repeats > n - o) {
                 throw CodecError("expected at most " + num(n) + " Huffman values, found a run to " +
                                  num(o + repeats));

@@ -57,7 +57,8 @@ void decompress_piz(std::span<const unsigned char> in, std::span<unsigned char> 
         return;
     }
     if (in.size() < 4) {
-        throw CodecError("expected the 4-byte PIZ bitmap range, found " + num(in.size()) + " bytes");
+        throw CodecError("expected the 4-byte PIZ bitmap range, found " + num(in.size()) +
+                         " bytes");
     }
     const std::size_t min_nonzero = load_le16(in.data());
     const std::size_t max_nonzero = load_le16(in.data() + 2);

@@ -49,13 +49,14 @@ inline std::vector<ChannelPlane> channel_planes(std::span<const Channel> channel
         p.ny = static_cast<std::size_t>(sampled_count(shape.y0, shape.height, c.y_sampling));
         p.words = type_size(c.type) / 2;
         p.start = words;
-        words += p.nx * p.ny * p.words;  // each term < 2^63: nx, ny < 2^31
+        words += p.nx * p.ny * p.words;      // each term < 2^63: nx, ny < 2^31
         if (words > block_bytes / 2) break;  // the check below reports it, before any wrap
         planes.push_back(p);
     }
     if (words * 2 != block_bytes) {
-        throw CodecError("expected the channels to fill the block's " + std::to_string(block_bytes) +
-                         " bytes, found " + std::to_string(words * 2) + " bytes of samples");
+        throw CodecError("expected the channels to fill the block's " +
+                         std::to_string(block_bytes) + " bytes, found " +
+                         std::to_string(words * 2) + " bytes of samples");
     }
     total_words = words;
     return planes;
@@ -69,7 +70,7 @@ inline bool has_line(int y, int y_sampling) {
 
 // The block's bytes, line by line, to the channel planes (16-bit words)...
 inline void to_planes(std::span<const unsigned char> bytes, std::span<std::uint16_t> words,
-               const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
+                      const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
     std::vector<std::size_t> at(planes.size());
     for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
     const unsigned char* p = bytes.data();
@@ -87,7 +88,7 @@ inline void to_planes(std::span<const unsigned char> bytes, std::span<std::uint1
 
 // ... and back.
 inline void from_planes(std::span<const std::uint16_t> words, std::span<unsigned char> bytes,
-                 const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
+                        const std::vector<ChannelPlane>& planes, const BlockShape& shape) {
     std::vector<std::size_t> at(planes.size());
     for (std::size_t c = 0; c < planes.size(); ++c) at[c] = planes[c].start;
     unsigned char* p = bytes.data();

@@ -20,9 +20,12 @@ namespace {
 
 std::size_t plane_count(PixelType t) {
     switch (t) {
-        case PixelType::uint: return 4;
-        case PixelType::half: return 2;
-        case PixelType::float32: return 3;
+        case PixelType::uint:
+            return 4;
+        case PixelType::half:
+            return 2;
+        case PixelType::float32:
+            return 3;
     }
     return 0;
 }
@@ -32,7 +35,8 @@ std::size_t plane_count(PixelType t) {
 void decompress_pxr24(std::span<const unsigned char> in, std::span<unsigned char> out,
                       std::span<const Channel> channels, const BlockShape& shape) {
     std::size_t total_words = 0;
-    const std::vector<ChannelPlane> planes = channel_planes(channels, shape, out.size(), total_words);
+    const std::vector<ChannelPlane> planes =
+        channel_planes(channels, shape, out.size(), total_words);
     for (const ChannelPlane& p : planes) {
         if (plane_count(p.type) == 0) {
             throw CodecError("expected channel types UINT, HALF or FLOAT, found type " +
@@ -68,7 +72,8 @@ void decompress_pxr24(std::span<const unsigned char> in, std::span<unsigned char
                     for (std::size_t x = 0; x < n; ++x) {
                         v += std::uint32_t{src[x]} << 24 | std::uint32_t{src[n + x]} << 16 |
                              std::uint32_t{src[2 * n + x]} << 8 | src[3 * n + x];
-                        for (int b = 0; b < 4; ++b) dst[4 * x + b] = static_cast<unsigned char>(v >> (8 * b));
+                        for (int b = 0; b < 4; ++b)
+                            dst[4 * x + b] = static_cast<unsigned char>(v >> (8 * b));
                     }
                     break;
                 }
@@ -86,7 +91,8 @@ void decompress_pxr24(std::span<const unsigned char> in, std::span<unsigned char
                     for (std::size_t x = 0; x < n; ++x) {
                         v += std::uint32_t{src[x]} << 24 | std::uint32_t{src[n + x]} << 16 |
                              std::uint32_t{src[2 * n + x]} << 8;
-                        for (int b = 0; b < 4; ++b) dst[4 * x + b] = static_cast<unsigned char>(v >> (8 * b));
+                        for (int b = 0; b < 4; ++b)
+                            dst[4 * x + b] = static_cast<unsigned char>(v >> (8 * b));
                     }
                     break;
                 }

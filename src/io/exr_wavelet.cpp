@@ -57,8 +57,8 @@ struct Kernel16 {
 
 // One level at distance p (p2 = 2p) of the forward transform.
 template <class K>
-void encode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny,
-                  std::size_t oy, std::size_t p) {
+void encode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny, std::size_t oy,
+                  std::size_t p) {
     const std::size_t p2 = 2 * p;
     const std::size_t ox1 = ox * p, oy1 = oy * p;
     std::size_t y = 0;
@@ -95,8 +95,8 @@ void encode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t 
 }
 
 template <class K>
-void decode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny,
-                  std::size_t oy, std::size_t p) {
+void decode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny, std::size_t oy,
+                  std::size_t p) {
     const std::size_t p2 = 2 * p;
     const std::size_t ox1 = ox * p, oy1 = oy * p;
     std::size_t y = 0;
@@ -132,8 +132,8 @@ void decode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t 
     }
 }
 
-void check_plane(std::span<std::uint16_t> data, std::size_t start, std::size_t nx,
-                 std::size_t ox, std::size_t ny, std::size_t oy) {
+void check_plane(std::span<std::uint16_t> data, std::size_t start, std::size_t nx, std::size_t ox,
+                 std::size_t ny, std::size_t oy) {
     if (nx == 0 || ny == 0) return;
     // The last word is start + (nx - 1) * ox + (ny - 1) * oy; check without overflow.
     const std::size_t size = data.size();

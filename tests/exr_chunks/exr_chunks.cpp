@@ -97,7 +97,8 @@ std::vector<ChunkRef> chunk_list(exr_context_t ctxt) {
                 for (int ty = 0; ty * static_cast<int>(th) < lh; ++ty) {
                     for (int tx = 0; tx * static_cast<int>(tw) < lw; ++tx) {
                         ChunkRef c{};
-                        check(exr_read_tile_chunk_info(ctxt, 0, tx, ty, lx, ly, &c.info), "tile info");
+                        check(exr_read_tile_chunk_info(ctxt, 0, tx, ty, lx, ly, &c.info),
+                              "tile info");
                         c.level_x = lx;
                         c.level_y = ly;
                         c.tile_x = tx;
@@ -187,17 +188,21 @@ int write(const std::string& in, const std::string& dir, const std::string& out,
     int part;
     check(exr_add_part(dst, "", storage, &part), "add part");
     check(exr_copy_unset_attributes(dst, part, src, 0), "copy header");
-    check(exr_set_compression(dst, part, static_cast<exr_compression_t>(compression)), "set compression");
+    check(exr_set_compression(dst, part, static_cast<exr_compression_t>(compression)),
+          "set compression");
     check(exr_write_header(dst), "write header");
     for (std::size_t i = 0; i < chunks.size(); ++i) {
         const ChunkRef& c = chunks[i];
         std::vector<char> data = read_file(dir + "/" + std::to_string(i) + "." + ext);
-        if (data.size() >= c.info.unpacked_size) data = read_file(dir + "/" + std::to_string(i) + ".unpacked");
+        if (data.size() >= c.info.unpacked_size)
+            data = read_file(dir + "/" + std::to_string(i) + ".unpacked");
         if (storage == EXR_STORAGE_SCANLINE) {
-            check(exr_write_scanline_chunk(dst, part, c.info.start_y, data.data(), data.size()), "write chunk");
+            check(exr_write_scanline_chunk(dst, part, c.info.start_y, data.data(), data.size()),
+                  "write chunk");
         } else {
             check(exr_write_tile_chunk(dst, part, c.tile_x, c.tile_y, c.level_x, c.level_y,
-                                       data.data(), data.size()), "write tile");
+                                       data.data(), data.size()),
+                  "write tile");
         }
     }
     check(exr_finish(&dst), "finish");
@@ -236,7 +241,8 @@ int plinear(const std::string& out, int compression, bool single) {
         fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * width));
         fb.insert("a", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(a.data()), 2, 2 * width));
         // Sampled channels are addressed as (x / 2, y / 2) of a half-size buffer.
-        fb.insert("c", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), 2, 2 * (width / 2), 2, 2));
+        fb.insert("c", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), 2, 2 * (width / 2),
+                                  2, 2));
     }
     Imf::OutputFile file(out.c_str(), header);
     file.setFrameBuffer(fb);
@@ -255,8 +261,9 @@ int pixels(const std::string& in, const std::string& out) {
         const std::size_t size = ch.type == Imf::HALF ? 2 : 4;
         const long w = width / ch.xSampling + 1, h = height / ch.ySampling + 1;
         buffers.emplace_back(static_cast<std::size_t>(w * h) * size, 0);
-        char* base = buffers.back().data() -
-                     (static_cast<long>(dw.min.x / ch.xSampling) + static_cast<long>(dw.min.y / ch.ySampling) * w) * static_cast<long>(size);
+        char* base = buffers.back().data() - (static_cast<long>(dw.min.x / ch.xSampling) +
+                                              static_cast<long>(dw.min.y / ch.ySampling) * w) *
+                                                 static_cast<long>(size);
         fb.insert(it.name(), Imf::Slice(ch.type, base, size, size * w, ch.xSampling, ch.ySampling));
     }
     file.setFrameBuffer(fb);
@@ -274,7 +281,8 @@ int main(int argc, char** argv) {
         if (a.size() == 3 && a[0] == "dump") return dump(a[1], a[2]);
         if (a.size() == 4 && a[0] == "write") return write(a[1], a[2], a[3]);
         if (a.size() == 6 && a[0] == "write") return write(a[1], a[2], a[3], std::stoi(a[4]), a[5]);
-        if ((a.size() == 3 || a.size() == 4) && a[0] == "plinear") return plinear(a[1], std::stoi(a[2]), a.size() == 4);
+        if ((a.size() == 3 || a.size() == 4) && a[0] == "plinear")
+            return plinear(a[1], std::stoi(a[2]), a.size() == 4);
         if (a.size() == 3 && a[0] == "pixels") return pixels(a[1], a[2]);
     } catch (const std::exception& e) {
         std::cerr << "exr_chunks: " << e.what() << "\n";

@@ -34,7 +34,7 @@ std::vector<std::uint16_t> reference_unpack14(const unsigned char* b) {
     std::vector<int> s(16);
     s[0] = static_cast<int>(bits(16));
     const int shift = static_cast<int>(bits(6));
-    const int order[15][2] = {{4, 0}, {8, 4}, {12, 8}, {1, 0}, {5, 4}, {9, 8}, {13, 12}, {2, 1},
+    const int order[15][2] = {{4, 0}, {8, 4},  {12, 8},  {1, 0}, {5, 4}, {9, 8},   {13, 12}, {2, 1},
                               {6, 5}, {10, 9}, {14, 13}, {3, 2}, {7, 6}, {11, 10}, {15, 14}};
     for (const auto& o : order) {
         const int r = static_cast<int>(bits(6));
@@ -48,7 +48,8 @@ std::vector<std::uint16_t> reference_unpack14(const unsigned char* b) {
 
 std::vector<std::uint16_t> words_of(const std::vector<unsigned char>& bytes) {
     std::vector<std::uint16_t> w(bytes.size() / 2);
-    for (std::size_t i = 0; i < w.size(); ++i) w[i] = static_cast<std::uint16_t>(bytes[2 * i] | bytes[2 * i + 1] << 8);
+    for (std::size_t i = 0; i < w.size(); ++i)
+        w[i] = static_cast<std::uint16_t>(bytes[2 * i] | bytes[2 * i + 1] << 8);
     return w;
 }
 
@@ -70,7 +71,8 @@ TEST(ExrB44, EveryFlatValue) {
     const std::vector<Channel> ch = {{"Y"}};
     const BlockShape s{0, 0, 4, 4};
     for (unsigned v = 0; v < 65536; ++v) {
-        const unsigned char b[3] = {static_cast<unsigned char>(v >> 8), static_cast<unsigned char>(v), 52};
+        const unsigned char b[3] = {static_cast<unsigned char>(v >> 8),
+                                    static_cast<unsigned char>(v), 52};
         std::vector<unsigned char> out(32);
         decompress_b44({b, 3}, out, ch, s);
         const auto w = words_of(out);
@@ -82,8 +84,8 @@ TEST(ExrB44, PartialBlocksAndRawChannels) {
     // Channels in file order: "A" FLOAT (stored raw), "B" HALF 6x7 (blocks 2x2, the right and
     // bottom ones partial), "C" HALF sampled 2x2 (3x4 samples), "D" UINT (raw).
     std::mt19937 rng(45);
-    const std::vector<Channel> ch = {{"A", PixelType::float32}, {"B"}, {"C", PixelType::half, 2, 2},
-                                     {"D", PixelType::uint}};
+    const std::vector<Channel> ch = {
+        {"A", PixelType::float32}, {"B"}, {"C", PixelType::half, 2, 2}, {"D", PixelType::uint}};
     const BlockShape s{0, 0, 6, 7};
     std::vector<unsigned char> in;
     std::vector<unsigned char> a(6 * 7 * 4), d(6 * 7 * 4);
@@ -98,7 +100,8 @@ TEST(ExrB44, PartialBlocksAndRawChannels) {
         if (flat) {
             b[2] = 60;
             in.insert(in.end(), b, b + 3);
-            blocks.push_back(std::vector<std::uint16_t>(16, unorder(static_cast<std::uint16_t>(b[0] << 8 | b[1]))));
+            blocks.push_back(std::vector<std::uint16_t>(
+                16, unorder(static_cast<std::uint16_t>(b[0] << 8 | b[1]))));
         } else {
             b[2] = static_cast<unsigned char>(rng() % 52);
             in.insert(in.end(), b, b + 14);
@@ -175,7 +178,8 @@ TEST(ExrB44, CorruptBlocksThrow) {
 std::size_t check_file(const fs::path& file, const fs::path& dir) {
     hdrtone::test::RefFile ref;
     if (!hdrtone::test::dump_reference(file, dir, ref)) return 0;
-    EXPECT_TRUE(ref.compression == Compression::b44 || ref.compression == Compression::b44a) << file;
+    EXPECT_TRUE(ref.compression == Compression::b44 || ref.compression == Compression::b44a)
+        << file;
     return hdrtone::test::compare_chunks(ref, file.string());
 }
 
@@ -194,20 +198,24 @@ TEST(ExrB44OpenExr, GeneratedFilesDecodeAsOpenExrDoes) {
         const std::string tag = std::to_string(compression);
         // pLinear and sampled channels, written by Imf::OutputFile.
         const fs::path p = tmp / ("plinear" + tag + ".exr");
-        ASSERT_EQ(hdrtone::test::run_shell(tool + " plinear " + hdrtone::test::shell_quote(p.string()) + " " + tag), 0);
+        ASSERT_EQ(hdrtone::test::run_shell(tool + " plinear " +
+                                           hdrtone::test::shell_quote(p.string()) + " " + tag),
+                  0);
         EXPECT_EQ(check_file(p, tmp / ("p" + tag)), 2u);
         if (!hdrtone::test::have_opencv()) {
             ADD_FAILURE() << "python3-opencv is needed to generate the test files";
             continue;
         }
         const fs::path f = tmp / ("cv" + tag + ".exr");
-        ASSERT_TRUE(hdrtone::test::opencv_write_exr(hdrtone::test::data_file("hdr/studio_small_03_1k.hdr"),
-                                                    f, 1, compression, 150));
+        ASSERT_TRUE(hdrtone::test::opencv_write_exr(
+            hdrtone::test::data_file("hdr/studio_small_03_1k.hdr"), f, 1, compression, 150));
         EXPECT_GT(check_file(f, tmp / ("d" + tag)), 0u);
         const fs::path tiled = tmp / ("tiled" + tag + ".exr");
-        ASSERT_EQ(hdrtone::test::run_shell("exrmaketiled -m -z " + std::string(compression == 6 ? "b44" : "b44a") +
-                                           " -t 30 18 " + hdrtone::test::shell_quote(f.string()) + " " +
-                                           hdrtone::test::shell_quote(tiled.string())), 0);
+        ASSERT_EQ(hdrtone::test::run_shell("exrmaketiled -m -z " +
+                                           std::string(compression == 6 ? "b44" : "b44a") +
+                                           " -t 30 18 " + hdrtone::test::shell_quote(f.string()) +
+                                           " " + hdrtone::test::shell_quote(tiled.string())),
+                  0);
         EXPECT_GT(check_file(tiled, tmp / ("t" + tag)), 10u);
     }
 }
@@ -219,7 +227,9 @@ TEST(ExrB44OpenExr, EveryPLinearValueAsOpenExr) {
     hdrtone::test::TempDir tmp;
     const std::string tool = hdrtone::test::shell_quote(hdrtone::test::exr_chunks_tool());
     const fs::path base = tmp / "base.exr";
-    ASSERT_EQ(hdrtone::test::run_shell(tool + " plinear " + hdrtone::test::shell_quote(base.string()) + " 7 single"), 0);
+    ASSERT_EQ(hdrtone::test::run_shell(tool + " plinear " +
+                                       hdrtone::test::shell_quote(base.string()) + " 7 single"),
+              0);
     hdrtone::test::RefFile ref;
     ASSERT_TRUE(hdrtone::test::dump_reference(base, tmp / "base", ref));
     ASSERT_EQ(ref.chunks.size(), 32u);
@@ -235,9 +245,11 @@ TEST(ExrB44OpenExr, EveryPLinearValueAsOpenExr) {
         hdrtone::test::write_bytes(tmp / "base" / (std::to_string(i) + ".flat"), flat);
     }
     const fs::path crafted = tmp / "crafted.exr";
-    ASSERT_EQ(hdrtone::test::run_shell(tool + " write " + hdrtone::test::shell_quote(base.string()) + " " +
-                                       hdrtone::test::shell_quote((tmp / "base").string()) + " " +
-                                       hdrtone::test::shell_quote(crafted.string()) + " 7 flat"), 0);
+    ASSERT_EQ(
+        hdrtone::test::run_shell(tool + " write " + hdrtone::test::shell_quote(base.string()) +
+                                 " " + hdrtone::test::shell_quote((tmp / "base").string()) + " " +
+                                 hdrtone::test::shell_quote(crafted.string()) + " 7 flat"),
+        0);
     EXPECT_EQ(check_file(crafted, tmp / "crafted"), 32u);
 }
 

@@ -108,8 +108,8 @@ std::vector<std::vector<std::uint16_t>> samples() {
     std::mt19937 rng(7);
     std::vector<std::vector<std::uint16_t>> all;
     all.push_back({42});
-    all.push_back(std::vector<std::uint16_t>(1000, 9));       // runs beyond 255
-    all.push_back(std::vector<std::uint16_t>(3, 65535));      // the run symbol is 65536
+    all.push_back(std::vector<std::uint16_t>(1000, 9));   // runs beyond 255
+    all.push_back(std::vector<std::uint16_t>(3, 65535));  // the run symbol is 65536
     std::vector<std::uint16_t> every(65536 * 2);
     for (std::size_t i = 0; i < every.size(); ++i) every[i] = static_cast<std::uint16_t>(i * 7919);
     all.push_back(every);
@@ -118,7 +118,8 @@ std::vector<std::vector<std::uint16_t>> samples() {
     for (auto& x : geometric) x = static_cast<std::uint16_t>(g(rng) * 3 + 1000);
     all.push_back(geometric);
     std::vector<std::uint16_t> runs;
-    for (int i = 0; i < 3000; ++i) runs.insert(runs.end(), rng() % 300 + 1, static_cast<std::uint16_t>(rng() % 5));
+    for (int i = 0; i < 3000; ++i)
+        runs.insert(runs.end(), rng() % 300 + 1, static_cast<std::uint16_t>(rng() % 5));
     all.push_back(runs);
     // Fibonacci frequencies give codes far longer than 14 bits.
     std::vector<std::uint16_t> fib;
@@ -248,7 +249,8 @@ std::vector<unsigned char> make_stream(const std::vector<std::uint8_t>& lengths,
     const std::uint64_t nbits = w.nbits - static_cast<std::uint64_t>(drop_bits);
     w.flush();
     s.insert(s.end(), w.bytes.begin(), w.bytes.end());
-    const std::uint32_t fields[4] = {im, iM, static_cast<std::uint32_t>(s.size() - 20 - w.bytes.size()),
+    const std::uint32_t fields[4] = {im, iM,
+                                     static_cast<std::uint32_t>(s.size() - 20 - w.bytes.size()),
                                      static_cast<std::uint32_t>(nbits)};
     for (int f = 0; f < 4; ++f) {
         for (int b = 0; b < 4; ++b) s[4 * f + b] = static_cast<unsigned char>(fields[f] >> (8 * b));
@@ -289,8 +291,9 @@ TEST(ExrHuffman, CorruptStreamsThrow) {
     const auto good = make_stream(lengths, 1, 3, {1, 2, 1, 3, run(4), 2});
     ASSERT_EQ(decompress(good, 8), (std::vector<std::uint16_t>{1, 2, 1, 1, 1, 1, 1, 2}));
 
-    expect_codec_error([&] { decompress(std::vector<unsigned char>(good.begin(), good.begin() + 19), 8); },
-                       "header of 20 bytes");
+    expect_codec_error(
+        [&] { decompress(std::vector<unsigned char>(good.begin(), good.begin() + 19), 8); },
+        "header of 20 bytes");
     auto bad = good;
     bad[0] = 4;  // im > iM
     expect_codec_error([&] { decompress(bad, 8); }, "im <= iM");
@@ -298,8 +301,9 @@ TEST(ExrHuffman, CorruptStreamsThrow) {
     bad[6] = 2;  // iM = 131075
     expect_codec_error([&] { decompress(bad, 8); }, "< 65537");
     // The table ends early.
-    expect_codec_error([&] { decompress(std::vector<unsigned char>(good.begin(), good.begin() + 20), 8); },
-                       "found the end of the data");
+    expect_codec_error(
+        [&] { decompress(std::vector<unsigned char>(good.begin(), good.begin() + 20), 8); },
+        "found the end of the data");
     // More code bits than bytes.
     bad = good;
     bad[12] = 200;
@@ -313,8 +317,11 @@ TEST(ExrHuffman, CorruptStreamsThrow) {
     expect_codec_error([&] { decompress(good, 5); }, "found a run to");
     const auto extra = make_stream(lengths, 1, 3, {1, 2, 2});
     expect_codec_error([&] { decompress(extra, 2); }, "found more");
-    expect_codec_error([&] { decompress(make_stream(lengths, 1, 3, {3, run(2), 1}), 3); },
-                       "before the first Huffman run");
+    expect_codec_error(
+        [&] {
+            decompress(make_stream(lengths, 1, 3, {3, run(2), 1}), 3);
+        },
+        "before the first Huffman run");
     // More codes than lengths allow (three 1-bit codes).
     std::vector<std::uint8_t> over(65537, 0);
     over[1] = over[2] = over[3] = 1;
@@ -362,7 +369,8 @@ TEST(ExrHuffman, RandomGarbageNeverEscapes) {
     for (int trial = 0; trial < 3000; ++trial) {
         auto s = base;
         const int flips = 1 + static_cast<int>(rng() % 8);
-        for (int f = 0; f < flips; ++f) s[rng() % s.size()] ^= static_cast<unsigned char>(1 << (rng() % 8));
+        for (int f = 0; f < flips; ++f)
+            s[rng() % s.size()] ^= static_cast<unsigned char>(1 << (rng() % 8));
         if (rng() % 4 == 0) s.resize(rng() % s.size());
         std::vector<std::uint16_t> out(50000);
         try {

@@ -33,10 +33,18 @@ std::vector<unsigned char> random_block(std::size_t n, std::mt19937& rng, int ki
     for (std::size_t i = 0; i < n; i += 2) {
         std::uint16_t w;
         switch (kind) {
-            case 0: w = static_cast<std::uint16_t>(rng()); break;               // every value
-            case 1: w = static_cast<std::uint16_t>(0x3c00 + rng() % 64); break;  // few values
-            case 2: w = 0; break;
-            default: w = static_cast<std::uint16_t>(i / 2 % 7 == 0 ? rng() % 3 : 0x4000); break;
+            case 0:
+                w = static_cast<std::uint16_t>(rng());
+                break;  // every value
+            case 1:
+                w = static_cast<std::uint16_t>(0x3c00 + rng() % 64);
+                break;  // few values
+            case 2:
+                w = 0;
+                break;
+            default:
+                w = static_cast<std::uint16_t>(i / 2 % 7 == 0 ? rng() % 3 : 0x4000);
+                break;
         }
         b[i] = static_cast<unsigned char>(w);
         if (i + 1 < n) b[i + 1] = static_cast<unsigned char>(w >> 8);
@@ -125,8 +133,9 @@ TEST(ExrPiz, CorruptBlocksThrow) {
     expect_codec_error([&] { dec(std::vector<unsigned char>(good.begin(), good.begin() + 8)); },
                        "PIZ bitmap bytes");
     const std::size_t bitmap_end = 4 + (good[2] | good[3] << 8) - (good[0] | good[1] << 8) + 1;
-    expect_codec_error([&] { dec(std::vector<unsigned char>(good.begin(), good.begin() + bitmap_end + 2)); },
-                       "4-byte PIZ Huffman length");
+    expect_codec_error(
+        [&] { dec(std::vector<unsigned char>(good.begin(), good.begin() + bitmap_end + 2)); },
+        "4-byte PIZ Huffman length");
     expect_codec_error([&] { dec(std::vector<unsigned char>(good.begin(), good.end() - 1)); },
                        "PIZ Huffman stream of at most");
     bad = good;
@@ -161,7 +170,8 @@ TEST(ExrPiz, DecodesAnEightMegapixelHalfImageQuickly) {
             const auto row = img.row(y % img.height());
             for (int c = 2; c >= 0; --c) {
                 for (int x = 0; x < width; ++x) {
-                    const std::uint16_t w = hdrtone::test::half_bits(row[(x % img.width()) * 3 + c]);
+                    const std::uint16_t w =
+                        hdrtone::test::half_bits(row[(x % img.width()) * 3 + c]);
                     raw.push_back(static_cast<unsigned char>(w));
                     raw.push_back(static_cast<unsigned char>(w >> 8));
                 }
@@ -175,7 +185,8 @@ TEST(ExrPiz, DecodesAnEightMegapixelHalfImageQuickly) {
     for (std::size_t b = 0; b < packed.size(); ++b) {
         decompress_piz(packed[b], out, rgb, BlockShape{0, static_cast<int>(b) * 32, width, 32});
     }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << "PIZ decode of 4096x2048 HALF RGB on one thread: " << seconds << " s\n";
     RecordProperty("piz_decode_8mp_seconds", std::to_string(seconds));
 #ifndef __SANITIZE_ADDRESS__
@@ -194,8 +205,8 @@ TEST(ExrPizOpenExr, RealFilesDecodeAsOpenExrDoes) {
     std::size_t files = 0;
     for (const char* name : {"AllHalfValues.exr", "Desk.exr", "MtTamWest.exr", "stripes.exr"}) {
         RefFile ref;
-        ASSERT_TRUE(hdrtone::test::dump_reference(hdrtone::test::data_file(std::string("exr/") + name),
-                                                  tmp / name, ref));
+        ASSERT_TRUE(hdrtone::test::dump_reference(
+            hdrtone::test::data_file(std::string("exr/") + name), tmp / name, ref));
         ASSERT_EQ(ref.compression, Compression::piz) << name;
         EXPECT_GT(compare_chunks(ref, name), 0u) << name;
         ++files;
@@ -222,9 +233,11 @@ std::pair<std::size_t, std::size_t> reencode(const fs::path& source, const RefFi
     }
     const fs::path out = dir / "ours.exr";
     const std::string tool = hdrtone::test::shell_quote(hdrtone::test::exr_chunks_tool());
-    EXPECT_EQ(hdrtone::test::run_shell(tool + " write " + hdrtone::test::shell_quote(source.string()) +
-                                       " " + hdrtone::test::shell_quote(dir.string()) + " " +
-                                       hdrtone::test::shell_quote(out.string())), 0);
+    EXPECT_EQ(
+        hdrtone::test::run_shell(tool + " write " + hdrtone::test::shell_quote(source.string()) +
+                                 " " + hdrtone::test::shell_quote(dir.string()) + " " +
+                                 hdrtone::test::shell_quote(out.string())),
+        0);
     RefFile back;
     EXPECT_TRUE(hdrtone::test::dump_reference(out, dir / "back", back));
     EXPECT_EQ(back.chunks.size(), ref.chunks.size());
@@ -233,10 +246,14 @@ std::pair<std::size_t, std::size_t> reencode(const fs::path& source, const RefFi
     }
     // The C++ library's decoder, on the whole file.
     const fs::path a = dir / "source.bin", b = dir / "ours.bin";
-    EXPECT_EQ(hdrtone::test::run_shell(tool + " pixels " + hdrtone::test::shell_quote(source.string()) +
-                                       " " + hdrtone::test::shell_quote(a.string())), 0);
-    EXPECT_EQ(hdrtone::test::run_shell(tool + " pixels " + hdrtone::test::shell_quote(out.string()) +
-                                       " " + hdrtone::test::shell_quote(b.string())), 0);
+    EXPECT_EQ(
+        hdrtone::test::run_shell(tool + " pixels " + hdrtone::test::shell_quote(source.string()) +
+                                 " " + hdrtone::test::shell_quote(a.string())),
+        0);
+    EXPECT_EQ(
+        hdrtone::test::run_shell(tool + " pixels " + hdrtone::test::shell_quote(out.string()) +
+                                 " " + hdrtone::test::shell_quote(b.string())),
+        0);
     const auto pa = hdrtone::test::load_bytes(a), pb = hdrtone::test::load_bytes(b);
     EXPECT_FALSE(pa.empty());
     EXPECT_TRUE(pa == pb) << "Imf::InputFile reads different pixels from " << out;
@@ -282,7 +299,8 @@ TEST(ExrPizOpenExr, GeneratedFilesBothWays) {
         const fs::path tiled = tmp / ("tiled" + std::to_string(type) + ".exr");
         ASSERT_EQ(hdrtone::test::run_shell("exrmaketiled -m -z piz -t 40 24 " +
                                            hdrtone::test::shell_quote(f.string()) + " " +
-                                           hdrtone::test::shell_quote(tiled.string())), 0);
+                                           hdrtone::test::shell_quote(tiled.string())),
+                  0);
         RefFile tref;
         ASSERT_TRUE(hdrtone::test::dump_reference(tiled, tmp / ("t" + std::to_string(type)), tref));
         EXPECT_EQ(tref.storage, 1);

@@ -68,8 +68,9 @@ Sample make(const std::vector<Channel>& channels, const BlockShape& s, std::mt19
                     stored = v;
                     for (int k = 0; k < 4; ++k) p[k][x] = (diff >> (24 - 8 * k)) & 0xff;
                 } else {
-                    const float f = rng() % 4 == 0 ? std::bit_cast<float>(static_cast<std::uint32_t>(rng()))
-                                                   : std::sin(x * 0.1f) * 100.0f;
+                    const float f = rng() % 4 == 0
+                                        ? std::bit_cast<float>(static_cast<std::uint32_t>(rng()))
+                                        : std::sin(x * 0.1f) * 100.0f;
                     v = std::bit_cast<std::uint32_t>(f);
                     const std::uint32_t f24 = float24(v);
                     diff = f24 - previous;
@@ -97,7 +98,8 @@ TEST(ExrPxr24, DecodesTheDescribedEncoding) {
         {{"A", PixelType::float32}, {"B"}, {"id", PixelType::uint}},
         {{"BY", PixelType::half, 2, 2}, {"Y", PixelType::float32}, {"Z", PixelType::uint, 1, 3}},
     };
-    const std::vector<BlockShape> shapes = {{0, 0, 17, 16}, {3, -5, 1, 16}, {-2, 1, 40, 3}, {1, 7, 300, 16}};
+    const std::vector<BlockShape> shapes = {
+        {0, 0, 17, 16}, {3, -5, 1, 16}, {-2, 1, 40, 3}, {1, 7, 300, 16}};
     int compared = 0;
     for (const auto& l : layouts) {
         for (const auto& s : shapes) {
@@ -105,7 +107,8 @@ TEST(ExrPxr24, DecodesTheDescribedEncoding) {
             if (smp.expected.empty()) continue;
             std::vector<unsigned char> out(smp.expected.size(), 0x55);
             decompress_pxr24(smp.packed, out, l, s);
-            ASSERT_EQ(out, smp.expected) << s.x0 << "," << s.y0 << " " << s.width << "x" << s.height;
+            ASSERT_EQ(out, smp.expected)
+                << s.x0 << "," << s.y0 << " " << s.width << "x" << s.height;
             ++compared;
         }
     }
@@ -131,17 +134,20 @@ TEST(ExrPxr24, CorruptBlocksThrow) {
     auto dec = [&](const std::vector<unsigned char>& in) { decompress_pxr24(in, out, ch, s); };
     ASSERT_NO_THROW(dec(smp.packed));
     expect_codec_error([&] { dec({}); }, "PXR24 zlib data");
-    expect_codec_error([&] { dec(std::vector<unsigned char>(smp.packed.begin(), smp.packed.end() - 6)); },
-                       "PXR24 zlib data");
+    expect_codec_error(
+        [&] { dec(std::vector<unsigned char>(smp.packed.begin(), smp.packed.end() - 6)); },
+        "PXR24 zlib data");
     std::vector<unsigned char> garbage(100);
     for (auto& b : garbage) b = static_cast<unsigned char>(rng());
     expect_codec_error([&] { dec(garbage); }, "PXR24 zlib data");
     // Inflating to one byte more, and to one byte less, than the block's planes.
     const std::size_t planes = 20 * 16 * 2 + 20 * 16 * 3;
-    expect_codec_error([&] { dec(hdrtone::io::zlib_compress(std::vector<unsigned char>(planes + 1))); },
-                       "expected " + std::to_string(planes));
-    expect_codec_error([&] { dec(hdrtone::io::zlib_compress(std::vector<unsigned char>(planes - 1))); },
-                       "expected " + std::to_string(planes));
+    expect_codec_error(
+        [&] { dec(hdrtone::io::zlib_compress(std::vector<unsigned char>(planes + 1))); },
+        "expected " + std::to_string(planes));
+    expect_codec_error(
+        [&] { dec(hdrtone::io::zlib_compress(std::vector<unsigned char>(planes - 1))); },
+        "expected " + std::to_string(planes));
     // The block's size disagrees with its channels.
     std::vector<unsigned char> small(out.size() + 2);
     expect_codec_error([&] { decompress_pxr24(smp.packed, small, ch, s); }, "fill the block");
@@ -164,13 +170,14 @@ TEST(ExrPxr24OpenExr, RealAndGeneratedFilesDecodeAsOpenExrDoes) {
     if (hdrtone::test::have_opencv()) {
         for (int type : {1, 2}) {
             const fs::path f = tmp / ("cv" + std::to_string(type) + ".exr");
-            ASSERT_TRUE(hdrtone::test::opencv_write_exr(hdrtone::test::data_file("hdr/potsdamer_platz_1k.hdr"),
-                                                        f, type, 5, 203));
+            ASSERT_TRUE(hdrtone::test::opencv_write_exr(
+                hdrtone::test::data_file("hdr/potsdamer_platz_1k.hdr"), f, type, 5, 203));
             files.push_back(f);
             const fs::path tiled = tmp / ("tiled" + std::to_string(type) + ".exr");
             ASSERT_EQ(hdrtone::test::run_shell("exrmaketiled -m -z pxr24 -t 48 20 " +
                                                hdrtone::test::shell_quote(f.string()) + " " +
-                                               hdrtone::test::shell_quote(tiled.string())), 0);
+                                               hdrtone::test::shell_quote(tiled.string())),
+                      0);
             files.push_back(tiled);
         }
     } else {

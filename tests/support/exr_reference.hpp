@@ -92,7 +92,8 @@ inline bool dump_reference(const std::filesystem::path& file, const std::filesys
         c.packed = load_bytes(dir / (std::to_string(i) + ".packed"));
         c.unpacked = load_bytes(dir / (std::to_string(i) + ".unpacked"));
         if (c.packed.size() != packed || c.unpacked.size() != c.unpacked_size) {
-            ADD_FAILURE() << "chunk " << i << " of " << file << ": sizes disagree with the manifest";
+            ADD_FAILURE() << "chunk " << i << " of " << file
+                          << ": sizes disagree with the manifest";
             return false;
         }
         out.chunks.push_back(std::move(c));
@@ -123,18 +124,27 @@ inline std::size_t compare_chunks(const RefFile& ref, const std::string& what) {
         if (c.packed.size() >= c.unpacked_size) continue;  // stored raw
         std::vector<unsigned char> out(c.unpacked_size, 0xcd);
         switch (ref.compression) {
-            case io::exr::Compression::piz: io::exr::decompress_piz(c.packed, out, ref.channels, c.shape); break;
-            case io::exr::Compression::pxr24: io::exr::decompress_pxr24(c.packed, out, ref.channels, c.shape); break;
+            case io::exr::Compression::piz:
+                io::exr::decompress_piz(c.packed, out, ref.channels, c.shape);
+                break;
+            case io::exr::Compression::pxr24:
+                io::exr::decompress_pxr24(c.packed, out, ref.channels, c.shape);
+                break;
             case io::exr::Compression::b44:
-            case io::exr::Compression::b44a: io::exr::decompress_b44(c.packed, out, ref.channels, c.shape); break;
-            default: ADD_FAILURE() << what << ": unexpected compression"; return compared;
+            case io::exr::Compression::b44a:
+                io::exr::decompress_b44(c.packed, out, ref.channels, c.shape);
+                break;
+            default:
+                ADD_FAILURE() << what << ": unexpected compression";
+                return compared;
         }
         if (out != c.unpacked) {
             std::size_t k = 0;
             while (out[k] == c.unpacked[k]) ++k;
-            ADD_FAILURE() << what << " chunk " << i << " (" << c.shape.x0 << "," << c.shape.y0 << " "
-                          << c.shape.width << "x" << c.shape.height << "): first difference at byte "
-                          << k << ": ours " << int(out[k]) << ", OpenEXR " << int(c.unpacked[k]);
+            ADD_FAILURE() << what << " chunk " << i << " (" << c.shape.x0 << "," << c.shape.y0
+                          << " " << c.shape.width << "x" << c.shape.height
+                          << "): first difference at byte " << k << ": ours " << int(out[k])
+                          << ", OpenEXR " << int(c.unpacked[k]);
             return compared;
         }
         ++compared;
@@ -154,15 +164,17 @@ inline bool opencv_write_exr(const std::filesystem::path& hdr, const std::filesy
                              int type, int compression, int crop = 0) {
     std::ostringstream py;
     py << "import cv2\n"
-       << "im = cv2.imread(" << shell_quote(hdr.string()) << ", cv2.IMREAD_ANYDEPTH | cv2.IMREAD_COLOR)\n";
+       << "im = cv2.imread(" << shell_quote(hdr.string())
+       << ", cv2.IMREAD_ANYDEPTH | cv2.IMREAD_COLOR)\n";
     if (crop > 0) py << "im = im[:" << crop + 7 << ", :" << crop << "].copy()\n";
     py << "im[0, 0] = (-1.5, 70000.0, 1e-7)\n"  // negative, beyond HALF_MAX, subnormal
-       << "ok = cv2.imwrite(" << shell_quote(out.string()) << ", im, [cv2.IMWRITE_EXR_TYPE, " << type
-       << ", cv2.IMWRITE_EXR_COMPRESSION, " << compression << "])\n"
+       << "ok = cv2.imwrite(" << shell_quote(out.string()) << ", im, [cv2.IMWRITE_EXR_TYPE, "
+       << type << ", cv2.IMWRITE_EXR_COMPRESSION, " << compression << "])\n"
        << "raise SystemExit(0 if ok else 1)\n";
     const std::filesystem::path script = out.string() + ".py";
     std::ofstream(script) << py.str();
-    return run_shell("OPENCV_IO_ENABLE_OPENEXR=1 /usr/bin/python3 " + shell_quote(script.string())) == 0;
+    return run_shell("OPENCV_IO_ENABLE_OPENEXR=1 /usr/bin/python3 " +
+                     shell_quote(script.string())) == 0;
 }
 
 // IEEE binary16 bits of f, round to nearest even (straightforward: scale and round).
@@ -172,10 +184,11 @@ inline std::uint16_t half_bits(float f) {
     if (std::isnan(f)) return sign | 0x7e00;
     if (a >= 65520.0) return sign | 0x7c00;
     if (a < std::ldexp(1.0, -14)) {
-        return static_cast<std::uint16_t>(sign | static_cast<int>(std::nearbyint(a * std::ldexp(1.0, 24))));
+        return static_cast<std::uint16_t>(
+            sign | static_cast<int>(std::nearbyint(a * std::ldexp(1.0, 24))));
     }
     int e = 0;
-    std::frexp(a, &e);  // a = m 2^e, m in [0.5, 1)
+    std::frexp(a, &e);                                       // a = m 2^e, m in [0.5, 1)
     const double m = std::nearbyint(std::ldexp(a, 11 - e));  // 11 bits: 1024..2048
     int exponent = e - 1 + 15;
     int mantissa = static_cast<int>(m) - 1024;
