@@ -11,9 +11,9 @@
 //   exr_chunks write IN.exr DIR OUT.exr COMPRESSION EXT
 //                                  the same with another compression number and DIR/i.EXT
 //   exr_chunks plinear OUT.exr COMPRESSION [single]
-//                                  a 38x46 file (Imf::OutputFile) with a pLinear HALF channel
-//                                  "Y", a FLOAT "Z", a HALF "a" and a 2x2-sampled HALF "c", of
-//                                  varied values; "single": 1024x1024, "Y" only
+//                                  a 38x46 (B44) or 398x46 file (Imf::OutputFile) with a pLinear
+//                                  HALF channel "Y", a FLOAT "Z", a HALF "a" and a 2x2-sampled HALF
+//                                  "c", of varied values; "single": 1024x1024, "Y" only
 //   exr_chunks pixels IN.exr OUT.bin
 //                                  every channel of level 0 read with Imf::InputFile (the C++
 //                                  library's own decoders), native types, channel after channel
@@ -211,7 +211,8 @@ int write(const std::string& in, const std::string& dir, const std::string& out,
 }
 
 int plinear(const std::string& out, int compression, bool single) {
-    const int width = single ? 1024 : 38, height = single ? 1024 : 46;
+    // Wider for the lossless codecs, so that blocks are big enough for PIZ to pay.
+    const int width = single ? 1024 : compression >= 6 ? 38 : 398, height = single ? 1024 : 46;
     Imf::Header header(width, height);
     header.compression() = static_cast<Imf::Compression>(compression);
     header.channels().insert("Y", Imf::Channel(Imf::HALF, 1, 1, true));
@@ -230,7 +231,10 @@ int plinear(const std::string& out, int compression, bool single) {
         if ((px * 7 + py * 13) % 11 == 0) v = -v;
         y[i] = v;
         half h;
-        h.setBits(static_cast<unsigned short>(i * 40503u));
+        // Any bits for B44 (NaN, infinities...); for the lossless codecs, few enough distinct
+        // values that compression pays (else OpenEXR stores the block raw).
+        const unsigned bits = i * 40503u;
+        h.setBits(static_cast<unsigned short>(compression >= 6 ? bits : 0x3000u + bits % 600u));
         a[i] = (px / 4 + py / 4) % 3 == 0 ? h : half(static_cast<float>(px - py));
         c[i] = half(static_cast<float>(px * py) * 0.01f);
         z[i] = static_cast<float>(i) * 1.5f - 100.0f;

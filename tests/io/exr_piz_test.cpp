@@ -278,6 +278,22 @@ TEST(ExrPizOpenExr, OpenExrReadsOurEncoderAndSizesAreClose) {
     EXPECT_GT(double(ours), double(theirs) * 0.80);  // a sanity bound: same algorithm
 }
 
+TEST(ExrPizOpenExr, SampledFloatAndPLinearChannelsBothWays) {
+    // Imf::OutputFile's PIZ with a 2x2-sampled HALF channel, a FLOAT channel and partial blocks.
+    if (!need_openexr()) return;
+    hdrtone::test::TempDir tmp;
+    const fs::path f = tmp / "mixed.exr";
+    ASSERT_EQ(
+        hdrtone::test::run_shell(hdrtone::test::shell_quote(hdrtone::test::exr_chunks_tool()) +
+                                 " plinear " + hdrtone::test::shell_quote(f.string()) + " 4"),
+        0);
+    RefFile ref;
+    ASSERT_TRUE(hdrtone::test::dump_reference(f, tmp / "d", ref));
+    ASSERT_EQ(ref.channels.size(), 4u);
+    EXPECT_EQ(compare_chunks(ref, f.string()), 2u);
+    reencode(f, ref, tmp / "d");
+}
+
 TEST(ExrPizOpenExr, GeneratedFilesBothWays) {
     if (!need_openexr()) return;
     if (!hdrtone::test::have_opencv()) {

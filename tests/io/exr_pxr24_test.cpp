@@ -167,6 +167,13 @@ TEST(ExrPxr24OpenExr, RealAndGeneratedFilesDecodeAsOpenExrDoes) {
     if (!hdrtone::test::need_openexr()) return;
     hdrtone::test::TempDir tmp;
     std::vector<fs::path> files = {hdrtone::test::data_file("exr/WideFloatRange.exr")};
+    // Imf::OutputFile's PXR24 with a 2x2-sampled HALF channel and a FLOAT channel.
+    const fs::path mixed = tmp / "mixed.exr";
+    ASSERT_EQ(
+        hdrtone::test::run_shell(hdrtone::test::shell_quote(hdrtone::test::exr_chunks_tool()) +
+                                 " plinear " + hdrtone::test::shell_quote(mixed.string()) + " 5"),
+        0);
+    files.push_back(mixed);
     if (hdrtone::test::have_opencv()) {
         for (int type : {1, 2}) {
             const fs::path f = tmp / ("cv" + std::to_string(type) + ".exr");
