@@ -12,8 +12,9 @@
 //                                  the same with another compression number and DIR/i.EXT
 //   exr_chunks plinear OUT.exr COMPRESSION [single]
 //                                  a 38x46 (B44) or 398x46 file (Imf::OutputFile) with a pLinear
-//                                  HALF channel "Y", a FLOAT "Z", a HALF "a" and a 2x2-sampled HALF
-//                                  "c", of varied values; "single": 1024x1024, "Y" only
+//                                  HALF channel "Y", a FLOAT "Z", a HALF "a", a 2x2-sampled HALF
+//                                  "c" and a UINT "n", of varied values; "single": 1024x1024,
+//                                  "Y" only
 //   exr_chunks pixels IN.exr OUT.bin
 //                                  every channel of level 0 read with Imf::InputFile (the C++
 //                                  library's own decoders), native types, channel after channel
@@ -220,9 +221,11 @@ int plinear(const std::string& out, int compression, bool single) {
         header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
         header.channels().insert("a", Imf::Channel(Imf::HALF));
         header.channels().insert("c", Imf::Channel(Imf::HALF, 2, 2));
+        header.channels().insert("n", Imf::Channel(Imf::UINT));
     }
     std::vector<half> y(static_cast<std::size_t>(width) * height), a(y.size()), c(y.size());
     std::vector<float> z(y.size());
+    std::vector<unsigned> u(y.size());
     for (std::size_t i = 0; i < y.size(); ++i) {
         const int px = static_cast<int>(i % width), py = static_cast<int>(i / width);
         // Smooth areas (flat blocks for B44A), ramps over many magnitudes, and every pattern
@@ -238,12 +241,14 @@ int plinear(const std::string& out, int compression, bool single) {
         a[i] = (px / 4 + py / 4) % 3 == 0 ? h : half(static_cast<float>(px - py));
         c[i] = half(static_cast<float>(px * py) * 0.01f);
         z[i] = static_cast<float>(i) * 1.5f - 100.0f;
+        u[i] = px % 5 == 0 ? 4000000000u - static_cast<unsigned>(i) : static_cast<unsigned>(py * 3);
     }
     Imf::FrameBuffer fb;
     fb.insert("Y", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(y.data()), 2, 2 * width));
     if (!single) {
         fb.insert("Z", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(z.data()), 4, 4 * width));
         fb.insert("a", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(a.data()), 2, 2 * width));
+        fb.insert("n", Imf::Slice(Imf::UINT, reinterpret_cast<char*>(u.data()), 4, 4 * width));
         // Sampled channels are addressed as (x / 2, y / 2) of a half-size buffer.
         fb.insert("c", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(c.data()), 2, 2 * (width / 2),
                                   2, 2));

@@ -279,7 +279,7 @@ TEST(ExrPizOpenExr, OpenExrReadsOurEncoderAndSizesAreClose) {
 }
 
 TEST(ExrPizOpenExr, SampledFloatAndPLinearChannelsBothWays) {
-    // Imf::OutputFile's PIZ with a 2x2-sampled HALF channel, a FLOAT channel and partial blocks.
+    // Imf::OutputFile's PIZ with a 2x2-sampled HALF channel, FLOAT and UINT channels.
     if (!need_openexr()) return;
     hdrtone::test::TempDir tmp;
     const fs::path f = tmp / "mixed.exr";
@@ -289,7 +289,7 @@ TEST(ExrPizOpenExr, SampledFloatAndPLinearChannelsBothWays) {
         0);
     RefFile ref;
     ASSERT_TRUE(hdrtone::test::dump_reference(f, tmp / "d", ref));
-    ASSERT_EQ(ref.channels.size(), 4u);
+    ASSERT_EQ(ref.channels.size(), 5u);
     EXPECT_EQ(compare_chunks(ref, f.string()), 2u);
     reencode(f, ref, tmp / "d");
 }

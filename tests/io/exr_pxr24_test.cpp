@@ -167,7 +167,7 @@ TEST(ExrPxr24OpenExr, RealAndGeneratedFilesDecodeAsOpenExrDoes) {
     if (!hdrtone::test::need_openexr()) return;
     hdrtone::test::TempDir tmp;
     std::vector<fs::path> files = {hdrtone::test::data_file("exr/WideFloatRange.exr")};
-    // Imf::OutputFile's PXR24 with a 2x2-sampled HALF channel and a FLOAT channel.
+    // Imf::OutputFile's PXR24 with a 2x2-sampled HALF channel, FLOAT and UINT channels.
     const fs::path mixed = tmp / "mixed.exr";
     ASSERT_EQ(
         hdrtone::test::run_shell(hdrtone::test::shell_quote(hdrtone::test::exr_chunks_tool()) +
