@@ -45,11 +45,14 @@ add_test(NAME package.find_package_consumer
         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600)
 
-# OpenEXR's own library, for the reference decoder the EXR tests compare with (test-only).
+# OpenEXR's own library (Debian's libopenexr-dev), test-only: the reference decoder the EXR
+# tests compare whole files with, and the chunk helper the codec tests compare blocks with.
 find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
     pkg_check_modules(OPENEXR IMPORTED_TARGET OpenEXR)
+    pkg_check_modules(OpenEXR QUIET IMPORTED_TARGET OpenEXR)
 endif()
 if(OPENEXR_FOUND)
     add_subdirectory(exr_reference)
+    add_subdirectory(exr_chunks)
 endif()
