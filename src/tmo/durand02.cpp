@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: MIT
+// Durand & Dorsey 2002, base/detail decomposition with the bilateral filter (operators.md
+// section 2.5). Section numbers are the paper's.
+
+#include "hdrtone/tmo/durand02.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/bilateral.hpp"
+#include "core/map.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+// Robust extremes of the base layer (pfstmo's choice; the paper takes the plain extremes,
+// which a few specular pixels would decide).
+constexpr double base_low_quantile = 0.01;
+constexpr double base_high_quantile = 0.995;
+constexpr double spatial_fraction = 0.02;  // section 6: sigma_s = 2 % of the image size
+
+double quantile(std::vector<float> v, double q) {
+    const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+    return v[k];
+}
+
+}  // namespace
+
+float durand02_sigma_spatial(const Durand02Params& p, int width, int height) {
+    if (p.sigma_spatial) return *p.sigma_spatial;
+    return std::max(1.0f, static_cast<float>(spatial_fraction * std::max(width, height)));
+}
+
+void durand02_luminance(std::span<float> lum, int width, int height, const Durand02Params& p,
+                        std::vector<float>* contrast) {
+    if (lum.empty()) return;
+    const LuminanceStats stats = luminance_stats(lum, width, height, 1e-6);
+    if (!(stats.max > 0.0)) {  // black stays black
+        if (contrast) contrast->assign(lum.size(), 1.0f);
+        return;
+    }
+    // Section 6: log10 luminance; zeros take the smallest positive value (the log of 0 has no
+    // place in a bilateral filter).
+    const float floor_l = static_cast<float>(stats.min_positive);
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::log10(std::max(lum[k], floor_l)); });
+    const std::vector<float> base =
+        bilateral_grid(lum, width, height,
+                       {.sigma_spatial = durand02_sigma_spatial(p, width, height), .sigma_range = p.sigma_range});
+    const double b_min = quantile(base, base_low_quantile);
+    const double b_max = quantile(base, base_high_quantile);
+    // The compression factor; a base already within the target range is not expanded.
+    const double target = std::log10(static_cast<double>(p.contrast));
+    const double c = b_max > b_min ? std::min(1.0, target / (b_max - b_min)) : 1.0;
+    const float cf = static_cast<float>(c), top = static_cast<float>(b_max);
+    for_each_pixel(width, height, [&](std::size_t k) {
+        const float detail = lum[k] - base[k];
+        lum[k] = std::exp2(3.32192809f * ((base[k] - top) * cf + detail));  // 10^l_out
+    });
+    if (contrast) contrast->assign(lum.size(), cf);
+}
+
+Image durand02(Image image, const Durand02Params& params) {
+    return map_luminance(std::move(image), params.color,
+                         [&](std::span<float> lum, int w, int h, std::vector<float>* contrast) {
+                             durand02_luminance(lum, w, h, params, contrast);
+                         });
+}
+
+}  // namespace hdrtone::tmo
