@@ -5,5 +5,5 @@ set(HDRTONE_OPERATOR_NAMES
     clamp equalize equalize-clamp gamma clamp-gamma
     reinhard02 drago03 reinhard05
     aces aces-hill hable agx pbr-neutral lottes reinhard-extended
-    mantiuk08 durand02
+    mantiuk08 durand02 mantiuk06
 )

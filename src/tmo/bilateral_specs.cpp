@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "hdrtone/tmo/durand02.hpp"
+#include "hdrtone/tmo/mantiuk06.hpp"
 #include "tmo/spec_helpers.hpp"
 #include "tmo/specs.hpp"
 
@@ -30,7 +31,57 @@ constexpr std::array<ParamSpec, 5> durand02_params{{
     color_param,
 }};
 
+constexpr tmo::Mantiuk06Params m06{};
+constexpr ParamSpec m06_saturation{
+    .name = "saturation",
+    .help = "colour saturation s: C_out = (C / L)^s L_out (the paper's 0.8; 1 keeps the input's ratios)",
+    .default_value = m06.color.saturation, .min = 0, .max = 4, .min_exclusive = true};
+constexpr std::array<ParamSpec, 7> mantiuk06_params{{
+    {.name = "factor",
+     .help = "contrast mapping: the responses (JNDs) are multiplied by it; with --contrast-equalization "
+             "the equalised responses are scaled by it (lower: stronger compression)",
+     .default_value = m06.factor, .min = 0, .max = 1, .min_exclusive = true},
+    {.name = "contrast-equalization", .type = ParamType::flag,
+     .help = "histogram-equalise the contrast responses of all pyramid levels instead of scaling them"},
+    {.name = "detail",
+     .help = "contrasts are multiplied by it before the transducer and divided after its inverse "
+             "(above 1: strong edges compressed more); 1 is the paper",
+     .default_value = m06.detail, .min = 0.1, .max = 10},
+    {.name = "tolerance", .help = "stop the conjugate-gradient solve at ||b - A x|| <= tolerance ||b||",
+     .default_value = m06.tolerance, .min = 1e-7, .max = 0.1},
+    m06_saturation,
+    color_param,
+    {.name = "max-iterations", .type = ParamType::integer,
+     .help = "safety cap on the solver's iterations (a warning-free run converges well before it)",
+     .default_value = double(m06.max_iterations), .min = 1, .max = 100000},
+}};
+
 }  // namespace
+
+const OperatorSpec mantiuk06{
+    .name = "mantiuk06",
+    .summary = "contrast mapping / equalisation in a perceptual contrast pyramid (Mantiuk et al. 2006)",
+    .description =
+        "Gradients of log10 luminance on every level of a Gaussian pyramid go through the transducer "
+        "(JND response computed from the paper's discrimination threshold), are scaled by --factor "
+        "(or histogram-equalised) and go back; the log luminance whose gradients on all levels match "
+        "them in weighted least squares is found by preconditioned conjugate gradients to --tolerance; "
+        "its 0.1 and 99.9 percentiles map to 1/200 and 1. Colour by ratio^s.",
+    .reference = "R. Mantiuk, K. Myszkowski, H.-P. Seidel, A Perceptual Framework for Contrast Processing "
+                 "of High Dynamic Range Images, ACM TAP 3(3) 2006",
+    .output = OutputKind::display_linear,
+    .params = mantiuk06_params,
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::mantiuk06(std::move(img),
+                              {.factor = real(v, "factor"),
+                               .contrast_equalization = v.flag("contrast-equalization"),
+                               .detail = real(v, "detail"),
+                               .tolerance = real(v, "tolerance"),
+                               .max_iterations = static_cast<int>(v.number("max-iterations")),
+                               .color = color_params(v)});
+    },
+    .work_bytes_per_pixel = 56,
+};
 
 const OperatorSpec durand02{
     .name = "durand02",

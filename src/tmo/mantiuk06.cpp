@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// Mantiuk, Myszkowski & Seidel 2006: the operator (operators.md section 2.7); the pyramid, the
+// transducer and the solver are in mantiuk06_{pyramid,transducer,solver}.cpp.
+
+#include "hdrtone/tmo/mantiuk06.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/map.hpp"
+#include "tmo/luminance_stats.hpp"
+#include "tmo/mantiuk06_model.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double min_relative_luminance = 1e-7;  // luminance floor, relative to the maximum
+constexpr double display_range = 2.3;            // decades of the output (200:1)
+constexpr double low_quantile = 0.001, high_quantile = 0.999;
+constexpr int equalization_bins = 4096;
+
+// Section 5.1 weights: the inverse discrimination threshold at the target contrast.
+inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(g)), 0.537756f)); }
+
+double quantile(std::vector<float> v, double q) {
+    const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+    return v[k];
+}
+
+// Contrast equalisation (section 6.2): responses are replaced by their rank, i.e. the
+// cumulative histogram of |R| over all levels (both directions, the existing gradients only),
+// times factor T_ref. Deterministic: one histogram, filled in order.
+void equalize(std::vector<float>& rx, std::vector<float>& ry, const m06::Layout& layout, float factor) {
+    float r_max = 0;
+    for (float r : rx) r_max = std::max(r_max, std::abs(r));
+    for (float r : ry) r_max = std::max(r_max, std::abs(r));
+    if (!(r_max > 0)) return;
+    std::vector<double> hist(equalization_bins + 1, 0.0);
+    const double scale = equalization_bins / static_cast<double>(r_max);
+    const auto bin = [&](float r) { return std::min(static_cast<double>(equalization_bins) - 1e-9, std::abs(r) * scale); };
+    double count = 0;
+    for (const m06::LevelSize& s : layout.levels)
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
+                if (x + 1 < s.width) { hist[static_cast<std::size_t>(bin(rx[i]))] += 1; count += 1; }
+                if (y + 1 < s.height) { hist[static_cast<std::size_t>(bin(ry[i]))] += 1; count += 1; }
+            }
+    // cdf[j] = fraction of values in bins < j; values inside a bin interpolate linearly.
+    std::vector<double> cdf(equalization_bins + 1, 0.0);
+    for (int j = 0; j < equalization_bins; ++j) cdf[static_cast<std::size_t>(j) + 1] = cdf[static_cast<std::size_t>(j)] + hist[static_cast<std::size_t>(j)] / count;
+    const double top = factor * m06::transducer_reference_max();
+    const auto map = [&](float r) {
+        const double b = bin(r);
+        const std::size_t j = static_cast<std::size_t>(b);
+        const double c = cdf[j] + (b - static_cast<double>(j)) * (cdf[j + 1] - cdf[j]);
+        return static_cast<float>(r < 0 ? -top * c : top * c);
+    };
+    for (float& r : rx) r = map(r);
+    for (float& r : ry) r = map(r);
+}
+
+}  // namespace
+
+Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height, const Mantiuk06Params& p,
+                                    std::vector<float>* contrast) {
+    Mantiuk06Report report;
+    if (lum.empty()) return report;
+    const LuminanceStats stats = luminance_stats(lum, width, height, 1e-6);
+    if (!(stats.max > 0.0)) {
+        if (contrast) contrast->assign(lum.size(), 1.0f);
+        return report;
+    }
+    const float floor_l = static_cast<float>(stats.max * min_relative_luminance);
+    const m06::Layout layout = m06::make_layout(width, height);
+    report.levels = static_cast<int>(layout.levels.size());
+    std::vector<float> gx(layout.total), gy(layout.total);
+    {
+        std::vector<float> pyr(layout.total);
+        for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = std::log10(std::max(lum[k], floor_l)); });
+        m06::build_pyramid(pyr, layout);
+        for (const m06::LevelSize& s : layout.levels)
+            m06::gradients(std::span<const float>(pyr).subspan(s.offset, s.size()), s,
+                           std::span<float>(gx).subspan(s.offset, s.size()), std::span<float>(gy).subspan(s.offset, s.size()));
+        std::copy(pyr.begin(), pyr.begin() + static_cast<long>(lum.size()), lum.begin());  // x0 = input log luminance
+    }
+    // For Mantiuk 2009 colour: the overall compression, output decades over the input's robust range.
+    double input_range = 0;
+    if (contrast) {
+        const std::vector<float> copy(lum.begin(), lum.end());
+        input_range = quantile(copy, high_quantile) - quantile(copy, low_quantile);
+    }
+    // To responses, process, and back to log contrast (section 4 and 6).
+    const double d = p.detail;
+    const auto to_r = [&](float& g) { g = static_cast<float>(m06::transducer(d * g)); };
+    const auto to_g = [&](float& r) { r = static_cast<float>(m06::inverse_transducer(r) / d); };
+    const auto each = [&](std::vector<float>& v, auto f) {
+        parallel_for(static_cast<int>((v.size() + 65535) / 65536), [&](int c) {
+            const std::size_t i0 = static_cast<std::size_t>(c) * 65536, i1 = std::min(v.size(), i0 + 65536);
+            for (std::size_t i = i0; i < i1; ++i) f(v[i]);
+        });
+    };
+    each(gx, to_r);
+    each(gy, to_r);
+    if (p.contrast_equalization) {
+        equalize(gx, gy, layout, p.factor);
+    } else {
+        const float f = p.factor;
+        each(gx, [&](float& r) { r *= f; });
+        each(gy, [&](float& r) { r *= f; });
+    }
+    each(gx, to_g);
+    each(gy, to_g);
+    std::vector<float> wx(layout.total), wy(layout.total);
+    parallel_for(static_cast<int>((layout.total + 65535) / 65536), [&](int c) {
+        const std::size_t i0 = static_cast<std::size_t>(c) * 65536, i1 = std::min(layout.total, i0 + 65536);
+        for (std::size_t i = i0; i < i1; ++i) {
+            wx[i] = weight(gx[i]);
+            wy[i] = weight(gy[i]);
+        }
+    });
+    const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy));
+    const m06::SolveReport solved = m06::solve(sys, lum, p.tolerance, p.max_iterations);
+    report.iterations = solved.iterations;
+    report.relative_residual = solved.relative_residual;
+    report.converged = solved.converged;
+    // Section 6.1: the robust range of the result onto the display's 2.3 decades.
+    const std::vector<float> copy(lum.begin(), lum.end());
+    const double l_min = quantile(copy, low_quantile), l_max = quantile(copy, high_quantile);
+    const double c = l_max > l_min ? display_range / (l_max - l_min) : 1.0;
+    const float cf = static_cast<float>(c), lo = static_cast<float>(l_min), shift = static_cast<float>(display_range);
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::pow(10.0f, (lum[k] - lo) * cf - shift); });
+    if (contrast) contrast->assign(lum.size(), input_range > 0 ? static_cast<float>(display_range / input_range) : 1.0f);
+    return report;
+}
+
+Image mantiuk06(Image image, const Mantiuk06Params& params) {
+    return map_luminance(std::move(image), params.color,
+                         [&](std::span<float> lum, int w, int h, std::vector<float>* contrast) {
+                             mantiuk06_luminance(lum, w, h, params, contrast);
+                         });
+}
+
+}  // namespace hdrtone::tmo
