@@ -123,6 +123,16 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
         }
     });
     const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy));
+    // Start from the multiple of the input log luminance that best solves the system (the
+    // minimiser of the energy along that direction): the targets are compressed contrasts.
+    {
+        std::vector<float> al(lum.size()), scratch;
+        m06::apply(sys, lum, al, scratch);
+        const double lal = m06::dot(lum, al, width, height);
+        const double alpha = lal > 0 ? m06::dot(lum, sys.b, width, height) / lal : 0.0;
+        const float a = static_cast<float>(alpha);
+        for_each_pixel(width, height, [&](std::size_t k) { lum[k] *= a; });
+    }
     const m06::SolveReport solved = m06::solve(sys, lum, p.tolerance, p.max_iterations);
     report.iterations = solved.iterations;
     report.relative_residual = solved.relative_residual;
