@@ -2,11 +2,12 @@
 # SPDX-License-Identifier: MIT
 """PSNR of two display-linear results brought to the same display scale.
 
-usage: compare_display.py REF.pfm OURS.pfm [--png SIDE_BY_SIDE.png]
+usage: compare_display.py REF.pfm OURS.pfm [--png SIDE_BY_SIDE.png] [--encoded]
 Each image is divided by its own 99.5th-percentile luminance (Rec.709 Y), clipped to [0, 1]
 and encoded with gamma 2.2; the PSNR (peak 1) is over R, G, B. Non-finite reference pixels
 (pfstmo writes NaN) are counted, reported and skipped. --png writes REF | OURS side by side
-(8-bit, the same display encoding) for looking at.
+(8-bit, the same display encoding) for looking at. --encoded: both are already display-encoded
+values in [0, 1] (e.g. 8-bit PNGs converted to PFM): no normalisation and no gamma.
 """
 import sys
 import zlib
@@ -50,7 +51,10 @@ def main():
     valid = np.all(np.isfinite(ref), axis=2)
     bad = int((~valid).sum())
     ours_bad = int((~np.all(np.isfinite(ours), axis=2)).sum())
-    a, b = display(ref, valid), display(ours, np.all(np.isfinite(ours), axis=2))
+    if "--encoded" in sys.argv:
+        a, b = np.clip(np.nan_to_num(ref), 0, 1), np.clip(ours, 0, 1)
+    else:
+        a, b = display(ref, valid), display(ours, np.all(np.isfinite(ours), axis=2))
     mse = np.mean((a[valid] - b[valid]) ** 2)
     psnr = 10 * np.log10(1 / mse) if mse > 0 else float("inf")
     print(f"PSNR {psnr:.2f} dB (reference non-finite pixels: {bad}, ours: {ours_bad})")

@@ -31,14 +31,28 @@ for image in mpi_atrium_3 kiara_1_dawn_1k forest_slope_1k empty_warehouse_01_1k 
     for op in $ops; do
         case $op in
         durand02)
-            pfsin "$hdr" 2>/dev/null | pfstmo_durand02 -s 31.4 -r 0.4 -c 5 | pfsout "$out/ref_$op.pfm"
+            pfsin "$hdr" 2>/dev/null | pfstmo_durand02 -s 31.4 -r 0.4 -c 5 2>/dev/null | pfsout "$out/ref_$op.pfm"
             "$hdrtone" durand02 "$hdr" "$out/our_$op.pfm" --encode linear --sigma-spatial 10 \
                 --sigma-range 0.123 --contrast 148.4 --color mantiuk09 ;;
         mantiuk06)
-            pfsin "$hdr" 2>/dev/null | pfstmo_mantiuk06 -f 0.1 -s 0.8 --tol 1e-4 --itmax 2000 2>/dev/null | pfsout "$out/ref_$op.pfm"
+            # pfstmo stops at 200 CG iterations; --verbose says whether it reached its tolerance.
+            pfsin "$hdr" 2>/dev/null | pfstmo_mantiuk06 --factor 0.1 --saturation 0.8 --verbose 2>"$out/log" \
+                | pfsout "$out/ref_$op.pfm"
+            grep -o 'Not converged.*' "$out/log" | sed 's/^/  pfstmo: /' || true
             "$hdrtone" mantiuk06 "$hdr" "$out/our_$op.pfm" --encode linear --factor 0.1 --saturation 0.8 ;;
         esac
         printf '  %-10s vs pfstmo: ' "$op"
         $compare "$out/ref_$op.pfm" "$out/our_$op.pfm" --png "$out/${image}_${op}_pfstmo_vs_ours.png"
+        # Luminance HDR (its defaults; it applies the sRGB curve itself) next to ours with
+        # --encode srgb, both as 8-bit PNG, for looking at (different parameters: no PSNR bound).
+        if command -v luminance-hdr-cli >/dev/null 2>&1; then
+            lhdr_op=$op; [ "$op" = durand02 ] && lhdr_op=durand
+            luminance-hdr-cli -l "$hdr" --tmo "$lhdr_op" -o "$out/lhdr.png" >/dev/null 2>&1
+            "$hdrtone" "$op" "$hdr" "$out/ours.png" 2>/dev/null
+            "$hdrtone" convert "$out/lhdr.png" "$out/lhdr.pfm" 2>/dev/null
+            "$hdrtone" convert "$out/ours.png" "$out/ours.pfm" 2>/dev/null
+            printf '  %-10s vs LHDR (defaults, encoded): ' "$op"
+            $compare "$out/lhdr.pfm" "$out/ours.pfm" --encoded --png "$out/${image}_${op}_lhdr_vs_ours.png"
+        fi
     done
 done
