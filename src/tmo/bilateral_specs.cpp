@@ -80,7 +80,9 @@ const OperatorSpec mantiuk06{
                                .max_iterations = static_cast<int>(v.number("max-iterations")),
                                .color = color_params(v)});
     },
-    .work_bytes_per_pixel = 56,
+    // Measured: 562 MB peak for the whole run on 8.4 MP (image 12 B/px + ~55 B/px of pyramids,
+    // weights and CG vectors).
+    .work_bytes_per_pixel = 60,
 };
 
 const OperatorSpec durand02{
@@ -102,6 +104,8 @@ const OperatorSpec durand02{
                                    .sigma_range = real(v, "sigma-range"),
                                    .color = color_params(v)});
     },
+    // Measured: 203 MB peak for the whole run on 8.4 MP to PNG (image 12 B/px, luminance, log
+    // and base planes; the bilateral grid is small at the default sigma).
     .work_bytes_per_pixel = 24,
 };
 
