@@ -122,6 +122,18 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
             wy[i] = weight(gy[i]);
         }
     });
+    // Each level's misfit counts per unit of image area (a level-k gradient stands for the
+    // level-0 pixels of its cell), so every pyramid level weighs about equally in the total, as
+    // in the reference implementations' sum of up-sampled divergences. Without it the coarse
+    // levels would weigh 4^-k and the result would be nearly a single-level Poisson solve.
+    for (const m06::LevelSize& s : layout.levels)
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
+                const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] * s.rows[static_cast<std::size_t>(y)]);
+                wx[i] *= area;
+                wy[i] *= area;
+            }
     const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy));
     // Start from the multiple of the input log luminance that best solves the system (the
     // minimiser of the energy along that direction): the targets are compressed contrasts.

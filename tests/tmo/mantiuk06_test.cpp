@@ -149,7 +149,8 @@ double norm(const std::vector<double>& v) {
     return std::sqrt(s);
 }
 
-// The system of a real (downscaled) image, with contrast mapping at factor 0.1.
+// The system of a real (downscaled) image, with contrast mapping at factor 0.1, built as the
+// operator builds it.
 m06::System real_system(int factor, std::vector<float>& x0) {
     const Image img = downscale(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image, factor);
     const int w = img.width(), h = img.height();
@@ -169,6 +170,14 @@ m06::System real_system(int factor, std::vector<float>& x0) {
         wx[i] = 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(gx[i])), 0.537756f));
         wy[i] = 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(gy[i])), 0.537756f));
     }
+    // Per unit of image area, as the operator does.
+    for (const auto& s : layout.levels)
+        for (int y = 0; y < s.height; ++y)
+            for (int x = 0; x < s.width; ++x) {
+                const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
+                wx[i] *= static_cast<float>(s.cols[x] * s.rows[y]);
+                wy[i] *= static_cast<float>(s.cols[x] * s.rows[y]);
+            }
     x0.assign(pyr.begin(), pyr.begin() + static_cast<long>(lum.size()));
     return m06::make_system(layout, gx, gy, wx, wy);
 }
