@@ -9,7 +9,8 @@
 // G' = T^-1(R') -> the log luminance whose gradients on all levels best match G' in weighted
 // least squares (weights 1 / (0.038737 max(0.001, |G'|)^0.537756), from the paper's threshold
 // fit, times the level-0 area of the gradient's cell, so that every level weighs alike, as in
-// pfstmo and Luminance HDR), solved by Jacobi-preconditioned conjugate gradients to a relative residual `tolerance`
+// pfstmo and Luminance HDR), solved by conjugate gradients with a multilevel (additive,
+// BPX-like) preconditioner to the relative residual `tolerance`
 // -> the 0.1 and 99.9 percentiles mapped to [-2.3, 0] decades (200:1).
 // Output: display-linear relative luminance; colour by ratio^s (s = 0.8 by default).
 
