@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Mantiuk et al. 2006, section 5: the multi-level least squares that turns target contrasts
-// back into log luminance, as normal equations A x = b solved by Jacobi-preconditioned
-// conjugate gradients (see mantiuk06_model.hpp). Every reduction is deterministic.
+// back into log luminance, as normal equations A x = b solved by conjugate gradients with a
+// multilevel preconditioner (see mantiuk06_model.hpp). Every reduction is deterministic.
 
 #include <algorithm>
 #include <cmath>
