@@ -135,7 +135,9 @@ struct Format {
     // The header only, for `hdrtone info` on files too big to decode; null: info decodes.
     FileInfo (*read_info)(std::span<const unsigned char> bytes, const std::string& path,
                           const ReadOptions& options) = nullptr;
-    // The format's own write options (members of WriteOptions), for the command line.
+    // The format's own read options (ReadOptions members, text ones read by the command line)
+    // and write options (WriteOptions members), for the command line.
+    std::span<const ParamSpec> read_params;
     std::span<const ParamSpec> write_params;
     bool ldr = false;  // stores display values only (8/16-bit codes): PNG, BMP
 

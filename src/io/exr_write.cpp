@@ -5,6 +5,7 @@
 // order after the header and the offset table.
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -95,6 +96,10 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
     const std::size_t sample = half ? 2 : 4;
     std::vector<std::vector<unsigned char>> packed(static_cast<std::size_t>(blocks));
     std::vector<std::string> errors(static_cast<std::size_t>(blocks));
+    // HALF holds magnitudes up to 65504: larger values are written as +-65504, not infinity
+    // (counted per block, summed in order).
+    std::vector<std::uint64_t> saturated(static_cast<std::size_t>(blocks), 0);
+    constexpr float half_max = 65504.0f;
     parallel_for(blocks, [&](int b) {
         const BlockShape shape{0, b * lines, w, std::min(lines, h - b * lines)};
         std::vector<unsigned char> raw(static_cast<std::size_t>(shape.height) * 3 * w * sample);
@@ -104,7 +109,12 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
             for (int k = 2; k >= 0; --k) {  // B, G, R
                 if (half) {
                     for (int x = 0; x < w; ++x, p += 2) {
-                        const std::uint16_t v = float_to_half(row[3 * x + k]);
+                        float f = row[3 * x + k];
+                        if (std::fabs(f) > half_max) {
+                            f = std::copysign(half_max, f);
+                            ++saturated[static_cast<std::size_t>(b)];
+                        }
+                        const std::uint16_t v = float_to_half(f);
                         p[0] = static_cast<unsigned char>(v);
                         p[1] = static_cast<unsigned char>(v >> 8);
                     }
@@ -136,6 +146,12 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
         append_le32(table, static_cast<std::uint32_t>(v >> 32));
         offset += 8 + packed[static_cast<std::size_t>(b)].size();
     }
+    WriteReport report;
+    std::uint64_t clipped = 0;
+    for (std::uint64_t n : saturated) clipped += n;
+    if (clipped > 0)
+        report.warnings.push_back(std::to_string(clipped) + " value" + (clipped == 1 ? " is" : "s are") +
+                                  " beyond the half-float range and written as +-65504 (--exr-type float keeps them)");
     out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
     out.write({reinterpret_cast<const unsigned char*>(table.data()), table.size()});
     for (int b = 0; b < blocks; ++b) {
@@ -145,7 +161,7 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
         out.write({reinterpret_cast<const unsigned char*>(chunk_header.data()), chunk_header.size()});
         out.write(packed[static_cast<std::size_t>(b)]);
     }
-    return {};
+    return report;
 }
 
 }  // namespace hdrtone::io

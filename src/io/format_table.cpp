@@ -9,6 +9,7 @@
 
 #include "core/param_decl.hpp"
 #include "hdrtone/error.hpp"
+#include "io/exr.hpp"
 #include "io/formats.hpp"
 
 namespace hdrtone {
@@ -20,6 +21,7 @@ constexpr std::array<std::string_view, 2> rgbe_extensions{".hdr", ".pic"};
 constexpr std::array<std::string_view, 1> pfm_extensions{".pfm"};
 constexpr std::array<std::string_view, 1> bmp_extensions{".bmp"};
 constexpr std::array<std::string_view, 1> png_extensions{".png"};
+constexpr std::array<std::string_view, 1> exr_extensions{".exr"};
 
 // "" when `text` is a colour resolution in [1, 2^63 - 1] (beyond what a double holds exactly,
 // so it is parsed from the text), else what was expected.
@@ -65,7 +67,28 @@ const std::array<ParamSpec, 1> png_params{[] {
     return p;
 }()};
 
-const std::array<Format, 5> table{{
+// In ExrWriteOptions' enum orders.
+constexpr std::array<std::string_view, 5> exr_compressions{"none", "rle", "zips", "zip", "piz"};
+constexpr std::array<std::string_view, 2> exr_types{"half", "float"};
+const std::array exr_write_params{
+    param<&WriteOptions::exr, &ExrWriteOptions::compression>(
+        {.name = "compression", .help = "OpenEXR: block compression", .choices = exr_compressions}),
+    param<&WriteOptions::exr, &ExrWriteOptions::type>(
+        {.name = "exr-type", .help = "OpenEXR: sample type (half: 16-bit, rounded to nearest even)",
+         .choices = exr_types}),
+};
+const std::array exr_read_params{
+    ParamSpec{.name = "part", .type = ParamType::text,
+              .help = "OpenEXR: the part to read, by number (0-based) or name",
+              .auto_default = "the first part with R, G, B or Y", .text_syntax = "N|NAME"},
+    ParamSpec{.name = "layer", .type = ParamType::text,
+              .help = "OpenEXR: the layer to read (channels LAYER.R, LAYER.G, LAYER.B)",
+              .auto_default = "the base layer", .text_syntax = "NAME"},
+    param<&ReadOptions::exr, &ExrReadOptions::display_window>(
+        {.name = "display-window", .help = "OpenEXR: the display window, zero outside the data window"}),
+};
+
+const std::array<Format, 6> table{{
     {.name = "ppm",
      .description = "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
      .extensions = netpbm_extensions, .sniff = io::sniff_netpbm, .read = io::read_netpbm,
@@ -82,6 +105,11 @@ const std::array<Format, 5> table{{
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
      .write_params = png_params, .ldr = true},
+    {.name = "exr",
+     .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
+                    "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",
+     .extensions = exr_extensions, .sniff = io::sniff_exr, .read = io::read_exr, .write = io::write_exr,
+     .read_info = io::read_exr_info, .read_params = exr_read_params, .write_params = exr_write_params},
 }};
 
 std::string lower(std::string s) {

@@ -85,6 +85,9 @@ class SharedData : public testing::TestWithParam<std::string> {};
 
 TEST_P(SharedData, MatchesOpenEXR) {
     test::TempDir dir;
+    // Flowers is a luminance/chroma file (Y, RY, BY 2x2): compared with RgbaInputFile's
+    // reconstruction within two half steps, as LuminanceChromaWithinHalfPrecision explains.
+    if (GetParam() == "Flowers.exr") return compare(dir, test::data_file("exr/" + GetParam()), keep(), 2.0 / 1024, "--rgba");
     compare(dir, test::data_file("exr/" + GetParam()), keep(), 0);
 }
 

@@ -110,8 +110,11 @@ TEST_P(RoundTrip, ReadsBackWhatWasWritten) {
         ASSERT_EQ(back.image.width(), w);
         ASSERT_EQ(back.image.height(), h);
         Image want = img;
+        // HALF: rounded to nearest even, and magnitudes beyond the half range saturated to
+        // +-65504 (never infinity: no infinity reaches a file).
         if (p.type == ExrWriteOptions::PixelType::half)
-            for (float& v : want.values()) v = io::half_to_float(io::float_to_half(v));
+            for (float& v : want.values())
+                v = io::half_to_float(io::float_to_half(std::fabs(v) > 65504.0f ? std::copysign(65504.0f, v) : v));
         test::expect_images_match(back.image, want, 0, std::string(p.name) + " " + std::to_string(w) + "x" + std::to_string(h));
     }
 }
@@ -339,6 +342,29 @@ INSTANTIATE_TEST_SUITE_P(Exr, DataFiles,
                                          "Flowers.exr", "KernerEnvLatLong.exr", "MtTamWest.exr", "WideFloatRange.exr",
                                          "stripes.exr"),
                          [](const auto& info) { return info.param.substr(0, info.param.find('.')); });
+
+}  // namespace
+}  // namespace hdrtone
+
+namespace hdrtone {
+namespace {
+
+// HALF cannot hold 1e6: it is written as 65504 with one warning, never as infinity.
+TEST(ExrWrite, ValuesBeyondHalfRangeSaturateWithAWarning) {
+    Image img(2, 1);
+    img.at(0, 0)[0] = 1e6f;
+    img.at(1, 0)[2] = -7e4f;
+    WriteReport report;
+    const auto bytes = encode_image(img, *find_format("exr"), {}, &report);
+    ASSERT_EQ(report.warnings.size(), 1u);
+    EXPECT_NE(report.warnings[0].find("2 values are beyond the half-float range"), std::string::npos) << report.warnings[0];
+    const Image back = decode_image(bytes, "mem.exr").image;
+    EXPECT_EQ(back.at(0, 0)[0], 65504.0f);
+    EXPECT_EQ(back.at(1, 0)[2], -65504.0f);
+    const auto full = encode_image(img, *find_format("exr"), {.exr = {.type = ExrWriteOptions::PixelType::float32}}, &report);
+    EXPECT_TRUE(report.warnings.empty());
+    EXPECT_EQ(decode_image(full, "mem.exr").image.at(0, 0)[0], 1e6f);
+}
 
 }  // namespace
 }  // namespace hdrtone

@@ -98,7 +98,9 @@ TEST(FormatsCli, InfoReportsEachFormatsHeaderFields) {
     for (const char* s : {"format: pfm", "scale: 1", "byte order: big-endian"})
         EXPECT_NE(pfm.out.find(s), std::string::npos) << s << "\n" << pfm.out;
     auto warn = run_tool("hdrtone", {"info", test::data_file("hdr/kiara_1_dawn_1k.hdr").string()});
-    EXPECT_NE(warn.err.find("PRIMARIES=0 0 0 0 0 0 0 0 are all zero; ignored"), std::string::npos) << warn.err;
+    // All-zero PRIMARIES (Poly Haven's files) mean "unspecified": no warning, only the field.
+    EXPECT_EQ(warn.err, "");
+    EXPECT_NE(warn.out.find("PRIMARIES: 0 0 0 0 0 0 0 0 (unspecified: Rec. 709 assumed)"), std::string::npos) << warn.out;
 }
 
 TEST(FormatsCli, UnknownExtensionNamesTheSupportedOnes) {

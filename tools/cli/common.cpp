@@ -47,7 +47,7 @@ std::uint64_t default_memory_limit() {
     return std::uint64_t{16} << 30;
 }
 
-constexpr std::array<ParamSpec, 4> input_specs{{
+constexpr std::array<ParamSpec, 5> general_input_specs{{
     {.name = "threads", .type = ParamType::integer,
      .help = "worker threads (results do not depend on it)", .auto_default = "all cores",
      .min = 1, .max = 1024},
@@ -63,7 +63,20 @@ constexpr std::array<ParamSpec, 4> input_specs{{
              "reading the pixels)",
      .auto_default = "half the physical memory (/proc/meminfo), else 16G",
      .text_syntax = "BYTES[K|M|G|T]", .check_text = check_bytes},
+    {.name = "keep-primaries", .type = ParamType::flag,
+     .help = "keep the primaries a file declares (OpenEXR chromaticities, Radiance PRIMARIES=) instead "
+             "of converting to linear Rec. 709 / D65"},
 }};
+
+// The general input options, then every format's own (--part, --layer, ...).
+const std::vector<ParamSpec>& input_specs() {
+    static const std::vector<ParamSpec> specs = [] {
+        std::vector<ParamSpec> v(general_input_specs.begin(), general_input_specs.end());
+        for (const Format& f : formats()) v.insert(v.end(), f.read_params.begin(), f.read_params.end());
+        return v;
+    }();
+    return specs;
+}
 
 // The names of the formats that can be written, for --format.
 std::span<const std::string_view> format_names() {
@@ -92,7 +105,7 @@ const std::vector<ParamSpec>& output_specs() {
 
 }  // namespace
 
-std::span<const ParamSpec> input_options() { return input_specs; }
+std::span<const ParamSpec> input_options() { return input_specs(); }
 std::span<const ParamSpec> output_options() { return output_specs(); }
 
 ReadOptions read_options(const ParamValues& values, std::uint64_t bytes_per_pixel) {
@@ -103,6 +116,11 @@ ReadOptions read_options(const ParamValues& values, std::uint64_t bytes_per_pixe
     r.max_memory = memory.empty() ? default_memory_limit() : parse_bytes(memory);
     r.bytes_per_pixel = bytes_per_pixel;
     if (values.choice("input-encoding") == "srgb") r.input_encoding = InputEncoding::srgb;
+    r.keep_primaries = values.flag("keep-primaries");
+    r.exr.part = values.text("part");
+    r.exr.layer = values.text("layer");
+    for (const ParamSpec& p : input_specs())
+        if (p.assign) p.assign(&r, values, p);
     return r;
 }
 
