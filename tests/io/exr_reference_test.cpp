@@ -275,8 +275,9 @@ TEST_P(Written, ReadBackByOpenEXRAndOpenCV) {
     const auto f = dir / "ours.exr";
     test::write_bytes(f, std::string(bytes.begin(), bytes.end()));
     Image want = img;
-    if (half)
-        for (float& v : want.values()) v = io::half_to_float(io::float_to_half(v));
+    if (half)  // rounded to nearest even; beyond the half range saturated to +-65504
+        for (float& v : want.values())
+            v = io::half_to_float(io::float_to_half(std::fabs(v) > 65504.0f ? std::copysign(65504.0f, v) : v));
     test::expect_images_match(openexr_decode(dir, f), want, 0, "OpenEXR");
     EXPECT_EQ(test::shell("exrheader " + q(f) + " > /dev/null"), 0);
     const auto script = dir / "read.py", pfm = dir / "cv.pfm";
