@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: MIT
+// Fattal et al. 2002, gradient-domain compression (operators.md section 2.6; fattal02.hpp).
+
+#include "hdrtone/tmo/fattal02.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "core/map.hpp"
+#include "core/poisson.hpp"
+#include "core/pyramid.hpp"
+#include "hdrtone/parallel.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr int min_level_size = 8;     // pyramid levels down to a smaller side of 8 (pfstmo's FFT path)
+constexpr float min_gradient = 1e-4f;  // below this phi = 1 (pfstmo)
+constexpr double log_offset = 1e-4;
+
+// j = floor(log2(smaller side / reference)): how many pyramid levels the image is above the
+// reference size (negative: below). 0 when reference_size is 0.
+int size_octaves(int width, int height, int reference_size) {
+    if (reference_size <= 0) return 0;
+    const double r = static_cast<double>(std::min(width, height)) / reference_size;
+    return static_cast<int>(std::floor(std::log2(r)));
+}
+
+// Mean of a plane in double: per-chunk partials added in chunk order.
+double plane_mean(std::span<const float> p, int width, int height) {
+    std::vector<double> part(row_chunk_count(height, width), 0.0);
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        double s = 0;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < static_cast<std::size_t>(c.y1) * width; ++i)
+            s += p[i];
+        part[c.index] = s;
+    });
+    double s = 0;
+    for (double v : part) s += v;
+    return s / static_cast<double>(p.size());
+}
+
+// phi_k of one level, multiplied into `phi` (same size as the level).
+void attenuate_level(const PlaneLevel& lv, int k, double gradient_scale, const Fattal02Params& p,
+                     std::vector<float>& phi) {
+    const int w = lv.width, h = lv.height;
+    const float* v = lv.values.data();
+    // Central differences (clamped at the border), per level-0 pixel and per reference pixel.
+    const float scale = static_cast<float>(gradient_scale / std::ldexp(1.0, k + 1));
+    std::vector<float> g(static_cast<std::size_t>(w) * h);
+    for_each_pixel(w, h, [&](std::size_t i) {
+        const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
+        const float gx = v[y * static_cast<std::size_t>(w) + std::min(x + 1, w - 1)] -
+                         v[y * static_cast<std::size_t>(w) + std::max(x - 1, 0)];
+        const float gy = v[std::min(y + 1, h - 1) * static_cast<std::size_t>(w) + x] -
+                         v[std::max(y - 1, 0) * static_cast<std::size_t>(w) + x];
+        g[i] = std::sqrt(gx * gx + gy * gy) * scale;
+    });
+    const double mean = plane_mean(g, w, h);
+    const double threshold = p.alpha * mean;
+    if (!(threshold > 0)) return;  // a flat level: nothing to attenuate
+    const double e = p.beta - 1.0;
+    for_each_pixel(w, h, [&](std::size_t i) {
+        if (g[i] < min_gradient) return;
+        phi[i] *= static_cast<float>(std::pow((g[i] + p.noise) / threshold, e));
+    });
+}
+
+float percentile(std::vector<float> v, double fraction) {
+    // pfstmo's index: floor(fraction * N) of the sorted values.
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(fraction * static_cast<double>(v.size())));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+    return v[k];
+}
+
+}  // namespace
+
+std::vector<float> fattal02_attenuation(std::span<const float> h, int width, int height, const Fattal02Params& p) {
+    const int octaves = size_octaves(width, height, p.reference_size);
+    const int detail = std::max(0, p.detail_level + octaves);
+    const double gradient_scale = std::ldexp(1.0, octaves);  // gradients per reference pixel
+    const std::vector<PlaneLevel> levels = gaussian_pyramid(h, width, height, min_level_size);
+    const int count = static_cast<int>(levels.size());
+    std::vector<float> phi(levels.back().values.size(), 1.0f);
+    for (int k = count - 1; k >= 0; --k) {
+        if (k >= detail) attenuate_level(levels[k], k, gradient_scale, p, phi);
+        if (k > 0) phi = upsample2(phi, levels[k].width, levels[k].height, levels[k - 1].width, levels[k - 1].height);
+    }
+    return phi;
+}
+
+std::vector<float> fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width, int height) {
+    std::vector<float> div(h.size());
+    // G_x(x) = (H(x + 1) - H(x)) (Phi(x) + Phi(x + 1)) / 2 for x < W - 1, 0 across the border;
+    // div = G_x(x) - G_x(x - 1) + G_y(y) - G_y(y - 1).
+    auto gx = [&](std::size_t i, int x) {
+        return x + 1 < width ? (h[i + 1] - h[i]) * 0.5f * (phi[i] + phi[i + 1]) : 0.0f;
+    };
+    auto gy = [&](std::size_t i, int y) {
+        return y + 1 < height ? (h[i + width] - h[i]) * 0.5f * (phi[i] + phi[i + width]) : 0.0f;
+    };
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y)
+            for (int x = 0; x < width; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * width + x;
+                float d = gx(i, x) + gy(i, y);
+                if (x > 0) d -= gx(i - 1, x - 1);
+                if (y > 0) d -= gy(i - width, y - 1);
+                div[i] = d;
+            }
+    });
+    return div;
+}
+
+void fattal02_luminance(std::span<float> lum, int width, int height, const Fattal02Params& p,
+                        std::vector<float>* contrast) {
+    if (lum.empty()) return;
+    const auto [lo, hi] = std::minmax_element(lum.begin(), lum.end());
+    const double y_min = *lo, range = *hi - *lo;
+    if (!(range > 0)) {  // a flat image: no gradients; it maps to 1
+        std::fill(lum.begin(), lum.end(), 1.0f);
+        if (contrast) contrast->assign(lum.size(), p.gamma);
+        return;
+    }
+    // H = ln(100 (Y - Ymin) / (Ymax - Ymin) + 1e-4), written into lum.
+    for_each_pixel(width, height, [&](std::size_t i) {
+        lum[i] = static_cast<float>(std::log(100.0 * (lum[i] - y_min) / range + log_offset));
+    });
+    std::vector<float> phi = fattal02_attenuation(lum, width, height, p);
+    std::vector<float> u = fattal02_divergence(lum, phi, width, height);
+    if (contrast) {
+        for (float& v : phi) v *= p.gamma;
+        *contrast = std::move(phi);
+    } else {
+        std::vector<float>().swap(phi);
+    }
+    solve_poisson_neumann<float>(u, width, height);
+    const float u_max = *std::max_element(u.begin(), u.end());
+    for_each_pixel(width, height, [&](std::size_t i) {
+        lum[i] = static_cast<float>(std::exp(static_cast<double>(p.gamma) * (u[i] - u_max)) - log_offset);
+    });
+    std::vector<float>().swap(u);
+    const float black = percentile(std::vector<float>(lum.begin(), lum.end()), p.black_point / 100.0);
+    const float white = percentile(std::vector<float>(lum.begin(), lum.end()), 1.0 - p.white_point / 100.0);
+    const float span = white - black;
+    for_each_pixel(width, height, [&](std::size_t i) {
+        const float v = span > 0 ? (lum[i] - black) / span : 1.0f;
+        lum[i] = v > 0 ? v : static_cast<float>(log_offset);
+    });
+}
+
+Image fattal02(Image image, const Fattal02Params& params) {
+    return map_luminance(std::move(image), params.color,
+                         [&](std::span<float> lum, int w, int h, std::vector<float>* contrast) {
+                             fattal02_luminance(lum, w, h, params, contrast);
+                         });
+}
+
+}  // namespace hdrtone::tmo

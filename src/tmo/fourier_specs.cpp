@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// Registry entries of the operators built on the FFT/DCT: Fattal 2002 (gradient domain, Poisson
+// solve by DCT). Defaults come from the parameter structs.
+
+#include <array>
+#include <utility>
+
+#include "hdrtone/tmo/fattal02.hpp"
+#include "tmo/spec_helpers.hpp"
+#include "tmo/specs.hpp"
+
+namespace hdrtone::specs {
+
+namespace {
+
+constexpr ParamSpec with_default(ParamSpec spec, double value) {
+    spec.default_value = value;
+    return spec;
+}
+
+constexpr tmo::Fattal02Params f02{};
+constexpr std::array<ParamSpec, 10> fattal02_params{{
+    {.name = "alpha", .help = "gradient threshold as a multiple of each pyramid level's mean gradient",
+     .default_value = f02.alpha, .min = 0, .max = 100, .min_exclusive = true},
+    {.name = "beta", .help = "attenuation exponent: gradients above the threshold scale by (g / t)^(beta - 1)",
+     .default_value = f02.beta, .min = 0, .max = 1, .min_exclusive = true},
+    {.name = "gamma", .help = "power on the integrated luminance (global contrast)",
+     .default_value = f02.gamma, .min = 0, .max = 10, .min_exclusive = true},
+    {.name = "noise", .help = "gradient noise floor added before attenuating (ln units per pixel)",
+     .default_value = f02.noise, .min = 0, .max = 10},
+    {.name = "detail-level", .type = ParamType::integer,
+     .help = "finest attenuated pyramid level (at --reference-size): finer detail is kept as it is",
+     .default_value = double(f02.detail_level), .min = 0, .max = 16},
+    {.name = "white-point", .help = "percent of pixels that end at or above 1", .unit = "%",
+     .default_value = f02.white_point, .min = 0, .max = 50},
+    {.name = "black-point", .help = "percent of pixels that end at or below 0", .unit = "%",
+     .default_value = f02.black_point, .min = 0, .max = 50},
+    {.name = "reference-size", .type = ParamType::integer,
+     .help = "smaller image side the detail level and noise refer to (the result then does not "
+             "depend on the image size); 0: pfstmo's rule, levels counted on the image itself",
+     .unit = "pixels", .default_value = double(f02.reference_size), .min = 0, .max = 1 << 20},
+    with_default(saturation_param, f02.color.saturation),
+    color_param,
+}};
+
+}  // namespace
+
+const OperatorSpec fattal02{
+    .name = "fattal02",
+    .summary = "gradient-domain compression (Fattal), exact Neumann Poisson solve by DCT",
+    .description =
+        "The gradients of ln L are attenuated by phi = ((|grad| + noise) / (alpha mean))^(beta - 1) "
+        "over a Gaussian pyramid (levels from --detail-level up), and the field is integrated "
+        "exactly by a DCT Poisson solve with Neumann borders; exp(gamma U) is normalised between "
+        "the --black-point and --white-point percentiles. Colour by ratio^saturation.",
+    .reference = "R. Fattal, D. Lischinski, M. Werman, Gradient Domain High Dynamic Range "
+                 "Compression, ACM TOG 21(3) 2002",
+    .output = OutputKind::display_linear,
+    .params = fattal02_params,
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::fattal02(std::move(img),
+                             {.alpha = real(v, "alpha"),
+                              .beta = real(v, "beta"),
+                              .gamma = real(v, "gamma"),
+                              .noise = real(v, "noise"),
+                              .detail_level = static_cast<int>(v.number("detail-level")),
+                              .white_point = real(v, "white-point"),
+                              .black_point = real(v, "black-point"),
+                              .reference_size = static_cast<int>(v.number("reference-size")),
+                              .color = color_params(v)});
+    },
+    .work_bytes_per_pixel = 40,  // measured below; see bench/README.md
+};
+
+}  // namespace hdrtone::specs
