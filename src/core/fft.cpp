@@ -10,6 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "hdrtone/image.hpp"
 #include "hdrtone/parallel.hpp"
 
 namespace hdrtone::fft {
@@ -314,14 +315,43 @@ void transpose(std::span<const T> in, int width, int height, std::span<T> out) {
 
 namespace {
 
+// The DCT along y of every column, 16 adjacent columns at a time: each row contributes one
+// 64-byte run per block, the block is transformed as 16 contiguous lines (stride padded so the
+// lines do not alias in the cache), then written back. No transposed copy of the plane.
+template <typename T>
+void dct2_columns(std::span<T> plane, int width, int height, bool inverse) {
+    constexpr int block = 16;
+    const int blocks = (width + block - 1) / block;
+    const std::size_t stride = static_cast<std::size_t>(height) + 16;
+    const int chunks = chunk_count(blocks);
+    parallel_for(chunks, [&](int c) {
+        DctLines<T> d(height);
+        std::vector<T> buf(stride * block);
+        const int b0 = static_cast<int>(static_cast<long long>(blocks) * c / chunks);
+        const int b1 = static_cast<int>(static_cast<long long>(blocks) * (c + 1) / chunks);
+        for (int b = b0; b < b1; ++b) {
+            const int x0 = b * block, n = std::min(block, width - x0);
+            for (int y = 0; y < height; ++y) {
+                const T* row = plane.data() + static_cast<std::size_t>(y) * width + x0;
+                for (int i = 0; i < n; ++i) buf[i * stride + y] = row[i];
+            }
+            for (int i = 0; i < n; i += 2) {
+                T* a = buf.data() + i * stride;
+                T* bb = i + 1 < n ? a + stride : nullptr;
+                if (inverse) d.inverse(a, bb); else d.forward(a, bb);
+            }
+            for (int y = 0; y < height; ++y) {
+                T* row = plane.data() + static_cast<std::size_t>(y) * width + x0;
+                for (int i = 0; i < n; ++i) row[i] = buf[i * stride + y];
+            }
+        }
+    });
+}
+
 template <typename T>
 void dct_2d(std::span<T> plane, int width, int height, bool inverse) {
-    std::vector<T> t(plane.size());
-    if (!inverse) dct2_rows(plane, width, height, false);
-    transpose<T>(plane, width, height, t);
-    dct2_rows<T>(t, height, width, inverse);
-    transpose<T>(t, height, width, plane);
-    if (inverse) dct2_rows(plane, width, height, true);
+    dct2_rows(plane, width, height, inverse);
+    dct2_columns(plane, width, height, inverse);
 }
 
 }  // namespace
@@ -348,7 +378,7 @@ void fft_2d(std::span<std::complex<T>> data, int width, int height, bool inverse
         });
     };
     lines(data, width, height);
-    std::vector<C> t(data.size());
+    std::vector<C, hdrtone::detail::DefaultInitAllocator<C>> t(data.size());
     transpose<C>(data, width, height, t);
     lines(t, height, width);
     transpose<C>(t, height, width, data);

@@ -10,8 +10,8 @@
 
 namespace hdrtone {
 
-std::vector<float> blur121(std::span<const float> plane, int width, int height) {
-    std::vector<float> tmp(plane.size()), out(plane.size());
+Plane blur121(std::span<const float> plane, int width, int height) {
+    Plane tmp(plane.size()), out(plane.size());
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const float* in = plane.data() + static_cast<std::size_t>(y) * width;
@@ -35,19 +35,27 @@ std::vector<float> blur121(std::span<const float> plane, int width, int height) 
 }
 
 PlaneLevel downsample2(std::span<const float> plane, int width, int height) {
-    const std::vector<float> b = blur121(plane, width, height);
+    // blur121 then the 2x2 box in one: along each axis the taps [1 3 3 1] / 8 at 2x - 1 .. 2x + 2
+    // (indices clamped, as the blur's mirror does), so only a half-width plane is in between.
     PlaneLevel out{std::max(1, width / 2), std::max(1, height / 2), {}};
-    out.values.resize(static_cast<std::size_t>(out.width) * out.height);
-    parallel_for_rows(out.height, out.width, [&](const RowChunk& c) {
+    const int ow = out.width, oh = out.height;
+    auto taps = [](const float* v, int i, int n, std::size_t step) {
+        auto at = [&](int j) { return v[static_cast<std::size_t>(std::clamp(j, 0, n - 1)) * step]; };
+        return 0.125f * (at(2 * i - 1) + at(2 * i + 2)) + 0.375f * (at(2 * i) + at(2 * i + 1));
+    };
+    Plane rows(static_cast<std::size_t>(ow) * height);
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
-            const int y0 = std::min(2 * y, height - 1), y1 = std::min(2 * y + 1, height - 1);
-            for (int x = 0; x < out.width; ++x) {
-                const int x0 = std::min(2 * x, width - 1), x1 = std::min(2 * x + 1, width - 1);
-                out.values[static_cast<std::size_t>(y) * out.width + x] =
-                    0.25f * (b[static_cast<std::size_t>(y0) * width + x0] + b[static_cast<std::size_t>(y0) * width + x1] +
-                             b[static_cast<std::size_t>(y1) * width + x0] + b[static_cast<std::size_t>(y1) * width + x1]);
-            }
+            const float* in = plane.data() + static_cast<std::size_t>(y) * width;
+            float* o = rows.data() + static_cast<std::size_t>(y) * ow;
+            for (int x = 0; x < ow; ++x) o[x] = taps(in, x, width, 1);
         }
+    });
+    out.values.resize(static_cast<std::size_t>(ow) * oh);  // every value written below
+    parallel_for_rows(oh, ow, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y)
+            for (int x = 0; x < ow; ++x)
+                out.values[static_cast<std::size_t>(y) * ow + x] = taps(rows.data() + x, y, height, ow);
     });
     return out;
 }
@@ -55,7 +63,7 @@ PlaneLevel downsample2(std::span<const float> plane, int width, int height) {
 std::vector<PlaneLevel> gaussian_pyramid(std::span<const float> plane, int width, int height, int min_size,
                                          int max_levels) {
     std::vector<PlaneLevel> levels;
-    levels.push_back({width, height, std::vector<float>(plane.begin(), plane.end())});
+    levels.push_back({width, height, Plane(plane.begin(), plane.end())});
     while (static_cast<int>(levels.size()) < max_levels) {
         const PlaneLevel& last = levels.back();
         if (last.width / 2 < min_size || last.height / 2 < min_size) break;
@@ -65,16 +73,30 @@ std::vector<PlaneLevel> gaussian_pyramid(std::span<const float> plane, int width
     return levels;
 }
 
-std::vector<float> upsample2(std::span<const float> coarse, int cw, int ch, int width, int height) {
-    std::vector<float> big(static_cast<std::size_t>(width) * height);
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
+Plane upsample2(std::span<const float> coarse, int cw, int ch, int width, int height) {
+    // Replication then [1 2 1] / 4, fused: fine x reads coarse min(x' / 2, cw - 1) for its
+    // clamped neighbours x' = x - 1, x, x + 1; the same along y. One half-height plane between.
+    auto cx = [cw, width](int x) { return std::min(std::clamp(x, 0, width - 1) / 2, cw - 1); };
+    Plane rows(static_cast<std::size_t>(width) * ch);
+    parallel_for_rows(ch, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
-            const float* src = coarse.data() + static_cast<std::size_t>(std::min(y / 2, ch - 1)) * cw;
-            float* o = big.data() + static_cast<std::size_t>(y) * width;
-            for (int x = 0; x < width; ++x) o[x] = src[std::min(x / 2, cw - 1)];
+            const float* src = coarse.data() + static_cast<std::size_t>(y) * cw;
+            float* o = rows.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) o[x] = 0.25f * (src[cx(x - 1)] + src[cx(x + 1)]) + 0.5f * src[cx(x)];
         }
     });
-    return blur121(big, width, height);
+    auto cy = [ch, height](int y) { return std::min(std::clamp(y, 0, height - 1) / 2, ch - 1); };
+    Plane out(static_cast<std::size_t>(width) * height);
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float* up = rows.data() + static_cast<std::size_t>(cy(y - 1)) * width;
+            const float* mid = rows.data() + static_cast<std::size_t>(cy(y)) * width;
+            const float* dn = rows.data() + static_cast<std::size_t>(cy(y + 1)) * width;
+            float* o = out.data() + static_cast<std::size_t>(y) * width;
+            for (int x = 0; x < width; ++x) o[x] = 0.25f * (up[x] + dn[x]) + 0.5f * mid[x];
+        }
+    });
+    return out;
 }
 
 PlaneLevel box_downsample(std::span<const float> plane, int width, int height, int factor) {
@@ -99,8 +121,7 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
     return out;
 }
 
-std::vector<float> upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
-                                     int factor) {
+Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height, int factor) {
     // Per fine column: the two coarse columns and the weight of the second.
     struct Tap {
         int i0, i1;
@@ -118,7 +139,7 @@ std::vector<float> upsample_bilinear(std::span<const float> coarse, int cw, int 
         return t;
     };
     const std::vector<Tap> tx = taps(width, cw), ty = taps(height, ch);
-    std::vector<float> out(static_cast<std::size_t>(width) * height);
+    Plane out(static_cast<std::size_t>(width) * height);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const float* r0 = coarse.data() + static_cast<std::size_t>(ty[y].i0) * cw;

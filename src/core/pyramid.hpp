@@ -9,16 +9,18 @@
 #include <span>
 #include <vector>
 
+#include "core/plane.hpp"
+
 namespace hdrtone {
 
 struct PlaneLevel {
     int width = 0;
     int height = 0;
-    std::vector<float> values;  // row-major
+    Plane values;  // row-major
 };
 
 // The [1 2 1] / 4 blur along x and y, mirrored borders.
-std::vector<float> blur121(std::span<const float> plane, int width, int height);
+Plane blur121(std::span<const float> plane, int width, int height);
 // One pyramid step: blur121, then the 2x2 box decimation (sizes floor(n / 2), at least 1).
 PlaneLevel downsample2(std::span<const float> plane, int width, int height);
 // Level 0 is a copy of the plane; levels are added while both sides of the next one stay
@@ -27,7 +29,7 @@ std::vector<PlaneLevel> gaussian_pyramid(std::span<const float> plane, int width
                                          int min_size, int max_levels = 64);
 // The coarse plane enlarged to width x height by pixel replication (fine x -> coarse
 // min(x / 2, cw - 1)), then blurred by blur121 (Fattal et al. 2002, section 4's upsampling).
-std::vector<float> upsample2(std::span<const float> coarse, int cw, int ch, int width, int height);
+Plane upsample2(std::span<const float> coarse, int cw, int ch, int width, int height);
 
 // The mean of every factor x factor block (edge blocks average the pixels they have): a plane
 // of ceil(w / factor) x ceil(h / factor).
@@ -35,7 +37,7 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
 // Bilinear interpolation of a coarse plane made by box_downsample(.., factor) back to
 // width x height: coarse pixel i is centred at fine position (i + 0.5) factor - 0.5; positions
 // beyond the outermost centres take the border value.
-std::vector<float> upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
+Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
                                      int factor);
 
 }  // namespace hdrtone

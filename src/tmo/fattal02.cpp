@@ -3,6 +3,8 @@
 
 #include "hdrtone/tmo/fattal02.hpp"
 
+#include "tmo/fattal02_internal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -43,13 +45,12 @@ double plane_mean(std::span<const float> p, int width, int height) {
 }
 
 // phi_k of one level, multiplied into `phi` (same size as the level).
-void attenuate_level(const PlaneLevel& lv, int k, double gradient_scale, const Fattal02Params& p,
-                     std::vector<float>& phi) {
-    const int w = lv.width, h = lv.height;
-    const float* v = lv.values.data();
+void attenuate_level(std::span<const float> level, int w, int h, int k, double gradient_scale,
+                     const Fattal02Params& p, Plane& phi) {
+    const float* v = level.data();
     // Central differences (clamped at the border), per level-0 pixel and per reference pixel.
     const float scale = static_cast<float>(gradient_scale / std::ldexp(1.0, k + 1));
-    std::vector<float> g(static_cast<std::size_t>(w) * h);
+    Plane g(static_cast<std::size_t>(w) * h);
     for_each_pixel(w, h, [&](std::size_t i) {
         const int x = static_cast<int>(i % w), y = static_cast<int>(i / w);
         const float gx = v[y * static_cast<std::size_t>(w) + std::min(x + 1, w - 1)] -
@@ -68,31 +69,45 @@ void attenuate_level(const PlaneLevel& lv, int k, double gradient_scale, const F
     });
 }
 
-float percentile(std::vector<float> v, double fraction) {
-    // pfstmo's index: floor(fraction * N) of the sorted values.
-    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(fraction * static_cast<double>(v.size())));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-    return v[k];
+// The values at two fractions lo <= hi of the sorted plane, pfstmo's index floor(fraction N).
+std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi) {
+    Plane v(values.begin(), values.end());
+    auto index = [&](double f) { return std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size()))); };
+    const std::size_t k_hi = index(hi), k_lo = index(lo);
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k_hi), v.end());
+    const float top = v[k_hi];
+    // Everything before k_hi is <= top: the lower percentile is among them.
+    if (k_lo < k_hi) std::nth_element(v.begin(), v.begin() + static_cast<long>(k_lo), v.begin() + static_cast<long>(k_hi));
+    return {v[k_lo], top};
 }
 
 }  // namespace
 
-std::vector<float> fattal02_attenuation(std::span<const float> h, int width, int height, const Fattal02Params& p) {
+Plane fattal02_attenuation(std::span<const float> h, int width, int height, const Fattal02Params& p) {
     const int octaves = size_octaves(width, height, p.reference_size);
     const int detail = std::max(0, p.detail_level + octaves);
     const double gradient_scale = std::ldexp(1.0, octaves);  // gradients per reference pixel
-    const std::vector<PlaneLevel> levels = gaussian_pyramid(h, width, height, min_level_size);
-    const int count = static_cast<int>(levels.size());
-    std::vector<float> phi(levels.back().values.size(), 1.0f);
+    // Levels 1.. of the pyramid; level 0 is h itself.
+    std::vector<PlaneLevel> levels;
+    auto level = [&](int k) { return k == 0 ? h : std::span<const float>(levels[k - 1].values); };
+    auto level_width = [&](int k) { return k == 0 ? width : levels[k - 1].width; };
+    auto level_height = [&](int k) { return k == 0 ? height : levels[k - 1].height; };
+    for (int k = 0; level_width(k) / 2 >= min_level_size && level_height(k) / 2 >= min_level_size; ++k)
+        levels.push_back(downsample2(level(k), level_width(k), level_height(k)));
+    const int count = static_cast<int>(levels.size()) + 1;
+    Plane phi(static_cast<std::size_t>(level_width(count - 1)) * level_height(count - 1), 1.0f);
     for (int k = count - 1; k >= 0; --k) {
-        if (k >= detail) attenuate_level(levels[k], k, gradient_scale, p, phi);
-        if (k > 0) phi = upsample2(phi, levels[k].width, levels[k].height, levels[k - 1].width, levels[k - 1].height);
+        if (k >= detail) attenuate_level(level(k), level_width(k), level_height(k), k, gradient_scale, p, phi);
+        if (k > 0) {
+            phi = upsample2(phi, level_width(k), level_height(k), level_width(k - 1), level_height(k - 1));
+            levels.pop_back();  // level k is no longer needed
+        }
     }
     return phi;
 }
 
-std::vector<float> fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width, int height) {
-    std::vector<float> div(h.size());
+Plane fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width, int height) {
+    Plane div(h.size());
     // G_x(x) = (H(x + 1) - H(x)) (Phi(x) + Phi(x + 1)) / 2 for x < W - 1, 0 across the border;
     // div = G_x(x) - G_x(x - 1) + G_y(y) - G_y(y - 1).
     auto gx = [&](std::size_t i, int x) {
@@ -125,25 +140,26 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
         return;
     }
     // H = ln(100 (Y - Ymin) / (Ymax - Ymin) + 1e-4), written into lum.
+    const float scale = static_cast<float>(100.0 / range), y0 = static_cast<float>(y_min);
     for_each_pixel(width, height, [&](std::size_t i) {
-        lum[i] = static_cast<float>(std::log(100.0 * (lum[i] - y_min) / range + log_offset));
+        lum[i] = std::log(scale * (lum[i] - y0) + static_cast<float>(log_offset));
     });
-    std::vector<float> phi = fattal02_attenuation(lum, width, height, p);
-    std::vector<float> u = fattal02_divergence(lum, phi, width, height);
-    if (contrast) {
-        for (float& v : phi) v *= p.gamma;
-        *contrast = std::move(phi);
-    } else {
-        std::vector<float>().swap(phi);
+    Plane u;
+    {
+        const Plane phi = fattal02_attenuation(lum, width, height, p);
+        u = fattal02_divergence(lum, phi, width, height);
+        if (contrast) {
+            contrast->resize(phi.size());
+            for_each_pixel(width, height, [&](std::size_t i) { (*contrast)[i] = p.gamma * phi[i]; });
+        }
     }
     solve_poisson_neumann<float>(u, width, height);
     const float u_max = *std::max_element(u.begin(), u.end());
     for_each_pixel(width, height, [&](std::size_t i) {
-        lum[i] = static_cast<float>(std::exp(static_cast<double>(p.gamma) * (u[i] - u_max)) - log_offset);
+        lum[i] = std::exp(p.gamma * (u[i] - u_max)) - static_cast<float>(log_offset);
     });
-    std::vector<float>().swap(u);
-    const float black = percentile(std::vector<float>(lum.begin(), lum.end()), p.black_point / 100.0);
-    const float white = percentile(std::vector<float>(lum.begin(), lum.end()), 1.0 - p.white_point / 100.0);
+    Plane().swap(u);
+    const auto [black, white] = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0);
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
         const float v = span > 0 ? (lum[i] - black) / span : 1.0f;

@@ -20,6 +20,7 @@
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "support/test_support.hpp"
+#include "tmo/fattal02_internal.hpp"
 
 namespace hdrtone::tmo {
 namespace {

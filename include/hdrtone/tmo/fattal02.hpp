@@ -43,13 +43,6 @@ struct Fattal02Params {
     ColorParams color{.saturation = 0.8f};
 };
 
-// The attenuation map Phi (level 0, width x height) of a log-luminance plane H: for tests.
-std::vector<float> fattal02_attenuation(std::span<const float> h, int width, int height,
-                                        const Fattal02Params& params);
-// The right-hand side div(G) of the Poisson equation for H and Phi: for tests.
-std::vector<float> fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width,
-                                       int height);
-
 // The luminance kernel: maps a luminance plane to display luminance in place. `contrast`, when
 // not null, receives gamma Phi, the local log-log slope of the mapping (for ColorMode::mantiuk09).
 void fattal02_luminance(std::span<float> lum, int width, int height, const Fattal02Params& params,
