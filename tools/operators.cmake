@@ -6,5 +6,5 @@ set(HDRTONE_OPERATOR_NAMES
     reinhard02 drago03 reinhard05
     aces aces-hill hable agx pbr-neutral lottes reinhard-extended
     mantiuk08
-    fattal02
+    fattal02 ferradans11
 )

@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Registry entries of the operators built on the FFT/DCT: Fattal 2002 (gradient domain, Poisson
-// solve by DCT). Defaults come from the parameter structs.
+// solve by DCT) and Ferradans 2011 (adaptation + variational contrast, DCT convolutions).
+// Defaults come from the parameter structs.
 
 #include <array>
 #include <utility>
 
 #include "hdrtone/tmo/fattal02.hpp"
+#include "hdrtone/tmo/ferradans11.hpp"
 #include "tmo/spec_helpers.hpp"
 #include "tmo/specs.hpp"
 
@@ -43,7 +45,38 @@ constexpr std::array<ParamSpec, 10> fattal02_params{{
     color_param,
 }};
 
+constexpr tmo::Ferradans11Params fe11{};
+constexpr std::array<ParamSpec, 3> ferradans11_params{{
+    {.name = "rho", .help = "adaptation shift rho: larger is darker (log10 units of the adaptation level)",
+     .default_value = fe11.rho, .min = -10, .max = 10},
+    {.name = "inv-alpha", .help = "kernel width: standard deviation = smaller side / inv-alpha; larger gives more local contrast",
+     .default_value = fe11.inv_alpha, .min = 0.1, .max = 100},
+    {.name = "max-iterations", .type = ParamType::integer,
+     .help = "cap on the contrast-enhancement iterations (they stop earlier once converged)",
+     .default_value = double(fe11.max_iterations), .min = 0, .max = 10000},
+}};
+
 }  // namespace
+
+const OperatorSpec ferradans11{
+    .name = "ferradans11",
+    .summary = "visual adaptation and variational contrast enhancement (Ferradans), per channel",
+    .description =
+        "Per channel: a Weber-Fechner / Naka-Rushton adaptation curve around mu = sqrt(mean median) "
+        "shifted by rho, then gradient descent on an ACE-like energy whose contrast term is a Gaussian "
+        "(sigma = smaller side / inv-alpha) sum of a sigmoid of differences, evaluated with 7 DCT "
+        "convolutions per iteration (mirrored borders); stops when the mean change is below 0.01.",
+    .reference = "S. Ferradans, M. Bertalmio, E. Provenzi, V. Caselles, An Analysis of Visual "
+                 "Adaptation and Contrast Perception for Tone Mapping, IEEE TPAMI 33(10) 2011",
+    .output = OutputKind::display_linear,
+    .params = ferradans11_params,
+    .apply = [](Image img, const ParamValues& v) {
+        return tmo::ferradans11(std::move(img), {.rho = real(v, "rho"),
+                                                 .inv_alpha = real(v, "inv-alpha"),
+                                                 .max_iterations = static_cast<int>(v.number("max-iterations"))});
+    },
+    .work_bytes_per_pixel = 40,  // six planes (u0, u per channel) + a median copy; measured below
+};
 
 const OperatorSpec fattal02{
     .name = "fattal02",

@@ -16,6 +16,7 @@ const std::array all{
     &specs::reinhard02, &specs::drago03, &specs::reinhard05,
     &specs::aces, &specs::aces_hill, &specs::hable, &specs::agx, &specs::pbr_neutral, &specs::lottes,
     &specs::reinhard_extended, &specs::mantiuk08, &specs::fattal02,
+    &specs::ferradans11,
 };
 
 }  // namespace

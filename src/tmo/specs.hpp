@@ -10,6 +10,6 @@ extern const OperatorSpec clamp, equalize, equalize_clamp, gamma, clamp_gamma;  
 extern const OperatorSpec reinhard02, drago03, reinhard05;  // photographic_specs.cpp
 extern const OperatorSpec aces, aces_hill, hable, agx, pbr_neutral, lottes, reinhard_extended;  // display_specs.cpp
 extern const OperatorSpec mantiuk08;  // mantiuk08_specs.cpp
-extern const OperatorSpec fattal02;  // fourier_specs.cpp
+extern const OperatorSpec fattal02, ferradans11;  // fourier_specs.cpp
 
 }  // namespace hdrtone::specs
