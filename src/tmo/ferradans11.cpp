@@ -119,9 +119,22 @@ public:
                     p[static_cast<std::size_t>(ky) * cw_ + kx] *= static_cast<float>(kx_[kx] * ky_[ky]);
             fft::idct2_2d<float>(p, cw_, ch_);
         }
+        // R(x) = P(u(x)) with P(t) = sum_m A_m t^m, A_m = sum_b (-1)^b q[b][m] I_b linear in the
+        // (smooth) convolutions: A_0 .. A_6 replace I_1 .. I_7 on the coarse grid (A_7 = c_7).
+        for (std::size_t c = 0; c < conv_[0].size(); ++c) {
+            std::array<double, 8> in{};
+            in[0] = 1;  // I_0 = sum w = 1
+            for (int b = 1; b <= powers; ++b) in[b] = conv_[b - 1][c];
+            for (int m = 0; m < powers; ++m) {
+                double a = 0, sign = 1;
+                for (int b = 0; b + m < 8; ++b, sign = -sign) a += sign * q_coeffs[b][m] * in[b];
+                conv_[m][c] = static_cast<float>(a);
+            }
+        }
     }
 
-    // For row y: fn(x, I) with I[b] = (w * u^(b + 1)) interpolated at (x, y), for every x.
+    // For row y: fn(x, A) with A[m] the coefficient of t^m of R's polynomial (see
+    // convolve_powers) interpolated at (x, y), for every x.
     // `rows` is scratch of powers * cw floats.
     template <typename Fn>
     void for_row(int y, std::vector<float>& rows, Fn fn) const {
@@ -152,17 +165,10 @@ private:
     std::array<Plane, powers> conv_;
 };
 
-// sum_y w(x - y) s(u(x) - u(y)) from the local value ip = u(x) and I[b] = (w * u^(b + 1))(x).
-inline double contrast_term(double ip, const std::array<float, powers>& conv) {
-    std::array<double, 8> t{};
-    t[0] = 1;
-    for (int m = 1; m < 8; ++m) t[m] = t[m - 1] * ip;
-    double r = 0, sign = 1;
-    for (int b = 0; b < 8; ++b, sign = -sign) {
-        double qb = 0;
-        for (int m = 0; m + b < 8; ++m) qb += q_coeffs[b][m] * t[m];
-        r += sign * (b ? conv[b - 1] : 1.0) * qb;  // I_0 = sum w = 1
-    }
+// sum_y w(x - y) s(u(x) - u(y)) = P(u(x)), Horner on the interpolated coefficients.
+inline double contrast_term(double ip, const std::array<float, powers>& a) {
+    double r = q_coeffs[0][7];
+    for (int m = powers - 1; m >= 0; --m) r = r * ip + a[m];
     return r;
 }
 
@@ -189,7 +195,7 @@ void normalise(std::span<float> p) {
 }  // namespace
 
 int ferradans11_factor(double sigma, int width, int height) {
-    const int by_kernel = static_cast<int>(std::floor(sigma / 8.0));  // >= 8 coarse pixels per sigma
+    const int by_kernel = static_cast<int>(std::floor(sigma / 16.0));  // >= 16 coarse pixels per sigma
     const int by_size = std::max(1, std::min(width, height) / 16);    // >= 16 coarse pixels across
     return std::max(1, std::min(by_kernel, by_size));
 }

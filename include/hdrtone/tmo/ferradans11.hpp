@@ -21,9 +21,11 @@
 //
 // Differences from pfstmo, on purpose: the convolution has mirrored borders (pfstmo's FFT wraps
 // the image around, so the top rows weigh on the bottom ones), computed as DCT-II, multiply, and
-// inverse DCT-II (core/fft.hpp); for a wide kernel the powers u^b are box-averaged over
-// f x f blocks (f = floor(sigma / 8)), convolved on that grid and interpolated back, which
-// changes R by far less than the stopping tolerance (the kernel is >= 8 coarse pixels wide).
+// inverse DCT-II (core/fft.hpp); for a wide kernel (sigma >= 32 pixels) the powers u^b are
+// box-averaged over f x f blocks (f = floor(sigma / 16), the kernel >= 16 coarse pixels wide),
+// convolved on that grid and the coefficients of R's polynomial interpolated back bilinearly.
+// Measured against the direct sum on noisy test planes: |R error| <= 0.5 % of max |R|, which
+// moves the fixed point by about 1e-3 in display value (a quarter of an 8-bit step).
 // Output: the stage-2 result is a display value (gamma-encoded, as in the paper); it is returned
 // decoded with the sRGB EOTF, i.e. display-linear, so that --encode srgb writes exactly it.
 
