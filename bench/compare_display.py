@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: MIT
 """PSNR of two tone-mapped PFMs brought to the same display scale.
 
-usage: compare_display.py A.pfm B.pfm [--ref-transform srgb-decode|srgb-encode] [--png OUT.png]
+usage: compare_display.py A.pfm B.pfm [--ref-transform srgb-encode] [--png OUT.png] [--raw]
 Each image is divided by its own 99.5th-percentile Rec.709 luminance, clipped to [0, 1] and
 encoded with gamma 2.2; the PSNR (peak 1) over R, G, B is printed. The transform, when given,
 applies to A first. --png writes A | B side by side (8-bit, display scale) for a visual check.
+--raw compares the values as they are (clipped to [0, 1]), for two final 8-bit images.
 Non-finite values (pfstmo writes NaN where the luminance is 0) count as 0.
 """
 import sys
@@ -51,12 +52,16 @@ def main(argv):
     a, b = read_pfm(argv[1]), read_pfm(argv[2])
     rest = argv[3:]
     png = None
+    raw = False
     while rest:
         if rest[0] == "--ref-transform":
             v = np.clip(a, 0, None)
             if rest[1] == "srgb-encode":
                 a = np.where(v <= 0.0031308, 12.92 * v, 1.055 * np.power(v, 1 / 2.4) - 0.055)
             rest = rest[2:]
+        elif rest[0] == "--raw":
+            raw = True
+            rest = rest[1:]
         elif rest[0] == "--png":
             png = rest[1]
             rest = rest[2:]
@@ -64,7 +69,7 @@ def main(argv):
             raise SystemExit("unknown option " + rest[0])
     if a.shape != b.shape:
         raise SystemExit(f"size differs: {a.shape} vs {b.shape}")
-    da, db = display(a), display(b)
+    da, db = (np.clip(a, 0, 1), np.clip(b, 0, 1)) if raw else (display(a), display(b))
     mse = np.mean((da - db) ** 2)
     print(f"PSNR {10 * np.log10(1 / max(mse, 1e-20)):.2f} dB")
     if png:

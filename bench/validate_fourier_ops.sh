@@ -51,7 +51,7 @@ for image in $images; do
     case " $ops " in *" ferradans11 "*)
         # pfstmo stores the [0, 1] result through an sRGB -> XYZ conversion (operators.md 0.6):
         # the PFM holds sRGB-decoded values, which is display-linear light, as ours is.
-        pfstmo_ferradans11 < "$work/in.pfs" | pfsout "$work/ref_fe.pfm"
+        pfstmo_ferradans11 < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_fe.pfm"
         "$hdrtone" ferradans11 "$hdr" "$work/fe.pfm" --encode linear 2>/dev/null
         printf '  ferradans11 vs pfstmo:                   '; $compare "$work/ref_fe.pfm" "$work/fe.pfm" --png "$out/ferradans11_pfstmo_$image.png"
         ;;

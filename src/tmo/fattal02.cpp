@@ -70,8 +70,8 @@ void attenuate_level(std::span<const float> level, int w, int h, int k, double g
 }
 
 // The values at two fractions lo <= hi of the sorted plane, pfstmo's index floor(fraction N).
-std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi) {
-    Plane v(values.begin(), values.end());
+std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi, Plane& v) {
+    v.assign(values.begin(), values.end());  // reuses v's pages
     auto index = [&](double f) { return std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size()))); };
     const std::size_t k_hi = index(hi), k_lo = index(lo);
     std::nth_element(v.begin(), v.begin() + static_cast<long>(k_hi), v.end());
@@ -144,14 +144,12 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
     for_each_pixel(width, height, [&](std::size_t i) {
         lum[i] = std::log(scale * (lum[i] - y0) + static_cast<float>(log_offset));
     });
-    Plane u;
-    {
-        const Plane phi = fattal02_attenuation(lum, width, height, p);
-        u = fattal02_divergence(lum, phi, width, height);
-        if (contrast) {
-            contrast->resize(phi.size());
-            for_each_pixel(width, height, [&](std::size_t i) { (*contrast)[i] = p.gamma * phi[i]; });
-        }
+    // phi's pages are reused for the percentile copy (a fresh 4 B/px plane costs its page faults).
+    Plane phi = fattal02_attenuation(lum, width, height, p);
+    Plane u = fattal02_divergence(lum, phi, width, height);
+    if (contrast) {
+        contrast->resize(phi.size());
+        for_each_pixel(width, height, [&](std::size_t i) { (*contrast)[i] = p.gamma * phi[i]; });
     }
     solve_poisson_neumann<float>(u, width, height);
     const float u_max = *std::max_element(u.begin(), u.end());
@@ -159,7 +157,7 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
         lum[i] = std::exp(p.gamma * (u[i] - u_max)) - static_cast<float>(log_offset);
     });
     Plane().swap(u);
-    const auto [black, white] = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0);
+    const auto [black, white] = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0, phi);
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
         const float v = span > 0 ? (lum[i] - black) / span : 1.0f;
