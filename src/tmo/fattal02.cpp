@@ -160,8 +160,10 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
     const auto [black, white] = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0, phi);
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
+        // pfstmo replaces values <= 0 by 1e-4 and keeps those in (0, 1e-4), which makes the map
+        // non-monotone right above the black point; a floor at 1e-4 keeps it monotone.
         const float v = span > 0 ? (lum[i] - black) / span : 1.0f;
-        lum[i] = v > 0 ? v : static_cast<float>(log_offset);
+        lum[i] = std::max(v, static_cast<float>(log_offset));
     });
 }
 

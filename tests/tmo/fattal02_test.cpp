@@ -153,8 +153,7 @@ std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h
     const double black = sorted[static_cast<std::size_t>(p.black_point / 100.0 * n)];
     const double white = sorted[std::min(n - 1, static_cast<std::size_t>((1 - p.white_point / 100.0) * n))];
     for (double& v : l) {
-        v = (v - black) / (white - black);
-        if (v <= 0) v = 1e-4;
+        v = std::max((v - black) / (white - black), 1e-4);
     }
     return l;
 }

@@ -12,7 +12,7 @@
 // integrated exactly: lap(U) = div(G) with Neumann borders, by DCT-II (core/poisson.hpp),
 // which is the same discretisation as the field (pfstmo's DCT-I grid is half a pixel off it).
 // L = exp(gamma (U - max U)) - 1e-4, normalised so that the black_point and (100 -
-// white_point) percentiles map to 0 and 1 (values <= 0 become 1e-4); colour by ratio^s.
+// white_point) percentiles map to 0 and 1 (with a floor at 1e-4); colour by ratio^s.
 //
 // Image size: the pyramid depth follows the image, so pfstmo's result changes with the size
 // (a half-size preview has one attenuated level fewer). With reference_size > 0 the detail level
