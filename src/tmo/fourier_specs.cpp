@@ -75,7 +75,9 @@ const OperatorSpec ferradans11{
                                                  .inv_alpha = real(v, "inv-alpha"),
                                                  .max_iterations = static_cast<int>(v.number("max-iterations"))});
     },
-    .work_bytes_per_pixel = 40,  // six planes (u0, u per channel) + a median copy; measured below
+    // u0 and u per channel (24 B/px) and a median copy. Peak RSS of whole runs, one thread:
+    // 42 B/px at 0.7 Mpx (mpi_atrium_3), 35.7 B/px at 8.4 Mpx; 12 + 36 covers both.
+    .work_bytes_per_pixel = 36,
 };
 
 const OperatorSpec fattal02{
@@ -102,7 +104,9 @@ const OperatorSpec fattal02{
                               .reference_size = static_cast<int>(v.number("reference-size")),
                               .color = color_params(v)});
     },
-    .work_bytes_per_pixel = 40,  // measured below; see bench/README.md
+    // Luminance, attenuation and divergence planes plus pyramid temporaries. Peak RSS of whole
+    // runs, one thread: 30.1 B/px at 0.7 Mpx (mpi_atrium_3), 25.4 B/px at 8.4 Mpx.
+    .work_bytes_per_pixel = 24,
 };
 
 }  // namespace hdrtone::specs
