@@ -45,13 +45,15 @@ void stage(const std::complex<T>* x, std::complex<T>* y, int n, int ns, const st
             const int j = q * ns + k;
             C v[R];
             v[0] = x[j];
-            for (int r = 1; r < R; ++r) v[r] = ns > 1 ? twiddled<Inv>(x[j + r * m], tw[k * (R - 1) + r - 1]) : x[j + r * m];
+            for (int r = 1; r < R; ++r)
+                v[r] = ns > 1 ? twiddled<Inv>(x[j + r * m], tw[k * (R - 1) + r - 1]) : x[j + r * m];
             C* out = y + q * ns * R + k;
             if constexpr (R == 2) {
                 out[0] = v[0] + v[1];
                 out[ns] = v[0] - v[1];
             } else if constexpr (R == 4) {
-                const C a = v[0] + v[2], b = v[0] - v[2], c = v[1] + v[3], d = rot<Inv>(v[1] - v[3]);
+                const C a = v[0] + v[2], b = v[0] - v[2], c = v[1] + v[3],
+                        d = rot<Inv>(v[1] - v[3]);
                 out[0] = a + c;
                 out[ns] = b + d;
                 out[2 * ns] = a - c;
@@ -65,8 +67,10 @@ void stage(const std::complex<T>* x, std::complex<T>* y, int n, int ns, const st
                 out[ns] = t1 + t2;
                 out[2 * ns] = t1 - t2;
             } else {  // R == 5
-                constexpr T c1 = static_cast<T>(0.30901699437494742410), c2 = static_cast<T>(-0.80901699437494742410);
-                constexpr T s1 = static_cast<T>(0.95105651629515357212), s2 = static_cast<T>(0.58778525229247312917);
+                constexpr T c1 = static_cast<T>(0.30901699437494742410),
+                            c2 = static_cast<T>(-0.80901699437494742410);
+                constexpr T s1 = static_cast<T>(0.95105651629515357212),
+                            s2 = static_cast<T>(0.58778525229247312917);
                 const C t1 = v[1] + v[4], t2 = v[1] - v[4], t3 = v[2] + v[3], t4 = v[2] - v[3];
                 const C m1 = v[0] + c1 * t1 + c2 * t3, m2 = v[0] + c2 * t1 + c1 * t3;
                 const C n1 = rot<Inv>(s1 * t2 + s2 * t4), n2 = rot<Inv>(s2 * t2 - s1 * t4);
@@ -119,7 +123,8 @@ Plan<T>::Plan(int n) : n_(n) {
         }
         return;
     }
-    // Bluestein: j k = (j^2 + k^2 - (k - j)^2) / 2, so X[k] = c[k] sum_j (x[j] c[j]) conj(c[k - j]).
+    // Bluestein: j k = (j^2 + k^2 - (k - j)^2) / 2, so X[k] = c[k] sum_j (x[j] c[j]) conj(c[k -
+    // j]).
     const int m = next_smooth(2 * n - 1);
     inner_ = plan<T>(m);
     chirp_.resize(n);
@@ -153,14 +158,30 @@ void Plan<T>::stockham(Complex* data, Complex* scratch, bool inverse) const {
     for (const Stage& s : stages_) {
         const Complex* tw = s.twiddle.data();
         switch (s.radix * 2 + (inverse ? 1 : 0)) {
-            case 4: stage<2, false>(x, y, n_, s.stride, tw); break;
-            case 5: stage<2, true>(x, y, n_, s.stride, tw); break;
-            case 6: stage<3, false>(x, y, n_, s.stride, tw); break;
-            case 7: stage<3, true>(x, y, n_, s.stride, tw); break;
-            case 8: stage<4, false>(x, y, n_, s.stride, tw); break;
-            case 9: stage<4, true>(x, y, n_, s.stride, tw); break;
-            case 10: stage<5, false>(x, y, n_, s.stride, tw); break;
-            default: stage<5, true>(x, y, n_, s.stride, tw); break;
+            case 4:
+                stage<2, false>(x, y, n_, s.stride, tw);
+                break;
+            case 5:
+                stage<2, true>(x, y, n_, s.stride, tw);
+                break;
+            case 6:
+                stage<3, false>(x, y, n_, s.stride, tw);
+                break;
+            case 7:
+                stage<3, true>(x, y, n_, s.stride, tw);
+                break;
+            case 8:
+                stage<4, false>(x, y, n_, s.stride, tw);
+                break;
+            case 9:
+                stage<4, true>(x, y, n_, s.stride, tw);
+                break;
+            case 10:
+                stage<5, false>(x, y, n_, s.stride, tw);
+                break;
+            default:
+                stage<5, true>(x, y, n_, s.stride, tw);
+                break;
         }
         std::swap(x, y);
     }
@@ -236,7 +257,10 @@ struct DctLines {
             const std::complex<T> zk = z[k], zr = std::conj(z[(n - k) % n]);
             const std::complex<T> va = (zk + zr) * T(0.5);
             a[k] = (va * shift[k]).real();
-            if (b) b[k] = (std::complex<T>(zk.imag() - zr.imag(), zr.real() - zk.real()) * T(0.5) * shift[k]).real();
+            if (b)
+                b[k] = (std::complex<T>(zk.imag() - zr.imag(), zr.real() - zk.real()) * T(0.5) *
+                        shift[k])
+                           .real();
         }
     }
     // V[k] = exp(i pi k / 2n) (X[k] - i X[n - k]) (X[n] = 0); v = IDFT(V) / n.
@@ -246,7 +270,8 @@ struct DctLines {
         for (int k = 0; k < n; ++k) {
             const std::complex<T> c = std::conj(shift[k]) * scale;
             const std::complex<T> va = c * std::complex<T>(a[k], k ? -a[n - k] : T(0));
-            const std::complex<T> vb = b ? c * std::complex<T>(b[k], k ? -b[n - k] : T(0)) : std::complex<T>(0);
+            const std::complex<T> vb =
+                b ? c * std::complex<T>(b[k], k ? -b[n - k] : T(0)) : std::complex<T>(0);
             z[k] = va + std::complex<T>(-vb.imag(), vb.real());  // va + i vb
         }
         p->inverse(z.data(), work);
@@ -292,7 +317,10 @@ void dct2_rows(std::span<T> plane, int width, int height, bool inverse) {
         for (int p = p0; p < p1; ++p) {
             T* a = plane.data() + static_cast<std::size_t>(2 * p) * width;
             T* b = 2 * p + 1 < height ? a + width : nullptr;
-            if (inverse) d.inverse(a, b); else d.forward(a, b);
+            if (inverse)
+                d.inverse(a, b);
+            else
+                d.forward(a, b);
         }
     });
 }
@@ -309,7 +337,8 @@ void transpose(std::span<const T> in, int width, int height, std::span<T> out) {
             for (int bx = 0; bx < width; bx += block)
                 for (int y = by; y < std::min(height, by + block); ++y)
                     for (int x = bx; x < std::min(width, bx + block); ++x)
-                        out[static_cast<std::size_t>(x) * height + y] = in[static_cast<std::size_t>(y) * width + x];
+                        out[static_cast<std::size_t>(x) * height + y] =
+                            in[static_cast<std::size_t>(y) * width + x];
     });
 }
 
@@ -338,7 +367,10 @@ void dct2_columns(std::span<T> plane, int width, int height, bool inverse) {
             for (int i = 0; i < n; i += 2) {
                 T* a = buf.data() + i * stride;
                 T* bb = i + 1 < n ? a + stride : nullptr;
-                if (inverse) d.inverse(a, bb); else d.forward(a, bb);
+                if (inverse)
+                    d.inverse(a, bb);
+                else
+                    d.forward(a, bb);
             }
             for (int y = 0; y < height; ++y) {
                 T* row = plane.data() + static_cast<std::size_t>(y) * width + x0;
@@ -357,9 +389,13 @@ void dct_2d(std::span<T> plane, int width, int height, bool inverse) {
 }  // namespace
 
 template <typename T>
-void dct2_2d(std::span<T> plane, int width, int height) { dct_2d(plane, width, height, false); }
+void dct2_2d(std::span<T> plane, int width, int height) {
+    dct_2d(plane, width, height, false);
+}
 template <typename T>
-void idct2_2d(std::span<T> plane, int width, int height) { dct_2d(plane, width, height, true); }
+void idct2_2d(std::span<T> plane, int width, int height) {
+    dct_2d(plane, width, height, true);
+}
 
 template <typename T>
 void fft_2d(std::span<std::complex<T>> data, int width, int height, bool inverse) {
@@ -373,7 +409,10 @@ void fft_2d(std::span<std::complex<T>> data, int width, int height, bool inverse
             const int y1 = static_cast<int>(static_cast<long long>(h) * (c + 1) / chunks);
             for (int y = y0; y < y1; ++y) {
                 C* row = d.data() + static_cast<std::size_t>(y) * w;
-                if (inverse) p->inverse(row, work); else p->forward(row, work);
+                if (inverse)
+                    p->inverse(row, work);
+                else
+                    p->forward(row, work);
             }
         });
     };
@@ -384,19 +423,19 @@ void fft_2d(std::span<std::complex<T>> data, int width, int height, bool inverse
     transpose<C>(t, height, width, data);
 }
 
-#define HDRTONE_FFT_INSTANTIATE(T)                                                           \
-    template class Plan<T>;                                                                  \
-    template std::shared_ptr<const Plan<T>> plan<T>(int);                                    \
-    template void real_forward<T>(std::span<const T>, std::span<std::complex<T>>);           \
-    template void real_inverse<T>(std::span<const std::complex<T>>, std::span<T>);           \
-    template void dct2<T>(std::span<T>);                                                     \
-    template void idct2<T>(std::span<T>);                                                    \
-    template void dct2_rows<T>(std::span<T>, int, int, bool);                                \
-    template void dct2_2d<T>(std::span<T>, int, int);                                        \
-    template void idct2_2d<T>(std::span<T>, int, int);                                       \
-    template void fft_2d<T>(std::span<std::complex<T>>, int, int, bool);                     \
-    template void transpose<T>(std::span<const T>, int, int, std::span<T>);                  \
-    template void transpose<std::complex<T>>(std::span<const std::complex<T>>, int, int,     \
+#define HDRTONE_FFT_INSTANTIATE(T)                                                       \
+    template class Plan<T>;                                                              \
+    template std::shared_ptr<const Plan<T>> plan<T>(int);                                \
+    template void real_forward<T>(std::span<const T>, std::span<std::complex<T>>);       \
+    template void real_inverse<T>(std::span<const std::complex<T>>, std::span<T>);       \
+    template void dct2<T>(std::span<T>);                                                 \
+    template void idct2<T>(std::span<T>);                                                \
+    template void dct2_rows<T>(std::span<T>, int, int, bool);                            \
+    template void dct2_2d<T>(std::span<T>, int, int);                                    \
+    template void idct2_2d<T>(std::span<T>, int, int);                                   \
+    template void fft_2d<T>(std::span<std::complex<T>>, int, int, bool);                 \
+    template void transpose<T>(std::span<const T>, int, int, std::span<T>);              \
+    template void transpose<std::complex<T>>(std::span<const std::complex<T>>, int, int, \
                                              std::span<std::complex<T>>);
 
 HDRTONE_FFT_INSTANTIATE(float)

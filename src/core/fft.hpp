@@ -25,7 +25,7 @@ namespace hdrtone::fft {
 
 template <typename T>
 class Plan {
-public:
+  public:
     using Complex = std::complex<T>;
     explicit Plan(int n);  // n >= 1
     int size() const { return n_; }
@@ -33,9 +33,9 @@ public:
     void forward(Complex* data, std::vector<Complex>& work) const { run(data, work, false); }
     void inverse(Complex* data, std::vector<Complex>& work) const { run(data, work, true); }
 
-private:
+  private:
     struct Stage {
-        int radix, stride;      // stride = Ns, the product of the radices before this stage
+        int radix, stride;             // stride = Ns, the product of the radices before this stage
         std::vector<Complex> twiddle;  // (radix - 1) per k < stride, forward sign
     };
     void run(Complex* data, std::vector<Complex>& work, bool inverse) const;
@@ -75,7 +75,7 @@ void idct2(std::span<T> line);
 template <typename T>
 void dct2_rows(std::span<T> plane, int width, int height, bool inverse);
 template <typename T>
-void dct2_2d(std::span<T> plane, int width, int height);   // DCT-II along x, then along y
+void dct2_2d(std::span<T> plane, int width, int height);  // DCT-II along x, then along y
 template <typename T>
 void idct2_2d(std::span<T> plane, int width, int height);  // the exact inverse of dct2_2d
 

@@ -26,7 +26,8 @@ Plane blur121(std::span<const float> plane, int width, int height) {
         for (int y = c.y0; y < c.y1; ++y) {
             const float* up = tmp.data() + static_cast<std::size_t>(y > 0 ? y - 1 : 0) * width;
             const float* mid = tmp.data() + static_cast<std::size_t>(y) * width;
-            const float* dn = tmp.data() + static_cast<std::size_t>(y + 1 < height ? y + 1 : height - 1) * width;
+            const float* dn =
+                tmp.data() + static_cast<std::size_t>(y + 1 < height ? y + 1 : height - 1) * width;
             float* o = out.data() + static_cast<std::size_t>(y) * width;
             for (int x = 0; x < width; ++x) o[x] = 0.25f * (up[x] + dn[x]) + 0.5f * mid[x];
         }
@@ -40,7 +41,9 @@ PlaneLevel downsample2(std::span<const float> plane, int width, int height) {
     PlaneLevel out{std::max(1, width / 2), std::max(1, height / 2), {}};
     const int ow = out.width, oh = out.height;
     auto taps = [](const float* v, int i, int n, std::size_t step) {
-        auto at = [&](int j) { return v[static_cast<std::size_t>(std::clamp(j, 0, n - 1)) * step]; };
+        auto at = [&](int j) {
+            return v[static_cast<std::size_t>(std::clamp(j, 0, n - 1)) * step];
+        };
         return 0.125f * (at(2 * i - 1) + at(2 * i + 2)) + 0.375f * (at(2 * i) + at(2 * i + 1));
     };
     Plane rows(static_cast<std::size_t>(ow) * height);
@@ -55,13 +58,14 @@ PlaneLevel downsample2(std::span<const float> plane, int width, int height) {
     parallel_for_rows(oh, ow, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y)
             for (int x = 0; x < ow; ++x)
-                out.values[static_cast<std::size_t>(y) * ow + x] = taps(rows.data() + x, y, height, ow);
+                out.values[static_cast<std::size_t>(y) * ow + x] =
+                    taps(rows.data() + x, y, height, ow);
     });
     return out;
 }
 
-std::vector<PlaneLevel> gaussian_pyramid(std::span<const float> plane, int width, int height, int min_size,
-                                         int max_levels) {
+std::vector<PlaneLevel> gaussian_pyramid(std::span<const float> plane, int width, int height,
+                                         int min_size, int max_levels) {
     std::vector<PlaneLevel> levels;
     levels.push_back({width, height, Plane(plane.begin(), plane.end())});
     while (static_cast<int>(levels.size()) < max_levels) {
@@ -82,7 +86,8 @@ Plane upsample2(std::span<const float> coarse, int cw, int ch, int width, int he
         for (int y = c.y0; y < c.y1; ++y) {
             const float* src = coarse.data() + static_cast<std::size_t>(y) * cw;
             float* o = rows.data() + static_cast<std::size_t>(y) * width;
-            for (int x = 0; x < width; ++x) o[x] = 0.25f * (src[cx(x - 1)] + src[cx(x + 1)]) + 0.5f * src[cx(x)];
+            for (int x = 0; x < width; ++x)
+                o[x] = 0.25f * (src[cx(x - 1)] + src[cx(x + 1)]) + 0.5f * src[cx(x)];
         }
     });
     auto cy = [ch, height](int y) { return std::min(std::clamp(y, 0, height - 1) / 2, ch - 1); };
@@ -121,7 +126,8 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
     return out;
 }
 
-Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height, int factor) {
+Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
+                        int factor) {
     // Per fine column: the two coarse columns and the weight of the second.
     struct Tap {
         int i0, i1;

@@ -38,6 +38,6 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
 // width x height: coarse pixel i is centred at fine position (i + 0.5) factor - 0.5; positions
 // beyond the outermost centres take the border value.
 Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
-                                     int factor);
+                        int factor);
 
 }  // namespace hdrtone

@@ -3,8 +3,6 @@
 
 #include "hdrtone/tmo/fattal02.hpp"
 
-#include "tmo/fattal02_internal.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -13,12 +11,13 @@
 #include "core/poisson.hpp"
 #include "core/pyramid.hpp"
 #include "hdrtone/parallel.hpp"
+#include "tmo/fattal02_internal.hpp"
 
 namespace hdrtone::tmo {
 
 namespace {
 
-constexpr int min_level_size = 8;     // pyramid levels down to a smaller side of 8 (pfstmo's FFT path)
+constexpr int min_level_size = 8;  // pyramid levels down to a smaller side of 8 (pfstmo's FFT path)
 constexpr float min_gradient = 1e-4f;  // below this phi = 1 (pfstmo)
 constexpr double log_offset = 1e-4;
 
@@ -35,7 +34,8 @@ double plane_mean(std::span<const float> p, int width, int height) {
     std::vector<double> part(row_chunk_count(height, width), 0.0);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         double s = 0;
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < static_cast<std::size_t>(c.y1) * width; ++i)
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width;
+             i < static_cast<std::size_t>(c.y1) * width; ++i)
             s += p[i];
         part[c.index] = s;
     });
@@ -72,18 +72,23 @@ void attenuate_level(std::span<const float> level, int w, int h, int k, double g
 // The values at two fractions lo <= hi of the sorted plane, pfstmo's index floor(fraction N).
 std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi, Plane& v) {
     v.assign(values.begin(), values.end());  // reuses v's pages
-    auto index = [&](double f) { return std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size()))); };
+    auto index = [&](double f) {
+        return std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())));
+    };
     const std::size_t k_hi = index(hi), k_lo = index(lo);
     std::nth_element(v.begin(), v.begin() + static_cast<long>(k_hi), v.end());
     const float top = v[k_hi];
     // Everything before k_hi is <= top: the lower percentile is among them.
-    if (k_lo < k_hi) std::nth_element(v.begin(), v.begin() + static_cast<long>(k_lo), v.begin() + static_cast<long>(k_hi));
+    if (k_lo < k_hi)
+        std::nth_element(v.begin(), v.begin() + static_cast<long>(k_lo),
+                         v.begin() + static_cast<long>(k_hi));
     return {v[k_lo], top};
 }
 
 }  // namespace
 
-Plane fattal02_attenuation(std::span<const float> h, int width, int height, const Fattal02Params& p) {
+Plane fattal02_attenuation(std::span<const float> h, int width, int height,
+                           const Fattal02Params& p) {
     const int octaves = size_octaves(width, height, p.reference_size);
     const int detail = std::max(0, p.detail_level + octaves);
     const double gradient_scale = std::ldexp(1.0, octaves);  // gradients per reference pixel
@@ -92,21 +97,25 @@ Plane fattal02_attenuation(std::span<const float> h, int width, int height, cons
     auto level = [&](int k) { return k == 0 ? h : std::span<const float>(levels[k - 1].values); };
     auto level_width = [&](int k) { return k == 0 ? width : levels[k - 1].width; };
     auto level_height = [&](int k) { return k == 0 ? height : levels[k - 1].height; };
-    for (int k = 0; level_width(k) / 2 >= min_level_size && level_height(k) / 2 >= min_level_size; ++k)
+    for (int k = 0; level_width(k) / 2 >= min_level_size && level_height(k) / 2 >= min_level_size;
+         ++k)
         levels.push_back(downsample2(level(k), level_width(k), level_height(k)));
     const int count = static_cast<int>(levels.size()) + 1;
     Plane phi(static_cast<std::size_t>(level_width(count - 1)) * level_height(count - 1), 1.0f);
     for (int k = count - 1; k >= 0; --k) {
-        if (k >= detail) attenuate_level(level(k), level_width(k), level_height(k), k, gradient_scale, p, phi);
+        if (k >= detail)
+            attenuate_level(level(k), level_width(k), level_height(k), k, gradient_scale, p, phi);
         if (k > 0) {
-            phi = upsample2(phi, level_width(k), level_height(k), level_width(k - 1), level_height(k - 1));
+            phi = upsample2(phi, level_width(k), level_height(k), level_width(k - 1),
+                            level_height(k - 1));
             levels.pop_back();  // level k is no longer needed
         }
     }
     return phi;
 }
 
-Plane fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width, int height) {
+Plane fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width,
+                          int height) {
     Plane div(h.size());
     // G_x(x) = (H(x + 1) - H(x)) (Phi(x) + Phi(x + 1)) / 2 for x < W - 1, 0 across the border;
     // div = G_x(x) - G_x(x - 1) + G_y(y) - G_y(y - 1).
@@ -157,7 +166,8 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
         lum[i] = std::exp(p.gamma * (u[i] - u_max)) - static_cast<float>(log_offset);
     });
     Plane().swap(u);
-    const auto [black, white] = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0, phi);
+    const auto [black, white] =
+        percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0, phi);
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
         // pfstmo replaces values <= 0 by 1e-4 and keeps those in (0, 1e-4), which makes the map

@@ -21,10 +21,10 @@ namespace hdrtone::tmo {
 
 namespace {
 
-constexpr double dt = 0.2;                    // gradient-descent step
-constexpr double attach = 255.0 / 253.0;      // alpha, the weight of the attachment to mean(u0)
-constexpr double stop_change = dt / 20.0;     // summed per-channel mean |change| that ends the descent
-constexpr int powers = 7;                     // u^1 .. u^7
+constexpr double dt = 0.2;                 // gradient-descent step
+constexpr double attach = 255.0 / 253.0;   // alpha, the weight of the attachment to mean(u0)
+constexpr double stop_change = dt / 20.0;  // summed per-channel mean |change| that ends the descent
+constexpr int powers = 7;                  // u^1 .. u^7
 
 // q[b][m]: s(t - v) = sum_b (-1)^b v^b sum_m q[b][m] t^m, from the binomial expansion of the odd
 // polynomial: q[b][a - b] = c_a C(a, b).
@@ -73,19 +73,25 @@ std::vector<Tap> taps(int n, int cn, int f) {
     for (int x = 0; x < n; ++x) {
         const double pos = (x + 0.5) / f - 0.5;
         const int i0 = static_cast<int>(std::floor(pos));
-        t[x] = {std::clamp(i0, 0, cn - 1), std::clamp(i0 + 1, 0, cn - 1), static_cast<float>(pos - i0)};
+        t[x] = {std::clamp(i0, 0, cn - 1), std::clamp(i0 + 1, 0, cn - 1),
+                static_cast<float>(pos - i0)};
     }
     return t;
 }
 
 // The convolutions w * u^b of one plane, on the coarse grid, reused from iteration to iteration.
 class Smoother {
-public:
+  public:
     Smoother(int width, int height, double sigma)
-        : w_(width), h_(height), f_(ferradans11_factor(sigma, width, height)),
-          cw_((width + f_ - 1) / f_), ch_((height + f_ - 1) / f_),
-          kx_(gaussian_multipliers(cw_, sigma / f_)), ky_(gaussian_multipliers(ch_, sigma / f_)),
-          tx_(taps(width, cw_, f_)), ty_(taps(height, ch_, f_)) {
+        : w_(width),
+          h_(height),
+          f_(ferradans11_factor(sigma, width, height)),
+          cw_((width + f_ - 1) / f_),
+          ch_((height + f_ - 1) / f_),
+          kx_(gaussian_multipliers(cw_, sigma / f_)),
+          ky_(gaussian_multipliers(ch_, sigma / f_)),
+          tx_(taps(width, cw_, f_)),
+          ty_(taps(height, ch_, f_)) {
         for (auto& p : conv_) p.resize(static_cast<std::size_t>(cw_) * ch_);
         cell_.resize(width);
         for (int x = 0; x < width; ++x) cell_[x] = x / f_;
@@ -102,11 +108,13 @@ public:
                     const double v = row[x];
                     double p = v;
                     double* a = acc.data() + cell_[x];
-                    for (int b = 0; b < powers; ++b, p *= v) a[static_cast<std::size_t>(b) * cw_] += p;
+                    for (int b = 0; b < powers; ++b, p *= v)
+                        a[static_cast<std::size_t>(b) * cw_] += p;
                 }
             }
             for (int cx = 0; cx < cw_; ++cx) {
-                const double n = static_cast<double>(std::min(w_, (cx + 1) * f_) - cx * f_) * (y1 - y0);
+                const double n =
+                    static_cast<double>(std::min(w_, (cx + 1) * f_) - cx * f_) * (y1 - y0);
                 for (int b = 0; b < powers; ++b)
                     conv_[b][static_cast<std::size_t>(cy) * cw_ + cx] =
                         static_cast<float>(acc[static_cast<std::size_t>(b) * cw_ + cx] / n);
@@ -116,7 +124,8 @@ public:
             fft::dct2_2d<float>(p, cw_, ch_);
             for (int ky = 0; ky < ch_; ++ky)
                 for (int kx = 0; kx < cw_; ++kx)
-                    p[static_cast<std::size_t>(ky) * cw_ + kx] *= static_cast<float>(kx_[kx] * ky_[ky]);
+                    p[static_cast<std::size_t>(ky) * cw_ + kx] *=
+                        static_cast<float>(kx_[kx] * ky_[ky]);
             fft::idct2_2d<float>(p, cw_, ch_);
         }
         // R(x) = P(u(x)) with P(t) = sum_m A_m t^m, A_m = sum_b (-1)^b q[b][m] I_b linear in the
@@ -157,7 +166,7 @@ public:
         }
     }
 
-private:
+  private:
     int w_, h_, f_, cw_, ch_;
     std::vector<double> kx_, ky_;
     std::vector<Tap> tx_, ty_;
@@ -176,7 +185,8 @@ double plane_mean(std::span<const float> p, int width, int height) {
     std::vector<double> part(row_chunk_count(height, width), 0.0);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         double s = 0;
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < static_cast<std::size_t>(c.y1) * width; ++i)
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width;
+             i < static_cast<std::size_t>(c.y1) * width; ++i)
             s += p[i];
         part[c.index] = s;
     });
@@ -195,8 +205,9 @@ void normalise(std::span<float> p) {
 }  // namespace
 
 int ferradans11_factor(double sigma, int width, int height) {
-    const int by_kernel = static_cast<int>(std::floor(sigma / 16.0));  // >= 16 coarse pixels per sigma
-    const int by_size = std::max(1, std::min(width, height) / 16);    // >= 16 coarse pixels across
+    const int by_kernel =
+        static_cast<int>(std::floor(sigma / 16.0));                 // >= 16 coarse pixels per sigma
+    const int by_size = std::max(1, std::min(width, height) / 16);  // >= 16 coarse pixels across
     return std::max(1, std::min(by_kernel, by_size));
 }
 
@@ -257,7 +268,9 @@ Image ferradans11(Image image, const Ferradans11Params& p) {
     std::array<Plane, 3> u0, u;
     for (int ch = 0; ch < 3; ++ch) {
         u0[ch].resize(n);
-        for_each_pixel(w, h, [&](std::size_t i) { u0[ch][i] = finite_non_negative(image.values()[3 * i + ch]); });
+        for_each_pixel(w, h, [&](std::size_t i) {
+            u0[ch][i] = finite_non_negative(image.values()[3 * i + ch]);
+        });
         ferradans11_adaptation(u0[ch], ch, p.rho);
         u[ch] = u0[ch];
     }
@@ -285,7 +298,8 @@ Image ferradans11(Image image, const Ferradans11Params& p) {
                         const std::size_t i = base + x;
                         const double old = uc[i];
                         const double r = contrast_term(old, conv);
-                        const double next = std::clamp((old + dt * (u0c[i] + 0.5 * r + fixed)) / denom, 0.0, 1.0);
+                        const double next =
+                            std::clamp((old + dt * (u0c[i] + 0.5 * r + fixed)) / denom, 0.0, 1.0);
                         sum += std::abs(next - old);
                         uc[i] = static_cast<float>(next);
                     });

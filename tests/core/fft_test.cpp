@@ -60,7 +60,8 @@ double rel_error(const std::vector<CD>& a, const std::vector<CD>& b) {
 std::vector<int> test_lengths() {
     std::vector<int> n;
     for (int i = 1; i <= 64; ++i) n.push_back(i);
-    for (int i : {97, 101, 127, 128, 210, 243, 256, 625, 1000, 1021, 1024, 2047, 2310, 4096}) n.push_back(i);
+    for (int i : {97, 101, 127, 128, 210, 243, 256, 625, 1000, 1021, 1024, 2047, 2310, 4096})
+        n.push_back(i);
     return n;
 }
 
@@ -71,10 +72,14 @@ TEST(Fft, MatchesNaiveDftInDouble) {
             const auto ref = naive_dft(x, inverse);
             auto y = x;
             std::vector<CD> work;
-            if (inverse) plan<double>(n)->inverse(y.data(), work); else plan<double>(n)->forward(y.data(), work);
+            if (inverse)
+                plan<double>(n)->inverse(y.data(), work);
+            else
+                plan<double>(n)->forward(y.data(), work);
             const double err = rel_error(y, ref);
-            EXPECT_LT(err, 1e-12 * (1 + std::log2(n))) << "n = " << n << (inverse ? " inverse" : " forward")
-                                                       << (is_smooth(n) ? " (Stockham)" : " (Bluestein)");
+            EXPECT_LT(err, 1e-12 * (1 + std::log2(n)))
+                << "n = " << n << (inverse ? " inverse" : " forward")
+                << (is_smooth(n) ? " (Stockham)" : " (Bluestein)");
         }
     }
 }
@@ -121,7 +126,8 @@ TEST(Fft, RealForwardAndInverse) {
         const auto ref = naive_dft(xr, false);
         std::vector<CD> bins(n / 2 + 1);
         real_forward<double>(x, bins);
-        for (int k = 0; k <= n / 2; ++k) EXPECT_LT(std::abs(bins[k] - ref[k]), 1e-11 * n) << n << " bin " << k;
+        for (int k = 0; k <= n / 2; ++k)
+            EXPECT_LT(std::abs(bins[k] - ref[k]), 1e-11 * n) << n << " bin " << k;
         std::vector<double> back(n);
         real_inverse<double>(bins, back);
         for (int i = 0; i < n; ++i) EXPECT_NEAR(back[i] / n, x[i], 1e-12) << n << " at " << i;
@@ -163,11 +169,13 @@ TEST(Dct, Dct2AndInverseMatchDirectFormulas) {
         dct2<double>(y);
         double scale = 0;
         for (double v : ref) scale = std::max(scale, std::abs(v));
-        for (int k = 0; k < n; ++k) ASSERT_NEAR(y[k], ref[k], 1e-12 * scale * (1 + std::log2(n))) << n << " k " << k;
+        for (int k = 0; k < n; ++k)
+            ASSERT_NEAR(y[k], ref[k], 1e-12 * scale * (1 + std::log2(n))) << n << " k " << k;
         const auto inv_ref = direct_idct2(x);
         auto z = x;
         idct2<double>(z);
-        for (int k = 0; k < n; ++k) ASSERT_NEAR(z[k], inv_ref[k], 1e-12 * (1 + std::log2(n))) << n << " j " << k;
+        for (int k = 0; k < n; ++k)
+            ASSERT_NEAR(z[k], inv_ref[k], 1e-12 * (1 + std::log2(n))) << n << " j " << k;
         idct2<double>(y);
         for (int k = 0; k < n; ++k) ASSERT_NEAR(y[k], x[k], 1e-12) << n << " round trip " << k;
     }
@@ -186,7 +194,8 @@ TEST(Dct, RowsPairsAndOddCountMatchSingleLines) {
     for (int y = 0; y < h; ++y) {
         std::vector<double> line(plane.begin() + y * w, plane.begin() + (y + 1) * w);
         const auto ref = direct_dct2(line);
-        for (int x = 0; x < w; ++x) ASSERT_NEAR(rows[y * w + x], ref[x], 1e-11) << "row " << y << " x " << x;
+        for (int x = 0; x < w; ++x)
+            ASSERT_NEAR(rows[y * w + x], ref[x], 1e-11) << "row " << y << " x " << x;
     }
 }
 
@@ -203,7 +212,8 @@ TEST(Dct, TwoDimensionalIsSeparableAndInvertible) {
         long double s = 0;
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                s += plane[y * w + x] * std::cos(std::numbers::pi_v<long double> * kx * (2 * x + 1) / (2.0L * w)) *
+                s += plane[y * w + x] *
+                     std::cos(std::numbers::pi_v<long double> * kx * (2 * x + 1) / (2.0L * w)) *
                      std::cos(std::numbers::pi_v<long double> * ky * (2 * y + 1) / (2.0L * h));
         EXPECT_NEAR(t[ky * w + kx], static_cast<double>(s), 1e-11) << kx << "," << ky;
     }

@@ -25,7 +25,15 @@ std::vector<float> random_plane(int w, int h, unsigned seed) {
 }
 
 TEST(Poisson, FloatResidualIsSmallForManySizes) {
-    for (auto [w, h] : {std::pair{1, 1}, {1, 7}, {9, 1}, {2, 2}, {17, 13}, {64, 64}, {127, 61}, {300, 211}, {1021, 97}}) {
+    for (auto [w, h] : {std::pair{1, 1},
+                        {1, 7},
+                        {9, 1},
+                        {2, 2},
+                        {17, 13},
+                        {64, 64},
+                        {127, 61},
+                        {300, 211},
+                        {1021, 97}}) {
         const auto f = random_plane(w, h, 31u * w + h);
         auto u = f;
         solve_poisson_neumann<float>(u, w, h);
@@ -119,7 +127,8 @@ TEST(Poisson, AgreesWithConjugateGradients) {
     solve_poisson_neumann<float>(u, w, h);
     double scale = 0;
     for (double v : ref) scale = std::max(scale, std::abs(v));
-    for (std::size_t i = 0; i < u.size(); ++i) ASSERT_NEAR(u[i], ref[i], 1e-5 * scale) << "at " << i;
+    for (std::size_t i = 0; i < u.size(); ++i)
+        ASSERT_NEAR(u[i], ref[i], 1e-5 * scale) << "at " << i;
 }
 
 TEST(Poisson, IncompatibleRightHandSideIsProjected) {

@@ -33,7 +33,8 @@ TEST(Pyramid, Blur121MatchesDirectFormula) {
         for (int x = 0; x < w; ++x) {
             double s = 0;
             for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) s += (dx ? 1 : 2) * (dy ? 1 : 2) * at(x + dx, y + dy);
+                for (int dx = -1; dx <= 1; ++dx)
+                    s += (dx ? 1 : 2) * (dy ? 1 : 2) * at(x + dx, y + dy);
             ASSERT_NEAR(b[y * w + x], s / 16, 1e-6) << x << "," << y;
         }
 }
@@ -74,7 +75,8 @@ TEST(Pyramid, BoxDownsampleAndBilinear) {
     const auto up = upsample_bilinear(d.values, d.width, d.height, w, h, f);
     // Inside the full blocks the interpolation reproduces the ramp exactly.
     for (int y = 2; y < 42; ++y)
-        for (int x = 2; x < 66; ++x) ASSERT_NEAR(up[y * w + x], ramp[y * w + x], 1e-4) << x << "," << y;
+        for (int x = 2; x < 66; ++x)
+            ASSERT_NEAR(up[y * w + x], ramp[y * w + x], 1e-4) << x << "," << y;
 }
 
 }  // namespace

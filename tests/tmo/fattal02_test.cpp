@@ -43,7 +43,9 @@ std::vector<float> scene(int w, int h) {
 struct Grid {
     int w, h;
     std::vector<double> v;
-    double at(int x, int y) const { return v[static_cast<std::size_t>(std::clamp(y, 0, h - 1)) * w + std::clamp(x, 0, w - 1)]; }
+    double at(int x, int y) const {
+        return v[static_cast<std::size_t>(std::clamp(y, 0, h - 1)) * w + std::clamp(x, 0, w - 1)];
+    }
 };
 
 Grid blur(const Grid& g) {
@@ -52,17 +54,21 @@ Grid blur(const Grid& g) {
         for (int x = 0; x < g.w; ++x) {
             double s = 0;
             for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) s += (dx ? 1 : 2) * (dy ? 1 : 2) * g.at(x + dx, y + dy);
+                for (int dx = -1; dx <= 1; ++dx)
+                    s += (dx ? 1 : 2) * (dy ? 1 : 2) * g.at(x + dx, y + dy);
             o.v[static_cast<std::size_t>(y) * g.w + x] = s / 16;
         }
     return o;
 }
 
 // The method in double, step by step (operators.md 2.6 / fattal02.hpp), reference_size = 0.
-std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h, const Fattal02Params& p) {
-    const double lo = *std::min_element(lum.begin(), lum.end()), hi = *std::max_element(lum.begin(), lum.end());
+std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h,
+                                     const Fattal02Params& p) {
+    const double lo = *std::min_element(lum.begin(), lum.end()),
+                 hi = *std::max_element(lum.begin(), lum.end());
     Grid H{w, h, std::vector<double>(lum.size())};
-    for (std::size_t i = 0; i < lum.size(); ++i) H.v[i] = std::log(100 * (lum[i] - lo) / (hi - lo) + 1e-4);
+    for (std::size_t i = 0; i < lum.size(); ++i)
+        H.v[i] = std::log(100 * (lum[i] - lo) / (hi - lo) + 1e-4);
     std::vector<Grid> pyr{H};
     while (pyr.back().w / 2 >= 8 && pyr.back().h / 2 >= 8) {
         const Grid b = blur(pyr.back());
@@ -71,7 +77,9 @@ std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h
         for (int y = 0; y < d.h; ++y)
             for (int x = 0; x < d.w; ++x)
                 d.v[static_cast<std::size_t>(y) * d.w + x] =
-                    (b.at(2 * x, 2 * y) + b.at(2 * x + 1, 2 * y) + b.at(2 * x, 2 * y + 1) + b.at(2 * x + 1, 2 * y + 1)) / 4;
+                    (b.at(2 * x, 2 * y) + b.at(2 * x + 1, 2 * y) + b.at(2 * x, 2 * y + 1) +
+                     b.at(2 * x + 1, 2 * y + 1)) /
+                    4;
         pyr.push_back(d);
     }
     Grid phi{pyr.back().w, pyr.back().h, std::vector<double>(pyr.back().v.size(), 1.0)};
@@ -82,34 +90,41 @@ std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h
             double mean = 0;
             for (int y = 0; y < g.h; ++y)
                 for (int x = 0; x < g.w; ++x) {
-                    const double gx = g.at(x + 1, y) - g.at(x - 1, y), gy = g.at(x, y + 1) - g.at(x, y - 1);
-                    mag[static_cast<std::size_t>(y) * g.w + x] = std::hypot(gx, gy) / std::pow(2.0, k + 1);
+                    const double gx = g.at(x + 1, y) - g.at(x - 1, y),
+                                 gy = g.at(x, y + 1) - g.at(x, y - 1);
+                    mag[static_cast<std::size_t>(y) * g.w + x] =
+                        std::hypot(gx, gy) / std::pow(2.0, k + 1);
                     mean += mag[static_cast<std::size_t>(y) * g.w + x];
                 }
             mean /= mag.size();
             for (std::size_t i = 0; i < mag.size(); ++i)
-                if (mag[i] >= 1e-4) phi.v[i] *= std::pow((mag[i] + p.noise) / (p.alpha * mean), p.beta - 1);
+                if (mag[i] >= 1e-4)
+                    phi.v[i] *= std::pow((mag[i] + p.noise) / (p.alpha * mean), p.beta - 1);
         }
         if (k > 0) {
             const Grid& f = pyr[k - 1];
             Grid up{f.w, f.h, std::vector<double>(f.v.size())};
             for (int y = 0; y < f.h; ++y)
-                for (int x = 0; x < f.w; ++x) up.v[static_cast<std::size_t>(y) * f.w + x] = phi.at(x / 2, y / 2);
+                for (int x = 0; x < f.w; ++x)
+                    up.v[static_cast<std::size_t>(y) * f.w + x] = phi.at(x / 2, y / 2);
             phi = blur(up);
         }
     }
     // div of the attenuated forward-difference field.
     auto gx = [&](int x, int y) {
-        return x + 1 < w ? (H.at(x + 1, y) - H.at(x, y)) * 0.5 * (phi.at(x, y) + phi.at(x + 1, y)) : 0.0;
+        return x + 1 < w ? (H.at(x + 1, y) - H.at(x, y)) * 0.5 * (phi.at(x, y) + phi.at(x + 1, y))
+                         : 0.0;
     };
     auto gy = [&](int x, int y) {
-        return y + 1 < h ? (H.at(x, y + 1) - H.at(x, y)) * 0.5 * (phi.at(x, y) + phi.at(x, y + 1)) : 0.0;
+        return y + 1 < h ? (H.at(x, y + 1) - H.at(x, y)) * 0.5 * (phi.at(x, y) + phi.at(x, y + 1))
+                         : 0.0;
     };
     const std::size_t n = lum.size();
     std::vector<double> b(n);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            b[static_cast<std::size_t>(y) * w + x] = gx(x, y) - (x ? gx(x - 1, y) : 0) + gy(x, y) - (y ? gy(x, y - 1) : 0);
+            b[static_cast<std::size_t>(y) * w + x] =
+                gx(x, y) - (x ? gx(x - 1, y) : 0) + gy(x, y) - (y ? gy(x, y - 1) : 0);
     // CG on -lap(u) = -b (b sums to 0 by construction).
     auto neg_lap = [&](const std::vector<double>& u) {
         std::vector<double> o(n);
@@ -151,7 +166,8 @@ std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h
     std::vector<double> sorted = l;
     std::sort(sorted.begin(), sorted.end());
     const double black = sorted[static_cast<std::size_t>(p.black_point / 100.0 * n)];
-    const double white = sorted[std::min(n - 1, static_cast<std::size_t>((1 - p.white_point / 100.0) * n))];
+    const double white =
+        sorted[std::min(n - 1, static_cast<std::size_t>((1 - p.white_point / 100.0) * n))];
     for (double& v : l) {
         v = std::max((v - black) / (white - black), 1e-4);
     }
@@ -166,7 +182,8 @@ TEST(Fattal02, MatchesDirectDoubleImplementation) {
         auto fast = lum;
         fattal02_luminance(fast, w, h, p);
         double max_err = 0;
-        for (std::size_t i = 0; i < fast.size(); ++i) max_err = std::max(max_err, std::abs(fast[i] - ref[i]));
+        for (std::size_t i = 0; i < fast.size(); ++i)
+            max_err = std::max(max_err, std::abs(fast[i] - ref[i]));
         // Display values in [0, 1] (the top 0.5 % above): float against double, measured <= 1e-5.
         std::printf("%dx%d beta %.2f: max |fast - direct| = %.2e\n", w, h, beta, max_err);
         EXPECT_LT(max_err, 5e-5) << w << "x" << h << " beta " << beta;
@@ -177,9 +194,11 @@ TEST(Fattal02, PoissonResidualOnARealImage) {
     const Image img = read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image;
     const int w = img.width(), h = img.height();
     const std::vector<float> lum = luminance_plane(img);
-    const double hi = *std::max_element(lum.begin(), lum.end()), lo = *std::min_element(lum.begin(), lum.end());
+    const double hi = *std::max_element(lum.begin(), lum.end()),
+                 lo = *std::min_element(lum.begin(), lum.end());
     std::vector<float> H(lum.size());
-    for (std::size_t i = 0; i < lum.size(); ++i) H[i] = static_cast<float>(std::log(100 * (lum[i] - lo) / (hi - lo) + 1e-4));
+    for (std::size_t i = 0; i < lum.size(); ++i)
+        H[i] = static_cast<float>(std::log(100 * (lum[i] - lo) / (hi - lo) + 1e-4));
     const Fattal02Params p{};
     const auto phi = fattal02_attenuation(H, w, h, p);
     const auto div = fattal02_divergence(H, phi, w, h);
@@ -233,17 +252,19 @@ TEST(Fattal02, ReferenceSizeMakesTheResultSizeIndependent) {
         double e = 0;
         for (int y = 0; y < 256; ++y)
             for (int x = 0; x < 256; ++x) {
-                const double d = 0.25 * (big[2 * y * 512 + 2 * x] + big[2 * y * 512 + 2 * x + 1] +
-                                         big[(2 * y + 1) * 512 + 2 * x] + big[(2 * y + 1) * 512 + 2 * x + 1]);
+                const double d =
+                    0.25 * (big[2 * y * 512 + 2 * x] + big[2 * y * 512 + 2 * x + 1] +
+                            big[(2 * y + 1) * 512 + 2 * x] + big[(2 * y + 1) * 512 + 2 * x + 1]);
                 const double a = std::pow(std::clamp(d, 0.0, 1.0), 1 / 2.2);
-                const double b = std::pow(std::clamp<double>(small[y * 256 + x], 0.0, 1.0), 1 / 2.2);
+                const double b =
+                    std::pow(std::clamp<double>(small[y * 256 + x], 0.0, 1.0), 1 / 2.2);
                 e += (a - b) * (a - b);
             }
         return std::sqrt(e / (256.0 * 256.0));
     };
     const double invariant = error(256), pfstmo_rule = error(0);
-    std::printf("rms display difference, 512 vs 256: %.4f (reference_size) vs %.4f (pfstmo rule)\n", invariant,
-                pfstmo_rule);
+    std::printf("rms display difference, 512 vs 256: %.4f (reference_size) vs %.4f (pfstmo rule)\n",
+                invariant, pfstmo_rule);
     EXPECT_LT(invariant, 0.7 * pfstmo_rule) << "rms " << invariant << " vs " << pfstmo_rule;
 }
 

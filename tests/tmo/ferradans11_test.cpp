@@ -37,7 +37,8 @@ std::vector<std::vector<double>> mirrored_weights(int n, double sigma) {
     for (int d = -r; d <= r; ++d) sum += std::exp(-0.5 * d * d / (sigma * sigma));
     std::vector<std::vector<double>> m(n, std::vector<double>(n, 0.0));
     for (int x = 0; x < n; ++x)
-        for (int d = -r; d <= r; ++d) m[x][mirror_index(x + d, n)] += std::exp(-0.5 * d * d / (sigma * sigma)) / sum;
+        for (int d = -r; d <= r; ++d)
+            m[x][mirror_index(x + d, n)] += std::exp(-0.5 * d * d / (sigma * sigma)) / sum;
     return m;
 }
 
@@ -62,13 +63,18 @@ std::vector<float> random_plane(int w, int h, unsigned seed) {
     // Smooth structure plus noise, in [0, 1].
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x)
-            p[y * w + x] = std::clamp(0.5f + 0.3f * std::sin(0.3f * x) * std::cos(0.2f * y) + 0.2f * (d(rng) - 0.5f), 0.0f, 1.0f);
+            p[y * w + x] = std::clamp(
+                0.5f + 0.3f * std::sin(0.3f * x) * std::cos(0.2f * y) + 0.2f * (d(rng) - 0.5f),
+                0.0f, 1.0f);
     return p;
 }
 
 TEST(Ferradans11, ContrastTermMatchesDirectSum) {
     // sigma < 32: the full-resolution DCT path (factor 1); wider: the coarse grid.
-    for (auto [w, h, sigma, tol] : {std::tuple{40, 30, 6.0, 2e-5}, {33, 27, 3.0, 2e-5}, {64, 48, 24.0, 5e-3}, {96, 64, 48.0, 5e-3}}) {
+    for (auto [w, h, sigma, tol] : {std::tuple{40, 30, 6.0, 2e-5},
+                                    {33, 27, 3.0, 2e-5},
+                                    {64, 48, 24.0, 5e-3},
+                                    {96, 64, 48.0, 5e-3}}) {
         const auto u = random_plane(w, h, static_cast<unsigned>(w * h));
         const auto fast = ferradans11_contrast(u, w, h, sigma);
         const auto ref = direct_contrast(u, w, h, sigma);
@@ -77,8 +83,8 @@ TEST(Ferradans11, ContrastTermMatchesDirectSum) {
             err = std::max(err, std::abs(fast[i] - ref[i]));
             scale = std::max(scale, std::abs(ref[i]));
         }
-        std::printf("%dx%d sigma %.0f (factor %d): max |R_fast - R_direct| = %.2e (max |R| %.3f)\n", w, h, sigma,
-                    ferradans11_factor(sigma, w, h), err, scale);
+        std::printf("%dx%d sigma %.0f (factor %d): max |R_fast - R_direct| = %.2e (max |R| %.3f)\n",
+                    w, h, sigma, ferradans11_factor(sigma, w, h), err, scale);
         EXPECT_LT(err, tol) << w << "x" << h << " sigma " << sigma;
     }
 }
@@ -99,12 +105,19 @@ TEST(Ferradans11, AdaptationCurveMatchesFormulas) {
         mean /= v.size();
         double mu = std::sqrt(mean * s[(s.size() - 1) / 2]);
         mu *= std::pow(10.0, -0.37 * (std::log10(mu) + 4 - rho) + 1.9);
-        const double k = ch == 2 ? 100 / 8.7 : 100 / 1.85, i0 = mu / std::pow(10, 1.2), ir = 100 * mu;
-        auto nr = [&](double x) { return std::pow(x, 0.74) / (std::pow(x, 0.74) + std::pow(mu, 0.74)); };
+        const double k = ch == 2 ? 100 / 8.7 : 100 / 1.85, i0 = mu / std::pow(10, 1.2),
+                     ir = 100 * mu;
+        auto nr = [&](double x) {
+            return std::pow(x, 0.74) / (std::pow(x, 0.74) + std::pow(mu, 0.74));
+        };
         std::vector<double> e;
-        for (double x : v) e.push_back(x <= ir ? k * std::log10(x + i0) + nr(ir) - k * std::log10(ir + i0) : nr(x));
-        const double lo = *std::min_element(e.begin(), e.end()), hi = *std::max_element(e.begin(), e.end());
-        for (std::size_t i = 0; i < e.size(); ++i) EXPECT_NEAR(out[i], (e[i] - lo) / (hi - lo), 2e-5) << ch << " " << i;
+        for (double x : v)
+            e.push_back(x <= ir ? k * std::log10(x + i0) + nr(ir) - k * std::log10(ir + i0)
+                                : nr(x));
+        const double lo = *std::min_element(e.begin(), e.end()),
+                     hi = *std::max_element(e.begin(), e.end());
+        for (std::size_t i = 0; i < e.size(); ++i)
+            EXPECT_NEAR(out[i], (e[i] - lo) / (hi - lo), 2e-5) << ch << " " << i;
         // Monotone.
         for (std::size_t i = 1; i < out.size(); ++i) EXPECT_GE(out[i], out[i - 1]);
     }
@@ -141,7 +154,9 @@ TEST(Ferradans11, MatchesDirectImplementation) {
             const auto r = direct_contrast(u[c], w, h, sigma);
             for (int i = 0; i < w * h; ++i) {
                 const double next =
-                    std::clamp((u[c][i] + dt * (u0[c][i] + 0.5 * r[i] + alpha * mean0[c])) / (1 + dt * (1 + alpha)), 0.0, 1.0);
+                    std::clamp((u[c][i] + dt * (u0[c][i] + 0.5 * r[i] + alpha * mean0[c])) /
+                                   (1 + dt * (1 + alpha)),
+                               0.0, 1.0);
                 change += std::abs(next - u[c][i]) / (w * h);
                 u[c][i] = static_cast<float>(next);
             }
@@ -153,7 +168,8 @@ TEST(Ferradans11, MatchesDirectImplementation) {
         const auto [lo, hi] = std::minmax_element(u[c].begin(), u[c].end());
         const double m = *lo, s = *hi - *lo;
         for (int i = 0; i < w * h; ++i)
-            err = std::max(err, std::abs(encode_srgb(fast.values()[3 * i + c]) - (u[c][i] - m) / s));
+            err =
+                std::max(err, std::abs(encode_srgb(fast.values()[3 * i + c]) - (u[c][i] - m) / s));
     }
     std::printf("24x18 image: max |fast - direct| (display values) = %.2e\n", err);
     EXPECT_LT(err, 1e-4);

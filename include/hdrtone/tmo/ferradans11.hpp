@@ -34,8 +34,9 @@
 namespace hdrtone::tmo {
 
 struct Ferradans11Params {
-    float rho = -2.0f;        // adaptation shift; larger is darker
-    float inv_alpha = 5.0f;   // kernel standard deviation = min(W, H) / inv_alpha; larger: more local
+    float rho = -2.0f;  // adaptation shift; larger is darker
+    float inv_alpha =
+        5.0f;  // kernel standard deviation = min(W, H) / inv_alpha; larger: more local
     int max_iterations = 50;  // cap on the stage-2 iterations
 };
 
