@@ -6,6 +6,8 @@ usage: compare_display.py A.pfm B.pfm [--ref-transform srgb-encode] [--png OUT.p
 Each image is divided by its own 99.5th-percentile Rec.709 luminance, clipped to [0, 1] and
 encoded with gamma 2.2; the PSNR (peak 1) over R, G, B is printed. The transform, when given,
 applies to A first. --png writes A | B side by side (8-bit, display scale) for a visual check.
+--bands also prints the PSNR of the top eighth, the middle half and the bottom eighth of the rows
+(where a wrap-around border, as in pfstmo's ferradans11, shows up).
 --raw compares the values as they are (clipped to [0, 1]), for two final 8-bit images.
 Non-finite values (pfstmo writes NaN where the luminance is 0) count as 0.
 """
@@ -53,12 +55,16 @@ def main(argv):
     rest = argv[3:]
     png = None
     raw = False
+    bands = False
     while rest:
         if rest[0] == "--ref-transform":
             v = np.clip(a, 0, None)
             if rest[1] == "srgb-encode":
                 a = np.where(v <= 0.0031308, 12.92 * v, 1.055 * np.power(v, 1 / 2.4) - 0.055)
             rest = rest[2:]
+        elif rest[0] == "--bands":
+            bands = True
+            rest = rest[1:]
         elif rest[0] == "--raw":
             raw = True
             rest = rest[1:]
@@ -70,8 +76,13 @@ def main(argv):
     if a.shape != b.shape:
         raise SystemExit(f"size differs: {a.shape} vs {b.shape}")
     da, db = (np.clip(a, 0, 1), np.clip(b, 0, 1)) if raw else (display(a), display(b))
-    mse = np.mean((da - db) ** 2)
-    print(f"PSNR {10 * np.log10(1 / max(mse, 1e-20)):.2f} dB")
+    psnr = lambda d: 10 * np.log10(1 / max(np.mean(d), 1e-20))
+    line = f"PSNR {psnr((da - db) ** 2):.2f} dB"
+    if bands:
+        h = da.shape[0]
+        parts = [(0, h // 8, "top"), (h // 4, 3 * h // 4, "middle"), (7 * h // 8, h, "bottom")]
+        line += " (" + ", ".join(f"{n} {psnr((da[a:b] - db[a:b]) ** 2):.1f}" for a, b, n in parts) + ")"
+    print(line)
     if png:
         write_png(png, (np.concatenate([da, db], axis=1) * 255 + 0.5).astype(np.uint8))
 

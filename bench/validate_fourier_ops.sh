@@ -8,6 +8,8 @@
 # fattal02 runs with --reference-size 0 (pfstmo's level rule) for the comparison; its default
 # (size-independent levels) is reported too. pfstmo's multigrid solver (-m) is compared with
 # both exact solves (its own DCT path and ours) to show how far it is from the equation.
+# ferradans11's PSNR is also given per band of rows: pfstmo's FFT convolution wraps the image
+# around (top rows see the bottom ones); ours mirrors the borders, so the two differ mostly there.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
@@ -53,7 +55,7 @@ for image in $images; do
         # the PFM holds sRGB-decoded values, which is display-linear light, as ours is.
         pfstmo_ferradans11 < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_fe.pfm"
         "$hdrtone" ferradans11 "$hdr" "$work/fe.pfm" --encode linear 2>/dev/null
-        printf '  ferradans11 vs pfstmo:                   '; $compare "$work/ref_fe.pfm" "$work/fe.pfm" --png "$out/ferradans11_pfstmo_$image.png"
+        printf '  ferradans11 vs pfstmo:                   '; $compare "$work/ref_fe.pfm" "$work/fe.pfm" --bands --png "$out/ferradans11_pfstmo_$image.png"
         ;;
     esac
 done
