@@ -220,23 +220,60 @@ std::shared_ptr<const Plan<T>> plan(int n) {
     return cache.emplace(n, std::move(p)).first->second;
 }
 
+// Even n: the n real values as n / 2 complex ones z[k] = x[2k] + i x[2k + 1], one FFT of n / 2,
+// then E[k] = (Z[k] + conj Z[m - k]) / 2, O[k] = (Z[k] - conj Z[m - k]) / 2i (the transforms of
+// the even and odd samples) and X[k] = E[k] + exp(-2 pi i k / n) O[k]. Odd n: a complex FFT.
 template <typename T>
 void real_forward(std::span<const T> in, std::span<std::complex<T>> out) {
+    using C = std::complex<T>;
     const int n = static_cast<int>(in.size());
-    std::vector<std::complex<T>> z(n), work;
-    for (int j = 0; j < n; ++j) z[j] = in[j];
-    plan<T>(n)->forward(z.data(), work);
-    std::copy(z.begin(), z.begin() + (n / 2 + 1), out.begin());
+    std::vector<C> work;
+    if (n % 2 != 0) {
+        std::vector<C> z(in.begin(), in.end());
+        plan<T>(n)->forward(z.data(), work);
+        std::copy(z.begin(), z.begin() + (n / 2 + 1), out.begin());
+        return;
+    }
+    const int m = n / 2;
+    std::vector<C> z(m);
+    for (int k = 0; k < m; ++k) z[k] = {in[2 * k], in[2 * k + 1]};
+    plan<T>(m)->forward(z.data(), work);
+    for (int k = 0; k <= m; ++k) {
+        const C zk = z[k % m], zr = std::conj(z[(m - k) % m]);
+        const C e = (zk + zr) * T(0.5);
+        const C o = (zk - zr) * C(0, T(-0.5));  // / 2i
+        out[k] = e + unit<T>(static_cast<double>(k) / n) * o;
+    }
 }
 
+// The inverse of the above: E[k] = (X[k] + conj X[m - k]) / 2, O[k] = (X[k] - conj X[m - k])
+// exp(2 pi i k / n) / 2, z = IDFT_m(E + i O) = m (x_even + i x_odd); times 2 for the unscaled n x.
 template <typename T>
 void real_inverse(std::span<const std::complex<T>> in, std::span<T> out) {
+    using C = std::complex<T>;
     const int n = static_cast<int>(out.size());
-    std::vector<std::complex<T>> z(n), work;
-    for (int k = 0; k <= n / 2; ++k) z[k] = in[k];
-    for (int k = n / 2 + 1; k < n; ++k) z[k] = std::conj(in[n - k]);
-    plan<T>(n)->inverse(z.data(), work);
-    for (int j = 0; j < n; ++j) out[j] = z[j].real();
+    std::vector<C> work;
+    if (n % 2 != 0) {
+        std::vector<C> z(n);
+        for (int k = 0; k <= n / 2; ++k) z[k] = in[k];
+        for (int k = n / 2 + 1; k < n; ++k) z[k] = std::conj(in[n - k]);
+        plan<T>(n)->inverse(z.data(), work);
+        for (int j = 0; j < n; ++j) out[j] = z[j].real();
+        return;
+    }
+    const int m = n / 2;
+    std::vector<C> z(m);
+    for (int k = 0; k < m; ++k) {
+        const C xk = in[k], xr = std::conj(in[m - k]);
+        const C e = (xk + xr) * T(0.5);
+        const C o = (xk - xr) * std::conj(unit<T>(static_cast<double>(k) / n)) * T(0.5);
+        z[k] = e + C(-o.imag(), o.real());  // e + i o
+    }
+    plan<T>(m)->inverse(z.data(), work);
+    for (int k = 0; k < m; ++k) {
+        out[2 * k] = 2 * z[k].real();
+        out[2 * k + 1] = 2 * z[k].imag();
+    }
 }
 
 namespace {

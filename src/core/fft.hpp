@@ -58,7 +58,8 @@ bool is_smooth(int n);
 // The smallest 5-smooth number >= n.
 int next_smooth(int n);
 
-// Real-input forward DFT of n values: the n / 2 + 1 non-redundant bins.
+// Real-input forward DFT of n values: the n / 2 + 1 non-redundant bins. Even n runs as one
+// complex FFT of n / 2 (even and odd samples packed as real and imaginary parts).
 template <typename T>
 void real_forward(std::span<const T> in, std::span<std::complex<T>> out);
 // Its inverse (unscaled: real_inverse(real_forward(x)) = n x); `in` has n / 2 + 1 bins.

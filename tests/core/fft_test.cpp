@@ -118,7 +118,7 @@ TEST(Fft, PlansAreCachedPerLength) {
 }
 
 TEST(Fft, RealForwardAndInverse) {
-    for (int n : {1, 2, 5, 16, 31, 100, 2047}) {
+    for (int n : {1, 2, 4, 5, 6, 16, 31, 100, 194, 2046, 2047, 4096}) {
         const auto xc = random_signal(n, 3u * n);
         std::vector<double> x(n);
         std::vector<CD> xr(n);
