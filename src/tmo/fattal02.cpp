@@ -4,7 +4,9 @@
 #include "hdrtone/tmo/fattal02.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <utility>
 
 #include "core/map.hpp"
@@ -70,22 +72,49 @@ void attenuate_level(std::span<const float> level, int w, int h, int k, double g
 }
 
 // The values at two fractions lo <= hi of the sorted plane, pfstmo's index floor(fraction N).
-std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi, Plane& v) {
-    v.assign(values.begin(), values.end());  // reuses v's pages
+std::pair<float, float> percentiles(std::span<const float> values, double lo, double hi) {
     auto index = [&](double f) {
-        return std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())));
+        return std::min(values.size() - 1,
+                        static_cast<std::size_t>(f * static_cast<double>(values.size())));
     };
-    const std::size_t k_hi = index(hi), k_lo = index(lo);
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k_hi), v.end());
-    const float top = v[k_hi];
-    // Everything before k_hi is <= top: the lower percentile is among them.
-    if (k_lo < k_hi)
-        std::nth_element(v.begin(), v.begin() + static_cast<long>(k_lo),
-                         v.begin() + static_cast<long>(k_hi));
-    return {v[k_lo], top};
+    return {kth_smallest(values, index(lo)), kth_smallest(values, index(hi))};
 }
 
 }  // namespace
+
+float kth_smallest(std::span<const float> values, std::size_t k) {
+    // Radix selection on an order-preserving 32-bit key of the float: a histogram of the top 16
+    // bits (per-chunk counts, added in chunk order: exact integers, so thread-independent),
+    // then nth_element over the values of the one bucket that holds rank k. Two parallel passes
+    // instead of a serial nth_element over a copy.
+    auto key = [](float v) {
+        const auto b = std::bit_cast<std::uint32_t>(v);
+        return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+    };
+    constexpr int bins = 1 << 16;
+    const std::size_t n = values.size();
+    const int chunks = static_cast<int>(std::clamp<std::size_t>(n / 65536, 1, 64));
+    std::vector<std::vector<std::uint32_t>> hist(chunks);
+    parallel_for(chunks, [&](int c) {
+        hist[c].assign(bins, 0);
+        const std::size_t b = n * c / chunks, e = n * (c + 1) / chunks;
+        for (std::size_t i = b; i < e; ++i) ++hist[c][key(values[i]) >> 16];
+    });
+    std::size_t below = 0;
+    std::uint32_t bucket = 0;
+    for (; bucket < static_cast<std::uint32_t>(bins); ++bucket) {
+        std::size_t count = 0;
+        for (const auto& h : hist) count += h[bucket];
+        if (below + count > k) break;
+        below += count;
+    }
+    std::vector<float> in_bucket;
+    for (float v : values)
+        if ((key(v) >> 16) == bucket) in_bucket.push_back(v);
+    const std::size_t r = k - below;
+    std::nth_element(in_bucket.begin(), in_bucket.begin() + static_cast<long>(r), in_bucket.end());
+    return in_bucket[r];
+}
 
 Plane fattal02_attenuation(std::span<const float> h, int width, int height,
                            const Fattal02Params& p) {
@@ -153,13 +182,13 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
     for_each_pixel(width, height, [&](std::size_t i) {
         lum[i] = std::log(scale * (lum[i] - y0) + static_cast<float>(log_offset));
     });
-    // phi's pages are reused for the percentile copy (a fresh 4 B/px plane costs its page faults).
     Plane phi = fattal02_attenuation(lum, width, height, p);
     Plane u = fattal02_divergence(lum, phi, width, height);
     if (contrast) {
         contrast->resize(phi.size());
         for_each_pixel(width, height, [&](std::size_t i) { (*contrast)[i] = p.gamma * phi[i]; });
     }
+    Plane().swap(phi);
     solve_poisson_neumann<float>(u, width, height);
     const float u_max = *std::max_element(u.begin(), u.end());
     for_each_pixel(width, height, [&](std::size_t i) {
@@ -167,7 +196,7 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
     });
     Plane().swap(u);
     const auto [black, white] =
-        percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0, phi);
+        percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0);
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
         // pfstmo replaces values <= 0 by 1e-4 and keeps those in (0, 1e-4), which makes the map
