@@ -1,13 +1,15 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
-"""PSNR of two display-linear results brought to the same display scale.
+"""PSNR of two tone-mapped PFMs brought to the same display scale.
 
-usage: compare_display.py REF.pfm OURS.pfm [--png SIDE_BY_SIDE.png] [--encoded]
-Each image is divided by its own 99.5th-percentile luminance (Rec.709 Y), clipped to [0, 1]
-and encoded with gamma 2.2; the PSNR (peak 1) is over R, G, B. Non-finite reference pixels
-(pfstmo writes NaN) are counted, reported and skipped. --png writes REF | OURS side by side
-(8-bit, the same display encoding) for looking at. --encoded: both are already display-encoded
-values in [0, 1] (e.g. 8-bit PNGs converted to PFM): no normalisation and no gamma.
+usage: compare_display.py A.pfm B.pfm [--ref-transform srgb-encode] [--png OUT.png] [--raw]
+Each image is divided by its own 99.5th-percentile Rec.709 luminance, clipped to [0, 1] and
+encoded with gamma 2.2; the PSNR (peak 1) over R, G, B is printed. The transform, when given,
+applies to A first. --png writes A | B side by side (8-bit, display scale) for a visual check.
+--bands also prints the PSNR of the top eighth, the middle half and the bottom eighth of the rows
+(where a wrap-around border, as in pfstmo's ferradans11, shows up).
+--raw compares the values as they are (clipped to [0, 1]), for two final 8-bit images.
+Non-finite values (pfstmo writes NaN where the luminance is 0) count as 0.
 """
 import sys
 import zlib
@@ -20,48 +22,70 @@ def read_pfm(path):
     with open(path, "rb") as f:
         data = f.read()
     parts = data.split(b"\n", 3)
-    channels = 3 if parts[0].strip() == b"PF" else 1
-    w, h = map(int, parts[1].split())
-    dtype = "<f4" if float(parts[2]) < 0 else ">f4"
-    img = np.frombuffer(parts[3], dtype=dtype, count=w * h * channels).astype(np.float64)
+    magic, size, scale, body = parts[0].strip(), parts[1], parts[2], parts[3]
+    channels = 3 if magic == b"PF" else 1
+    w, h = map(int, size.split())
+    dtype = "<f4" if float(scale) < 0 else ">f4"
+    img = np.frombuffer(body, dtype=dtype, count=w * h * channels).astype(np.float64)
     img = img.reshape(h, w, channels)[::-1]
-    return np.repeat(img, 3, axis=2) if channels == 1 else img
+    if channels == 1:
+        img = np.repeat(img, 3, axis=2)
+    return np.nan_to_num(img, nan=0.0, posinf=0.0, neginf=0.0)
 
 
-def display(img, valid):
-    y = 0.2126 * img[..., 0] + 0.7152 * img[..., 1] + 0.0722 * img[..., 2]
-    p = np.percentile(y[valid], 99.5)
-    return np.clip(np.nan_to_num(img / p, nan=0.0, posinf=1.0, neginf=0.0), 0, 1) ** (1 / 2.2)
+def display(img):
+    lum = 0.2126 * img[..., 0] + 0.7152 * img[..., 1] + 0.0722 * img[..., 2]
+    p = np.percentile(lum, 99.5)
+    return np.power(np.clip(img / max(p, 1e-30), 0, 1), 1 / 2.2)
 
 
 def write_png(path, rgb):
     h, w, _ = rgb.shape
-    raw = b"".join(b"\0" + rgb[y].astype(np.uint8).tobytes() for y in range(h))
+    raw = b"".join(b"\0" + rgb[y].tobytes() for y in range(h))
     def chunk(t, d):
-        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
-    with open(path, "wb") as f:
-        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
-                + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+        c = struct.pack(">I", len(d)) + t + d
+        return c + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+    png += chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
+    open(path, "wb").write(png)
 
 
-def main():
-    ref, ours = read_pfm(sys.argv[1]), read_pfm(sys.argv[2])
-    if ref.shape != ours.shape:
-        sys.exit(f"size mismatch {ref.shape} vs {ours.shape}")
-    valid = np.all(np.isfinite(ref), axis=2)
-    bad = int((~valid).sum())
-    ours_bad = int((~np.all(np.isfinite(ours), axis=2)).sum())
-    if "--encoded" in sys.argv:
-        a, b = np.clip(np.nan_to_num(ref), 0, 1), np.clip(ours, 0, 1)
-    else:
-        a, b = display(ref, valid), display(ours, np.all(np.isfinite(ours), axis=2))
-    mse = np.mean((a[valid] - b[valid]) ** 2)
-    psnr = 10 * np.log10(1 / mse) if mse > 0 else float("inf")
-    print(f"PSNR {psnr:.2f} dB (reference non-finite pixels: {bad}, ours: {ours_bad})")
-    if "--png" in sys.argv:
-        side = np.concatenate([a, b], axis=1)
-        write_png(sys.argv[sys.argv.index("--png") + 1], np.round(side * 255))
+def main(argv):
+    a, b = read_pfm(argv[1]), read_pfm(argv[2])
+    rest = argv[3:]
+    png = None
+    raw = False
+    bands = False
+    while rest:
+        if rest[0] == "--ref-transform":
+            v = np.clip(a, 0, None)
+            if rest[1] == "srgb-encode":
+                a = np.where(v <= 0.0031308, 12.92 * v, 1.055 * np.power(v, 1 / 2.4) - 0.055)
+            rest = rest[2:]
+        elif rest[0] == "--bands":
+            bands = True
+            rest = rest[1:]
+        elif rest[0] == "--raw":
+            raw = True
+            rest = rest[1:]
+        elif rest[0] == "--png":
+            png = rest[1]
+            rest = rest[2:]
+        else:
+            raise SystemExit("unknown option " + rest[0])
+    if a.shape != b.shape:
+        raise SystemExit(f"size differs: {a.shape} vs {b.shape}")
+    da, db = (np.clip(a, 0, 1), np.clip(b, 0, 1)) if raw else (display(a), display(b))
+    psnr = lambda d: 10 * np.log10(1 / max(np.mean(d), 1e-20))
+    line = f"PSNR {psnr((da - db) ** 2):.2f} dB"
+    if bands:
+        h = da.shape[0]
+        parts = [(0, h // 8, "top"), (h // 4, 3 * h // 4, "middle"), (7 * h // 8, h, "bottom")]
+        line += " (" + ", ".join(f"{n} {psnr((da[a:b] - db[a:b]) ** 2):.1f}" for a, b, n in parts) + ")"
+    print(line)
+    if png:
+        write_png(png, (np.concatenate([da, db], axis=1) * 255 + 0.5).astype(np.uint8))
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv)

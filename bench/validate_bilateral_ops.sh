@@ -52,7 +52,7 @@ for image in mpi_atrium_3 kiara_1_dawn_1k forest_slope_1k empty_warehouse_01_1k 
             "$hdrtone" convert "$out/lhdr.png" "$out/lhdr.pfm" 2>/dev/null
             "$hdrtone" convert "$out/ours.png" "$out/ours.pfm" 2>/dev/null
             printf '  %-10s vs LHDR (defaults, encoded): ' "$op"
-            $compare "$out/lhdr.pfm" "$out/ours.pfm" --encoded --png "$out/${image}_${op}_lhdr_vs_ours.png"
+            $compare "$out/lhdr.pfm" "$out/ours.pfm" --raw --png "$out/${image}_${op}_lhdr_vs_ours.png"
         fi
     done
 done

@@ -64,8 +64,13 @@ TEST(InvalidValues, ValidImagesReportNothing) {
 TEST(MemoryEstimate, CoversTheMeasuredPeaks) {
     // Peak RSS per pixel of whole runs measured with /usr/bin/time (see OperatorSpec): the
     // estimate checked before allocating must not be below it.
+    // Measured on 0.7 Mpx with one thread, the image and the program included: 18 B/px for
+    // pointwise operators, 22-30 for global ones (30: mantiuk08), 38 for the cheapest local one
+    // (reinhard02 --local; the others' own measurements are in their registry entries). The
+    // scope the registry declares says which floor applies.
     for (const OperatorSpec* op : operators()) {
-        const std::uint64_t measured = op->name == "reinhard02" ? 38 : op->name == "mantiuk08" ? 30 : 26;
+        const Scope widest = op->local_switch.empty() ? op->scope : Scope::local;
+        const std::uint64_t measured = widest == Scope::local ? 38 : widest == Scope::global ? 30 : 18;
         EXPECT_GE(tone_map_bytes_per_pixel(*op), measured) << op->name;
     }
 }

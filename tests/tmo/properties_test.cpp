@@ -32,7 +32,6 @@ Image test_image() {
 struct Config {
     const OperatorSpec* op;
     std::vector<std::pair<std::string, std::string>> values;
-    bool global = true;
     std::string name() const {
         std::string n(op->name);
         for (const auto& [k, v] : values) n += " --" + k + (v.empty() ? "" : " " + v);
@@ -43,7 +42,7 @@ struct Config {
 std::vector<Config> configs() {
     std::vector<Config> all;
     for (const OperatorSpec* op : operators()) all.push_back({op, {}});
-    all.push_back({find_operator("reinhard02"), {{"local", ""}}, false});
+    all.push_back({find_operator("reinhard02"), {{"local", ""}}});
     all.push_back({find_operator("reinhard02"), {{"color", "mantiuk09"}, {"saturation", "0.8"}}});
     all.push_back({find_operator("drago03"), {{"color", "mantiuk09"}}});
     all.push_back({find_operator("reinhard02"), {{"encode", "gamma:2.2"}, {"exposure", "-1.5"}}});
@@ -75,7 +74,9 @@ TEST(OperatorProperties, GlobalOperatorsAreMonotoneInLuminance) {
         for (int i = 0; i < n; ++i)
             for (int c = 0; c < 3; ++c) ramp.at(i, 0)[c] = tint[c] * std::pow(10.0f, -3.0f + 6.0f * i / (n - 1));
         for (const Config& c : configs()) {
-            if (!c.global) continue;
+            // Pointwise and global operators map luminance through one curve (the registry's
+            // scope says which they are); local ones may not be monotone, by design.
+            if (scope_of(*c.op, values_of(c)) == Scope::local) continue;
             // Mantiuk 2009 colour correction: with sum_c w_c r_c = 1 for the channel ratios r_c,
             // the output luminance is L_out * sum_c w_c r_c^s, a convex function of s that is 1
             // at s = 0 and s = 1 and below 1 between. Where the curve's slope (and so s) rises
