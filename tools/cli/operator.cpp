@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/args.hpp"
+#include "cli/auto.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/help.hpp"
@@ -19,20 +20,27 @@ namespace {
 constexpr ParamSpec hdr_output_spec{
     .name = "hdr-output", .type = ParamType::flag,
     .help = "write unclamped values with the format's HDR range (HDR PPM #MAX=), for validation"};
+constexpr ParamSpec print_curve_spec{.name = "print-curve", .type = ParamType::flag,
+                                     .help = "print the tone curve as a table to stderr"};
+constexpr ParamSpec plot_curve_spec{.name = "plot-curve", .type = ParamType::text,
+                                    .help = "draw the tone curve into this image file (format by extension)",
+                                    .auto_default = "none", .text_syntax = "FILE"};
+// Only for operators with tunables (OperatorSpec::tunables); see cli/auto.hpp.
+constexpr ParamSpec auto_spec{
+    .name = "auto", .type = ParamType::flag,
+    .help = "choose the tunable parameters not given on the command line by maximising TMQI Q on a "
+            "~0.5 Mpx proxy; prints the choice to stderr as options that repeat the run"};
 constexpr std::array<ParamSpec, 1> plain_specs{hdr_output_spec};
-constexpr std::array<ParamSpec, 3> curve_specs{{
-    hdr_output_spec,
-    {.name = "print-curve", .type = ParamType::flag, .help = "print the tone curve as a table to stderr"},
-    {.name = "plot-curve", .type = ParamType::text,
-     .help = "draw the tone curve into this image file (format by extension)",
-     .auto_default = "none", .text_syntax = "FILE"},
-}};
+constexpr std::array<ParamSpec, 2> plain_auto_specs{hdr_output_spec, auto_spec};
+constexpr std::array<ParamSpec, 3> curve_specs{hdr_output_spec, print_curve_spec, plot_curve_spec};
+constexpr std::array<ParamSpec, 4> curve_auto_specs{hdr_output_spec, print_curve_spec, plot_curve_spec,
+                                                    auto_spec};
 
 }  // namespace
 
 std::span<const ParamSpec> operator_output_options(const OperatorSpec& op) {
-    if (op.has_curve) return curve_specs;
-    return plain_specs;
+    if (op.has_curve) return op.tunables.empty() ? std::span<const ParamSpec>(curve_specs) : curve_auto_specs;
+    return op.tunables.empty() ? std::span<const ParamSpec>(plain_specs) : plain_auto_specs;
 }
 
 std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamValues& values) {
@@ -71,6 +79,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         }
         const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
         LoadedImage in = load(positional[0], read_options(values, memory), program);
+        if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
         ToneMapReport found;
         Image result = tone_map(op, std::move(in.image), values, &found);
         if (found.non_finite + found.negative > 0) {
