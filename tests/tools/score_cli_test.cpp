@@ -87,7 +87,11 @@ TEST(ScoreCli, UsageErrorsExitTwoNamingTheFiles) {
     auto expect_usage = [](const test::RunResult& r, const std::vector<std::string>& mentions) {
         EXPECT_EQ(r.status, 2) << r.err;
         EXPECT_TRUE(r.out.empty()) << r.out;
-        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        // One line of error (the input's own warnings aside).
+        std::istringstream lines(r.err);
+        int errors = 0;
+        for (std::string line; std::getline(lines, line);) errors += line.find(": warning: ") == std::string::npos;
+        EXPECT_EQ(errors, 1) << r.err;
         for (const std::string& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << r.err;
     };
     expect_usage(run_tool("hdrtone", {"score", hdr, ldr16}), {"sixteen.png", "8-bit", "bit depth 16"});
