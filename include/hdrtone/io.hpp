@@ -148,6 +148,18 @@ const Format* find_format(std::string_view name);
 // extensions of the formats that can be written when there is none.
 const Format& format_for_path(const std::filesystem::path& path);
 
+// The 8-bit code values of an LDR file, as scoring reads them (TMQI works on code values): no
+// float image is made, which on a 2 Mpx PNG saves writing 25 MB of fresh memory.
+struct LdrCodes {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgb;  // R, G, B per pixel, row-major, top row first
+    FileInfo info;
+    std::vector<std::string> warnings;
+};
+// A PNG of bit depth 8 (any colour type, Adam7 or not; alpha dropped) read as code values;
+// nullopt for any other file (read it with read_image). Errors as read_image.
+std::optional<LdrCodes> read_8bit_codes(const std::filesystem::path& path, const ReadOptions& options = {});
+
 // Files. "path" in errors is the path as given.
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options = {});
 WriteReport write_image(const std::filesystem::path& path, const Image& image,

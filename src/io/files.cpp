@@ -179,6 +179,11 @@ LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& opt
     return decode_image(read_file(path), path.string(), options);
 }
 
+std::optional<LdrCodes> read_8bit_codes(const std::filesystem::path& path, const ReadOptions& options) {
+    const std::vector<unsigned char> bytes = read_file(path);
+    return io::read_png_codes(bytes, path.string(), options);
+}
+
 std::vector<unsigned char> encode_image(const Image& image, const Format& format,
                                         const WriteOptions& options, WriteReport* report) {
     if (!format.can_write()) throw UsageError("hdrtone cannot write " + std::string(format.name) + " files");

@@ -45,6 +45,9 @@ WriteReport write_bmp(const Image& image, const WriteOptions& options, ByteSink&
 
 // png_read.cpp, png_write.cpp: PNG, read in every colour type and depth, written as 8/16-bit RGB.
 bool sniff_png(std::span<const unsigned char> head);
+// nullopt when bytes are not a PNG or not of bit depth 8; errors as read_png.
+std::optional<LdrCodes> read_png_codes(std::span<const unsigned char> bytes, const std::string& path,
+                                       const ReadOptions& options);
 LoadedImage read_png(std::span<const unsigned char> bytes, const std::string& path,
                      const ReadOptions& options);
 WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink& out);

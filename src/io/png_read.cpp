@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,9 +61,53 @@ class Reader {
         out.image = Image(static_cast<int>(h_.width), static_cast<int>(h_.height));
         for (int p = 0; p < (h_.interlace ? 7 : 1); ++p) {
             const png::Pass pass = h_.interlace ? png::adam7[p] : png::Pass{0, 0, 1, 1};
-            decode_pass(raw, pass, p, out.image);
+            decode_pass(raw, pass, p, [&](const unsigned char* row, std::uint64_t w, int x0, int dx, int y) {
+                store_row(row, w, x0, dx, y, out.image);
+            });
         }
         info(out);
+        return out;
+    }
+
+    // The same file as 8-bit code values, for bit depth 8 (TMQI's input): no float image.
+    // nullopt for other depths (the caller reads the image).
+    std::optional<LdrCodes> read_codes() {
+        if (in_.size() < 8 || !std::equal(png::signature.begin(), png::signature.end(), in_.data()))
+            in_.fail_binary(0, "not a PNG file: the 8-byte signature is missing");
+        read_chunks();
+        if (h_.depth != 8) return std::nullopt;
+        std::vector<unsigned char> raw = inflate();
+        LdrCodes out;
+        out.width = static_cast<int>(h_.width);
+        out.height = static_cast<int>(h_.height);
+        out.rgb.resize(3 * static_cast<std::size_t>(h_.width) * h_.height);
+        std::array<std::array<std::uint8_t, 3>, 256> palette{};
+        for (std::size_t i = 0; i < palette_.size(); ++i)
+            for (int c = 0; c < 3; ++c)
+                palette[i][c] = static_cast<std::uint8_t>(std::lround(palette_[i][c] * 255.0f));
+        const int spp = png::samples_per_pixel(h_.colour);
+        for (int p = 0; p < (h_.interlace ? 7 : 1); ++p) {
+            const png::Pass pass = h_.interlace ? png::adam7[p] : png::Pass{0, 0, 1, 1};
+            decode_pass(raw, pass, p, [&](const unsigned char* row, std::uint64_t w, int x0, int dx, int y) {
+                std::uint8_t* line = out.rgb.data() + 3 * static_cast<std::size_t>(y) * h_.width;
+                for (std::uint64_t i = 0; i < w; ++i) {
+                    std::uint8_t* px = line + 3 * (static_cast<std::size_t>(x0) + static_cast<std::size_t>(i) * dx);
+                    const unsigned char* sample = row + static_cast<std::size_t>(i) * spp;
+                    if (h_.colour == png::palette) {
+                        if (*sample >= palette_.size()) bad_index(x0 + static_cast<int>(i) * dx, y, *sample);
+                        std::copy(palette[*sample].begin(), palette[*sample].end(), px);
+                    } else if (spp >= 3) {
+                        px[0] = sample[0], px[1] = sample[1], px[2] = sample[2];
+                    } else {
+                        px[0] = px[1] = px[2] = sample[0];
+                    }
+                }
+            });
+        }
+        LoadedImage described;
+        info(described);
+        out.info = std::move(described.info);
+        out.warnings = std::move(described.warnings);
         return out;
     }
 
@@ -260,8 +306,17 @@ class Reader {
         }
     }
 
-    // Undoes the filters of one pass (section 9.2) and stores its pixels into the image.
-    void decode_pass(std::vector<unsigned char>& raw, const png::Pass& pass, int p, Image& image) {
+    [[noreturn]] void bad_index(int x, int y, unsigned index) const {
+        in_.fail_binary(idat_.front().file_offset,
+                        "IDAT: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                            ") has palette index " + std::to_string(index) + ", but PLTE has " +
+                            std::to_string(palette_.size()) + " entries");
+    }
+
+    // Undoes the filters of one pass (section 9.2) and hands each row to
+    // store(row, pixels, x0, dx, y): pixels x0, x0 + dx, ... of image row y.
+    template <class Store>
+    void decode_pass(std::vector<unsigned char>& raw, const png::Pass& pass, int p, const Store& store) {
         const std::uint64_t w = png::pass_extent(h_.width, pass.x0, pass.dx);
         const std::uint64_t h = png::pass_extent(h_.height, pass.y0, pass.dy);
         if (w == 0 || h == 0) return;
@@ -273,8 +328,7 @@ class Reader {
             unsigned char* row = raw.data() + pos_ + 1;
             const int filter = row[-1];
             unfilter(filter, row, above, n, bpp, j, p);
-            store_row(row, w, pass.x0, pass.dx,
-                      static_cast<int>(pass.y0 + j * static_cast<std::uint64_t>(pass.dy)), image);
+            store(row, w, pass.x0, pass.dx, static_cast<int>(pass.y0 + j * static_cast<std::uint64_t>(pass.dy)));
             above = row;
             pos_ += n + 1;
         }
@@ -342,13 +396,7 @@ class Reader {
             const std::size_t k = static_cast<std::size_t>(i) * static_cast<std::size_t>(spp);
             if (h_.colour == png::palette) {
                 const unsigned index = sample(k);
-                if (index >= palette_.size()) {
-                    in_.fail_binary(
-                        idat_.front().file_offset,
-                        "IDAT: pixel (" + std::to_string(x0 + static_cast<int>(i) * dx) + ", " +
-                            std::to_string(y) + ") has palette index " + std::to_string(index) +
-                            ", but PLTE has " + std::to_string(palette_.size()) + " entries");
-                }
+                if (index >= palette_.size()) bad_index(x0 + static_cast<int>(i) * dx, y, index);
                 std::copy(palette_[index].begin(), palette_[index].end(), px);
             } else if (spp >= 3) {
                 for (int c = 0; c < 3; ++c)
@@ -398,6 +446,13 @@ LoadedImage read_png(std::span<const unsigned char> bytes, const std::string& pa
                      const ReadOptions& options) {
     const Input in(bytes, path, options);
     return Reader(in).read();
+}
+
+std::optional<LdrCodes> read_png_codes(std::span<const unsigned char> bytes, const std::string& path,
+                                       const ReadOptions& options) {
+    if (!sniff_png(bytes.first(std::min<std::size_t>(bytes.size(), 8)))) return std::nullopt;
+    const Input in(bytes, path, options);
+    return Reader(in).read_codes();
 }
 
 }  // namespace hdrtone::io

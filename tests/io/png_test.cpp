@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -186,6 +187,55 @@ TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
         }
     }
     EXPECT_EQ(checked, 15 * 2 * 3);
+}
+
+// read_8bit_codes (the scorer's path): the stored codes of every depth-8 kind, Adam7 or not,
+// without a float image; other depths and other formats are declined.
+TEST(Png, Reads8BitCodesOfEveryDepth8Kind) {
+    test::TempDir dir;
+    const std::string path = (dir / "f.png").string();
+    int checked = 0;
+    for (int colour : {io::png::grey, io::png::rgb, io::png::palette, io::png::grey_alpha, io::png::rgba}) {
+        for (int interlace : {0, 1}) {
+            for (auto [w, h] : {std::pair{13, 11}, std::pair{1, 1}, std::pair{3, 9}}) {
+                Fixture f{w, h, 8, colour, interlace};
+                f.palette_size = colour == io::png::palette ? 200 : 0;
+                const Bytes file = fixture_png(f);
+                test::write_bytes(path, std::string(file.begin(), file.end()));
+                const std::string what = "colour " + std::to_string(colour) + " interlace " +
+                                         std::to_string(interlace) + " " + std::to_string(w) + "x" + std::to_string(h);
+                const std::optional<LdrCodes> codes = read_8bit_codes(path);
+                ASSERT_TRUE(codes.has_value()) << what;
+                ASSERT_EQ(codes->width, w) << what;
+                ASSERT_EQ(codes->height, h) << what;
+                ASSERT_EQ(codes->rgb.size(), 3u * w * h) << what;
+                EXPECT_EQ(codes->info.format, "png");
+                const int spp = io::png::samples_per_pixel(colour);
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x)
+                        for (int c = 0; c < 3; ++c) {
+                            const unsigned expected =
+                                colour == io::png::palette
+                                    ? static_cast<unsigned>(std::lround(f.palette_value(f.code(x, y, 0), c) * 255.0f))
+                                    : f.code(x, y, spp >= 3 ? c : 0);
+                            ASSERT_EQ(codes->rgb[3 * (static_cast<std::size_t>(y) * w + x) + c], expected)
+                                << what << " at (" << x << ", " << y << ") channel " << c;
+                        }
+                ++checked;
+            }
+        }
+    }
+    EXPECT_EQ(checked, 5 * 2 * 3);
+    for (auto [colour, depth] : {std::pair{io::png::grey, 4}, std::pair{io::png::rgb, 16}}) {
+        const Bytes file = fixture_png({5, 5, depth, colour, 0});
+        test::write_bytes(path, std::string(file.begin(), file.end()));
+        EXPECT_FALSE(read_8bit_codes(path).has_value()) << "depth " << depth;
+    }
+    test::write_bytes(path, "P3\n1 1\n255\n1 2 3\n");
+    EXPECT_FALSE(read_8bit_codes(path).has_value());
+    // Broken files fail as read_image does.
+    const std::string broken = std::string(HDRTONE_SOURCE_DIR) + "/tests/corpus/png/palette-index-past-plte.png";
+    EXPECT_THROW(read_8bit_codes(broken), Error);
 }
 
 TEST(Png, InfoNamesDepthColourInterlaceAndChunks) {

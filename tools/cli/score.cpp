@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -71,14 +72,31 @@ std::vector<std::uint8_t> ldr_codes(const LoadedImage& ldr, const std::string& p
 }
 
 // Size checks of TMQI (same size, at least 11x11) as usage errors naming both files.
-void check_pair(const Image& hdr, const std::string& hdr_path, const Image& ldr, const std::string& ldr_path) {
-    auto size = [](const Image& i) { return std::to_string(i.width()) + "x" + std::to_string(i.height()); };
-    if (hdr.width() != ldr.width() || hdr.height() != ldr.height())
-        throw UsageError(hdr_path + " is " + size(hdr) + " but " + ldr_path + " is " + size(ldr) +
-                         "; the images must have the same size");
+void check_pair(const Image& hdr, const std::string& hdr_path, int ldr_width, int ldr_height,
+                const std::string& ldr_path) {
+    auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
+    if (hdr.width() != ldr_width || hdr.height() != ldr_height)
+        throw UsageError(hdr_path + " is " + size(hdr.width(), hdr.height()) + " but " + ldr_path + " is " +
+                         size(ldr_width, ldr_height) + "; the images must have the same size");
     if (hdr.width() < 11 || hdr.height() < 11)
-        throw UsageError(hdr_path + " and " + ldr_path + " are " + size(hdr) +
+        throw UsageError(hdr_path + " and " + ldr_path + " are " + size(hdr.width(), hdr.height()) +
                          ", smaller than TMQI's 11x11 window");
+}
+
+// The LDR argument's code values: an 8-bit PNG straight from the file (read_8bit_codes: no
+// float image), anything else through the ordinary reader and ldr_codes.
+std::vector<std::uint8_t> load_ldr(const std::string& path, const ReadOptions& options, std::string_view program,
+                                   int& width, int& height) {
+    if (path != "-") {
+        if (std::optional<LdrCodes> direct = read_8bit_codes(path, options)) {
+            for (const std::string& w : direct->warnings) warn(program, w);
+            width = direct->width, height = direct->height;
+            return std::move(direct->rgb);
+        }
+    }
+    const LoadedImage ldr = load(path, options, program);
+    width = ldr.image.width(), height = ldr.image.height();
+    return ldr_codes(ldr, path);
 }
 
 }  // namespace
@@ -114,11 +132,10 @@ int run_score(std::span<char* const> args) {
         const ReadOptions hdr_options = read_options(values, convert_bytes_per_pixel + 64);
         ReadOptions ldr_options = hdr_options;
         ldr_options.input_encoding = InputEncoding::linear;  // code values, as TMQI reads them
+        int ldr_width = 0, ldr_height = 0;
+        const std::vector<std::uint8_t> codes = load_ldr(ldr_path, ldr_options, program, ldr_width, ldr_height);
         const LoadedImage hdr = load(hdr_path, hdr_options, program);
-        LoadedImage ldr = load(ldr_path, ldr_options, program);
-        const std::vector<std::uint8_t> codes = ldr_codes(ldr, ldr_path);
-        check_pair(hdr.image, hdr_path, ldr.image, ldr_path);
-        ldr.image = Image();
+        check_pair(hdr.image, hdr_path, ldr_width, ldr_height, ldr_path);
         std::vector<float> map;
         const TmqiResult r = tmqi(hdr.image, codes, map_path.empty() ? nullptr : &map);
         std::cout << "Q " << fixed6(r.q) << "\nS " << fixed6(r.s) << "\nN " << fixed6(r.n) << '\n';
