@@ -223,6 +223,9 @@ std::vector<std::string> auto_fragment(const std::string& err, const std::string
 struct AutoCase {
     const char* op;
     const char* image;
+    // Measured: reinhard05 on the atrium gains on the proxy (0.85 -> 0.96) but loses at full
+    // size (0.85 -> 0.78), so the full-image check keeps the defaults.
+    bool kept_expected = false;
 };
 
 class AutoCli : public ::testing::TestWithParam<AutoCase> {};
@@ -257,6 +260,11 @@ TEST_P(AutoCli, NoWorseThanDefaultsDeterministicAndRepeatable) {
     const double q_auto = tmqi(src, read_image(out1).image).q;
     const double q_default = tmqi(src, read_image(def).image).q;
     EXPECT_GE(q_auto, q_default) << op_name << " " << c.image;
+    // When the full-image check rejects the proxy's choice, the output is the default one.
+    if (a1.err.find("values without --auto are kept") != std::string::npos)
+        EXPECT_EQ(read_bytes(out1), read_bytes(def));
+    else
+        EXPECT_EQ(c.kept_expected, false) << a1.err;
 
     // Proxy: the chosen values, rendered by the library, no lower than the defaults.
     const OperatorSpec& op = *find_operator(op_name);
@@ -273,7 +281,8 @@ INSTANTIATE_TEST_SUITE_P(RealImages, AutoCli,
                          ::testing::Values(AutoCase{"reinhard02", "hdr/kiara_1_dawn_1k.hdr"},
                                            AutoCase{"reinhard02", "hdr/mpi_atrium_3.hdr"},
                                            AutoCase{"drago03", "hdr/kiara_1_dawn_1k.hdr"},
-                                           AutoCase{"drago03", "hdr/mpi_atrium_3.hdr"}),
+                                           AutoCase{"drago03", "hdr/mpi_atrium_3.hdr"},
+                                           AutoCase{"reinhard05", "hdr/mpi_atrium_3.hdr", true}),
                          [](const auto& info) {
                              std::string n = std::string(info.param.op) + "_" + info.param.image;
                              for (char& ch : n)

@@ -107,13 +107,31 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
         return quantise_8bit(tone_map(op, p, with(v, nullptr)));
     };
     const TmqiTuneResult r = tune_tmqi(proxy, box, render, search_budget, proxy_pixels);
-    std::string fragment;
-    ParamValues chosen = with(r.values, &fragment);
-    char summary[200];
+    std::vector<double> values_chosen = r.values;
+    char summary[300];
     std::snprintf(summary, sizeof summary, "Q %.4f on the %dx%d proxy (without --auto: %.4f), %d renders",
                   r.best.q, r.proxy_width, r.proxy_height, r.start.q, r.evaluations);
+    std::string check;
+    if (values_chosen != start) {
+        // The proxy is not the image: an operator normalising by its extremes (reinhard05) or
+        // the scales TMQI sees can rank differently at full size. Keep the choice only when the
+        // full image scores at least as high as without --auto.
+        Image full = image;
+        for (float& v : full.values()) v = finite_non_negative(v);
+        const double q_chosen = tmqi(full, quantise_8bit(tone_map(op, full, with(values_chosen, nullptr)))).q;
+        const double q_start = tmqi(full, quantise_8bit(tone_map(op, full, values))).q;
+        char line[160];
+        std::snprintf(line, sizeof line, "; full image Q %.4f (without --auto: %.4f)", q_chosen, q_start);
+        check = line;
+        if (!(q_chosen >= q_start)) {
+            values_chosen = start;
+            check += ", lower: the values without --auto are kept";
+        }
+    }
+    std::string fragment;
+    ParamValues chosen = with(values_chosen, &fragment);
     std::cerr << program << ": --auto: " << (fragment.empty() ? "(the automatic defaults)" : fragment) << '\n'
-              << program << ": --auto: " << summary << '\n';
+              << program << ": --auto: " << summary << check << '\n';
     return chosen;
 }
 

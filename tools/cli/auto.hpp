@@ -17,7 +17,9 @@ namespace hdrtone::cli {
 // point is the run without --auto; an automatic default (reinhard02 --white, reinhard05
 // --contrast) starts the search from the value its rule gives on the proxy, but the start point
 // itself is rendered with the automatic rule, and when no candidate beats it the automatic rule
-// is kept (the fragment then leaves that parameter out).
+// is kept (the fragment then leaves that parameter out). The choice is then checked on the full
+// image: when its TMQI Q there is below the start point's, the start point is kept (measured:
+// reinhard05 on mpi_atrium_3 lost 0.07 in Q at full size while gaining on the proxy).
 ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamValues& values,
                       std::string_view program);
 
