@@ -65,7 +65,8 @@ TEST(ScoreCli, PrintsTheLibrarysQSN) {
     EXPECT_NEAR(printed.at("S"), lib.s, 5e-7);
     EXPECT_NEAR(printed.at("N"), lib.n, 5e-7);
     const char* names[] = {"S_16", "S_8", "S_4", "S_2", "S_1"};
-    for (int f = 0; f < 5; ++f) EXPECT_NEAR(printed.at(names[f]), lib.s_scales[f], 5e-7) << names[f];
+    for (int f = 0; f < 5; ++f)
+        EXPECT_NEAR(printed.at(names[f]), lib.s_scales[f], 5e-7) << names[f];
     // Without --verbose only Q, S, N.
     const auto plain = run_tool("hdrtone", {"score", hdr, ldr});
     EXPECT_EQ(parse_lines(plain.out).size(), 3u) << plain.out;
@@ -90,19 +91,25 @@ TEST(ScoreCli, UsageErrorsExitTwoNamingTheFiles) {
         // One line of error (the input's own warnings aside).
         std::istringstream lines(r.err);
         int errors = 0;
-        for (std::string line; std::getline(lines, line);) errors += line.find(": warning: ") == std::string::npos;
+        for (std::string line; std::getline(lines, line);)
+            errors += line.find(": warning: ") == std::string::npos;
         EXPECT_EQ(errors, 1) << r.err;
         for (const std::string& m : mentions) EXPECT_NE(r.err.find(m), std::string::npos) << r.err;
     };
-    expect_usage(run_tool("hdrtone", {"score", hdr, ldr16}), {"sixteen.png", "8-bit", "bit depth 16"});
+    expect_usage(run_tool("hdrtone", {"score", hdr, ldr16}),
+                 {"sixteen.png", "8-bit", "bit depth 16"});
     expect_usage(run_tool("hdrtone", {"score", hdr, atrium}), {"mpi_atrium_3.hdr", "8-bit", "HDR"});
     // Size mismatch: the atrium is 1024x676, the LDR 1024x512.
-    expect_usage(run_tool("hdrtone", {"score", atrium, ldr}), {"mpi_atrium_3.hdr", "reinhard02.png", "1024x676", "1024x512"});
+    expect_usage(run_tool("hdrtone", {"score", atrium, ldr}),
+                 {"mpi_atrium_3.hdr", "reinhard02.png", "1024x676", "1024x512"});
     // Below 11x11.
-    const std::string tiny_hdr = (dir / "tiny.hdr").string(), tiny_ldr = (dir / "tiny.png").string();
-    ASSERT_EQ(run_tool("hdrtone", {"scene", tiny_hdr, "--width", "10", "--height", "12"}).status, 0);
+    const std::string tiny_hdr = (dir / "tiny.hdr").string(),
+                      tiny_ldr = (dir / "tiny.png").string();
+    ASSERT_EQ(run_tool("hdrtone", {"scene", tiny_hdr, "--width", "10", "--height", "12"}).status,
+              0);
     ASSERT_EQ(run_tool("hdrtone", {"reinhard02", tiny_hdr, tiny_ldr}).status, 0);
-    expect_usage(run_tool("hdrtone", {"score", tiny_hdr, tiny_ldr}), {"tiny.hdr", "tiny.png", "11x11"});
+    expect_usage(run_tool("hdrtone", {"score", tiny_hdr, tiny_ldr}),
+                 {"tiny.hdr", "tiny.png", "11x11"});
     // Argument count and unknown options.
     EXPECT_EQ(run_tool("hdrtone", {"score", hdr}).status, 2);
     EXPECT_EQ(run_tool("hdrtone", {"score", hdr, ldr, "--bogus"}).status, 2);
@@ -141,11 +148,13 @@ TEST(ScoreCli, MapIsWrittenAndCheckedLikeEveryOutput) {
     EXPECT_NE(same.err.find("is the input file"), std::string::npos) << same.err;
     EXPECT_TRUE(same.out.empty());
     EXPECT_EQ(read_bytes(ldr), before);
-    const auto through_dot = run_tool("hdrtone", {"score", hdr, ldr, "--map", (dir / "." / "reinhard02.png").string()});
+    const auto through_dot =
+        run_tool("hdrtone", {"score", hdr, ldr, "--map", (dir / "." / "reinhard02.png").string()});
     EXPECT_EQ(through_dot.status, 2) << through_dot.err;
     EXPECT_EQ(read_bytes(ldr), before);
     // An unknown extension is a usage error too.
-    EXPECT_EQ(run_tool("hdrtone", {"score", hdr, ldr, "--map", (dir / "map.xyz").string()}).status, 2);
+    EXPECT_EQ(run_tool("hdrtone", {"score", hdr, ldr, "--map", (dir / "map.xyz").string()}).status,
+              2);
 }
 
 // The rows of `hdrtone rank`: operator name -> Q, in the printed order.
@@ -172,10 +181,13 @@ TEST(RankCli, EveryOperatorSortedByQ) {
     const auto rows = rank_rows(r.out);
     ASSERT_EQ(rows.size(), operators().size()) << r.out;
     for (const OperatorSpec* op : operators()) {
-        EXPECT_EQ(std::count_if(rows.begin(), rows.end(), [&](const auto& row) { return row.first == op->name; }), 1)
+        EXPECT_EQ(std::count_if(rows.begin(), rows.end(),
+                                [&](const auto& row) { return row.first == op->name; }),
+                  1)
             << op->name;
     }
-    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_GE(rows[i - 1].second, rows[i].second) << r.out;
+    for (std::size_t i = 1; i < rows.size(); ++i)
+        EXPECT_GE(rows[i - 1].second, rows[i].second) << r.out;
     EXPECT_GT(rows.front().second, rows.back().second);
     // The kept PNGs are what was scored: their TMQI is the printed Q.
     const Image src = read_image(hdr).image;
@@ -195,11 +207,13 @@ TEST(RankCli, OpsSubsetAndUsageErrors) {
     const auto bad = run_tool("hdrtone", {"rank", hdr, "--ops", "drago03,nosuch"});
     EXPECT_EQ(bad.status, 2);
     EXPECT_NE(bad.err.find("nosuch"), std::string::npos) << bad.err;
-    for (const OperatorSpec* op : operators()) EXPECT_NE(bad.err.find(op->name), std::string::npos) << op->name;
+    for (const OperatorSpec* op : operators())
+        EXPECT_NE(bad.err.find(op->name), std::string::npos) << op->name;
     // --out-dir outputs are checked like outputs: a folder where OP.png is the input.
     std::filesystem::copy_file(hdr, dir / "clamp.png");
     const std::string before = read_bytes(dir / "clamp.png");
-    const auto clash = run_tool("hdrtone", {"rank", (dir / "clamp.png").string(), "--ops", "clamp", "--out-dir", dir.path().string()});
+    const auto clash = run_tool("hdrtone", {"rank", (dir / "clamp.png").string(), "--ops", "clamp",
+                                            "--out-dir", dir.path().string()});
     EXPECT_EQ(clash.status, 2) << clash.err;
     EXPECT_EQ(read_bytes(dir / "clamp.png"), before);
 }
@@ -269,7 +283,8 @@ TEST_P(AutoCli, NoWorseThanDefaultsDeterministicAndRepeatable) {
     // Proxy: the chosen values, rendered by the library, no lower than the defaults.
     const OperatorSpec& op = *find_operator(op_name);
     ParamValues chosen = default_values(op);
-    for (std::size_t i = 0; i < fragment.size(); i += 2) set_param(op, chosen, fragment[i].substr(2), fragment[i + 1]);
+    for (std::size_t i = 0; i < fragment.size(); i += 2)
+        set_param(op, chosen, fragment[i].substr(2), fragment[i + 1]);
     const Image proxy = reduce_for_proxy(src, 500000);
     const double p_auto = tmqi(proxy, quantise_8bit(tone_map(op, proxy, chosen))).q;
     const double p_default = tmqi(proxy, quantise_8bit(tone_map(op, proxy, default_values(op)))).q;

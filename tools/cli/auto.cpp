@@ -52,8 +52,10 @@ double automatic_start(const OperatorSpec& op, const TunableParam& t, const Imag
     }
     if (op.name == "reinhard05" && t.name == "contrast" && usable && s.min_positive_luminance > 0 &&
         s.min_positive_luminance < s.max_luminance) {
-        const double ln_max = std::log(s.max_luminance), ln_min = std::log(s.min_positive_luminance);
-        const double k = std::clamp((ln_max - std::log(s.log_average_luminance)) / (ln_max - ln_min), 0.0, 1.0);
+        const double ln_max = std::log(s.max_luminance),
+                     ln_min = std::log(s.min_positive_luminance);
+        const double k =
+            std::clamp((ln_max - std::log(s.log_average_luminance)) / (ln_max - ln_min), 0.0, 1.0);
         return 0.3 + 0.7 * std::pow(k, 1.4);
     }
     return t.log_scale ? std::sqrt(t.min * t.max) : 0.5 * (t.min + t.max);
@@ -71,15 +73,21 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
     std::vector<TuneParam> box;
     for (const TunableParam& t : op.tunables) {
         if (!values.text(t.name).empty()) continue;  // given on the command line: kept
-        if (op.name == "reinhard02" && t.name == "key" && values.flag("auto-key")) continue;  // unused
+        if (op.name == "reinhard02" && t.name == "key" && values.flag("auto-key"))
+            continue;  // unused
         const std::optional<double> given = values.optional_number(t.name);
         double start = given ? *given : automatic_start(op, t, proxy, values);
-        if (!std::isfinite(start)) start = t.log_scale ? std::sqrt(t.min * t.max) : 0.5 * (t.min + t.max);
+        if (!std::isfinite(start))
+            start = t.log_scale ? std::sqrt(t.min * t.max) : 0.5 * (t.min + t.max);
         tuned.push_back(&t);
-        box.push_back({.min = t.min, .max = t.max, .start = std::clamp(start, t.min, t.max), .log_scale = t.log_scale});
+        box.push_back({.min = t.min,
+                       .max = t.max,
+                       .start = std::clamp(start, t.min, t.max),
+                       .log_scale = t.log_scale});
     }
     if (tuned.empty()) {
-        warn(program, "--auto: every tunable parameter was given on the command line; nothing to tune");
+        warn(program,
+             "--auto: every tunable parameter was given on the command line; nothing to tune");
         return values;
     }
     std::vector<double> start;
@@ -99,7 +107,8 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
             } else if (const auto given = values.optional_number(name)) {
                 text = value_text(*given);
             }
-            if (fragment && !text.empty()) *fragment += (fragment->empty() ? "--" : " --") + std::string(name) + " " + text;
+            if (fragment && !text.empty())
+                *fragment += (fragment->empty() ? "--" : " --") + std::string(name) + " " + text;
         }
         return out;
     };
@@ -109,8 +118,9 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
     const TmqiTuneResult r = tune_tmqi(proxy, box, render, search_budget, proxy_pixels);
     std::vector<double> values_chosen = r.values;
     char summary[300];
-    std::snprintf(summary, sizeof summary, "Q %.4f on the %dx%d proxy (without --auto: %.4f), %d renders",
-                  r.best.q, r.proxy_width, r.proxy_height, r.start.q, r.evaluations);
+    std::snprintf(summary, sizeof summary,
+                  "Q %.4f on the %dx%d proxy (without --auto: %.4f), %d renders", r.best.q,
+                  r.proxy_width, r.proxy_height, r.start.q, r.evaluations);
     std::string check;
     if (values_chosen != start) {
         // The proxy is not the image: an operator normalising by its extremes (reinhard05) or
@@ -118,10 +128,12 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
         // full image scores at least as high as without --auto.
         Image full = image;
         for (float& v : full.values()) v = finite_non_negative(v);
-        const double q_chosen = tmqi(full, quantise_8bit(tone_map(op, full, with(values_chosen, nullptr)))).q;
+        const double q_chosen =
+            tmqi(full, quantise_8bit(tone_map(op, full, with(values_chosen, nullptr)))).q;
         const double q_start = tmqi(full, quantise_8bit(tone_map(op, full, values))).q;
         char line[160];
-        std::snprintf(line, sizeof line, "; full image Q %.4f (without --auto: %.4f)", q_chosen, q_start);
+        std::snprintf(line, sizeof line, "; full image Q %.4f (without --auto: %.4f)", q_chosen,
+                      q_start);
         check = line;
         if (!(q_chosen >= q_start)) {
             values_chosen = start;
@@ -130,7 +142,8 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
     }
     std::string fragment;
     ParamValues chosen = with(values_chosen, &fragment);
-    std::cerr << program << ": --auto: " << (fragment.empty() ? "(the automatic defaults)" : fragment) << '\n'
+    std::cerr << program
+              << ": --auto: " << (fragment.empty() ? "(the automatic defaults)" : fragment) << '\n'
               << program << ": --auto: " << summary << check << '\n';
     return chosen;
 }

@@ -61,6 +61,16 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
            "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1], unless\n"
            "--hdr-output keeps them (with --encode linear: the operator's own values).\n";
+    if (!op.tunables.empty()) {
+        out << "\n--auto searches";
+        for (std::size_t i = 0; i < op.tunables.size(); ++i) {
+            const TunableParam& t = op.tunables[i];
+            out << (i == 0 ? " --" : ", --") << t.name << " in [" << t.min << ", " << t.max << "]" << (t.log_scale ? " (log)" : "");
+        }
+        out << ",\n40 renders of a <= 0.5 Mpx proxy, from the defaults (an automatic default from the value\n"
+               "its rule gives); options given on the command line are not tuned. The choice is kept only\n"
+               "if the full image scores no lower than without --auto.\n";
+    }
     return out.str();
 }
 

@@ -27,21 +27,30 @@ namespace hdrtone::cli {
 namespace {
 
 constexpr std::array<ParamSpec, 3> score_specs{{
-    {.name = "map", .type = ParamType::text,
+    {.name = "map",
+     .type = ParamType::text,
      .help = "write the finest scale's structural-fidelity map s (full resolution) as a grey "
              "picture: s 0..1 -> black..white, negative s black (format by extension)",
-     .auto_default = "none", .text_syntax = "FILE"},
+     .auto_default = "none",
+     .text_syntax = "FILE"},
     {.name = "verbose", .type = ParamType::flag, .help = "also print the five scales S_f"},
     {.name = "force", .type = ParamType::flag, .help = "allow --map to write over an input file"},
 }};
 
 constexpr std::array<ParamSpec, 3> rank_specs{{
-    {.name = "ops", .type = ParamType::text, .help = "comma-separated operators to rank",
-     .auto_default = "every operator", .text_syntax = "OP,OP,..."},
-    {.name = "out-dir", .type = ParamType::text,
+    {.name = "ops",
+     .type = ParamType::text,
+     .help = "comma-separated operators to rank",
+     .auto_default = "every operator",
+     .text_syntax = "OP,OP,..."},
+    {.name = "out-dir",
+     .type = ParamType::text,
      .help = "keep each 8-bit result as DIR/OP.png (the folder is created if missing)",
-     .auto_default = "none", .text_syntax = "DIR"},
-    {.name = "force", .type = ParamType::flag, .help = "allow an output to write over the input file"},
+     .auto_default = "none",
+     .text_syntax = "DIR"},
+    {.name = "force",
+     .type = ParamType::flag,
+     .help = "allow an output to write over the input file"},
 }};
 
 // One fixed notation for Q, S, N and S_f.
@@ -58,8 +67,8 @@ std::vector<std::uint8_t> ldr_codes(const LoadedImage& ldr, const std::string& p
         throw UsageError(path + ": the LDR argument must be an 8-bit image, got an HDR file (" +
                          ldr.info.format + ")");
     for (const auto& [key, value] : ldr.info.fields) {
-        if ((key == "bit depth" && value == "16") || (key == "colour resolution" && value != "255" &&
-                                                      std::stoull(value) > 255)) {
+        if ((key == "bit depth" && value == "16") ||
+            (key == "colour resolution" && value != "255" && std::stoull(value) > 255)) {
             throw UsageError(path + ": the LDR argument must be an 8-bit image, got " + key + " " +
                              value);
         }
@@ -67,7 +76,8 @@ std::vector<std::uint8_t> ldr_codes(const LoadedImage& ldr, const std::string& p
     try {
         return ldr_code_values(ldr.image);
     } catch (const std::invalid_argument& e) {
-        throw UsageError(path + ": the LDR argument must hold 8-bit code values (" + e.what() + ")");
+        throw UsageError(path + ": the LDR argument must hold 8-bit code values (" + e.what() +
+                         ")");
     }
 }
 
@@ -76,8 +86,9 @@ void check_pair(const Image& hdr, const std::string& hdr_path, int ldr_width, in
                 const std::string& ldr_path) {
     auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
     if (hdr.width() != ldr_width || hdr.height() != ldr_height)
-        throw UsageError(hdr_path + " is " + size(hdr.width(), hdr.height()) + " but " + ldr_path + " is " +
-                         size(ldr_width, ldr_height) + "; the images must have the same size");
+        throw UsageError(hdr_path + " is " + size(hdr.width(), hdr.height()) + " but " + ldr_path +
+                         " is " + size(ldr_width, ldr_height) +
+                         "; the images must have the same size");
     if (hdr.width() < 11 || hdr.height() < 11)
         throw UsageError(hdr_path + " and " + ldr_path + " are " + size(hdr.width(), hdr.height()) +
                          ", smaller than TMQI's 11x11 window");
@@ -85,8 +96,8 @@ void check_pair(const Image& hdr, const std::string& hdr_path, int ldr_width, in
 
 // The LDR argument's code values: an 8-bit PNG straight from the file (read_8bit_codes: no
 // float image), anything else through the ordinary reader and ldr_codes.
-std::vector<std::uint8_t> load_ldr(const std::string& path, const ReadOptions& options, std::string_view program,
-                                   int& width, int& height) {
+std::vector<std::uint8_t> load_ldr(const std::string& path, const ReadOptions& options,
+                                   std::string_view program, int& width, int& height) {
     if (path != "-") {
         if (std::optional<LdrCodes> direct = read_8bit_codes(path, options)) {
             for (const std::string& w : direct->warnings) warn(program, w);
@@ -105,18 +116,22 @@ int run_score(std::span<char* const> args) {
     constexpr std::string_view program = "hdrtone score";
     return guarded(program, [&] {
         if (wants_help(args)) {
-            std::cout << "usage: hdrtone score HDR LDR [--map FILE] [--verbose]\n\n"
-                         "TMQI (Yeganeh & Wang 2013) of the 8-bit tone-mapped image LDR against its HDR "
-                         "source:\nQ (overall), S (structural fidelity), N (statistical naturalness), all "
-                         "in [0, 1],\nhigher is better. Both may be in any format hdrtone reads; LDR must "
-                         "be 8-bit\n(PNG, BMP, netpbm with colour resolution 255). --input-encoding "
-                         "applies to HDR only:\nLDR is always scored on its code values.\n\noptions:\n"
-                      << options_help(score_specs) << options_help(input_options());
+            std::cout
+                << "usage: hdrtone score HDR LDR [--map FILE] [--verbose]\n\n"
+                   "TMQI (Yeganeh & Wang 2013) of the 8-bit tone-mapped image LDR against its HDR "
+                   "source:\nQ (overall), S (structural fidelity), N (statistical naturalness), "
+                   "all "
+                   "in [0, 1],\nhigher is better. Both may be in any format hdrtone reads; LDR "
+                   "must "
+                   "be 8-bit\n(PNG, BMP, netpbm with colour resolution 255). --input-encoding "
+                   "applies to HDR only:\nLDR is always scored on its code values.\n\noptions:\n"
+                << options_help(score_specs) << options_help(input_options());
             return 0;
         }
         ParamValues values = default_values(score_specs);
         values.merge(default_values(input_options()));
-        std::array<OptionGroup, 2> groups{{{"", score_specs, &values}, {"", input_options(), &values}}};
+        std::array<OptionGroup, 2> groups{
+            {{"", score_specs, &values}, {"", input_options(), &values}}};
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 2, "HDR LDR [--map FILE] [--verbose]");
         const std::string& hdr_path = positional[0];
@@ -133,7 +148,8 @@ int run_score(std::span<char* const> args) {
         ReadOptions ldr_options = hdr_options;
         ldr_options.input_encoding = InputEncoding::linear;  // code values, as TMQI reads them
         int ldr_width = 0, ldr_height = 0;
-        const std::vector<std::uint8_t> codes = load_ldr(ldr_path, ldr_options, program, ldr_width, ldr_height);
+        const std::vector<std::uint8_t> codes =
+            load_ldr(ldr_path, ldr_options, program, ldr_width, ldr_height);
         const LoadedImage hdr = load(hdr_path, hdr_options, program);
         check_pair(hdr.image, hdr_path, ldr_width, ldr_height, ldr_path);
         std::vector<float> map;
@@ -143,7 +159,8 @@ int run_score(std::span<char* const> args) {
             constexpr std::array<int, 5> cycles{16, 8, 4, 2, 1};
             for (std::size_t f = 0; f < cycles.size(); ++f)
                 std::cout << "S_" << cycles[f] << ' '
-                          << (f < static_cast<std::size_t>(r.scale_count) ? fixed6(r.s_scales[f]) : "unused")
+                          << (f < static_cast<std::size_t>(r.scale_count) ? fixed6(r.s_scales[f])
+                                                                          : "unused")
                           << '\n';
         }
         std::cout << std::flush;
@@ -172,7 +189,8 @@ std::vector<const OperatorSpec*> ranked_operators(const std::string& list) {
         const OperatorSpec* op = find_operator(name);
         if (!op) {
             std::string known;
-            for (const OperatorSpec* o : operators()) known += (known.empty() ? "" : ", ") + std::string(o->name);
+            for (const OperatorSpec* o : operators())
+                known += (known.empty() ? "" : ", ") + std::string(o->name);
             throw UsageError("--ops: unknown operator \"" + name + "\" (operators: " + known + ")");
         }
         if (std::find(ops.begin(), ops.end(), op) == ops.end()) ops.push_back(op);
@@ -193,17 +211,19 @@ int run_rank(std::span<char* const> args) {
     constexpr std::string_view program = "hdrtone rank";
     return guarded(program, [&] {
         if (wants_help(args)) {
-            std::cout << "usage: hdrtone rank HDR [--ops a,b,...] [--out-dir DIR]\n\n"
-                         "Tone-maps HDR with every operator (or those of --ops) at its defaults (8-bit, "
-                         "sRGB for\ndisplay-linear operators), scores each result with TMQI and prints "
-                         "them sorted by Q\n(highest first) with S, N and the tone-mapping time.\n\n"
-                         "options:\n"
-                      << options_help(rank_specs) << options_help(input_options());
+            std::cout
+                << "usage: hdrtone rank HDR [--ops a,b,...] [--out-dir DIR]\n\n"
+                   "Tone-maps HDR with every operator (or those of --ops) at its defaults (8-bit, "
+                   "sRGB for\ndisplay-linear operators), scores each result with TMQI and prints "
+                   "them sorted by Q\n(highest first) with S, N and the tone-mapping time.\n\n"
+                   "options:\n"
+                << options_help(rank_specs) << options_help(input_options());
             return 0;
         }
         ParamValues values = default_values(rank_specs);
         values.merge(default_values(input_options()));
-        std::array<OptionGroup, 2> groups{{{"", rank_specs, &values}, {"", input_options(), &values}}};
+        std::array<OptionGroup, 2> groups{
+            {{"", rank_specs, &values}, {"", input_options(), &values}}};
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 1, "HDR [--ops a,b,...] [--out-dir DIR]");
         const std::vector<const OperatorSpec*> ops = ranked_operators(values.text("ops"));
@@ -211,12 +231,14 @@ int run_rank(std::span<char* const> args) {
         std::vector<std::string> outputs;
         const WriteOptions png_options{.range = Range::ldr};
         if (!out_dir.empty()) {
-            for (const OperatorSpec* op : ops) outputs.push_back((out_dir / (std::string(op->name) + ".png")).string());
+            for (const OperatorSpec* op : ops)
+                outputs.push_back((out_dir / (std::string(op->name) + ".png")).string());
             check_outputs(std::span(&positional[0], 1), outputs, values.flag("force"));
         }
         std::uint64_t memory = 0;
         for (const OperatorSpec* op : ops) memory = std::max(memory, tone_map_bytes_per_pixel(*op));
-        const LoadedImage in = load(positional[0], read_options(values, memory + convert_bytes_per_pixel), program);
+        const LoadedImage in =
+            load(positional[0], read_options(values, memory + convert_bytes_per_pixel), program);
         if (in.image.width() < 11 || in.image.height() < 11)
             throw UsageError(positional[0] + " is smaller than TMQI's 11x11 window");
         if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
@@ -226,24 +248,31 @@ int run_rank(std::span<char* const> args) {
         for (float& v : hdr.values()) {
             if (!std::isfinite(v) || v < 0) ++invalid, v = finite_non_negative(v);
         }
-        if (invalid > 0) warn(program, positional[0] + ": " + std::to_string(invalid) + " NaN, infinite or negative values were treated as 0");
+        if (invalid > 0)
+            warn(program, positional[0] + ": " + std::to_string(invalid) +
+                              " NaN, infinite or negative values were treated as 0");
         std::vector<Ranked> rows;
         for (std::size_t i = 0; i < ops.size(); ++i) {
             const OperatorSpec& op = *ops[i];
             const auto t0 = std::chrono::steady_clock::now();
             Image result = tone_map(op, hdr, default_values(op));
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             rows.push_back({&op, tmqi(hdr, quantise_8bit(result)), seconds});
-            if (!out_dir.empty()) save(outputs[i], result, png_options, values, positional[0], program);
+            if (!out_dir.empty())
+                save(outputs[i], result, png_options, values, positional[0], program);
         }
-        std::stable_sort(rows.begin(), rows.end(), [](const Ranked& a, const Ranked& b) { return a.score.q > b.score.q; });
+        std::stable_sort(rows.begin(), rows.end(),
+                         [](const Ranked& a, const Ranked& b) { return a.score.q > b.score.q; });
         char line[160];
-        std::snprintf(line, sizeof line, "%-4s %-18s %-8s %-8s %-8s %s\n", "rank", "operator", "Q", "S", "N", "time");
+        std::snprintf(line, sizeof line, "%-4s %-18s %-8s %-8s %-8s %s\n", "rank", "operator", "Q",
+                      "S", "N", "time");
         std::cout << line;
         for (std::size_t i = 0; i < rows.size(); ++i) {
             const Ranked& r = rows[i];
             std::snprintf(line, sizeof line, "%-4zu %-18s %.6f %.6f %.6f %.3f s\n", i + 1,
-                          std::string(r.op->name).c_str(), r.score.q, r.score.s, r.score.n, r.seconds);
+                          std::string(r.op->name).c_str(), r.score.q, r.score.s, r.score.n,
+                          r.seconds);
             std::cout << line;
         }
         return 0;
