@@ -318,6 +318,13 @@ TEST(AutoCliOptions, OnlyForTunableOperatorsAndKeepsGivenValues) {
     ASSERT_EQ(r.status, 0) << r.err;
     const auto fragment = auto_fragment(r.err, "reinhard02");
     EXPECT_EQ(std::find(fragment.begin(), fragment.end(), "--key"), fragment.end()) << r.err;
+    // Below TMQI's window: a usage error, nothing written.
+    const std::string tiny = (dir / "tiny.hdr").string(), tiny_out = (dir / "tiny.png").string();
+    ASSERT_EQ(run_tool("hdrtone", {"scene", tiny, "--width", "10", "--height", "40"}).status, 0);
+    const auto small = run_tool("hdrtone", {"drago03", tiny, tiny_out, "--auto"});
+    EXPECT_EQ(small.status, 2) << small.err;
+    EXPECT_NE(small.err.find("11x11"), std::string::npos) << small.err;
+    EXPECT_FALSE(std::filesystem::exists(tiny_out));
     const auto help = run_tool("hdrtone", {"drago03", "--help"});
     EXPECT_NE(help.out.find("--auto"), std::string::npos);
     EXPECT_EQ(run_tool("hdrtone", {"gamma", "--help"}).out.find("--auto"), std::string::npos);

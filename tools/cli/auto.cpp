@@ -11,6 +11,7 @@
 #include "cli/common.hpp"
 #include "hdrtone/auto_tune.hpp"
 #include "hdrtone/color.hpp"
+#include "hdrtone/error.hpp"
 #include "hdrtone/stats.hpp"
 #include "hdrtone/tmqi.hpp"
 
@@ -65,6 +66,10 @@ double automatic_start(const OperatorSpec& op, const TunableParam& t, const Imag
 
 ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamValues& values,
                       std::string_view program) {
+    if (image.width() < 11 || image.height() < 11) {
+        throw UsageError("--auto scores with TMQI, which needs at least 11x11 pixels; the input is " +
+                         std::to_string(image.width()) + "x" + std::to_string(image.height()));
+    }
     // The proxy of what the operators see: invalid values as 0 (tmqi needs finite values).
     Image proxy = reduce_for_proxy(image, proxy_pixels);
     for (float& v : proxy.values()) v = finite_non_negative(v);
