@@ -20,8 +20,13 @@ q_of() { "$hdrtone" score "$1" "$2" --threads "$threads" | awk '$1 == "Q" { prin
     echo "# --auto: TMQI Q at the defaults and with --auto (full image)"
     echo
     echo "\`bash bench/auto_gain.sh\` ($(date -u +%Y-%m-%d), $("$hdrtone" version)). Q of the whole 8-bit"
-    echo "result; --auto searches on a proxy of at most 0.5 Mpx (40 renders) and renders the full image"
-    echo "with the values it prints. Default --encode srgb for reinhard02 and drago03."
+    echo "result; --auto searches on a proxy of at most 0.5 Mpx (40 renders), keeps the choice only if"
+    echo "the full image scores no lower than without --auto (else \"--auto chose\" shows the defaults),"
+    echo "and renders the full image with the values it prints. Default --encode srgb for reinhard02 and"
+    echo "drago03. Search boxes: reinhard02 --key [0.02, 0.8] and --white [0.5, 64] (log), drago03"
+    echo "--bias [0.5, 1], reinhard05 --brightness [-8, 8] and --contrast [0.3, 1], mantiuk08 --contrast"
+    echo "[0.5, 2] (log); a choice on a bound (--white 64, --bias 1, --contrast 2) means the box limited it."
+    echo "Times are whole processes on a shared 2-core machine (load average about 5), --threads $threads."
     echo
     echo "| image | size | operator | Q default | Q --auto | gain | --auto chose | time --auto |"
     echo "|---|---|---|---|---|---|---|---|"
