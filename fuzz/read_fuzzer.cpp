@@ -36,6 +36,7 @@ constexpr std::uint64_t round_trip_pixels = std::uint64_t{1} << 12;
 
 void round_trip(const hdrtone::Image& image) {
     for (const hdrtone::Format& f : hdrtone::formats()) {
+        if (!f.can_write()) continue;  // a read-only format has no writer to check
         for (hdrtone::Range range : {hdrtone::Range::hdr, hdrtone::Range::ldr}) {
             const hdrtone::WriteOptions options{.range = range};
             std::vector<unsigned char> bytes = hdrtone::encode_image(image, f, options);
@@ -59,7 +60,8 @@ extern "C" int LLVMFuzzerInitialize(int* argc, char*** argv) {
     for (int i = 1; i < *argc; ++i) {
         std::string_view a = (*argv)[i];
         if (a == "--list-formats") {
-            for (const hdrtone::Format& f : hdrtone::formats()) std::printf("%.*s\n", int(f.name.size()), f.name.data());
+            for (const hdrtone::Format& f : hdrtone::formats())
+                if (f.can_read()) std::printf("%.*s\n", int(f.name.size()), f.name.data());
             std::exit(0);
         }
         if (a.rfind("--format=", 0) == 0) {

@@ -74,6 +74,7 @@ Image map_luminance_curve(Image image, const ColorParams& color, Curve curve, Sl
             }
         }
     });
+    image.set_kind(ImageKind::display_linear);  // luminance operators give display-linear light
     return image;
 }
 
@@ -88,7 +89,7 @@ Image map_luminance(Image image, const ColorParams& color, Kernel kernel) {
     std::vector<float> contrast;
     std::vector<float>* want = color.mode == ColorMode::mantiuk09 ? &contrast : nullptr;
     kernel(std::span<float>(lum), image.width(), image.height(), want);
-    return apply_color(std::move(image), lum, color, contrast);
+    return with_kind(apply_color(std::move(image), lum, color, contrast), ImageKind::display_linear);
 }
 
 }  // namespace hdrtone

@@ -23,6 +23,9 @@ list(GET header 1 max_line)
 if(NOT max_line STREQUAL "#MAX=100")
     message(FATAL_ERROR "expected #MAX=100 as the second line, got ${max_line}")
 endif()
+if(NOT EXISTS "${WORK_DIR}/installed.ppm.png")
+    message(FATAL_ERROR "the consumer did not write its tone-mapped PNG")
+endif()
 
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/gradient" -B "${WORK_DIR}/subdir"
     -DCMAKE_BUILD_TYPE=Release "-DHDRTONE_SOURCE_DIR=${SOURCE_DIR}")

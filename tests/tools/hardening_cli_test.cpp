@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -176,3 +178,61 @@ TEST(HardeningCli, BombsAreRefusedBeforeAllocating) {
 
 }  // namespace
 }  // namespace hdrtone
+
+namespace hdrtone::test {
+namespace {
+
+// With two bad samples far apart (different row chunks), the error names the first one at
+// every run and thread count: the pool rethrows the lowest failing chunk's error.
+TEST(HardeningCli, TwoBadSamplesGiveTheSameErrorInEveryRun) {
+    TempDir tmp;
+    const int w = 512, h = 512;
+    // Binary PPM with colour resolution 100: bytes 200 are bad, at rows 40 and 480.
+    std::string ppm = "P6\n" + std::to_string(w) + " " + std::to_string(h) + "\n100\n";
+    std::string raster(static_cast<std::size_t>(3 * w * h), '\x10');
+    raster[static_cast<std::size_t>(3 * (40 * w + 7))] = static_cast<char>(200);
+    raster[static_cast<std::size_t>(3 * (480 * w + 300) + 2)] = static_cast<char>(201);
+    write_bytes(tmp / "bad.ppm", ppm + raster);
+    // 8-bit BMP with a 2-colour palette: indices 7 and 9 are beyond it, at rows 30 and 500.
+    auto le = [](std::string& s, std::uint32_t v, int n) {
+        for (int i = 0; i < n; ++i) s += static_cast<char>(v >> (8 * i));
+    };
+    std::string bmp = "BM";
+    const std::uint32_t offset = 14 + 40 + 2 * 4;
+    le(bmp, offset + w * h, 4);
+    le(bmp, 0, 4);
+    le(bmp, offset, 4);
+    le(bmp, 40, 4);
+    le(bmp, w, 4);
+    le(bmp, static_cast<std::uint32_t>(-h), 4);  // top-down
+    le(bmp, 1, 2);
+    le(bmp, 8, 2);
+    le(bmp, 0, 4);
+    le(bmp, w * h, 4);
+    le(bmp, 2835, 4);
+    le(bmp, 2835, 4);
+    le(bmp, 2, 4);
+    le(bmp, 0, 4);
+    bmp += std::string("\x00\x00\x00\x00\xff\xff\xff\x00", 8);
+    std::string pixels(static_cast<std::size_t>(w * h), '\x01');
+    pixels[static_cast<std::size_t>(30 * w + 5)] = 7;
+    pixels[static_cast<std::size_t>(500 * w + 100)] = 9;
+    write_bytes(tmp / "bad.bmp", bmp + pixels);
+    for (const char* file : {"bad.ppm", "bad.bmp"}) {
+        SCOPED_TRACE(file);
+        std::set<std::string> messages;
+        for (int run = 0; run < 20; ++run) {
+            const RunResult r = run_tool("hdrtone", {"convert", (tmp / file).string(), (tmp / "out.pfm").string(),
+                                                     "--threads", "2"});
+            EXPECT_EQ(r.status, 1);
+            messages.insert(r.err);
+        }
+        ASSERT_EQ(messages.size(), 1u) << *messages.begin() << *messages.rbegin();
+        const std::string& m = *messages.begin();
+        EXPECT_NE(m.find(std::string(file) == "bad.ppm" ? "(7, 40)" : "(5, 30)"), std::string::npos) << m;
+        EXPECT_FALSE(std::filesystem::exists(tmp / "out.pfm"));
+    }
+}
+
+}  // namespace
+}  // namespace hdrtone::test
