@@ -126,8 +126,7 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
     // each, so a streamed source recomputes few of the 10 rows chunks share.
     const int rows_per_chunk = std::max(1, 65536 / out_width);
     const int chunks = (out_height + rows_per_chunk - 1) / rows_per_chunk;
-    std::vector<double> partial(static_cast<std::size_t>(chunks));
-    parallel_for(chunks, [&](int index) {
+    const double total = parallel_reduce(chunks, 0.0, [&](int index) {
         const int y0 = index * rows_per_chunk, y1 = std::min(out_height, y0 + rows_per_chunk);
         std::vector<double> h_buffer, l_buffer;
         const auto [h_rows, l_rows] = rows(y0, y1 - y0 + window - 1, h_buffer, l_buffer);
@@ -194,10 +193,8 @@ double fidelity(int width, int height, double f, const Rows& rows, std::vector<f
                 }
             }
         }
-        partial[static_cast<std::size_t>(index)] = sum;
-    });
-    double total = 0;
-    for (double p : partial) total += p;
+        return sum;
+    }, [](double a, double b) { return a + b; });
     return total / (static_cast<double>(out_width) * out_height);
 }
 

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "core/map.hpp"
+#include "core/plane.hpp"
 #include "core/poisson.hpp"
 #include "core/pyramid.hpp"
 #include "hdrtone/parallel.hpp"
@@ -32,20 +33,6 @@ int size_octaves(int width, int height, int reference_size) {
     return static_cast<int>(std::floor(std::log2(r)));
 }
 
-// Mean of a plane in double: per-chunk partials added in chunk order.
-double plane_mean(std::span<const float> p, int width, int height) {
-    std::vector<double> part(row_chunk_count(height, width), 0.0);
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        double s = 0;
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width;
-             i < static_cast<std::size_t>(c.y1) * width; ++i)
-            s += p[i];
-        part[c.index] = s;
-    });
-    double s = 0;
-    for (double v : part) s += v;
-    return s / static_cast<double>(p.size());
-}
 
 // phi_k of one level, multiplied into `phi` (same size as the level).
 void attenuate_level(std::span<const float> level, int w, int h, int k, double gradient_scale,

@@ -13,6 +13,7 @@
 
 #include "core/fft.hpp"
 #include "core/map.hpp"
+#include "core/plane.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/ferradans11_internal.hpp"
@@ -181,19 +182,6 @@ inline double contrast_term(double ip, const std::array<float, powers>& a) {
     return r;
 }
 
-double plane_mean(std::span<const float> p, int width, int height) {
-    std::vector<double> part(row_chunk_count(height, width), 0.0);
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        double s = 0;
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width;
-             i < static_cast<std::size_t>(c.y1) * width; ++i)
-            s += p[i];
-        part[c.index] = s;
-    });
-    double s = 0;
-    for (double v : part) s += v;
-    return s / static_cast<double>(p.size());
-}
 
 // Min-max normalisation to [0, 1] (a constant plane becomes 0), as the paper's code does.
 void normalise(std::span<float> p) {
@@ -279,7 +267,6 @@ Image ferradans11(Image image, const Ferradans11Params& p) {
     const double sigma = std::min(w, h) / static_cast<double>(p.inv_alpha);
     Smoother smoother(w, h, sigma);
     const double denom = 1.0 + dt * (1.0 + attach);
-    std::vector<double> part(row_chunk_count(h, w));
     for (int it = 0; it < p.max_iterations; ++it) {
         double change = 0;
         for (int ch = 0; ch < 3; ++ch) {
@@ -287,7 +274,7 @@ Image ferradans11(Image image, const Ferradans11Params& p) {
             const double fixed = attach * mean0[ch];
             float* uc = u[ch].data();
             const float* u0c = u0[ch].data();
-            parallel_for_rows(h, w, [&](const RowChunk& c) {
+            const double total = parallel_reduce_rows(h, w, 0.0, [&](const RowChunk& c) {
                 std::vector<float> rows;
                 double sum = 0;
                 for (int y = c.y0; y < c.y1; ++y) {
@@ -304,11 +291,9 @@ Image ferradans11(Image image, const Ferradans11Params& p) {
                         uc[i] = static_cast<float>(next);
                     });
                 }
-                part[c.index] = sum;
-            });
-            double s = 0;
-            for (double v : part) s += v;
-            change += s / static_cast<double>(n);
+                return sum;
+            }, [](double a, double b) { return a + b; });
+            change += total / static_cast<double>(n);
         }
         if (change < stop_change) break;
     }
