@@ -5,8 +5,15 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace hdrtone {
+
+// A file name as messages print it: as it is when it holds no control character (bytes below
+// 0x20, and 0x7f), else in double quotes with C escapes (\n, \t, \r, \", \\, \xHH), so that a
+// name cannot split a one-line message or send escape sequences to the terminal:
+//   "a\nb.ppm": cannot open: no such file
+std::string quote_name(std::string_view name);
 
 // Where in a file a problem was found. line == 0 means "not a text position" (binary formats).
 struct FilePosition {

@@ -9,9 +9,13 @@
 //
 // Errors are reported as hdrtone::Error naming the file and the byte (and line, for text).
 // Writes are atomic: a temporary file in the target folder is renamed over the target only
-// when everything was written, so a failure never leaves a partial or clobbered file.
+// when everything was written, so a failure never leaves a partial or clobbered file. The
+// temporary file is named .hdrtone-XXXXXXXX.tmp; a symbolic link is followed and its target
+// replaced (the link stays a link, the target keeps its permission bits); a target that is not
+// a regular file (a FIFO, /dev/null, /dev/stdout) is written through, without a temporary file.
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -167,6 +171,9 @@ std::optional<LdrCodes> read_8bit_codes(const std::filesystem::path& path, const
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options = {});
 WriteReport write_image(const std::filesystem::path& path, const Image& image,
                         const WriteOptions& options = {});
+// Unlinks the temporary files of the writes in progress. Async-signal-safe: for a tool's
+// SIGINT/SIGTERM/SIGHUP handler (the library installs no handler itself).
+void remove_temporary_files() noexcept;
 
 // In memory. `name` is what errors call the data (a file name, or "<stdin>").
 LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string& name,
@@ -175,7 +182,12 @@ std::vector<unsigned char> encode_image(const Image& image, const Format& format
                                         const WriteOptions& options = {},
                                         WriteReport* report = nullptr);
 
-// The whole content of a file, read with one read of its known size.
-std::vector<unsigned char> read_file(const std::filesystem::path& path);
+// The whole content of a file, read with one read of its known size. A file of unknown size (a
+// pipe, a device such as /dev/zero) is refused once it gives more than max_bytes (0: no limit;
+// read_image passes ReadOptions::max_memory).
+std::vector<unsigned char> read_file(const std::filesystem::path& path, std::uint64_t max_bytes = 0);
+// Appends what is left in `f` to `bytes`, refused as read_file past max_bytes; errors name `name`.
+void read_stream(std::FILE* f, const std::string& name, std::uint64_t max_bytes,
+                 std::vector<unsigned char>& bytes);
 
 }  // namespace hdrtone

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <optional>
 
+#include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/bytes.hpp"
 #include "io/exr.hpp"
@@ -426,7 +427,7 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
         if (const auto m = to_rec709(chroma)) {
             apply_matrix(img, *m);
         } else {
-            result.warnings.push_back(path + ": the chromaticities do not define a colour space; the values are kept as they are");
+            result.warnings.push_back(quote_name(path) + ": the chromaticities do not define a colour space; the values are kept as they are");
         }
     }
 

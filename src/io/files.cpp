@@ -2,12 +2,19 @@
 // Reading whole files, and writing them atomically (temporary file in the target folder,
 // renamed over the target once everything was written).
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
+#include <new>
 #include <random>
 #include <system_error>
+#include <utility>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
@@ -32,36 +39,96 @@ private:
     std::vector<unsigned char>& bytes_;
 };
 
+// The temporary files being written, for remove_temporary_files() in a signal handler: fixed
+// slots of preallocated bytes, claimed with lock-free atomics (both async-signal-safe). State 0
+// is free, 1 claimed (the path is being copied in), 2 registered.
+constexpr int temp_slots = 8;
+constexpr std::size_t temp_path_bytes = 4096;  // PATH_MAX on Linux
+char temp_paths[temp_slots][temp_path_bytes];
+std::atomic<int> temp_states[temp_slots];
+
+// The slot holding `path`, or -1 when all are taken or the path is too long (then a signal
+// leaves the file behind, as before; the write itself is not refused).
+int register_temp(const std::filesystem::path& path) {
+    const std::string& text = path.native();
+    if (text.size() >= temp_path_bytes) return -1;
+    for (int i = 0; i < temp_slots; ++i) {
+        int expected = 0;
+        if (!temp_states[i].compare_exchange_strong(expected, 1)) continue;
+        std::memcpy(temp_paths[i], text.c_str(), text.size() + 1);
+        temp_states[i].store(2);
+        return i;
+    }
+    return -1;
+}
+
+void unregister_temp(int slot) {
+    if (slot >= 0) temp_states[slot].store(0);
+}
+
+// `target` with its symbolic links followed to the file they name (which may not exist yet),
+// so that replacing it keeps the link a link. Gives up after 40 links (a loop), like the kernel.
+std::filesystem::path follow_links(std::filesystem::path target) {
+    std::error_code ec;
+    for (int i = 0; i < 40 && std::filesystem::is_symlink(std::filesystem::symlink_status(target, ec)); ++i) {
+        std::filesystem::path next = std::filesystem::read_symlink(target, ec);
+        if (ec) break;
+        target = next.is_absolute() ? next : target.parent_path() / next;
+    }
+    return target;
+}
+
 // A file written under a temporary name next to the target; commit() renames it over the
-// target. Destroyed without commit(), it removes the temporary file.
+// target, keeping the old target's permission bits. Destroyed without commit(), it removes the
+// temporary file. A target that exists and is not a regular file (a FIFO, a character device
+// such as /dev/null or /dev/stdout) is written through: no temporary file, no rename.
 class AtomicFileSink final : public ByteSink {
 public:
-    explicit AtomicFileSink(const std::filesystem::path& target) : target_(target) {
-        std::filesystem::path dir = target.parent_path();
+    explicit AtomicFileSink(const std::filesystem::path& target) : name_(target.string()), target_(follow_links(target)) {
+        std::error_code ec;
+        const auto status = std::filesystem::status(target_, ec);
+        if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+            !std::filesystem::is_directory(status)) {
+            file_ = std::fopen(target_.c_str(), "wb");
+            if (!file_) throw Error(name_, "cannot open the output file: " + errno_text(errno));
+            direct_ = true;
+            return;
+        }
+        std::filesystem::path dir = target_.parent_path();
         std::random_device rd;
+        // One short pattern whatever OUT's name ('.hdrtone-*.tmp' finds leftovers after a
+        // SIGKILL), so OUT names up to NAME_MAX (255 bytes) work.
         for (int attempt = 0; attempt < 16 && !file_; ++attempt) {
-            char name[64];
-            std::snprintf(name, sizeof name, ".%08x%08x.hdrtone-tmp", rd(), rd());
-            temp_ = dir / (target.filename().string() + name);
+            char name[32];
+            std::snprintf(name, sizeof name, ".hdrtone-%08x.tmp", rd());
+            temp_ = dir / name;
+            // Registered before it exists: a signal right after the creation still removes it.
+            slot_ = register_temp(temp_);
             file_ = std::fopen(temp_.c_str(), "wbx");
+            const int e = errno;
+            if (!file_) unregister_temp(std::exchange(slot_, -1));
+            errno = e;
             if (!file_ && errno != EEXIST) break;
         }
         if (!file_) {
-            throw Error(target.string(), "cannot create the output file: " + errno_text(errno));
+            throw Error(name_, "cannot create the output file: " + errno_text(errno));
+        }
+        if (std::filesystem::is_regular_file(status)) {
+            // Replacing a file keeps its permission bits (a chmod 600 file stays 600).
+            const auto mode = static_cast<::mode_t>(status.permissions()) & 07777;
+            if (::fchmod(::fileno(file_), mode) != 0) {
+                const int e = errno;
+                discard();
+                throw Error(name_, "cannot set the permissions of the output file: " + errno_text(e));
+            }
         }
         std::setvbuf(file_, nullptr, _IOFBF, 1 << 20);
     }
-    ~AtomicFileSink() override {
-        if (file_) std::fclose(file_);
-        if (!committed_) {
-            std::error_code ec;
-            std::filesystem::remove(temp_, ec);
-        }
-    }
+    ~AtomicFileSink() override { discard(); }
     void write(std::span<const unsigned char> b) override {
         if (b.empty()) return;
         if (std::fwrite(b.data(), 1, b.size(), file_) != b.size()) {
-            throw Error(target_.string(), "cannot write the output file: " + errno_text(errno));
+            throw Error(name_, "cannot write the output file: " + errno_text(errno));
         }
     }
     void commit() {
@@ -70,16 +137,35 @@ public:
         failed |= std::fclose(file_) != 0;
         if (failed && !e) e = errno;
         file_ = nullptr;
-        if (failed) throw Error(target_.string(), "cannot write the output file: " + errno_text(e));
+        if (failed) throw Error(name_, "cannot write the output file: " + errno_text(e));
+        committed_ = true;
+        if (direct_) return;
         std::error_code ec;
         std::filesystem::rename(temp_, target_, ec);
-        if (ec) throw Error(target_.string(), "cannot replace the output file: " + ec.message());
-        committed_ = true;
+        unregister_temp(std::exchange(slot_, -1));
+        if (ec) {
+            committed_ = false;
+            throw Error(name_, "cannot replace the output file: " + ec.message());
+        }
     }
 
 private:
+    void discard() noexcept {
+        if (file_) std::fclose(file_);
+        file_ = nullptr;
+        if (!committed_ && !direct_) {
+            std::error_code ec;
+            std::filesystem::remove(temp_, ec);
+        }
+        // After the file is gone: a signal in between unlinks a name that no longer exists.
+        unregister_temp(std::exchange(slot_, -1));
+    }
+
+    std::string name_;  // as given, for messages
     std::filesystem::path target_, temp_;
     std::FILE* file_ = nullptr;
+    int slot_ = -1;
+    bool direct_ = false;
     bool committed_ = false;
 };
 
@@ -128,7 +214,12 @@ WriteReport write_finite(const Format& format, const Image& image, const WriteOp
 
 }  // namespace
 
-std::vector<unsigned char> read_file(const std::filesystem::path& path) {
+void remove_temporary_files() noexcept {
+    for (int i = 0; i < temp_slots; ++i)
+        if (temp_states[i].load() == 2) ::unlink(temp_paths[i]);
+}
+
+std::vector<unsigned char> read_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
     const std::string name = path.string();
     std::error_code ec;
     auto status = std::filesystem::status(path, ec);
@@ -139,20 +230,40 @@ std::vector<unsigned char> read_file(const std::filesystem::path& path) {
     std::FILE* f = std::fopen(path.c_str(), "rb");
     if (!f) throw Error(name, "cannot open: " + errno_text(errno));
     std::vector<unsigned char> bytes;
-    auto size = std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
-    if (!ec && size > 0) {
-        bytes.resize(size);
-        std::size_t got = std::fread(bytes.data(), 1, size, f);
-        bytes.resize(got);
+    try {
+        auto size = std::filesystem::is_regular_file(status) ? std::filesystem::file_size(path, ec) : 0;
+        if (!ec && size > 0) {
+            bytes.resize(size);
+            std::size_t got = std::fread(bytes.data(), 1, size, f);
+            bytes.resize(got);
+        }
+        // Pipes and devices (or files that grew): the rest in blocks, up to the limit, so that
+        // /dev/zero is refused instead of filling the memory.
+        read_stream(f, name, max_bytes, bytes);
+    } catch (...) {
+        std::fclose(f);
+        throw;
     }
-    // Files of unknown size (pipes, devices) or that grew: read the rest in blocks.
-    unsigned char block[65536];
-    for (std::size_t n; (n = std::fread(block, 1, sizeof block, f)) > 0;) bytes.insert(bytes.end(), block, block + n);
-    bool failed = std::ferror(f);
-    int e = errno;
     std::fclose(f);
-    if (failed) throw Error(name, "cannot read: " + errno_text(e));
     return bytes;
+}
+
+void read_stream(std::FILE* f, const std::string& name, std::uint64_t max_bytes,
+                 std::vector<unsigned char>& bytes) {
+    if (max_bytes == 0) max_bytes = std::numeric_limits<std::uint64_t>::max();
+    unsigned char block[65536];
+    try {
+        for (std::size_t n; (n = std::fread(block, 1, sizeof block, f)) > 0;) {
+            if (bytes.size() + n > max_bytes) {
+                throw Error(name, "more than " + std::to_string(max_bytes) +
+                                      " bytes (the memory limit) in an input that is not a regular file; refusing");
+            }
+            bytes.insert(bytes.end(), block, block + n);
+        }
+    } catch (const std::bad_alloc&) {
+        throw Error(name, "out of memory while reading the file (" + std::to_string(bytes.size()) + " bytes read)");
+    }
+    if (std::ferror(f)) throw Error(name, "cannot read: " + errno_text(errno));
 }
 
 LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string& name,
@@ -184,11 +295,11 @@ LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& opt
             return std::move(*loaded);
         }
     }
-    return decode_image(read_file(path), path.string(), options);
+    return decode_image(read_file(path, options.max_memory), path.string(), options);
 }
 
 std::optional<LdrCodes> read_8bit_codes(const std::filesystem::path& path, const ReadOptions& options) {
-    const std::vector<unsigned char> bytes = read_file(path);
+    const std::vector<unsigned char> bytes = read_file(path, options.max_memory);
     return io::read_png_codes(bytes, path.string(), options);
 }
 

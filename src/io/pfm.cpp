@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/bytes.hpp"
 #include "io/formats.hpp"
@@ -149,7 +150,7 @@ LoadedImage read_pfm(std::span<const unsigned char> bytes, const std::string& pa
 
     LoadedImage result;
     if (have > needed) {
-        result.warnings.push_back(path + ": " + std::to_string(have - needed) +
+        result.warnings.push_back(quote_name(path) + ": " + std::to_string(have - needed) +
                                   " bytes after the raster ignored");
     }
     result.image = Image(static_cast<int>(hd.width), static_cast<int>(hd.height), Image::Uninitialized{});

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/primaries.hpp"
+#include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
@@ -378,7 +379,7 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
     }
     starts[count] = pos;
     if (pos < in.size()) {
-        result.warnings.push_back(path + ": " + std::to_string(in.size() - pos) +
+        result.warnings.push_back(quote_name(path) + ": " + std::to_string(in.size() - pos) +
                                   " bytes after the last scanline ignored");
     }
 

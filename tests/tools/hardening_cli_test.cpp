@@ -8,13 +8,22 @@
 
 #include <set>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 
+#include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "support/test_support.hpp"
 
@@ -104,7 +113,7 @@ TEST(HardeningCli, RefusesOutputThatIsTheInputUnderAnotherName) {
     auto r = run_tool("hdrtone", {"convert", "-", in.string()}, in.string());
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("(through a redirection)"), std::string::npos) << r.err;
-    // --force allows it; the write is atomic, so the symbolic link is replaced by a file.
+    // --force allows it; the write is atomic, so the hard link gets a new file.
     auto forced = run_tool("hdrtone", {"convert", in.string(), (tmp / "hard.pfm").string(), "--force"});
     EXPECT_EQ(forced.status, 0) << forced.err;
 }
@@ -142,6 +151,159 @@ TEST(HardeningCli, FullDiskLeavesNoPartialFile) {
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path())) ++files;
     EXPECT_EQ(files, 2u);  // in.pfm and err.txt: no temporary file left
+}
+
+// Temporary files have one short name whatever OUT's ('.hdrtone-XXXXXXXX.tmp'), so an OUT
+// name of 250 bytes (NAME_MAX is 255) can be written.
+TEST(HardeningCli, LongOutputNameIsWritten) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 4, 4, false);
+    const std::string name = std::string(246, 'n') + ".pfm";
+    ASSERT_EQ(name.size(), 250u);
+    auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / name).string()});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_regular_file(tmp / name));
+    std::size_t files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path())) ++files;
+    EXPECT_EQ(files, 2u);
+}
+
+// A name with a newline or an escape sequence is quoted: the error stays one line and no
+// control character reaches the terminal.
+TEST(HardeningCli, NamesWithControlCharactersAreQuoted) {
+    test::TempDir tmp;
+    const std::string name = (tmp / "a\nb\x1b[31m.ppm").string();
+    auto r = run_tool("hdrtone", {"convert", name, (tmp / "out.pfm").string()});
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("a\\nb\\x1b[31m.ppm\": cannot open"), std::string::npos) << r.err;
+    EXPECT_EQ(quote_name("plain name.ppm"), "plain name.ppm");
+    EXPECT_EQ(quote_name("q\"\t\\.ppm\x7f"), "\"q\\\"\\t\\\\.ppm\\x7f\"");
+}
+
+std::size_t temporaries(const std::filesystem::path& dir) {
+    std::size_t n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        const std::string name = e.path().filename().string();
+        n += name.starts_with(".hdrtone-") && name.ends_with(".tmp");
+    }
+    return n;
+}
+
+// A FIFO and a character device are written through (no temporary file, no rename): they stay
+// what they are, and the FIFO's reader gets the whole file.
+TEST(HardeningCli, FifoAndDeviceOutputsAreWrittenThrough) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 16, 16, false);
+    auto r = run_tool("hdrtone", {"clamp", in.string(), "/dev/null", "--format", "ppm"});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+
+    const auto fifo = tmp / "out.pfm";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    // Our own write end keeps the reader from blocking forever (and from seeing end of file
+    // before the tool opened the FIFO) if the tool wrote somewhere else.
+    const int rfd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(rfd, 0);
+    const int wfd = ::open(fifo.c_str(), O_WRONLY);
+    ASSERT_GE(wfd, 0);
+    ::fcntl(rfd, F_SETFL, ::fcntl(rfd, F_GETFL) & ~O_NONBLOCK);
+    std::string received;
+    std::thread reader([&] {
+        char block[4096];
+        for (ssize_t n; (n = ::read(rfd, block, sizeof block)) > 0;) received.append(block, n);
+    });
+    r = run_tool("hdrtone", {"convert", in.string(), fifo.string()});
+    ::close(wfd);
+    reader.join();
+    ::close(rfd);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+    EXPECT_EQ(received, test::read_bytes(in));
+    EXPECT_EQ(temporaries(tmp.path()), 0u);
+}
+
+// A symbolic link is followed: its target is replaced atomically and the link stays a link.
+// A replaced file keeps its permission bits.
+TEST(HardeningCli, SymlinkIsFollowedAndPermissionsAreKept) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 4, 4, false);
+    std::filesystem::create_directory(tmp / "real");
+    test::write_bytes(tmp / "real" / "target.pfm", "old");
+    std::filesystem::create_symlink("real/target.pfm", tmp / "link.pfm");
+    auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / "link.pfm").string()});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(std::filesystem::is_symlink(tmp / "link.pfm"));
+    EXPECT_EQ(test::read_bytes(tmp / "real" / "target.pfm"), test::read_bytes(in));
+    EXPECT_EQ(temporaries(tmp / "real"), 0u);
+    EXPECT_EQ(temporaries(tmp.path()), 0u);
+
+    using std::filesystem::perms;
+    const auto out = tmp / "private.pfm";
+    test::write_bytes(out, "old");
+    std::filesystem::permissions(out, perms::owner_read | perms::owner_write);
+    r = run_tool("hdrtone", {"convert", in.string(), out.string()});
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(std::filesystem::status(out).permissions(), perms::owner_read | perms::owner_write);
+    EXPECT_EQ(test::read_bytes(out), test::read_bytes(in));
+}
+
+// Past `ulimit -f`, without the shell ignoring SIGXFSZ: the tool ignores it itself, so the
+// write fails with EFBIG and the usual one-line error names OUT (status 1, not 128 + 25).
+TEST(HardeningCli, FileSizeLimitIsAWriteError) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 32, 32, false);
+    const auto out = tmp / "out.pfm";
+    const auto err = tmp / "err.txt";
+    const std::string cmd = "ulimit -f 8; exec '" + (test::bin_dir() / "hdrtone").string() + "' convert '" +
+                            in.string() + "' '" + out.string() + "' 2>'" + err.string() + "'";
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw)) << "killed by signal " << WTERMSIG(raw);
+    EXPECT_EQ(WEXITSTATUS(raw), 1);
+    const std::string message = test::read_bytes(err);
+    EXPECT_EQ(message.find("hdrtone convert: " + out.string() + ": cannot write the output file: "), 0u) << message;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_EQ(temporaries(tmp.path()), 0u);
+}
+
+// SIGTERM while the output is being written: the temporary file is removed and the process
+// dies of the signal. The test waits until the temporary file exists, then sends the signal.
+TEST(HardeningCli, SigtermRemovesTheTemporaryFile) {
+    test::TempDir tmp;
+    const auto in = write_ramp(tmp / "in.pfm", 1500, 1500, false);
+    std::filesystem::create_directory(tmp / "out");
+    const std::string tool = (test::bin_dir() / "hdrtone").string();
+    const std::string out = (tmp / "out" / "out.png").string();
+    const char* argv[] = {tool.c_str(), "convert", in.c_str(), out.c_str(), nullptr};
+    pid_t pid = 0;
+    ASSERT_EQ(::posix_spawn(&pid, tool.c_str(), nullptr, nullptr, const_cast<char* const*>(argv), environ), 0);
+    bool seen = false;
+    int status = 0;
+    for (int i = 0; i < 60000 && !seen; ++i) {
+        if (::waitpid(pid, &status, WNOHANG) == pid) break;
+        seen = temporaries(tmp / "out") > 0;
+        if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+    ASSERT_TRUE(seen) << "the tool finished before its temporary file was seen";
+    ::kill(pid, SIGTERM);
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+    EXPECT_EQ(temporaries(tmp / "out"), 0u);
+    EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// A pipe or a device is read up to the memory limit, then refused with a message naming it.
+TEST(HardeningCli, EndlessInputsAreRefusedAtTheMemoryLimit) {
+    for (const std::string in : {"/dev/zero", "-"}) {
+        SCOPED_TRACE(in);
+        auto r = run_tool("hdrtone", {"info", in, "--max-memory", "1M"}, in == "-" ? "/dev/zero" : "");
+        EXPECT_EQ(r.status, 1) << r.err;
+        EXPECT_EQ(lines(r.err), 1u) << r.err;
+        const std::string name = in == "-" ? "<stdin>" : in;
+        EXPECT_EQ(r.err.find("hdrtone info: " + name + ": more than 1048576 bytes"), 0u) << r.err;
+        EXPECT_NE(r.err.find("refusing"), std::string::npos) << r.err;
+    }
 }
 
 TEST(HardeningCli, BombsAreRefusedBeforeAllocating) {

@@ -3,11 +3,14 @@
 
 #include <array>
 #include <charconv>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <limits>
 #include <iostream>
 #include <new>
+
+#include <signal.h>
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
@@ -162,14 +165,14 @@ void check_outputs(std::span<const std::string> inputs, std::span<const std::str
                 return std::filesystem::equivalent(in_file, out_file, ec) && !ec;
             }() : same_file(in_file, out_file);
             if (same) {
-                throw UsageError("output " + out + " is the input file" +
+                throw UsageError("output " + quote_name(out) + " is the input file" +
                                  (in == "-" || out == "-" ? " (through a redirection)" : "") +
                                  "; refusing to overwrite it (use --force)");
             }
         }
         for (std::size_t j = 0; j < i; ++j) {
             if (out == "-" ? outputs[j] == "-" : outputs[j] != "-" && same_file(outputs[j], out))
-                throw UsageError("outputs " + outputs[j] + " and " + out + " are the same file; each output needs its own");
+                throw UsageError("outputs " + quote_name(outputs[j]) + " and " + quote_name(out) + " are the same file; each output needs its own");
         }
     }
 }
@@ -186,13 +189,17 @@ void check_output(const std::string& path, const WriteOptions& options, const Pa
 
 LoadedImage load(const std::string& path, const ReadOptions& options, std::string_view program) {
     LoadedImage loaded;
-    if (path == "-") {
-        std::vector<unsigned char> bytes;
-        unsigned char block[65536];
-        for (std::size_t n; (n = std::fread(block, 1, sizeof block, stdin)) > 0;) bytes.insert(bytes.end(), block, block + n);
-        loaded = decode_image(bytes, "<stdin>", options);
-    } else {
-        loaded = read_image(path, options);
+    const std::string name = path == "-" ? "<stdin>" : path;
+    try {
+        if (path == "-") {
+            std::vector<unsigned char> bytes;
+            read_stream(stdin, name, options.max_memory, bytes);
+            loaded = decode_image(bytes, name, options);
+        } else {
+            loaded = read_image(path, options);
+        }
+    } catch (const std::bad_alloc&) {
+        throw Error(name, "out of memory while decoding the image (see --max-memory)");
     }
     for (const std::string& w : loaded.warnings) warn(program, w);
     return loaded;
@@ -203,13 +210,44 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
     WriteReport report;
     check_output(path, options, values, input_path);
     if (path == "-") {
-        std::vector<unsigned char> bytes = encode_image(image, *find_format(options.format), options, &report);
+        std::vector<unsigned char> bytes;
+        try {
+            bytes = encode_image(image, *find_format(options.format), options, &report);
+        } catch (const std::bad_alloc&) {
+            throw Error("<stdout>", "out of memory while encoding the output");
+        }
         if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
             throw Error("<stdout>", "cannot write");
     } else {
-        report = write_image(path, image, options);
+        try {
+            report = write_image(path, image, options);
+        } catch (const std::bad_alloc&) {
+            throw Error(path, "out of memory while encoding the output file");
+        }
     }
     for (const std::string& w : report.warnings) warn(program, w);
+}
+
+namespace {
+
+extern "C" void remove_temporary_files_and_die(int signal) {
+    remove_temporary_files();
+    std::signal(signal, SIG_DFL);
+    std::raise(signal);  // delivered with the default action once the handler returns
+}
+
+}  // namespace
+
+void install_cleanup_handlers() {
+    for (int signal : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction old {};
+        if (::sigaction(signal, nullptr, &old) != 0 || old.sa_handler == SIG_IGN) continue;
+        struct sigaction action {};
+        action.sa_handler = remove_temporary_files_and_die;
+        sigemptyset(&action.sa_mask);
+        ::sigaction(signal, &action, nullptr);
+    }
+    std::signal(SIGXFSZ, SIG_IGN);
 }
 
 void warn(std::string_view program, std::string_view message) {

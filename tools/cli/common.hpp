@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hdrtone/error.hpp"
 #include "cli/args.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
@@ -50,6 +51,12 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
           const ParamValues& values, const std::string& input_path, std::string_view program);
 
 void warn(std::string_view program, std::string_view message);
+
+// For main(): SIGINT, SIGTERM and SIGHUP remove the temporary file of a write in progress, then
+// kill the process as the signal would have (status 128 + signal); signals ignored when the tool
+// started stay ignored. SIGXFSZ (a write past `ulimit -f`) is ignored, so that write() fails
+// with EFBIG and the error names the output file (status 1).
+void install_cleanup_handlers();
 
 // Runs body, printing any error prefixed with `program`; returns the exit status.
 int guarded(std::string_view program, const std::function<int()>& body);

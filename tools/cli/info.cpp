@@ -40,7 +40,7 @@ int run_info(std::span<char* const> args) {
         LoadedImage in = load(positional[0], read_options(in_values), program);
         const Image& img = in.image;
         const ImageStats s = compute_stats(img);
-        std::cout << "file: " << positional[0] << '\n'
+        std::cout << "file: " << quote_name(positional[0]) << '\n'
                   << "size: " << img.width() << " x " << img.height() << " (" << img.pixel_count()
                   << " pixels)\n"
                   << "format: " << in.info.format << '\n';

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/commands.hpp"
+#include "cli/common.hpp"
 #include "cli/help.hpp"
 
 namespace hdrtone::cli {
@@ -40,6 +41,7 @@ int run_version(std::span<char* const>) {
 }
 
 int hdrtone_main(int argc, char** argv) {
+    install_cleanup_handlers();
     std::span<char* const> all(argv + 1, argc - 1);
     if (all.empty()) {
         std::cerr << main_help();

@@ -4,6 +4,7 @@
 #include <array>
 #include <iostream>
 
+#include "hdrtone/error.hpp"
 #include "cli/args.hpp"
 #include "cli/auto.hpp"
 #include "cli/commands.hpp"
@@ -83,7 +84,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         ToneMapReport found;
         Image result = tone_map(op, std::move(in.image), values, &found);
         if (found.non_finite + found.negative > 0) {
-            warn(program, positional[0] + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
+            warn(program, quote_name(positional[0]) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
                               std::to_string(found.negative) + " negative input values were treated as 0");
         }
         if (op.has_curve && values.flag("print-curve")) std::cerr << found.curve_table << std::flush;
@@ -95,6 +96,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
 }
 
 int operator_main(std::string_view op_name, int argc, char** argv) {
+    install_cleanup_handlers();
     const OperatorSpec* op = find_operator(op_name);
     const std::string program = "hdrtone-" + std::string(op_name);
     if (!op) {

@@ -64,19 +64,19 @@ std::string fixed6(double v) {
 // image: an HDR file, a 16-bit PNG or netpbm, or values that are not k/255.
 std::vector<std::uint8_t> ldr_codes(const LoadedImage& ldr, const std::string& path) {
     if (!ldr.info.ldr)
-        throw UsageError(path + ": the LDR argument must be an 8-bit image, got an HDR file (" +
+        throw UsageError(quote_name(path) + ": the LDR argument must be an 8-bit image, got an HDR file (" +
                          ldr.info.format + ")");
     for (const auto& [key, value] : ldr.info.fields) {
         if ((key == "bit depth" && value == "16") ||
             (key == "colour resolution" && value != "255" && std::stoull(value) > 255)) {
-            throw UsageError(path + ": the LDR argument must be an 8-bit image, got " + key + " " +
+            throw UsageError(quote_name(path) + ": the LDR argument must be an 8-bit image, got " + key + " " +
                              value);
         }
     }
     try {
         return ldr_code_values(ldr.image);
     } catch (const std::invalid_argument& e) {
-        throw UsageError(path + ": the LDR argument must hold 8-bit code values (" + e.what() +
+        throw UsageError(quote_name(path) + ": the LDR argument must hold 8-bit code values (" + e.what() +
                          ")");
     }
 }
@@ -86,11 +86,11 @@ void check_pair(const Image& hdr, const std::string& hdr_path, int ldr_width, in
                 const std::string& ldr_path) {
     auto size = [](int w, int h) { return std::to_string(w) + "x" + std::to_string(h); };
     if (hdr.width() != ldr_width || hdr.height() != ldr_height)
-        throw UsageError(hdr_path + " is " + size(hdr.width(), hdr.height()) + " but " + ldr_path +
+        throw UsageError(quote_name(hdr_path) + " is " + size(hdr.width(), hdr.height()) + " but " + quote_name(ldr_path) +
                          " is " + size(ldr_width, ldr_height) +
                          "; the images must have the same size");
     if (hdr.width() < 11 || hdr.height() < 11)
-        throw UsageError(hdr_path + " and " + ldr_path + " are " + size(hdr.width(), hdr.height()) +
+        throw UsageError(quote_name(hdr_path) + " and " + quote_name(ldr_path) + " are " + size(hdr.width(), hdr.height()) +
                          ", smaller than TMQI's 11x11 window");
 }
 
@@ -240,7 +240,7 @@ int run_rank(std::span<char* const> args) {
         const LoadedImage in =
             load(positional[0], read_options(values, memory + convert_bytes_per_pixel), program);
         if (in.image.width() < 11 || in.image.height() < 11)
-            throw UsageError(positional[0] + " is smaller than TMQI's 11x11 window");
+            throw UsageError(quote_name(positional[0]) + " is smaller than TMQI's 11x11 window");
         if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
         // TMQI reads finite HDR values; the operators see invalid values as 0, so does the score.
         Image hdr = in.image;
@@ -249,7 +249,7 @@ int run_rank(std::span<char* const> args) {
             if (!std::isfinite(v) || v < 0) ++invalid, v = finite_non_negative(v);
         }
         if (invalid > 0)
-            warn(program, positional[0] + ": " + std::to_string(invalid) +
+            warn(program, quote_name(positional[0]) + ": " + std::to_string(invalid) +
                               " NaN, infinite or negative values were treated as 0");
         std::vector<Ranked> rows;
         for (std::size_t i = 0; i < ops.size(); ++i) {
