@@ -84,16 +84,19 @@ std::filesystem::path follow_links(std::filesystem::path target) {
 // such as /dev/null or /dev/stdout) is written through: no temporary file, no rename.
 class AtomicFileSink final : public ByteSink {
 public:
-    explicit AtomicFileSink(const std::filesystem::path& target) : name_(target.string()), target_(follow_links(target)) {
+    explicit AtomicFileSink(const std::filesystem::path& target) : name_(target.string()), target_(target) {
         std::error_code ec;
-        const auto status = std::filesystem::status(target_, ec);
+        const auto status = std::filesystem::status(target, ec);
         if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
             !std::filesystem::is_directory(status)) {
-            file_ = std::fopen(target_.c_str(), "wb");
+            // Opened by the name as given: the kernel follows /dev/stdout -> /proc/self/fd/1 ->
+            // "pipe:[...]", which read_symlink cannot.
+            file_ = std::fopen(target.c_str(), "wb");
             if (!file_) throw Error(name_, "cannot open the output file: " + errno_text(errno));
             direct_ = true;
             return;
         }
+        target_ = follow_links(target);
         std::filesystem::path dir = target_.parent_path();
         std::random_device rd;
         // One short pattern whatever OUT's name ('.hdrtone-*.tmp' finds leftovers after a

@@ -199,6 +199,12 @@ TEST(HardeningCli, FifoAndDeviceOutputsAreWrittenThrough) {
     auto r = run_tool("hdrtone", {"clamp", in.string(), "/dev/null", "--format", "ppm"});
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+    // /dev/stdout when stdout is a pipe (/proc/self/fd/1 names "pipe:[...]", not a path).
+    const std::string piped = "'" + (test::bin_dir() / "hdrtone").string() + "' convert '" + in.string() +
+                              "' /dev/stdout --format pfm | cat >'" + (tmp / "piped.pfm").string() + "'";
+    EXPECT_EQ(std::system(piped.c_str()), 0);
+    EXPECT_EQ(test::read_bytes(tmp / "piped.pfm"), test::read_bytes(in));
+    std::filesystem::remove(tmp / "piped.pfm");
 
     const auto fifo = tmp / "out.pfm";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
