@@ -312,6 +312,24 @@ TEST(HardeningCli, EndlessInputsAreRefusedAtTheMemoryLimit) {
     }
 }
 
+// Running out of memory is reported with the file's name, not as a bare "out of memory".
+TEST(HardeningCli, OutOfMemoryNamesTheFile) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "ulimit -v does not work with AddressSanitizer's shadow memory";
+#else
+    test::TempDir tmp;
+    const auto err = tmp / "err.txt";
+    const std::string cmd = "ulimit -v 400000; exec '" + (test::bin_dir() / "hdrtone").string() +
+                            "' info - --max-memory 1000T </dev/zero 2>'" + err.string() + "'";
+    const int raw = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(raw));
+    EXPECT_EQ(WEXITSTATUS(raw), 1);
+    const std::string message = test::read_bytes(err);
+    EXPECT_EQ(lines(message), 1u) << message;
+    EXPECT_EQ(message.find("hdrtone info: <stdin>: out of memory while reading"), 0u) << message;
+#endif
+}
+
 TEST(HardeningCli, BombsAreRefusedBeforeAllocating) {
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "ulimit -v does not work with AddressSanitizer's shadow memory";
