@@ -78,20 +78,40 @@ std::filesystem::path follow_links(std::filesystem::path target) {
     return target;
 }
 
+// Whether `target` or a link it goes through names an open file descriptor (/dev/stdout ->
+// /proc/self/fd/1): such a target is written through, into the file the descriptor has open,
+// even when that is a regular file (`> log`, `>> log` must not be replaced by a new file).
+bool names_a_descriptor(std::filesystem::path target) {
+    auto is_fd = [](const std::string& p) {
+        return p.starts_with("/dev/fd/") || p.starts_with("/proc/self/fd/") ||
+               (p.starts_with("/proc/") && p.find("/fd/") != std::string::npos);
+    };
+    std::error_code ec;
+    for (int i = 0; i < 40; ++i) {
+        if (is_fd(target.lexically_normal().string())) return true;
+        if (!std::filesystem::is_symlink(std::filesystem::symlink_status(target, ec))) return false;
+        std::filesystem::path next = std::filesystem::read_symlink(target, ec);
+        if (ec) return false;
+        target = next.is_absolute() ? next : target.parent_path() / next;
+    }
+    return false;
+}
+
 // A file written under a temporary name next to the target; commit() renames it over the
 // target, keeping the old target's permission bits. Destroyed without commit(), it removes the
 // temporary file. A target that exists and is not a regular file (a FIFO, a character device
-// such as /dev/null or /dev/stdout) is written through: no temporary file, no rename.
+// such as /dev/null), and /dev/stdout whatever it has open, is written through: no temporary
+// file, no rename, appending (O_APPEND) so that a redirection with >> keeps what it holds.
 class AtomicFileSink final : public ByteSink {
 public:
     explicit AtomicFileSink(const std::filesystem::path& target) : name_(target.string()), target_(target) {
         std::error_code ec;
         const auto status = std::filesystem::status(target, ec);
-        if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
-            !std::filesystem::is_directory(status)) {
+        if (!ec && std::filesystem::exists(status) && !std::filesystem::is_directory(status) &&
+            (!std::filesystem::is_regular_file(status) || names_a_descriptor(std::filesystem::absolute(target, ec)))) {
             // Opened by the name as given: the kernel follows /dev/stdout -> /proc/self/fd/1 ->
             // "pipe:[...]", which read_symlink cannot.
-            file_ = std::fopen(target.c_str(), "wb");
+            file_ = std::fopen(target.c_str(), "ab");
             if (!file_) throw Error(name_, "cannot open the output file: " + errno_text(errno));
             direct_ = true;
             return;

@@ -203,7 +203,13 @@ TEST(HardeningCli, FifoAndDeviceOutputsAreWrittenThrough) {
     const std::string piped = "'" + (test::bin_dir() / "hdrtone").string() + "' convert '" + in.string() +
                               "' /dev/stdout --format pfm | cat >'" + (tmp / "piped.pfm").string() + "'";
     EXPECT_EQ(std::system(piped.c_str()), 0);
-    EXPECT_EQ(test::read_bytes(tmp / "piped.pfm"), test::read_bytes(in));
+    EXPECT_TRUE(test::read_bytes(tmp / "piped.pfm") == test::read_bytes(in));
+    // /dev/stdout appended to a file (>>): written into the open file, not replacing it.
+    test::write_bytes(tmp / "piped.pfm", "kept\n");
+    const std::string appended = "'" + (test::bin_dir() / "hdrtone").string() + "' convert '" + in.string() +
+                                 "' /dev/stdout --format pfm >>'" + (tmp / "piped.pfm").string() + "'";
+    EXPECT_EQ(std::system(appended.c_str()), 0);
+    EXPECT_TRUE(test::read_bytes(tmp / "piped.pfm") == "kept\n" + test::read_bytes(in));
     std::filesystem::remove(tmp / "piped.pfm");
 
     const auto fifo = tmp / "out.pfm";
@@ -226,7 +232,7 @@ TEST(HardeningCli, FifoAndDeviceOutputsAreWrittenThrough) {
     ::close(rfd);
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::is_fifo(fifo));
-    EXPECT_EQ(received, test::read_bytes(in));
+    EXPECT_TRUE(received == test::read_bytes(in)) << received.size() << " bytes received";
     EXPECT_EQ(temporaries(tmp.path()), 0u);
 }
 
