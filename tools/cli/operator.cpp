@@ -3,6 +3,7 @@
 
 #include <array>
 #include <iostream>
+#include <new>
 
 #include "hdrtone/error.hpp"
 #include "cli/args.hpp"
@@ -82,7 +83,13 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         LoadedImage in = load(positional[0], read_options(values, memory), program);
         if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
         ToneMapReport found;
-        Image result = tone_map(op, std::move(in.image), values, &found);
+        Image result;
+        try {
+            result = tone_map(op, std::move(in.image), values, &found);
+        } catch (const std::bad_alloc&) {
+            throw Error(positional[0], "out of memory while tone mapping with " + std::string(op.name) +
+                                           " (see --max-memory)");
+        }
         if (found.non_finite + found.negative > 0) {
             warn(program, quote_name(positional[0]) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
                               std::to_string(found.negative) + " negative input values were treated as 0");
