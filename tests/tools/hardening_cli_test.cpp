@@ -12,6 +12,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -196,6 +197,15 @@ std::size_t temporaries(const std::filesystem::path& dir) {
 TEST(HardeningCli, FifoAndDeviceOutputsAreWrittenThrough) {
     test::TempDir tmp;
     const auto in = write_ramp(tmp / "in.pfm", 16, 16, false);
+    // Tests run as root, where a regression would replace /dev/null and /dev/stdout themselves:
+    // a device node of our own first (mknod needs root; elsewhere /dev/null is safe anyway).
+    const auto device = tmp / "null.ppm";
+    if (::mknod(device.c_str(), S_IFCHR | 0666, ::makedev(1, 3)) == 0) {
+        auto d = run_tool("hdrtone", {"clamp", in.string(), device.string()});
+        EXPECT_EQ(d.status, 0) << d.err;
+        ASSERT_TRUE(std::filesystem::is_character_file(device)) << "would have replaced /dev/null";
+        std::filesystem::remove(device);
+    }
     auto r = run_tool("hdrtone", {"clamp", in.string(), "/dev/null", "--format", "ppm"});
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
