@@ -183,8 +183,10 @@ void fattal02_luminance(std::span<float> lum, int width, int height, const Fatta
         lum[i] = std::exp(p.gamma * (u[i] - u_max)) - static_cast<float>(log_offset);
     });
     Plane().swap(u);
-    const auto [black, white] =
-        percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0);
+    // Plain variables, not a structured binding: lambdas may not capture those before C++20's
+    // P1091 (clang 14, which builds the fuzzers, refuses it).
+    const auto points = percentiles(lum, p.black_point / 100.0, 1.0 - p.white_point / 100.0);
+    const float black = points.first, white = points.second;
     const float span = white - black;
     for_each_pixel(width, height, [&](std::size_t i) {
         // pfstmo replaces values <= 0 by 1e-4 and keeps those in (0, 1e-4), which makes the map
