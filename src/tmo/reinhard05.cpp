@@ -65,7 +65,7 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
     // Per row, in place: the values (f I_a) first, then their m-th powers in one array pass
     // (fast_math.hpp, within 0.55 ulp of pow in double), then the responses.
     const float m_f = static_cast<float>(m);
-    const auto [lo, hi] = parallel_reduce_rows(h, w, Range{inf, -inf}, [&](const RowChunk& rc) {
+    const Range response_range = parallel_reduce_rows(h, w, Range{inf, -inf}, [&](const RowChunk& rc) {
         float lo = inf, hi = -inf;
         std::vector<float> adapted(3 * static_cast<std::size_t>(w));
         for (int y = rc.y0; y < rc.y1; ++y) {
@@ -89,6 +89,7 @@ Image reinhard05(Image image, const Reinhard05Params& p) {
         }
         return Range{lo, hi};
     }, [](Range a, const Range& b) { return Range{std::min(a[0], b[0]), std::max(a[1], b[1])}; });
+    const float lo = response_range[0], hi = response_range[1];
     // Normalise the responses of all three channels together to [0, 1].
     if (!(hi > lo)) return image;
     const float inv = 1.0f / (hi - lo);
