@@ -100,7 +100,7 @@ struct Value {
 
 void need_size(const Reader& r, const Value& v, std::size_t size, const std::string& name, const std::string& type) {
     if (v.size != size)
-        r.fail(v.at, "attribute " + name + " of type " + type + " must have " + std::to_string(size) +
+        r.fail(v.at, "attribute " + quote(name) + " of type " + quote(type) + " must have " + std::to_string(size) +
                          " bytes, has " + std::to_string(v.size));
 }
 
@@ -189,13 +189,13 @@ void parse_part(Reader& r, const FileHeader& file, PartHeader& part) {
         const std::int32_t size = r.i32("attribute size");
         const std::size_t left = r.in().size() - r.pos();
         if (size < 0 || static_cast<std::size_t>(size) > left)
-            r.fail(size_at, "attribute " + name + " claims " + std::to_string(size) + " bytes, " + std::to_string(left) +
+            r.fail(size_at, "attribute " + quote(name) + " claims " + std::to_string(size) + " bytes, " + std::to_string(left) +
                                 " are left in the file");
         const Value v{r.in().data() + r.pos(), static_cast<std::size_t>(size), r.pos()};
         r.seek(r.pos() + v.size);
         (void)at;
         auto expect_type = [&](const char* t) {
-            if (type != t) r.fail(at, "attribute " + name + " has type " + quote(type) + ", expected " + t);
+            if (type != t) r.fail(at, "attribute " + quote(name) + " has type " + quote(type) + ", expected " + t);
         };
         std::string shown;
         if (name == "channels") {

@@ -85,7 +85,7 @@ std::size_t choose_part(const Input& in, const FileHeader& h) {
     auto [p, ec] = std::from_chars(want.data(), want.data() + want.size(), index);
     if (ec == std::errc() && p == want.data() + want.size()) {
         if (index >= h.parts.size())
-            in.fail_binary(0, "part " + want + " asked for, the file has " + std::to_string(h.parts.size()) +
+            in.fail_binary(0, "part " + quote(want) + " asked for, the file has " + std::to_string(h.parts.size()) +
                                   (h.parts.size() == 1 ? " part" : " parts"));
         return index;
     }
