@@ -308,11 +308,20 @@ LoadedImage decode_image(std::span<const unsigned char> bytes, const std::string
 }
 
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options) {
-    // Formats with a whole-file path first (e.g. PFM: the raster goes straight from the file
-    // into the image; fresh memory costs a page fault per 4 KiB, so not holding a copy of the
-    // file halves the cost of reading one). Each declines files that are not its own.
+    // The whole-file path of the format the first bytes name, if it has one (e.g. PFM: the
+    // raster goes straight from the file into the image; fresh memory costs a page fault per
+    // 4 KiB, so not holding a copy of the file halves the cost of reading one). The head is read
+    // once here, so other formats' files are not opened by every fast path in turn.
+    unsigned char head_bytes[64];
+    std::size_t head_size = 0;
+    std::error_code ec;  // only regular files: peeking at a pipe would consume its bytes
+    if (std::FILE* f = std::filesystem::is_regular_file(path, ec) ? std::fopen(path.c_str(), "rb") : nullptr) {
+        head_size = std::fread(head_bytes, 1, sizeof head_bytes, f);
+        std::fclose(f);
+    }
+    const std::span<const unsigned char> head(head_bytes, head_size);
     for (const Format& f : formats()) {
-        if (!f.read_file) continue;
+        if (!f.read_file || head.empty() || !f.sniff(head)) continue;
         if (auto loaded = f.read_file(path, options)) {
             apply_input_encoding(*loaded, options);
             return std::move(*loaded);
