@@ -73,7 +73,7 @@ const OperatorSpec mantiuk06 = typed_operator<Mantiuk06Params>({
         "(JND response computed from the paper's discrimination threshold), are scaled by --factor "
         "(or histogram-equalised) and go back; the log luminance whose gradients on all levels match "
         "them in weighted least squares is found by preconditioned conjugate gradients to --tolerance; "
-        "its 0.1 and 99.9 percentiles map to 1/200 and 1. Colour by ratio^s.",
+        "its 0.1-99.9 percentile range spans 2.3 decades (200:1) and its 99.5th percentile maps to 1. Colour by ratio^s.",
     .reference = "R. Mantiuk, K. Myszkowski, H.-P. Seidel, A Perceptual Framework for Contrast Processing "
                  "of High Dynamic Range Images, ACM TAP 3(3) 2006",
     .output = OutputKind::display_linear,
@@ -91,7 +91,7 @@ const OperatorSpec durand02 = typed_operator<Durand02Params>({
     .description =
         "log10 luminance l = B + D with the base B = bilateral(l) (bilateral grid) and the detail D; "
         "l_out = (B - B_max) c + D with c = log10(contrast) / (B_max - B_min) (at most 1), B_min and "
-        "B_max the 1st and 99.5th percentiles of B: the base spans contrast:1 and its top maps to 1. "
+        "B_max the 1st and 99.5th percentiles of B: the base spans contrast:1, and the result's 99.9th percentile maps to 1. "
         "Colour by ratio^s or Mantiuk 2009 with c as the contrast.",
     .reference = "F. Durand, J. Dorsey, Fast Bilateral Filtering for the Display of High-Dynamic-Range "
                  "Images, ACM TOG 21(3) 2002; J. Chen, S. Paris, F. Durand, Real-time Edge-Aware Image "

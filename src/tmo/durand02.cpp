@@ -11,6 +11,7 @@
 #include "core/bilateral.hpp"
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
+#include "core/select.hpp"
 #include "tmo/luminance_stats.hpp"
 
 namespace hdrtone::tmo {
@@ -22,12 +23,11 @@ namespace {
 constexpr double base_low_quantile = 0.01;
 constexpr double base_high_quantile = 0.995;
 constexpr double spatial_fraction = 0.02;  // section 6: sigma_s = 2 % of the image size
+// The display white: the output's 99.9th percentile of luminance maps to 1. With the base top
+// at 1 (the paper), the details above it clipped 11-30 % of the pixels of real scenes
+// (bench/results/2026-12-18_display_scale.md); the base contrast is unchanged.
+constexpr double output_white_quantile = 0.999;
 
-double quantile(std::vector<float> v, double q) {
-    const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-    return v[k];
-}
 
 }  // namespace
 
@@ -59,8 +59,10 @@ void durand02_luminance(std::span<float> lum, int width, int height, const Duran
     const float cf = static_cast<float>(c), top = static_cast<float>(b_max);
     for_each_pixel(width, height, [&](std::size_t k) {
         const float detail = lum[k] - base[k];
-        lum[k] = std::exp2(3.32192809f * ((base[k] - top) * cf + detail));  // 10^l_out
+        lum[k] = (base[k] - top) * cf + detail;  // l_out, log10
     });
+    const float white = static_cast<float>(quantile(lum, output_white_quantile));
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::exp2(3.32192809f * (lum[k] - white)); });
     if (contrast) contrast->assign(lum.size(), cf);
 }
 

@@ -16,8 +16,4 @@ Plane fattal02_attenuation(std::span<const float> h, int width, int height,
 Plane fattal02_divergence(std::span<const float> h, std::span<const float> phi, int width,
                           int height);
 
-// The k-th smallest value (k < size), as std::nth_element would give it, without a copy of the
-// whole plane.
-float kth_smallest(std::span<const float> values, std::size_t k);
-
 }  // namespace hdrtone::tmo

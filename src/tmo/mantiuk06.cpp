@@ -10,6 +10,7 @@
 
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
+#include "core/select.hpp"
 #include "tmo/luminance_stats.hpp"
 #include "tmo/mantiuk06_model.hpp"
 
@@ -20,16 +21,14 @@ namespace {
 constexpr double min_relative_luminance = 1e-7;  // luminance floor, relative to the maximum
 constexpr double display_range = 2.3;            // decades of the output (200:1)
 constexpr double low_quantile = 0.001, high_quantile = 0.999;
+// The display white: the 99.5th percentile maps to 1 (the 99.9th left real scenes 0.03-0.10
+// TMQI below the same result scaled by its 99.5th; bench/results/2026-12-18_display_scale.md).
+constexpr double white_quantile = 0.995;
 constexpr int equalization_bins = 4096;
 
 // Section 5.1 weights: the inverse discrimination threshold at the target contrast.
 inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(g)), 0.537756f)); }
 
-double quantile(std::vector<float> v, double q) {
-    const std::size_t k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1));
-    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-    return v[k];
-}
 
 // Contrast equalisation (section 6.2): responses are replaced by their rank, i.e. the
 // cumulative histogram of |R| over all levels (both directions, the existing gradients only),
@@ -91,8 +90,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // For Mantiuk 2009 colour: the overall compression, output decades over the input's robust range.
     double input_range = 0;
     if (contrast) {
-        const std::vector<float> copy(lum.begin(), lum.end());
-        input_range = quantile(copy, high_quantile) - quantile(copy, low_quantile);
+        input_range = quantile(lum, high_quantile) - quantile(lum, low_quantile);
     }
     // To responses, process, and back to log contrast (section 4 and 6).
     const double d = p.detail;
@@ -151,11 +149,10 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     report.relative_residual = solved.relative_residual;
     report.converged = solved.converged;
     // Section 6.1: the robust range of the result onto the display's 2.3 decades.
-    const std::vector<float> copy(lum.begin(), lum.end());
-    const double l_min = quantile(copy, low_quantile), l_max = quantile(copy, high_quantile);
+    const double l_min = quantile(lum, low_quantile), l_max = quantile(lum, high_quantile);
     const double c = l_max > l_min ? display_range / (l_max - l_min) : 1.0;
-    const float cf = static_cast<float>(c), lo = static_cast<float>(l_min), shift = static_cast<float>(display_range);
-    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::pow(10.0f, (lum[k] - lo) * cf - shift); });
+    const float cf = static_cast<float>(c), white = static_cast<float>(quantile(lum, white_quantile));
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::pow(10.0f, (lum[k] - white) * cf); });
     if (contrast) contrast->assign(lum.size(), input_range > 0 ? static_cast<float>(display_range / input_range) : 1.0f);
     return report;
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Durand & Dorsey 2002 against a straightforward implementation of the paper's equations
 // written here (brute-force bilateral filter in double, full sort for the percentiles) on
-// downscaled real images; plus properties: finite, non-negative, the base top maps to 1,
+// downscaled real images; plus properties: finite, non-negative, the 99.9th percentile maps to 1,
 // the contrast ratio is honoured, bit-identical at 1 and 4 threads.
 
 #include "hdrtone/tmo/durand02.hpp"
@@ -65,6 +65,11 @@ std::vector<double> reference_log_output(const std::vector<float>& lum, int w, i
     const double c = std::min(1.0, std::log10(contrast) / (b_max - b_min));
     std::vector<double> out(l.size());
     for (std::size_t i = 0; i < l.size(); ++i) out[i] = (base[i] - b_max) * c + l[i] - base[i];
+    // The display white: the 99.9th percentile of the result at 0 decades.
+    std::vector<double> sorted_out = out;
+    std::sort(sorted_out.begin(), sorted_out.end());
+    const double white = sorted_out[static_cast<std::size_t>(0.999 * (sorted_out.size() - 1))];
+    for (double& v : out) v -= white;
     return out;
 }
 
@@ -107,14 +112,15 @@ TEST(Durand02, PropertiesOnAFullImage) {
         set_thread_limit(0);
         EXPECT_TRUE(a == b) << "thread count changed the result";
         for (float v : a.values()) ASSERT_TRUE(std::isfinite(v) && v >= 0) << v;
-        // The luminance: base top at 1, so the 99.5th percentile of the output is near 1 (only
-        // details exceed it), and the 1st percentile near 1/5 or darker (details go below).
+        // The luminance: the 99.9th percentile of the output maps to 1, so the 99.5th is a
+        // little below it, and the median within the base's 5:1 range below that.
         std::vector<float> lum = luminance_plane(a);
         std::sort(lum.begin(), lum.end());
         const float hi = lum[static_cast<std::size_t>(0.995 * (lum.size() - 1))];
         const float mid = lum[lum.size() / 2];
         EXPECT_GT(hi, 0.5f);
-        EXPECT_LT(hi, 3.0f);
+        EXPECT_LE(hi, 1.0f);
+        EXPECT_NEAR(lum[static_cast<std::size_t>(0.999 * (lum.size() - 1))], 1.0f, 1e-3f);
         EXPECT_GT(mid, 0.2f / 2);  // the base range is 5:1: the median is not far below 1/5
         EXPECT_LT(mid, 1.0f);
     }

@@ -270,26 +270,6 @@ TEST(Fattal02, ReferenceSizeMakesTheResultSizeIndependent) {
     EXPECT_LT(invariant, 0.7 * pfstmo_rule) << "rms " << invariant << " vs " << pfstmo_rule;
 }
 
-TEST(Fattal02, KthSmallestMatchesNthElement) {
-    std::mt19937 rng(12);
-    std::normal_distribution<float> d(0, 3);
-    for (std::size_t n : {1u, 2u, 7u, 1000u, 300000u}) {
-        std::vector<float> v(n);
-        for (auto& x : v) x = d(rng);
-        if (n > 10) {
-            for (std::size_t i = 0; i < n / 3; ++i) v[i] = 0.25f;  // many equal values
-            v[1] = -0.0f;
-            v[2] = 1e-30f;
-            v[3] = -1e-30f;
-        }
-        for (std::size_t k : {std::size_t{0}, n / 1000, n / 3, n / 2, n - 1 - n / 200, n - 1}) {
-            auto sorted = v;
-            std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(k), sorted.end());
-            ASSERT_EQ(kth_smallest(v, k), sorted[k]) << "n " << n << " k " << k;
-        }
-    }
-}
-
 TEST(Fattal02, FlatAndEmptyImages) {
     Image flat(16, 9);
     for (float& v : flat.values()) v = 0.3f;

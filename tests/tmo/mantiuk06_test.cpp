@@ -264,8 +264,11 @@ TEST(Mantiuk06, PropertiesAndThreads) {
         std::vector<float> sorted = lum;
         std::sort(sorted.begin(), sorted.end());
         for (float v : sorted) ASSERT_TRUE(std::isfinite(v) && v > 0);
-        EXPECT_NEAR(sorted[static_cast<std::size_t>(0.999 * (sorted.size() - 1))], 1.0f, 0.02f);
-        EXPECT_NEAR(sorted[static_cast<std::size_t>(0.001 * (sorted.size() - 1))], std::pow(10.0f, -2.3f), 0.001f);
+        // The display scale: the 99.5th percentile at 1, the 0.1-99.9 percentile range 200:1.
+        auto at = [&](double q) { return sorted[static_cast<std::size_t>(q * double(sorted.size() - 1))]; };
+        EXPECT_NEAR(at(0.995), 1.0f, 0.01f);
+        EXPECT_NEAR(at(0.999) / at(0.001), 200.0f, 4.0f);
+        EXPECT_GT(at(0.999), 1.0f);
         set_thread_limit(1);
         const Image a = mantiuk06(img, p);
         set_thread_limit(4);

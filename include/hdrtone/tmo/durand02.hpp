@@ -6,7 +6,8 @@
 // The log10 luminance l is split into a base layer B = bilateral(l) and a detail layer
 // D = l - B; only the base is compressed: l_out = (B - B_max) c + D, with
 // c = log10(contrast) / (B_max - B_min), B_min and B_max the 1st and 99.5th percentiles of B.
-// So the base spans `contrast`:1 on output and its top maps to 1 (details above it exceed 1).
+// So the base spans `contrast`:1 on output; the result is then scaled so that its 99.9th
+// percentile of luminance maps to 1 (only the brightest 0.1 % exceed it).
 // Units follow the paper: log10 luminance, `contrast` a plain ratio (pfstmo's and Luminance
 // HDR's "base contrast 5" is in natural-log units, i.e. a ratio of e^5 = 148: pass
 // contrast = 148 to match them). The bilateral filter is core/bilateral.hpp's grid, with the

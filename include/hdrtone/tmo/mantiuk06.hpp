@@ -11,7 +11,7 @@
 // fit, times the level-0 area of the gradient's cell, so that every level weighs alike, as in
 // pfstmo and Luminance HDR), solved by conjugate gradients with a multilevel (additive,
 // BPX-like) preconditioner to the relative residual `tolerance`
-// -> the 0.1 and 99.9 percentiles mapped to [-2.3, 0] decades (200:1).
+// -> the 0.1-99.9 percentile range scaled to 2.3 decades (200:1), the 99.5th percentile at 0.
 // Output: display-linear relative luminance; colour by ratio^s (s = 0.8 by default).
 
 #include <span>

@@ -1,0 +1,18 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Order statistics of a plane of floats (percentiles of luminance and of log luminance), shared
+// by the operators that normalise their result to a display white or black point.
+
+#include <cstddef>
+#include <span>
+
+namespace hdrtone {
+
+// The k-th smallest value (k < size), as std::nth_element would give it, without a copy of the
+// whole plane and the same for every thread count.
+float kth_smallest(std::span<const float> values, std::size_t k);
+
+// The value of rank floor(q (size - 1)) of a non-empty plane, q in [0, 1].
+float quantile(std::span<const float> values, double q);
+
+}  // namespace hdrtone
