@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // The DCT Poisson solver: the residual of the discrete Neumann equation on its output, in float
-// and double and for awkward sizes; agreement with a conjugate-gradient solve written here; the
+// and double and for awkward sizes; agreement with a plain conjugate-gradient solve (tests/support); the
 // compatibility (mean removal) and thread-count independence.
 
 #include "core/poisson.hpp"
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "hdrtone/parallel.hpp"
+#include "support/test_support.hpp"
 
 namespace hdrtone {
 namespace {
@@ -74,49 +75,12 @@ TEST(Poisson, DoubleResidualIsAtRoundOff) {
 
 // Conjugate gradients on -lap(u) = -(f - mean f) in the zero-mean subspace.
 std::vector<double> cg_solve(const std::vector<float>& f, int w, int h) {
-    const std::size_t n = f.size();
     double mean = 0;
     for (float v : f) mean += v;
-    mean /= n;
-    auto apply = [&](const std::vector<double>& u) {
-        std::vector<double> out(n);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * w + x;
-                double s = 0;
-                if (x > 0) s += u[i] - u[i - 1];
-                if (x + 1 < w) s += u[i] - u[i + 1];
-                if (y > 0) s += u[i] - u[i - w];
-                if (y + 1 < h) s += u[i] - u[i + w];
-                out[i] = s;
-            }
-        return out;
-    };
-    std::vector<double> u(n, 0.0), r(n), p;
-    for (std::size_t i = 0; i < n; ++i) r[i] = -(f[i] - mean);
-    p = r;
-    double rr = 0;
-    for (double v : r) rr += v * v;
-    const double stop = rr * 1e-28;
-    for (int it = 0; it < 20000 && rr > stop; ++it) {
-        const auto ap = apply(p);
-        double pap = 0;
-        for (std::size_t i = 0; i < n; ++i) pap += p[i] * ap[i];
-        const double a = rr / pap;
-        double rr2 = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            u[i] += a * p[i];
-            r[i] -= a * ap[i];
-            rr2 += r[i] * r[i];
-        }
-        for (std::size_t i = 0; i < n; ++i) p[i] = r[i] + rr2 / rr * p[i];
-        rr = rr2;
-    }
-    double um = 0;
-    for (double v : u) um += v;
-    um /= n;
-    for (double& v : u) v -= um;
-    return u;
+    mean /= static_cast<double>(f.size());
+    std::vector<double> rhs(f.size());
+    for (std::size_t i = 0; i < f.size(); ++i) rhs[i] = f[i] - mean;
+    return test::neumann_poisson_cg(rhs, w, h, 1e-28, 20000);
 }
 
 TEST(Poisson, AgreesWithConjugateGradients) {

@@ -15,6 +15,8 @@
 
 namespace {
 
+using hdrtone::test::expect_codec_error;
+
 using namespace hdrtone::io::exr;
 namespace fs = std::filesystem;
 
@@ -131,16 +133,6 @@ TEST(ExrB44, PartialBlocksAndRawChannels) {
     std::vector<unsigned char> out(expect.size(), 0x77);
     decompress_b44(in, out, ch, s);
     EXPECT_EQ(out, expect);
-}
-
-template <class F>
-void expect_codec_error(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no CodecError (expected one mentioning \"" << needle << "\")";
-    } catch (const CodecError& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
 }
 
 TEST(ExrB44, CorruptBlocksThrow) {

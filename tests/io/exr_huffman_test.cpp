@@ -16,6 +16,8 @@
 
 namespace {
 
+using hdrtone::test::expect_codec_error;
+
 using namespace hdrtone::io::exr;
 
 std::uint32_t le32(const std::vector<unsigned char>& b, std::size_t at) {
@@ -271,16 +273,6 @@ TEST(ExrHuffman, HandWrittenStreamWithLongCodesAndRuns) {
     expect.insert(expect.end(), 200, 38);
     expect.insert(expect.end(), {20, 6, 7, 38});
     EXPECT_EQ(decompress(s, expect.size()), expect);
-}
-
-template <class F>
-void expect_codec_error(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no CodecError (expected one mentioning \"" << needle << "\")";
-    } catch (const CodecError& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
 }
 
 TEST(ExrHuffman, CorruptStreamsThrow) {

@@ -15,6 +15,8 @@
 
 namespace {
 
+using hdrtone::test::expect_codec_error;
+
 using namespace hdrtone::io::exr;
 namespace fs = std::filesystem;
 using hdrtone::test::RefFile;
@@ -105,16 +107,6 @@ TEST(ExrPiz, RealHalfDataRoundTripsAndShrinks) {
     const auto packed = compress_piz(raw, rgb, s);
     EXPECT_LT(packed.size(), raw.size() * 3 / 4);
     EXPECT_EQ(round_trip(raw, rgb, s), raw);
-}
-
-template <class F>
-void expect_codec_error(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no CodecError (expected one mentioning \"" << needle << "\")";
-    } catch (const CodecError& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
 }
 
 TEST(ExrPiz, CorruptBlocksThrow) {

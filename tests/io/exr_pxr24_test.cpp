@@ -17,6 +17,8 @@
 
 namespace {
 
+using hdrtone::test::expect_codec_error;
+
 using namespace hdrtone::io::exr;
 namespace fs = std::filesystem;
 
@@ -113,16 +115,6 @@ TEST(ExrPxr24, DecodesTheDescribedEncoding) {
         }
     }
     EXPECT_EQ(compared, 12);
-}
-
-template <class F>
-void expect_codec_error(F f, const std::string& needle) {
-    try {
-        f();
-        ADD_FAILURE() << "no CodecError (expected one mentioning \"" << needle << "\")";
-    } catch (const CodecError& e) {
-        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
 }
 
 TEST(ExrPxr24, CorruptBlocksThrow) {

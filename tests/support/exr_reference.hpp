@@ -21,6 +21,17 @@
 
 namespace hdrtone::test {
 
+// Runs f, which must throw io::exr::CodecError with `needle` in its message.
+template <class F>
+void expect_codec_error(F f, const std::string& needle) {
+    try {
+        f();
+        ADD_FAILURE() << "no CodecError (expected one mentioning \"" << needle << "\")";
+    } catch (const io::exr::CodecError& e) {
+        EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+}
+
 // The helper's path, or "" when OpenEXR was not found at configure time.
 inline std::string exr_chunks_tool() {
 #ifdef HDRTONE_EXR_CHUNKS

@@ -81,4 +81,60 @@ std::string read_bytes(const std::filesystem::path& path) {
     return s.str();
 }
 
+Image downscale(const Image& image, int factor) {
+    Image out(image.width() / factor, image.height() / factor);
+    for (int y = 0; y < out.height(); ++y)
+        for (int x = 0; x < out.width(); ++x)
+            for (int c = 0; c < 3; ++c) {
+                double s = 0;
+                for (int j = 0; j < factor; ++j)
+                    for (int i = 0; i < factor; ++i) s += image.at(x * factor + i, y * factor + j)[c];
+                out.at(x, y)[c] = static_cast<float>(s / (factor * factor));
+            }
+    return out;
+}
+
+std::vector<double> neumann_poisson_cg(const std::vector<double>& rhs, int w, int h, double stop, int max_iterations) {
+    const std::size_t n = rhs.size();
+    auto neg_lap = [&](const std::vector<double>& u) {
+        std::vector<double> out(n);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const std::size_t i = static_cast<std::size_t>(y) * w + x;
+                double s = 0;
+                if (x > 0) s += u[i] - u[i - 1];
+                if (x + 1 < w) s += u[i] - u[i + 1];
+                if (y > 0) s += u[i] - u[i - w];
+                if (y + 1 < h) s += u[i] - u[i + w];
+                out[i] = s;
+            }
+        return out;
+    };
+    std::vector<double> u(n, 0.0), r(n);
+    for (std::size_t i = 0; i < n; ++i) r[i] = -rhs[i];
+    std::vector<double> p = r;
+    double rr = 0;
+    for (double v : r) rr += v * v;
+    const double limit = rr * stop;
+    for (int it = 0; it < max_iterations && rr > limit; ++it) {
+        const std::vector<double> ap = neg_lap(p);
+        double pap = 0;
+        for (std::size_t i = 0; i < n; ++i) pap += p[i] * ap[i];
+        const double a = rr / pap;
+        double rr2 = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            u[i] += a * p[i];
+            r[i] -= a * ap[i];
+            rr2 += r[i] * r[i];
+        }
+        for (std::size_t i = 0; i < n; ++i) p[i] = r[i] + rr2 / rr * p[i];
+        rr = rr2;
+    }
+    double mean = 0;
+    for (double v : u) mean += v;
+    mean /= static_cast<double>(n);
+    for (double& v : u) v -= mean;
+    return u;
+}
+
 }  // namespace hdrtone::test

@@ -21,19 +21,6 @@
 namespace hdrtone::tmo {
 namespace {
 
-Image downscale(const Image& img, int factor) {
-    Image out(img.width() / factor, img.height() / factor);
-    for (int y = 0; y < out.height(); ++y)
-        for (int x = 0; x < out.width(); ++x)
-            for (int c = 0; c < 3; ++c) {
-                double s = 0;
-                for (int j = 0; j < factor; ++j)
-                    for (int i = 0; i < factor; ++i) s += img.at(x * factor + i, y * factor + j)[c];
-                out.at(x, y)[c] = static_cast<float>(s / (factor * factor));
-            }
-    return out;
-}
-
 // The paper's equations, directly: l = log10 L, B = sum g_s g_r l / sum g_s g_r over the whole
 // image (no truncation), l_out = (B - B_max) c + l - B.
 std::vector<double> reference_log_output(const std::vector<float>& lum, int w, int h, double ss, double sr,
@@ -79,7 +66,7 @@ constexpr double mean_log_error = 0.003;
 
 TEST(Durand02, MatchesThePaperEquationsOnRealImages) {
     for (const char* file : {"hdr/mpi_atrium_3.hdr", "hdr/kiara_1_dawn_1k.hdr", "hdr/empty_warehouse_01_1k.hdr"}) {
-        const Image img = downscale(read_image(test::data_file(file)).image, 10);
+        const Image img = test::downscale(read_image(test::data_file(file)).image, 10);
         const int w = img.width(), h = img.height();
         for (double contrast : {5.0, 50.0}) {
             const Durand02Params p{.contrast = static_cast<float>(contrast), .sigma_spatial = 3.0f, .sigma_range = 0.4f};

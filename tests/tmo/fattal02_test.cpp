@@ -128,40 +128,7 @@ std::vector<double> reference_fattal(const std::vector<float>& lum, int w, int h
             b[static_cast<std::size_t>(y) * w + x] =
                 gx(x, y) - (x ? gx(x - 1, y) : 0) + gy(x, y) - (y ? gy(x, y - 1) : 0);
     // CG on -lap(u) = -b (b sums to 0 by construction).
-    auto neg_lap = [&](const std::vector<double>& u) {
-        std::vector<double> o(n);
-        for (int y = 0; y < h; ++y)
-            for (int x = 0; x < w; ++x) {
-                const std::size_t i = static_cast<std::size_t>(y) * w + x;
-                double s = 0;
-                if (x > 0) s += u[i] - u[i - 1];
-                if (x + 1 < w) s += u[i] - u[i + 1];
-                if (y > 0) s += u[i] - u[i - w];
-                if (y + 1 < h) s += u[i] - u[i + w];
-                o[i] = s;
-            }
-        return o;
-    };
-    std::vector<double> u(n, 0.0), r(n), pdir;
-    for (std::size_t i = 0; i < n; ++i) r[i] = -b[i];
-    pdir = r;
-    double rr = 0;
-    for (double v : r) rr += v * v;
-    const double stop = rr * 1e-24;
-    for (int it = 0; it < 50000 && rr > stop; ++it) {
-        const auto ap = neg_lap(pdir);
-        double pap = 0;
-        for (std::size_t i = 0; i < n; ++i) pap += pdir[i] * ap[i];
-        const double a = rr / pap;
-        double rr2 = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            u[i] += a * pdir[i];
-            r[i] -= a * ap[i];
-            rr2 += r[i] * r[i];
-        }
-        for (std::size_t i = 0; i < n; ++i) pdir[i] = r[i] + rr2 / rr * pdir[i];
-        rr = rr2;
-    }
+    const std::vector<double> u = test::neumann_poisson_cg(b, w, h, 1e-24, 50000);
     const double umax = *std::max_element(u.begin(), u.end());
     std::vector<double> l(n);
     for (std::size_t i = 0; i < n; ++i) l[i] = std::exp(p.gamma * (u[i] - umax)) - 1e-4;

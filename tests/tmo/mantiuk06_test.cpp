@@ -24,19 +24,6 @@
 namespace hdrtone::tmo {
 namespace {
 
-Image downscale(const Image& img, int factor) {
-    Image out(img.width() / factor, img.height() / factor);
-    for (int y = 0; y < out.height(); ++y)
-        for (int x = 0; x < out.width(); ++x)
-            for (int c = 0; c < 3; ++c) {
-                double s = 0;
-                for (int j = 0; j < factor; ++j)
-                    for (int i = 0; i < factor; ++i) s += img.at(x * factor + i, y * factor + j)[c];
-                out.at(x, y)[c] = static_cast<float>(s / (factor * factor));
-            }
-    return out;
-}
-
 TEST(Mantiuk06, TransducerIsTheIntegralOfTheInverseThreshold) {
     // Midpoint rule in ln W, very fine, from W = 1e-12.
     const auto dw = [](double w) { return 0.0928 * std::pow(w, 1.08) + 0.0046 * std::pow(w, -0.183); };
@@ -152,7 +139,7 @@ double norm(const std::vector<double>& v) {
 // The system of a real (downscaled) image, with contrast mapping at factor 0.1, built as the
 // operator builds it.
 m06::System real_system(int factor, std::vector<float>& x0) {
-    const Image img = downscale(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image, factor);
+    const Image img = test::downscale(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image, factor);
     const int w = img.width(), h = img.height();
     std::vector<float> lum = luminance_plane(img);
     float mx = 0;
@@ -251,7 +238,7 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
 }
 
 TEST(Mantiuk06, PropertiesAndThreads) {
-    const Image img = downscale(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image, 2);
+    const Image img = test::downscale(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image, 2);
     for (bool eq : {false, true}) {
         const Mantiuk06Params p{.contrast_equalization = eq};
         std::vector<float> lum = luminance_plane(img);

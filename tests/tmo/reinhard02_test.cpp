@@ -147,19 +147,6 @@ Image reference_local(const Image& img, double key, double phi, double eps, int 
     return out;
 }
 
-Image downscale(const Image& img, int f) {
-    Image out(img.width() / f, img.height() / f);
-    for (int y = 0; y < out.height(); ++y)
-        for (int x = 0; x < out.width(); ++x)
-            for (int c = 0; c < 3; ++c) {
-                double s = 0;
-                for (int dy = 0; dy < f; ++dy)
-                    for (int dx = 0; dx < f; ++dx) s += img.at(x * f + dx, y * f + dy)[c];
-                out.at(x, y)[c] = static_cast<float>(s / (f * f));
-            }
-    return out;
-}
-
 double psnr(const Image& a, const Image& b) {
     double se = 0;
     for (std::size_t i = 0; i < a.values().size(); ++i) {
@@ -171,7 +158,7 @@ double psnr(const Image& a, const Image& b) {
 
 TEST(Reinhard02, LocalMatchesStraightforwardPaperImplementation) {
     const Image full = read_image(test::data_file("ppm/mpi_atrium_3.ppm")).image;
-    const Image img = downscale(full, 4);  // 256 x 169
+    const Image img = test::downscale(full, 4);  // 256 x 169
     const Image ours = reinhard02(img, {.local = true});
     const Image want = reference_local(img, 0.18, 8.0, 0.05, 8);
     const double p = psnr(ours, want);
