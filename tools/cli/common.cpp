@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "cli/common.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <csignal>
@@ -175,6 +176,26 @@ void check_outputs(std::span<const std::string> inputs, std::span<const std::str
                 throw UsageError("outputs " + quote_name(outputs[j]) + " and " + quote_name(out) + " are the same file; each output needs its own");
         }
     }
+}
+
+std::vector<const OperatorSpec*> operator_list(const std::string& list) {
+    if (list.empty()) return {operators().begin(), operators().end()};
+    std::vector<const OperatorSpec*> ops;
+    std::size_t begin = 0;
+    while (begin <= list.size()) {
+        const std::size_t end = std::min(list.find(',', begin), list.size());
+        const std::string name = list.substr(begin, end - begin);
+        const OperatorSpec* op = find_operator(name);
+        if (!op) {
+            std::string known;
+            for (const OperatorSpec* o : operators())
+                known += (known.empty() ? "" : ", ") + std::string(o->name);
+            throw UsageError("--ops: unknown operator \"" + name + "\" (operators: " + known + ")");
+        }
+        if (std::find(ops.begin(), ops.end(), op) == ops.end()) ops.push_back(op);
+        begin = end + 1;
+    }
+    return ops;
 }
 
 void check_output(const std::string& path, const WriteOptions& options, const ParamValues& values,

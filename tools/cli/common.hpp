@@ -26,6 +26,10 @@ std::span<const ParamSpec> operator_output_options(const OperatorSpec& op);
 std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamValues& values);
 ParamValues operator_defaults(const OperatorSpec& op);
 
+// The operators of an --ops value ("a,b,..."), in its order without repeats; every operator in
+// registry order when `list` is empty. Throws UsageError naming an unknown name.
+std::vector<const OperatorSpec*> operator_list(const std::string& list);
+
 // Bytes per pixel a command needs besides tone mapping: the decoded image and the encoded
 // output (plain-text PPM needs up to ~40 bytes per pixel).
 inline constexpr std::uint64_t convert_bytes_per_pixel = 12 + 48;

@@ -19,6 +19,7 @@ const std::array command_table{
     Command{"scene", "OUT [--width W] [--height H]", "write the bundled sample HDR scene", run_scene},
     Command{"score", "HDR LDR [--map FILE] [--verbose]", "TMQI quality (Q, S, N) of an 8-bit tone-mapped image", run_score},
     Command{"rank", "HDR [--ops a,b,...] [--out-dir DIR]", "score every operator's result, sorted by Q", run_rank},
+    Command{"sheet", "IN OUT [--ops a,b,...] [--columns N] [--width W]", "every operator's result on one labelled contact sheet, with TMQI", run_sheet},
     Command{"list", "[--names]", "every operator with its parameters", run_list},
     Command{"help", "[operator|command]", "help on one operator or command", run_help},
     Command{"version", "", "the version", run_version},

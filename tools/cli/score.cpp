@@ -179,26 +179,6 @@ int run_score(std::span<char* const> args) {
 
 namespace {
 
-std::vector<const OperatorSpec*> ranked_operators(const std::string& list) {
-    if (list.empty()) return {operators().begin(), operators().end()};
-    std::vector<const OperatorSpec*> ops;
-    std::size_t begin = 0;
-    while (begin <= list.size()) {
-        const std::size_t end = std::min(list.find(',', begin), list.size());
-        const std::string name = list.substr(begin, end - begin);
-        const OperatorSpec* op = find_operator(name);
-        if (!op) {
-            std::string known;
-            for (const OperatorSpec* o : operators())
-                known += (known.empty() ? "" : ", ") + std::string(o->name);
-            throw UsageError("--ops: unknown operator \"" + name + "\" (operators: " + known + ")");
-        }
-        if (std::find(ops.begin(), ops.end(), op) == ops.end()) ops.push_back(op);
-        begin = end + 1;
-    }
-    return ops;
-}
-
 struct Ranked {
     const OperatorSpec* op;
     TmqiResult score;
@@ -226,7 +206,7 @@ int run_rank(std::span<char* const> args) {
             {{"", rank_specs, &values}, {"", input_options(), &values}}};
         auto positional = parse_args(args, groups);
         expect_positional(program, positional, 1, "HDR [--ops a,b,...] [--out-dir DIR]");
-        const std::vector<const OperatorSpec*> ops = ranked_operators(values.text("ops"));
+        const std::vector<const OperatorSpec*> ops = operator_list(values.text("ops"));
         const std::filesystem::path out_dir = values.text("out-dir");
         std::vector<std::string> outputs;
         const WriteOptions png_options{.range = Range::ldr};
