@@ -27,7 +27,8 @@ foreach(source IN LISTS HDRTONE_TEST_SOURCES)
     target_compile_options(${name} PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
     target_compile_definitions(${name} PRIVATE HDRTONE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     if(HDRTONE_BUILD_TOOLS AND rel MATCHES "^tools/")
-        # The tool tests run the executables: build them first.
+        # The tool tests run the executables: build them first. Some test the CLI's pieces too.
+        target_link_libraries(${name} PRIVATE hdrtone_cli)
         add_dependencies(${name} hdrtone)
         foreach(op IN LISTS HDRTONE_OPERATOR_NAMES)
             add_dependencies(${name} hdrtone-${op})
