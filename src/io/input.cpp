@@ -2,7 +2,9 @@
 #include "io/input.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace hdrtone::io {
 
@@ -72,6 +74,22 @@ std::string quote(std::string_view text) {
         }
     }
     return out + "\"";
+}
+
+std::uint64_t clamp_overflow(LoadedImage& result, const std::string& path, std::string_view why) {
+    std::uint64_t overflowed = 0;
+    for (float& v : result.image.values()) {
+        if (std::isinf(v) && v > 0) {
+            v = std::numeric_limits<float>::max();
+            ++overflowed;
+        }
+    }
+    if (overflowed > 0) {
+        result.warnings.push_back(quote_name(path) + ": " + std::to_string(overflowed) + " value" +
+                                  (overflowed == 1 ? " was" : "s were") +
+                                  " beyond the largest float (3.4e38) and clamped to it (" + std::string(why) + ")");
+    }
+    return overflowed;
 }
 
 }  // namespace hdrtone::io

@@ -42,6 +42,13 @@ private:
     const ReadOptions& options_;
 };
 
+// Readers that scale integer samples (HDR PPM by #MAX / c, RGBE by 1 / EXPOSURE) in double can
+// make values beyond the largest float, which the conversion turns into +infinity. Those are
+// replaced by the largest float (the file means "brighter than anything", which the operators
+// would otherwise see as invalid, that is 0, black) and, when there are any, a warning naming
+// the file, the count and `why` is added. Returns the count.
+std::uint64_t clamp_overflow(LoadedImage& result, const std::string& path, std::string_view why);
+
 // `text` quoted for an error message: at most 24 characters, control bytes escaped.
 std::string quote(std::string_view text);
 

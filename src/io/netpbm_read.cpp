@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -20,6 +21,16 @@ bool sniff_netpbm(std::span<const unsigned char> head) {
     return head.size() >= 2 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6' &&
            (head.size() == 2 || is_space(head[2]) || head[2] == '#');
 }
+
+namespace {
+
+// Samples are at most c, so values s * MAX / c overflow a float only when MAX does.
+void clamp_netpbm_overflow(const Header& h, LoadedImage& result, const std::string& path) {
+    if (h.max && *h.max > static_cast<double>(std::numeric_limits<float>::max()))
+        clamp_overflow(result, path, "#MAX=" + h.max_text);
+}
+
+}  // namespace
 
 LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string& path,
                         const ReadOptions& options) {
@@ -59,6 +70,7 @@ LoadedImage read_netpbm(std::span<const unsigned char> bytes, const std::string&
         default: read_binary(in, h, result.image, scale); break;
     }
 
+    clamp_netpbm_overflow(h, result, path);
     describe(h, result);
     return result;
 }
@@ -95,6 +107,7 @@ std::optional<LoadedImage> read_netpbm_file(const std::filesystem::path& path, c
     const double scale = h.max.value_or(1.0) / static_cast<double>(h.maxval);
     if (!read_plain_file(path, h, file_size, result.image.values().data(), samples, scale, channels_per_sample))
         return std::nullopt;
+    clamp_netpbm_overflow(h, result, path.string());
     describe(h, result);
     return result;
 }

@@ -422,7 +422,7 @@ class Reader {
                 (list.empty() ? "" : ", ") + type + (count > 1 ? " x" + std::to_string(count) : "");
         f.emplace_back("chunks", list);
         if (h_.colour == png::grey_alpha || h_.colour == png::rgba)
-            out.warnings.push_back(in_.path() + ": the PNG alpha channel was dropped");
+            out.warnings.push_back(quote_name(in_.path()) + ": the PNG alpha channel was dropped");
     }
 
     const Input& in_;

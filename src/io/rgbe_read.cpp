@@ -10,6 +10,7 @@
 // Every scanline is first walked without storing anything, so a broken or lying file is
 // rejected before the image is allocated; the checked scanlines are then decoded in parallel.
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
@@ -107,7 +108,7 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
         } else if (name == "EXPOSURE") {
             std::array<double, 1> e{};
             if (!parse_numbers(value, e) || !std::isfinite(e[0]) || !(e[0] > 0)) {
-                warnings.push_back(in.path() + ": EXPOSURE=" + std::string(value) +
+                warnings.push_back(quote_name(in.path()) + ": EXPOSURE=" + std::string(value) +
                                    " is not a positive number; ignored");
             } else {
                 h.exposure *= e[0];
@@ -117,7 +118,7 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
             std::array<double, 3> c{};
             if (!parse_numbers(value, c) || !(c[0] > 0 && c[1] > 0 && c[2] > 0) ||
                 !std::isfinite(c[0] * c[1] * c[2])) {
-                warnings.push_back(in.path() + ": COLORCORR=" + std::string(value) +
+                warnings.push_back(quote_name(in.path()) + ": COLORCORR=" + std::string(value) +
                                    " is not three positive numbers; ignored");
             } else {
                 for (int k = 0; k < 3; ++k) h.colorcorr[k] *= c[k];
@@ -136,7 +137,7 @@ void parse_variables(const Input& in, Header& h, std::vector<std::string>& warni
             }
             const Chromaticities c{p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7]};
             if (!numbers || !to_rec709(c)) {
-                warnings.push_back(in.path() + ": PRIMARIES=" + std::string(value) +
+                warnings.push_back(quote_name(in.path()) + ": PRIMARIES=" + std::string(value) +
                                    " are not eight chromaticities of a colour space; ignored (Rec. 709 assumed)");
                 h.others.emplace_back(std::string(name), std::string(value) + " (ignored)");
                 continue;
@@ -386,7 +387,10 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
     result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
     Image& img = result.image;
     std::array<double, 3> scale;
-    for (int c = 0; c < 3; ++c) scale[c] = 1.0 / (h.exposure * h.colorcorr[c]);
+    // At most 1e200 (a product of EXPOSURE values that underflowed to 0 would make 1 / 0, and
+    // 0 * inf = NaN for black pixels): RGBE values below 2^127 times that stay finite in double,
+    // and clamp_overflow below catches what a float cannot hold.
+    for (int c = 0; c < 3; ++c) scale[c] = std::min(1.0 / (h.exposure * h.colorcorr[c]), 1e200);
     const int w = img.width(), ht = img.height();
     parallel_for_rows(static_cast<int>(count), static_cast<int>(length), [&](const RowChunk& chunk) {
         std::vector<unsigned char> buf(4 * length);
@@ -413,6 +417,12 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
 
     if (h.has_primaries && !h.xyze && !options.keep_primaries && !is_rec709(h.primaries, 1e-3))
         apply_matrix(img, *to_rec709(h.primaries));
+    // RGBE values reach 2^127 and the largest float is ~2^128: a small EXPOSURE or COLORCORR, or
+    // the colour matrices, can overflow it.
+    clamp_overflow(result, path,
+                   h.has_exposure    ? "divided by EXPOSURE=" + number_text(h.exposure)
+                   : h.has_colorcorr ? std::string("divided by COLORCORR=")
+                                     : std::string("after the colour conversion"));
 
     result.info.format = "rgbe";
     auto& f = result.info.fields;

@@ -71,7 +71,8 @@ TEST(HardeningCli, InvalidInputValuesGiveOneWarningAndFiniteOutput) {
     // convert keeps values, but no NaN or Inf reaches a file.
     auto r = run_tool("hdrtone", {"convert", in.string(), (tmp / "c.pfm").string()});
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(r.err, "hdrtone convert: warning: 2 NaN or infinite values were written as 0\n");
+    EXPECT_EQ(r.err, "hdrtone convert: warning: " + (tmp / "c.pfm").string() +
+                         ": 2 NaN or infinite values were written as 0\n");
     const Image converted = read_image(tmp / "c.pfm").image;
     for (float v : converted.values()) ASSERT_TRUE(std::isfinite(v));
 }

@@ -246,7 +246,8 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
             throw Error(path, "out of memory while encoding the output file");
         }
     }
-    for (const std::string& w : report.warnings) warn(program, w);
+    // Writers do not know the file's name (they write to a ByteSink): it is added here.
+    for (const std::string& w : report.warnings) warn(program, quote_name(path == "-" ? "<stdout>" : path) + ": " + w);
 }
 
 namespace {
