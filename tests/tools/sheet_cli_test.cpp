@@ -17,12 +17,14 @@
 #include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
 #include "hdrtone/tmqi.hpp"
+#include "support/block_mean.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
 namespace {
 
 using cli::SheetLayout;
+using test::block_mean;
 using test::read_bytes;
 using test::run_tool;
 using test::TempDir;
@@ -38,21 +40,6 @@ Image gradient(int width, int height) {
             p[0] = v, p[1] = v * (0.5f + 0.5f * y / height), p[2] = v * 0.7f;
         }
     return img;
-}
-
-// The k x k block means of `img` (its size a multiple of k), computed here independently of
-// cli::area_downscale.
-Image block_mean(const Image& img, int k) {
-    Image out(img.width() / k, img.height() / k);
-    for (int y = 0; y < out.height(); ++y)
-        for (int x = 0; x < out.width(); ++x)
-            for (int c = 0; c < 3; ++c) {
-                double sum = 0;
-                for (int j = 0; j < k; ++j)
-                    for (int i = 0; i < k; ++i) sum += img.at(k * x + i, k * y + j)[c];
-                out.at(x, y)[c] = static_cast<float>(sum / (k * k));
-            }
-    return out;
 }
 
 // The label line `line` of panel i as it must look: `text` in the font's ink on the background,
