@@ -2,12 +2,13 @@
 // hdrtone sheet: the sheet's size follows --columns, --width and the number of operators; every
 // panel is what `hdrtone OP` makes of the downscaled input and is labelled with the operator's
 // name and the TMQI of that panel; errors exit 2 (1 for files) naming what was wrong and leave
-// no output. Also the area downscale and the layout it is built from.
+// no output; an operator out of memory gets a grey panel. Also the area downscale and the layout.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -159,6 +160,36 @@ TEST(SheetCli, PanelsAreTheOperatorsOnTheDownscaledInputLabelledWithTheirScore) 
         expect_label(sheet, l, i, 0, name);
         expect_label(sheet, l, i, 1, score);
     }
+}
+
+// An operator that runs out of memory gets a grey panel labelled "failed" and a warning; the
+// others are drawn. Under `ulimit -v 200000` (KiB) with one thread, mantiuk06 cannot tone-map a
+// 2048x1024 panel (it needs ~270 MB in all) while clamp can.
+TEST(SheetCli, AnOperatorOutOfMemoryGetsAGreyPanel) {
+    TempDir dir;
+    const std::string in = (dir / "big.pfm").string(), out = (dir / "sheet.png").string(),
+                      err = (dir / "err.txt").string();
+    ASSERT_EQ(run_tool("hdrtone", {"tile", test::data_file("hdr/empty_warehouse_01_1k.hdr").string(), in, "--width",
+                                   "2048", "--height", "1024"})
+                  .status,
+              0);
+    const std::string command = "ulimit -v 200000; exec '" + (test::bin_dir() / "hdrtone").string() + "' sheet '" + in +
+                                "' '" + out + "' --width 2048 --ops clamp,mantiuk06 --threads 1 2>'" + err + "'";
+    const int status = std::system(("bash -c \"" + command + "\"").c_str());
+    const std::string warnings = read_bytes(err);
+    ASSERT_EQ(status, 0) << warnings;
+    EXPECT_EQ(warnings, "hdrtone sheet: warning: " + in + ": mantiuk06 failed (out of memory); its panel is grey\n");
+    const Image sheet = read_image(out).image;
+    const SheetLayout l = cli::sheet_layout(2048, 1024, 4, 2);
+    ASSERT_EQ(sheet.width(), l.width());
+    int grey[2] = {0, 0};
+    for (std::size_t i = 0; i < 2; ++i)
+        for (int y = 0; y < 1024; y += 7)
+            for (int x = 0; x < 2048; x += 7) grey[i] += sheet.at(l.panel_x(i) + x, l.panel_y(i) + y)[1] == 128.0f / 255;
+    EXPECT_LT(grey[0], 1000) << "clamp's panel looks grey";
+    EXPECT_EQ(grey[1], (1024 / 7 + 1) * (2048 / 7 + 1)) << "mantiuk06's panel is not all grey";
+    expect_label(sheet, l, 1, 0, "mantiuk06");
+    expect_label(sheet, l, 1, 1, "failed");
 }
 
 TEST(SheetCli, ErrorsNameWhatWasWrongAndWriteNothing) {

@@ -106,9 +106,9 @@ std::string sheet_help() {
            "0.xxx\", the TMQI Q of the panel against the downscaled HDR\nimage it was made "
            "from (the panel's score, not the full-size result's: see hdrtone rank).\nAn operator "
            "that fails (e.g. out of memory) gets a grey panel labelled \"failed\" and a "
-           "warning.\nThe sheet has min(N, operators) columns; with the font scale "
-           "s = max(1, W / 200) and gap\n4s it is columns * (W + 4s) + 4s wide and rows * "
-           "(H + 23s + 4s) + 4s high.\n\noptions:\n" +
+           "warning.\nThe sheet has min(N, operators) columns of panels W x H, H = round(W * IN's height / "
+           "IN's width);\nwith the font scale s = max(1, W / 200) and gap 4s it is columns * (W + 4s) + "
+           "4s wide and\nrows * (H + 23s + 4s) + 4s high.\n\noptions:\n" +
            options_help(sheet_specs) + options_help(input_options()) + options_help(output_options());
 }
 
