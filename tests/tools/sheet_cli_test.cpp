@@ -18,14 +18,12 @@
 #include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
 #include "hdrtone/tmqi.hpp"
-#include "support/block_mean.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
 namespace {
 
 using cli::SheetLayout;
-using test::block_mean;
 using test::read_bytes;
 using test::run_tool;
 using test::TempDir;
@@ -64,7 +62,7 @@ void expect_label(const Image& sheet, const SheetLayout& l, std::size_t i, int l
 TEST(AreaDownscale, BlockMeansForIntegerFactorsAndTheMeanKeptOtherwise) {
     const Image img = gradient(60, 36);
     const Image half = cli::area_downscale(img, 30, 18);
-    const Image expected = block_mean(img, 2);
+    const Image expected = test::downscale(img, 2);
     for (std::size_t k = 0; k < half.values().size(); ++k)
         ASSERT_NEAR(half.values()[k], expected.values()[k], 1e-5f * expected.values()[k]) << "value " << k;
     // 60 -> 25, 36 -> 17: partly covered pixels are weighted, so the image's mean is kept.
@@ -120,7 +118,7 @@ TEST(SheetCli, SizeFollowsColumnsWidthAndOps) {
 }
 
 // Every operator's panel against `hdrtone OP` on the 4x-downscaled real image (1024x512 ->
-// 256x128, block means computed here), and its label against the name and the TMQI of that run.
+// 256x128, block means by test::downscale), and its label against the name and the TMQI of that run.
 // Tolerance: one code value (the downscale's sums may round the last float bit differently),
 // on at most 0.5% of the values.
 TEST(SheetCli, PanelsAreTheOperatorsOnTheDownscaledInputLabelledWithTheirScore) {
@@ -129,7 +127,7 @@ TEST(SheetCli, PanelsAreTheOperatorsOnTheDownscaledInputLabelledWithTheirScore) 
     const Image full = read_image(hdr).image;
     ASSERT_EQ(full.width(), 1024);
     ASSERT_EQ(full.height(), 512);
-    const Image small = block_mean(full, 4);
+    const Image small = test::downscale(full, 4);
     const std::string small_path = (dir / "small.pfm").string(), out = (dir / "sheet.png").string();
     write_image(small_path, small);
     const auto r = run_tool("hdrtone", {"sheet", hdr, out, "--width", "256", "--columns", "4"});
