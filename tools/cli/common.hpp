@@ -26,6 +26,12 @@ std::span<const ParamSpec> operator_output_options(const OperatorSpec& op);
 std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamValues& values);
 ParamValues operator_defaults(const OperatorSpec& op);
 
+// --ops of the commands that run several operators (rank, sheet), read by operator_list.
+inline constexpr ParamSpec ops_option{.name = "ops",
+                                      .type = ParamType::text,
+                                      .help = "comma-separated operators",
+                                      .auto_default = "every operator, in the order of hdrtone list",
+                                      .text_syntax = "OP,OP,..."};
 // The operators of an --ops value ("a,b,..."), in its order without repeats; every operator in
 // registry order when `list` is empty. Throws UsageError naming an unknown name.
 std::vector<const OperatorSpec*> operator_list(const std::string& list);

@@ -38,11 +38,7 @@ constexpr std::array<ParamSpec, 3> score_specs{{
 }};
 
 constexpr std::array<ParamSpec, 3> rank_specs{{
-    {.name = "ops",
-     .type = ParamType::text,
-     .help = "comma-separated operators to rank",
-     .auto_default = "every operator",
-     .text_syntax = "OP,OP,..."},
+    ops_option,
     {.name = "out-dir",
      .type = ParamType::text,
      .help = "keep each 8-bit result as DIR/OP.png (the folder is created if missing)",

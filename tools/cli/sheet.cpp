@@ -59,11 +59,7 @@ std::vector<Taps> area_taps(int from, int to) {
 }
 
 constexpr std::array<ParamSpec, 3> sheet_specs{{
-    {.name = "ops",
-     .type = ParamType::text,
-     .help = "comma-separated operators, in sheet order",
-     .auto_default = "every operator, in the order of hdrtone list",
-     .text_syntax = "OP,OP,..."},
+    ops_option,
     {.name = "columns", .type = ParamType::integer, .help = "panels per row", .default_value = 4,
      .min = 1, .max = 64},
     {.name = "width",
