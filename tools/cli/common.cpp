@@ -250,8 +250,24 @@ void install_cleanup_handlers() {
     std::signal(SIGXFSZ, SIG_IGN);
 }
 
+namespace {
+
+std::function<void(std::string_view)>& diagnostic_sink() {
+    static std::function<void(std::string_view)> sink;
+    return sink;
+}
+
+}  // namespace
+
+void set_diagnostic_sink(std::function<void(std::string_view)> sink) { diagnostic_sink() = std::move(sink); }
+
+void diagnostic(std::string_view text) {
+    if (const auto& sink = diagnostic_sink()) return sink(text);
+    std::cerr << text << '\n';
+}
+
 void warn(std::string_view program, std::string_view message) {
-    std::cerr << program << ": warning: " << message << '\n';
+    diagnostic(std::string(program) + ": warning: " + std::string(message));
 }
 
 int guarded(std::string_view program, const std::function<int()>& body) {

@@ -51,6 +51,11 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
           const ParamValues& values, const std::string& input_path, std::string_view program);
 
 void warn(std::string_view program, std::string_view message);
+// Diagnostics (warn(), --print-curve's table): one or more lines, without the last newline.
+// They go to stderr, or to the sink while one is set (a batch's progress line, which keeps
+// them from garbling it); set_diagnostic_sink(nullptr) restores stderr.
+void diagnostic(std::string_view text);
+void set_diagnostic_sink(std::function<void(std::string_view)> sink);
 
 // For main(): SIGINT, SIGTERM and SIGHUP remove the temporary file of a write in progress, then
 // kill the process as the signal would have (status 128 + signal); signals ignored when the tool

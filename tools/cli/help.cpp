@@ -5,8 +5,10 @@
 #include <sstream>
 
 #include "cli/args.hpp"
+#include "cli/batch.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/preset.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/version.hpp"
@@ -48,6 +50,7 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     out << "usage: " << program << " IN OUT";
     for (const ParamSpec& p : op.params) out << " [" << param_usage(p) << "]";
     for (const ParamSpec& p : pipeline_params(op)) out << " [" << param_usage(p) << "]";
+    out << "\n       " << program << " IN... --out-dir DIR [options]   (batch, see below)";
     out << "\n\n" << op.name << ": " << op.summary << "\n" << op.description << "\n";
     out << "reference: " << op.reference << "\n";
     out << "output: " << output_kind_name(op.output)
@@ -58,9 +61,11 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     out << "\npipeline options (every operator):\n" << options_help(pipeline_params(op));
     out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options())
         << options_help(operator_output_options(op));
+    out << "\nbatch and preset options:\n" << options_help(batch_options()) << options_help(preset_options());
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
            "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1], unless\n"
            "--hdr-output keeps them (with --encode linear: the operator's own values).\n";
+    out << batch_help() << "The batch form writes PNG unless --format says otherwise; --plot-curve is for one file.\n";
     if (!op.tunables.empty()) {
         out << "\n--auto searches";
         for (std::size_t i = 0; i < op.tunables.size(); ++i) {
@@ -81,6 +86,7 @@ std::string main_help() {
         out << "  " << usage << std::string(usage.size() < 60 ? 60 - usage.size() : 1, ' ') << what << '\n';
     };
     line("hdrtone <operator> IN OUT [--name value | --name=value]...", "tone-map IN into LDR OUT");
+    line("hdrtone <operator> IN... --out-dir DIR [options]", "tone-map many files (see help <operator>)");
     for (const Command& c : commands())
         if (c.listed) line("hdrtone " + std::string(c.name) + (c.usage.empty() ? "" : " ") + std::string(c.usage), c.summary);
     out << "\noperators:\n";

@@ -14,7 +14,7 @@ namespace hdrtone::cli {
 namespace {
 
 const std::array command_table{
-    Command{"convert", "IN OUT [options]", "convert, keeping the HDR values", run_convert},
+    Command{"convert", "IN OUT | IN... --out-dir DIR --format F [options]", "convert, keeping the HDR values", run_convert},
     Command{"info", "IN [options]", "size, format, header fields, statistics", run_info},
     Command{"scene", "OUT [--width W] [--height H]", "write the bundled sample HDR scene", run_scene},
     Command{"score", "HDR LDR [--map FILE] [--verbose]", "TMQI quality (Q, S, N) of an 8-bit tone-mapped image", run_score},

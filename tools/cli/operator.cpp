@@ -8,9 +8,11 @@
 #include "hdrtone/error.hpp"
 #include "cli/args.hpp"
 #include "cli/auto.hpp"
+#include "cli/batch.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/help.hpp"
+#include "cli/preset.hpp"
 
 namespace hdrtone::cli {
 
@@ -59,6 +61,42 @@ ParamValues operator_defaults(const OperatorSpec& op) {
     return values;
 }
 
+namespace {
+
+// One input to one output: the body of `hdrtone OP IN OUT`, and of each file of a batch.
+// Returns the number of pixels tone-mapped.
+std::uint64_t tone_map_file(const OperatorSpec& op, std::string_view program, const std::string& in_path,
+                            const std::string& out_path, ParamValues values, const ReadOptions& read,
+                            const WriteOptions& out_options, const std::string& plot) {
+    const WriteOptions plot_options{.range = Range::ldr};
+    LoadedImage in = load(in_path, read, program);
+    const std::uint64_t pixels = in.image.pixel_count();
+    if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
+    ToneMapReport found;
+    Image result;
+    try {
+        result = tone_map(op, std::move(in.image), values, &found);
+    } catch (const std::bad_alloc&) {
+        throw Error(in_path, "out of memory while tone mapping with " + std::string(op.name) +
+                                 " (see --max-memory)");
+    }
+    if (found.non_finite + found.negative > 0) {
+        warn(program, quote_name(in_path) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
+                          std::to_string(found.negative) + " negative input values were treated as 0");
+    }
+    if (op.has_curve && values.flag("print-curve") && !found.curve_table.empty()) {
+        std::string_view table = found.curve_table;
+        if (table.back() == '\n') table.remove_suffix(1);
+        diagnostic(table);
+    }
+    save(out_path, result, out_options, values, in_path, program);
+    if (!plot.empty() && found.curve_plot)
+        save(plot, found.curve_plot(640, 480), plot_options, values, in_path, program);
+    return pixels;
+}
+
+}  // namespace
+
 int run_operator(const OperatorSpec& op, std::string_view program, std::span<char* const> args) {
     return guarded(program, [&] {
         if (wants_help(args)) {
@@ -66,38 +104,48 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
             return 0;
         }
         ParamValues values = operator_defaults(op);
+        ParamValues extra;
         std::vector<OptionGroup> groups = operator_option_groups(op, values);
-        auto positional = parse_args(args, groups);
-        expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
+        auto positional = parse_command_line(args, groups, extra);
+        const std::string heading = std::string(program) + " options\noperator: " + std::string(op.name);
+        const std::string& preset_path = extra.text("save-preset");
+        const std::string preset = preset_path.empty() ? std::string() : preset_text(heading, groups);
+        if (positional.empty() && !preset_path.empty() && extra.text("out-dir").empty()) {
+            std::vector<std::string> inputs, outputs;
+            add_preset_files(extra, inputs, outputs);
+            check_outputs(inputs, outputs, values.flag("force"));
+            write_text_file(preset_path, preset);
+            return 0;
+        }
         const WriteOptions out_options =
             write_options(values, values.flag("hdr-output") ? Range::hdr : Range::ldr);
-        check_output(positional[1], out_options, values, positional[0]);
         const std::string plot = op.has_curve ? values.text("plot-curve") : std::string();
-        const WriteOptions plot_options{.range = Range::ldr};
+        const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
+        if (!extra.text("out-dir").empty()) {
+            if (!plot.empty()) throw UsageError("--plot-curve writes one file; it cannot be used with --out-dir");
+            const std::string format = values.choice("format").empty() ? "png" : values.choice("format");
+            const ReadOptions read = read_options(values, memory);
+            return run_batch_command(program, positional, extra, format_extension(format), values.flag("force"),
+                                     read.max_memory, preset,
+                                     [&](const BatchJob& job, std::uint64_t memory_limit) {
+                                         ReadOptions r = read;
+                                         r.max_memory = memory_limit;
+                                         return tone_map_file(op, program, job.input, job.output, values, r,
+                                                              out_options, plot);
+                                     });
+        }
+        expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
+        check_output(positional[1], out_options, values, positional[0]);
+        std::vector<std::string> inputs{positional[0]}, outputs{positional[1]};
         if (!plot.empty()) {
             format_for_path(plot);
-            const std::string outputs[] = {positional[1], plot};
-            check_outputs(std::span(&positional[0], 1), outputs, values.flag("force"));
+            outputs.push_back(plot);
         }
-        const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
-        LoadedImage in = load(positional[0], read_options(values, memory), program);
-        if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
-        ToneMapReport found;
-        Image result;
-        try {
-            result = tone_map(op, std::move(in.image), values, &found);
-        } catch (const std::bad_alloc&) {
-            throw Error(positional[0], "out of memory while tone mapping with " + std::string(op.name) +
-                                           " (see --max-memory)");
-        }
-        if (found.non_finite + found.negative > 0) {
-            warn(program, quote_name(positional[0]) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
-                              std::to_string(found.negative) + " negative input values were treated as 0");
-        }
-        if (op.has_curve && values.flag("print-curve")) std::cerr << found.curve_table << std::flush;
-        save(positional[1], result, out_options, values, positional[0], program);
-        if (!plot.empty() && found.curve_plot)
-            save(plot, found.curve_plot(640, 480), plot_options, values, positional[0], program);
+        add_preset_files(extra, inputs, outputs);
+        check_outputs(inputs, outputs, values.flag("force"));
+        if (!preset_path.empty()) write_text_file(preset_path, preset);
+        tone_map_file(op, program, positional[0], positional[1], values, read_options(values, memory),
+                      out_options, plot);
         return 0;
     });
 }
