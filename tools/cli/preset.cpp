@@ -92,6 +92,8 @@ void apply_preset(const std::string& path, std::span<OptionGroup> settings) {
             }
         }
         if (!spec) throw Error(path, at, "unknown option " + quote_name(name) + " (names are written without --)");
+        if (spec->type == ParamType::flag && value != "true" && value != "false")
+            throw Error(path, at, std::string(name) + " is a switch: expected true or false, got " + quote_name(value));
         try {
             set_param(group->owner, *spec, *group->values, value);
         } catch (const UsageError& e) {
