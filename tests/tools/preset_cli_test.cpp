@@ -70,7 +70,7 @@ TEST(PresetCli, BadPresetsNameTheFileAndLine) {
         std::string text, expected;
     };
     const std::vector<Case> cases{
-        {"key = 0.2\n# fine\nkye = 0.3\n", ":3 (byte 20): unknown option kye"},
+        {"key = 0.2\n# fine\nkye = 0.3\n", ":3 (byte 17): unknown option kye (names are written without --)"},
         {"key = 0.2\nkey = abc\n", ":2 (byte 10): --key expects a number, got \"abc\""},
         {"key = 7\n", ":1 (byte 0): --key"},
         {"local = maybe\n", ":1 (byte 0): local is a switch: expected true or false, got maybe"},
