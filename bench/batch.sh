@@ -45,26 +45,29 @@ echo "report:"
 sed 's/^/    /' "$work/err"
 echo
 
-# One run: prints "seconds peak_kib".
+# One run: prints "wall_seconds peak_kib cpu_seconds" (cpu: user + system).
 run() {
     rm -rf "$work/o"
-    /usr/bin/time -f '%e %M' -o "$work/time" "$hdrtone" "$@" --out-dir "$work/o" --quiet --threads "$threads" \
+    /usr/bin/time -f '%e %M %U %S' -o "$work/time" "$hdrtone" "$@" --out-dir "$work/o" --quiet --threads "$threads" \
         2>/dev/null || true
-    cat "$work/time"
+    read -r wall kib user sys <"$work/time"
+    echo "$wall $kib $(python3 -c "print($user + $sys)")"
 }
 
 echo "## files at once (--jobs $threads, each single-threaded) vs one after another (--jobs 1, $threads threads inside)"
 echo
-echo "| command | --jobs 1: best s | peak MB | --jobs $threads: best s | peak MB | speed-up |"
-echo "|---|---:|---:|---:|---:|---:|"
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+echo
+echo "| command | --jobs 1: best s | CPU s | peak MB | --jobs $threads: best s | CPU s | peak MB | speed-up |"
+echo "|---|---:|---:|---:|---:|---:|---:|---:|"
 good=("${set_inputs[@]:0:${#set_inputs[@]}-1}")
 for cmd in "reinhard02" "reinhard02 --local" "convert --format pfm"; do
-    best1=1e9 best2=1e9 mem1=0 mem2=0
+    best1=1e9 best2=1e9 mem1=0 mem2=0 cpu1=1e9 cpu2=1e9
     for ((i = 0; i < runs; i++)); do
-        read -r t m < <(run $cmd "${good[@]}" --jobs 1)
-        best1=$(python3 -c "print(min($best1, $t))"); mem1=$((m > mem1 ? m : mem1))
-        read -r t m < <(run $cmd "${good[@]}" --jobs "$threads")
-        best2=$(python3 -c "print(min($best2, $t))"); mem2=$((m > mem2 ? m : mem2))
+        read -r t m c < <(run $cmd "${good[@]}" --jobs 1)
+        best1=$(python3 -c "print(min($best1, $t))"); mem1=$((m > mem1 ? m : mem1)); cpu1=$(python3 -c "print(round(min($cpu1, $c), 2))")
+        read -r t m c < <(run $cmd "${good[@]}" --jobs "$threads")
+        best2=$(python3 -c "print(min($best2, $t))"); mem2=$((m > mem2 ? m : mem2)); cpu2=$(python3 -c "print(round(min($cpu2, $c), 2))")
     done
-    echo "| $cmd | $best1 | $((mem1 / 1024)) | $best2 | $((mem2 / 1024)) | $(python3 -c "print(f'{$best1 / $best2:.2f}')") |"
+    echo "| $cmd | $best1 | $cpu1 | $((mem1 / 1024)) | $best2 | $cpu2 | $((mem2 / 1024)) | $(python3 -c "print(f'{$best1 / $best2:.2f}')") |"
 done

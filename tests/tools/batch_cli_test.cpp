@@ -240,7 +240,7 @@ TEST(BatchCli, FilesAtOnceShareTheMemoryLimit) {
     EXPECT_EQ(r.err.find("hdrtone clamp: " + a), 0u) << r.err;
 }
 
-// SIGINT while several files are being written at once: every temporary file is removed.
+// SIGINT while two files are being written at once: both temporary files are removed.
 TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     TempDir tmp;
     std::vector<std::string> inputs;
@@ -260,10 +260,10 @@ TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     int status = 0;
     for (int i = 0; i < 100000 && !seen; ++i) {
         if (::waitpid(pid, &status, WNOHANG) == pid) break;
-        seen = temporaries(out) > 0;
+        seen = temporaries(out) >= 2;
         if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
-    ASSERT_TRUE(seen) << "the batch finished before a temporary file was seen";
+    ASSERT_TRUE(seen) << "the batch finished before two temporary files were seen at once";
     ::kill(pid, SIGINT);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;

@@ -19,6 +19,10 @@ namespace hdrtone::cli {
 
 namespace {
 
+// The temporary-file table of the atomic writer has 8 slots (src/io/files.cpp); more writes
+// at once than that would leave a temporary file behind on SIGINT.
+constexpr int max_concurrent_writes = 8;
+
 constexpr std::array<ParamSpec, 4> batch_specs{{
     {.name = "out-dir", .type = ParamType::text,
      .help = "batch: every positional argument is an input, written to DIR/<stem>.<format> (DIR is "
@@ -27,16 +31,12 @@ constexpr std::array<ParamSpec, 4> batch_specs{{
     {.name = "jobs", .type = ParamType::integer,
      .help = "batch: files processed at once, each single-threaded (1: one after another, the "
              "threads inside each)",
-     .auto_default = "measured choice, see help", .min = 1, .max = 64},
+     .default_value = 1, .min = 1, .max = max_concurrent_writes},
     {.name = "progress", .type = ParamType::flag,
      .help = "batch: draw the progress line on stderr even when it is not a terminal"},
     {.name = "quiet", .type = ParamType::flag,
      .help = "batch: no progress line and no warnings (failures are still reported)"},
 }};
-
-// The temporary-file table of the atomic writer has 8 slots (src/io/files.cpp); more writes
-// at once than that would leave a temporary file behind on SIGINT.
-constexpr int max_concurrent_writes = 8;
 
 BatchResult attempt(const BatchJob& job, std::uint64_t memory, const BatchJobFn& run) {
     BatchResult r;
@@ -62,9 +62,9 @@ std::string batch_help() {
            "DIR/<input's stem>.<extension of --format>; DIR is created if missing. Two inputs with the\n"
            "same stem, or an output that is an input, are usage errors before any work. A file that\n"
            "fails does not stop the others: each failure is reported at the end as\n"
-           "\"PROGRAM: FILE: message\", and the exit status is 1 if any failed. Files run at once on\n"
-           "the thread pool, each single-threaded (--jobs; by default as many as --threads, at most 8),\n"
-           "sharing --max-memory; a file refused with its share runs again alone with all of it.\n"
+           "\"PROGRAM: FILE: message\", and the exit status is 1 if any failed. Files run\n"
+           "one after another, the threads inside each; --jobs N runs N at once, each single-threaded,\n"
+           "sharing --max-memory (1/N each; a file refused with its share runs again alone afterwards).\n"
            "On a terminal stderr shows one line redrawn in place: files done, pixels per second and\n"
            "time left (--progress forces it, --quiet removes it and the warnings).\n"
            "\npresets: --preset FILE applies the options in FILE (one \"name = value\" a line, without\n"
@@ -93,11 +93,6 @@ std::vector<BatchJob> batch_jobs(std::span<const std::string> inputs, const std:
         jobs.push_back({in, out});
     }
     return jobs;
-}
-
-int batch_concurrency(int threads, std::size_t job_count) {
-    const auto files = static_cast<int>(std::min<std::size_t>(job_count, max_concurrent_writes));
-    return std::max(1, std::min(threads, files));
 }
 
 std::vector<BatchResult> run_in_order(std::span<const BatchJob> jobs, std::uint64_t memory,
@@ -163,10 +158,9 @@ int run_batch_command(std::string_view program, std::span<const std::string> inp
         throw Error(out_dir, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
     if (!preset_path.empty()) write_text_file(preset_path, preset);
 
-    const auto given_jobs = extra.optional_number("jobs");
-    const BatchPlan plan{
-        .jobs = given_jobs ? static_cast<int>(*given_jobs) : batch_concurrency(thread_limit(), jobs.size()),
-        .memory = memory};
+    // --jobs defaults to 1: files at once were no faster on the real images and used more
+    // memory (bench/results/2026-12-18_batch.md).
+    const BatchPlan plan{.jobs = static_cast<int>(extra.number("jobs")), .memory = memory};
     std::vector<BatchResult> results;
     {
         Progress progress(program, jobs.size(), Progress::choose(extra.flag("progress"), extra.flag("quiet")));

@@ -61,10 +61,6 @@ std::vector<BatchResult> run_batch(std::span<const BatchJob> jobs, const BatchPl
 std::vector<BatchResult> run_in_order(std::span<const BatchJob> jobs, std::uint64_t memory,
                                       const BatchJobFn& run, const BatchDoneFn& done);
 
-// The files of a batch at once, for the number of worker threads and of jobs: the measured
-// choice (bench/batch.sh, bench/results/2026-12-18_batch.md).
-int batch_concurrency(int threads, std::size_t job_count);
-
 // The extension of the format named `format` (from --format), "" when there is none.
 std::string format_extension(std::string_view format);
 
