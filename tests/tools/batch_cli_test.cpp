@@ -11,6 +11,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -25,19 +26,13 @@
 namespace hdrtone {
 namespace {
 
-using test::data_file;
-using test::read_bytes;
-using test::run_tool;
-using test::TempDir;
-using test::write_bytes;
+using namespace test;
 
-std::size_t temporaries(const std::filesystem::path& dir) {
-    std::size_t n = 0;
-    for (const auto& e : std::filesystem::directory_iterator(dir)) {
-        const std::string name = e.path().filename().string();
-        n += name.starts_with(".hdrtone-") && name.ends_with(".tmp");
-    }
-    return n;
+// Files whose names start with a dot: the writer's temporary files (.hdrtone-*.tmp) or worse.
+std::size_t hidden_files(const std::filesystem::path& dir) {
+    return static_cast<std::size_t>(std::ranges::count_if(std::filesystem::directory_iterator(dir), [](const auto& e) {
+        return e.path().filename().string().front() == '.';
+    }));
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -96,7 +91,7 @@ TEST(BatchCli, RealImagesWithOneBrokenFile) {
             ASSERT_EQ(run_tool("hdrtone", {"reinhard02", in, alone.string()}).status, 0);
             EXPECT_EQ(read_bytes(written), read_bytes(alone)) << in;
         }
-        EXPECT_EQ(temporaries(out), 0u);
+        EXPECT_EQ(hidden_files(out), 0u);
     }
 }
 
@@ -250,7 +245,7 @@ TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     const std::string tool = (test::bin_dir() / "hdrtone").string();
     std::vector<std::string> args{tool, "clamp"};
     args.insert(args.end(), inputs.begin(), inputs.end());
-    args.insert(args.end(), {"--out-dir", out.string(), "--jobs", "2", "--format", "ppm"});
+    args.insert(args.end(), {"--out-dir", out.string(), "--jobs", "2"});  // PNG: long encodes
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -260,14 +255,14 @@ TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     int status = 0;
     for (int i = 0; i < 100000 && !seen; ++i) {
         if (::waitpid(pid, &status, WNOHANG) == pid) break;
-        seen = temporaries(out) >= 2;
+        seen = hidden_files(out) >= 2;
         if (!seen) std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
     ASSERT_TRUE(seen) << "the batch finished before two temporary files were seen at once";
     ::kill(pid, SIGINT);
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
-    EXPECT_EQ(temporaries(out), 0u);
+    EXPECT_EQ(hidden_files(out), 0u);
 }
 
 // Without --out-dir the command keeps its IN OUT form: a third file is a usage error.

@@ -14,11 +14,7 @@
 namespace hdrtone {
 namespace {
 
-using test::data_file;
-using test::read_bytes;
-using test::run_tool;
-using test::TempDir;
-using test::write_bytes;
+using namespace test;
 
 const std::vector<std::string> options{"--key", "0.25", "--white", "inf", "--local", "--scales", "6",
                                        "--color", "mantiuk09", "--encode", "gamma:2.2", "--bits", "16"};

@@ -58,13 +58,7 @@ int run_convert(std::span<char* const> args) {
         auto positional = parse_command_line(args, groups, extra);
         const std::string& preset_path = extra.text("save-preset");
         const std::string preset = preset_path.empty() ? std::string() : preset_text("hdrtone convert options", groups);
-        if (positional.empty() && !preset_path.empty() && extra.text("out-dir").empty()) {
-            std::vector<std::string> inputs, outputs;
-            add_preset_files(extra, inputs, outputs);
-            check_outputs(inputs, outputs, out_values.flag("force"));
-            write_text_file(preset_path, preset);
-            return 0;
-        }
+        if (write_preset_only(positional, extra, out_values.flag("force"), preset)) return 0;
         const WriteOptions out_options = write_options(out_values, Range::hdr);
         if (!extra.text("out-dir").empty()) {
             // No default format: converting is choosing one, and a default such as the input's

@@ -110,13 +110,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
         const std::string heading = std::string(program) + " options\noperator: " + std::string(op.name);
         const std::string& preset_path = extra.text("save-preset");
         const std::string preset = preset_path.empty() ? std::string() : preset_text(heading, groups);
-        if (positional.empty() && !preset_path.empty() && extra.text("out-dir").empty()) {
-            std::vector<std::string> inputs, outputs;
-            add_preset_files(extra, inputs, outputs);
-            check_outputs(inputs, outputs, values.flag("force"));
-            write_text_file(preset_path, preset);
-            return 0;
-        }
+        if (write_preset_only(positional, extra, values.flag("force"), preset)) return 0;
         const WriteOptions out_options =
             write_options(values, values.flag("hdr-output") ? Range::hdr : Range::ldr);
         const std::string plot = op.has_curve ? values.text("plot-curve") : std::string();

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli/batch.hpp"
+#include "cli/common.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 
@@ -63,6 +64,16 @@ std::span<const ParamSpec> preset_options() { return preset_specs; }
 void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs, std::vector<std::string>& outputs) {
     if (const std::string& in = extra.text("preset"); !in.empty()) inputs.push_back(in);
     if (const std::string& out = extra.text("save-preset"); !out.empty()) outputs.push_back(out);
+}
+
+bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra, bool force,
+                       const std::string& preset) {
+    if (!positional.empty() || extra.text("save-preset").empty() || !extra.text("out-dir").empty()) return false;
+    std::vector<std::string> inputs, outputs;
+    add_preset_files(extra, inputs, outputs);
+    check_outputs(inputs, outputs, force);
+    write_text_file(outputs.front(), preset);
+    return true;
 }
 
 void apply_preset(const std::string& path, std::span<OptionGroup> settings) {

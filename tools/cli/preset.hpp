@@ -26,6 +26,11 @@ std::vector<std::string> parse_command_line(std::span<char* const> args, std::sp
 // check_outputs.
 void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs, std::vector<std::string>& outputs);
 
+// `COMMAND --save-preset FILE` without files (nor --out-dir): checks FILE as an output and
+// writes `preset` to it; false when the command line asks for more.
+bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra, bool force,
+                       const std::string& preset);
+
 // Applies the options of a preset file to `settings`. Errors name FILE:line.
 void apply_preset(const std::string& path, std::span<OptionGroup> settings);
 // Every setting that differs from its default, one "name = value" a line, after `heading`
