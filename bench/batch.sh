@@ -50,7 +50,8 @@ run() {
     rm -rf "$work/o"
     /usr/bin/time -f '%e %M %U %S' -o "$work/time" "$hdrtone" "$@" --out-dir "$work/o" --quiet --threads "$threads" \
         2>/dev/null || true
-    read -r wall kib user sys <"$work/time"
+    # The last line: /usr/bin/time puts "Command exited with non-zero status N" before it.
+    read -r wall kib user sys < <(tail -n 1 "$work/time")
     echo "$wall $kib $(python3 -c "print($user + $sys)")"
 }
 
