@@ -222,8 +222,8 @@ TEST(BatchCli, FilesAtOnceShareTheMemoryLimit) {
     const std::string a = write_ramp(tmp / "a.pfm", 100, 100);
     const std::string b = write_ramp(tmp / "b.pfm", 100, 100);
     const std::uint64_t need = 100 * 100 * (tone_map_bytes_per_pixel(*find_operator("clamp")) + 60);
-    auto r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out").string(), "--jobs", "2", "--max-memory",
-                                  std::to_string(need * 3 / 2)});
+    auto r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out").string(), "--jobs", "2", "--threads", "2",
+                                  "--max-memory", std::to_string(need * 3 / 2)});
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::exists(tmp / "out" / "a.png"));
     EXPECT_TRUE(std::filesystem::exists(tmp / "out" / "b.png"));
@@ -245,7 +245,7 @@ TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     const std::string tool = (test::bin_dir() / "hdrtone").string();
     std::vector<std::string> args{tool, "clamp"};
     args.insert(args.end(), inputs.begin(), inputs.end());
-    args.insert(args.end(), {"--out-dir", out.string(), "--jobs", "2"});  // PNG: long encodes
+    args.insert(args.end(), {"--out-dir", out.string(), "--jobs", "2", "--threads", "2"});  // PNG: long encodes
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

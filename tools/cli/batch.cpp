@@ -108,11 +108,12 @@ std::vector<BatchResult> run_in_order(std::span<const BatchJob> jobs, std::uint6
 
 std::vector<BatchResult> run_batch(std::span<const BatchJob> jobs, const BatchPlan& plan,
                                    const BatchJobFn& run, const BatchDoneFn& done) {
-    const int at_once = std::min<int>(std::clamp(plan.jobs, 1, max_concurrent_writes), static_cast<int>(jobs.size()));
+    // No more files at once than --threads allows threads.
+    const int threads = thread_limit();
+    const int at_once = std::min({std::clamp(plan.jobs, 1, max_concurrent_writes), threads, static_cast<int>(jobs.size())});
     if (at_once <= 1) return run_in_order(jobs, plan.memory, run, done);
     std::vector<BatchResult> results(jobs.size());
     const std::uint64_t share = plan.memory / static_cast<std::uint64_t>(at_once);
-    const int threads = thread_limit();
     // Each job on one pool thread; its own parallel loops then run inline (single-threaded).
     set_thread_limit(at_once);
     try {

@@ -43,8 +43,8 @@ using BatchJobFn = std::function<std::uint64_t(const BatchJob& job, std::uint64_
 using BatchDoneFn = std::function<void(std::size_t index, const BatchResult& result)>;
 
 struct BatchPlan {
-    // Files run at once, each single-threaded, on the thread pool; 1: one after another, each
-    // with the whole pool inside.
+    // Files run at once (at most thread_limit()), each single-threaded, on the thread pool; 1:
+    // one after another, each with the whole pool inside.
     int jobs = 1;
     // --max-memory: concurrent jobs share it (each gets memory / jobs); a job refused with its
     // share runs again alone afterwards with the whole of it, so the limits of jobs running at
