@@ -5,7 +5,6 @@
 // limit shared by files at once, and no temporary file left by an interrupt.
 
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -30,9 +29,9 @@ using namespace test;
 
 // Files whose names start with a dot: the writer's temporary files (.hdrtone-*.tmp) or worse.
 std::size_t hidden_files(const std::filesystem::path& dir) {
-    return static_cast<std::size_t>(std::ranges::count_if(std::filesystem::directory_iterator(dir), [](const auto& e) {
-        return e.path().filename().string().front() == '.';
-    }));
+    return static_cast<std::size_t>(std::ranges::count_if(
+        std::filesystem::directory_iterator(dir),
+        [](const auto& e) { return e.path().filename().string().front() == '.'; }));
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -47,7 +46,8 @@ std::string write_ramp(const std::filesystem::path& path, int width, int height,
     for (int y = 0; y < height; ++y) {
         auto row = img.row(y);
         for (int x = 0; x < width; ++x)
-            for (int c = 0; c < 3; ++c) row[3 * x + c] = std::exp2(12.0f * x / width - 6.0f) * (1.0f + c * 0.1f);
+            for (int c = 0; c < 3; ++c)
+                row[3 * x + c] = std::exp2(12.0f * x / width - 6.0f) * (1.0f + c * 0.1f);
     }
     for (int i = 0; i < bad; ++i) img.row(0)[i] = -1.0f;
     write_image(path, img);
@@ -78,9 +78,11 @@ TEST(BatchCli, RealImagesWithOneBrokenFile) {
         const auto r = run_tool("hdrtone", args);
         EXPECT_EQ(r.status, 1) << r.err;
 
-        const auto single = run_tool("hdrtone", {"reinhard02", broken, (tmp / "single.png").string()});
+        const auto single =
+            run_tool("hdrtone", {"reinhard02", broken, (tmp / "single.png").string()});
         ASSERT_EQ(single.status, 1);
-        EXPECT_EQ(r.err, single.err) << "the failure is reported as a run of that file alone reports it";
+        EXPECT_EQ(r.err, single.err)
+            << "the failure is reported as a run of that file alone reports it";
         EXPECT_EQ(r.err.find("hdrtone reinhard02: " + broken + " (byte 13): "), 0u) << r.err;
         EXPECT_FALSE(std::filesystem::exists(out / "broken.png"));
 
@@ -101,7 +103,8 @@ TEST(BatchCli, EveryFailureIsReportedInInputOrder) {
     const std::string missing = (tmp / "missing.hdr").string();
     const std::string empty = (tmp / "empty.pfm").string();
     write_bytes(empty, "");
-    const auto r = run_tool("hdrtone", {"clamp", missing, good, empty, "--out-dir", (tmp / "out").string(), "--jobs", "2"});
+    const auto r = run_tool("hdrtone", {"clamp", missing, good, empty, "--out-dir",
+                                        (tmp / "out").string(), "--jobs", "2"});
     EXPECT_EQ(r.status, 1) << r.err;
     const auto first = r.err.find("hdrtone clamp: " + missing + ": ");
     const auto second = r.err.find("hdrtone clamp: " + empty + " (byte 0): the file is empty");
@@ -116,19 +119,23 @@ TEST(BatchCli, ConvertWritesTheFormatAskedFor) {
     TempDir tmp;
     const std::string a = write_ramp(tmp / "a.pfm", 40, 30);
     const std::string b = data_file("hdr/mpi_atrium_3.hdr").string();
-    const auto r = run_tool("hdrtone", {"convert", a, b, "--out-dir", (tmp / "out").string(), "--format", "pfm"});
+    const auto r = run_tool(
+        "hdrtone", {"convert", a, b, "--out-dir", (tmp / "out").string(), "--format", "pfm"});
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     for (const std::string& in : {a, b}) {
         const Image original = read_image(in).image;
-        const Image copy = read_image(tmp / "out" / (std::filesystem::path(in).stem().string() + ".pfm")).image;
+        const Image copy =
+            read_image(tmp / "out" / (std::filesystem::path(in).stem().string() + ".pfm")).image;
         ASSERT_EQ(copy.width(), original.width());
         ASSERT_EQ(copy.height(), original.height());
         for (int y = 0; y < copy.height(); ++y)
             for (std::size_t i = 0; i < copy.row(y).size(); ++i)
-                ASSERT_EQ(copy.row(y)[i], original.row(y)[i]) << in << " y " << y << " sample " << i;
+                ASSERT_EQ(copy.row(y)[i], original.row(y)[i])
+                    << in << " y " << y << " sample " << i;
     }
-    const auto no_format = run_tool("hdrtone", {"convert", a, "--out-dir", (tmp / "out2").string()});
+    const auto no_format =
+        run_tool("hdrtone", {"convert", a, "--out-dir", (tmp / "out2").string()});
     EXPECT_EQ(no_format.status, 2);
     EXPECT_NE(no_format.err.find("--out-dir needs --format"), std::string::npos) << no_format.err;
 }
@@ -143,14 +150,16 @@ TEST(BatchCli, NameClashesAreUsageErrorsBeforeAnyWork) {
     const auto out = tmp / "out";
     auto r = run_tool("hdrtone", {"clamp", c, a, b, "--out-dir", out.string()});
     EXPECT_EQ(r.status, 2);
-    EXPECT_NE(r.err.find("inputs " + a + " and " + b + " would both be written to " + (out / "scene.png").string()),
+    EXPECT_NE(r.err.find("inputs " + a + " and " + b + " would both be written to " +
+                         (out / "scene.png").string()),
               std::string::npos)
         << r.err;
     EXPECT_FALSE(std::filesystem::exists(out));
 
     // An output that is an input (the same folder and format), whatever the spelling.
     const std::string before = read_bytes(a);
-    r = run_tool("hdrtone-clamp", {c, a, "--out-dir", (tmp / "." / "x" / "..").string(), "--format", "pfm"});
+    r = run_tool("hdrtone-clamp",
+                 {c, a, "--out-dir", (tmp / "." / "x" / "..").string(), "--format", "pfm"});
     EXPECT_EQ(r.status, 2);
     EXPECT_NE(r.err.find("is the input file"), std::string::npos) << r.err;
     EXPECT_EQ(read_bytes(a), before);
@@ -159,8 +168,10 @@ TEST(BatchCli, NameClashesAreUsageErrorsBeforeAnyWork) {
     for (const std::vector<std::string>& bad :
          {std::vector<std::string>{"clamp", "-", "--out-dir", out.string()},
           std::vector<std::string>{"clamp", "--out-dir", out.string()},
-          std::vector<std::string>{"reinhard05", c, "--out-dir", out.string(), "--plot-curve", (tmp / "p.png").string()},
-          std::vector<std::string>{"clamp", c, "--out-dir", out.string(), "--save-preset", (tmp / "other.pfm").string()}}) {
+          std::vector<std::string>{"reinhard05", c, "--out-dir", out.string(), "--plot-curve",
+                                   (tmp / "p.png").string()},
+          std::vector<std::string>{"clamp", c, "--out-dir", out.string(), "--save-preset",
+                                   (tmp / "other.pfm").string()}}) {
         r = run_tool("hdrtone", bad);
         EXPECT_EQ(r.status, 2) << bad[1] << " " << r.err;
         EXPECT_FALSE(std::filesystem::exists(out)) << r.err;
@@ -170,7 +181,8 @@ TEST(BatchCli, NameClashesAreUsageErrorsBeforeAnyWork) {
 TEST(BatchCli, ProgressLineWhenForcedAndSilenceWhenQuiet) {
     TempDir tmp;
     std::vector<std::string> args{"gamma"};
-    for (int i = 0; i < 3; ++i) args.push_back(write_ramp(tmp / ("r" + std::to_string(i) + ".pfm"), 100, 50));
+    for (int i = 0; i < 3; ++i)
+        args.push_back(write_ramp(tmp / ("r" + std::to_string(i) + ".pfm"), 100, 50));
     args.push_back("--out-dir");
     args.push_back((tmp / "out").string());
 
@@ -202,9 +214,11 @@ TEST(BatchCli, WarningsDoNotGarbleTheProgressLine) {
     TempDir tmp;
     const std::string nan = write_ramp(tmp / "negative.pfm", 64, 16, 3);
     const std::string fine = write_ramp(tmp / "fine.pfm", 64, 16);
-    auto r = run_tool("hdrtone", {"clamp", nan, fine, "--out-dir", (tmp / "out").string(), "--progress", "--jobs", "1"});
+    auto r = run_tool("hdrtone", {"clamp", nan, fine, "--out-dir", (tmp / "out").string(),
+                                  "--progress", "--jobs", "1"});
     ASSERT_EQ(r.status, 0) << r.err;
-    const std::string warning = "hdrtone clamp: warning: " + nan + ": 0 NaN or infinite and 3 negative";
+    const std::string warning =
+        "hdrtone clamp: warning: " + nan + ": 0 NaN or infinite and 3 negative";
     const auto at = r.err.find(warning);
     ASSERT_NE(at, std::string::npos) << r.err;
     ASSERT_GT(at, 0u);
@@ -222,14 +236,14 @@ TEST(BatchCli, FilesAtOnceShareTheMemoryLimit) {
     const std::string a = write_ramp(tmp / "a.pfm", 100, 100);
     const std::string b = write_ramp(tmp / "b.pfm", 100, 100);
     const std::uint64_t need = 100 * 100 * (tone_map_bytes_per_pixel(*find_operator("clamp")) + 60);
-    auto r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out").string(), "--jobs", "2", "--threads", "2",
-                                  "--max-memory", std::to_string(need * 3 / 2)});
+    auto r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out").string(), "--jobs", "2",
+                                  "--threads", "2", "--max-memory", std::to_string(need * 3 / 2)});
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::exists(tmp / "out" / "a.png"));
     EXPECT_TRUE(std::filesystem::exists(tmp / "out" / "b.png"));
 
-    r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out2").string(), "--jobs", "2", "--max-memory",
-                             std::to_string(need * 9 / 10)});
+    r = run_tool("hdrtone", {"clamp", a, b, "--out-dir", (tmp / "out2").string(), "--jobs", "2",
+                             "--max-memory", std::to_string(need * 9 / 10)});
     EXPECT_EQ(r.status, 1);
     EXPECT_EQ(count(r.err, "more than the memory limit of"), 2u) << r.err;
     EXPECT_EQ(r.err.find("hdrtone clamp: " + a), 0u) << r.err;
@@ -239,13 +253,15 @@ TEST(BatchCli, FilesAtOnceShareTheMemoryLimit) {
 TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
     TempDir tmp;
     std::vector<std::string> inputs;
-    for (int i = 0; i < 4; ++i) inputs.push_back(write_ramp(tmp / ("big" + std::to_string(i) + ".pfm"), 1500, 1000));
+    for (int i = 0; i < 4; ++i)
+        inputs.push_back(write_ramp(tmp / ("big" + std::to_string(i) + ".pfm"), 1500, 1000));
     const auto out = tmp / "out";
     std::filesystem::create_directory(out);
     const std::string tool = (test::bin_dir() / "hdrtone").string();
     std::vector<std::string> args{tool, "clamp"};
     args.insert(args.end(), inputs.begin(), inputs.end());
-    args.insert(args.end(), {"--out-dir", out.string(), "--jobs", "2", "--threads", "2"});  // PNG: long encodes
+    args.insert(args.end(),
+                {"--out-dir", out.string(), "--jobs", "2", "--threads", "2"});  // PNG: long encodes
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

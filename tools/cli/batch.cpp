@@ -24,17 +24,24 @@ namespace {
 constexpr int max_concurrent_writes = 8;
 
 constexpr std::array<ParamSpec, 4> batch_specs{{
-    {.name = "out-dir", .type = ParamType::text,
+    {.name = "out-dir",
+     .type = ParamType::text,
      .help = "batch: every positional argument is an input, written to DIR/<stem>.<format> (DIR is "
              "created if missing)",
-     .auto_default = "none: IN OUT", .text_syntax = "DIR"},
-    {.name = "jobs", .type = ParamType::integer,
+     .auto_default = "none: IN OUT",
+     .text_syntax = "DIR"},
+    {.name = "jobs",
+     .type = ParamType::integer,
      .help = "batch: files processed at once, each single-threaded (1: one after another, the "
              "threads inside each)",
-     .default_value = 1, .min = 1, .max = max_concurrent_writes},
-    {.name = "progress", .type = ParamType::flag,
+     .default_value = 1,
+     .min = 1,
+     .max = max_concurrent_writes},
+    {.name = "progress",
+     .type = ParamType::flag,
      .help = "batch: draw the progress line on stderr even when it is not a terminal"},
-    {.name = "quiet", .type = ParamType::flag,
+    {.name = "quiet",
+     .type = ParamType::flag,
      .help = "batch: no progress line and no warnings (failures are still reported)"},
 }};
 
@@ -59,17 +66,25 @@ std::span<const ParamSpec> batch_options() { return batch_specs; }
 
 std::string batch_help() {
     return "\nbatch: with --out-dir DIR every positional argument is an input, written to\n"
-           "DIR/<input's stem>.<extension of --format>; DIR is created if missing. Two inputs with the\n"
-           "same stem, or an output that is an input, are usage errors before any work. A file that\n"
+           "DIR/<input's stem>.<extension of --format>; DIR is created if missing. Two inputs with "
+           "the\n"
+           "same stem, or an output that is an input, are usage errors before any work. A file "
+           "that\n"
            "fails does not stop the others: each failure is reported at the end as\n"
            "\"PROGRAM: FILE: message\", and the exit status is 1 if any failed. Files run\n"
-           "one after another, the threads inside each; --jobs N runs N at once, each single-threaded,\n"
-           "sharing --max-memory (1/N each; a file refused with its share runs again alone afterwards).\n"
-           "On a terminal stderr shows one line redrawn in place: files done, pixels per second and\n"
+           "one after another, the threads inside each; --jobs N runs N at once, each "
+           "single-threaded,\n"
+           "sharing --max-memory (1/N each; a file refused with its share runs again alone "
+           "afterwards).\n"
+           "On a terminal stderr shows one line redrawn in place: files done, pixels per second "
+           "and\n"
            "time left (--progress forces it, --quiet removes it and the warnings).\n"
-           "\npresets: --preset FILE applies the options in FILE (one \"name = value\" a line, without\n"
-           "the dashes; lines starting with # are comments; switches take true or false) before the\n"
-           "command line's, which win. --save-preset FILE writes every option that differs from its\n"
+           "\npresets: --preset FILE applies the options in FILE (one \"name = value\" a line, "
+           "without\n"
+           "the dashes; lines starting with # are comments; switches take true or false) before "
+           "the\n"
+           "command line's, which win. --save-preset FILE writes every option that differs from "
+           "its\n"
            "default in that form, once the command line is checked (alone, without files, it only\n"
            "writes FILE).\n";
 }
@@ -83,12 +98,15 @@ std::vector<BatchJob> batch_jobs(std::span<const std::string> inputs, const std:
         if (in == "-") throw UsageError("stdin (-) cannot be an input of a batch (--out-dir)");
         const std::string stem = std::filesystem::path(in).stem().string();
         if (stem.empty() || stem == "." || stem == "..")
-            throw UsageError("input " + quote_name(in) + " has no file name to name its output after");
-        const std::string out = (std::filesystem::path(out_dir) / (stem + std::string(extension))).string();
+            throw UsageError("input " + quote_name(in) +
+                             " has no file name to name its output after");
+        const std::string out =
+            (std::filesystem::path(out_dir) / (stem + std::string(extension))).string();
         auto [it, fresh] = by_name.emplace(out, jobs.size());
         if (!fresh) {
-            throw UsageError("inputs " + quote_name(jobs[it->second].input) + " and " + quote_name(in) +
-                             " would both be written to " + quote_name(out) + "; rename one");
+            throw UsageError("inputs " + quote_name(jobs[it->second].input) + " and " +
+                             quote_name(in) + " would both be written to " + quote_name(out) +
+                             "; rename one");
         }
         jobs.push_back({in, out});
     }
@@ -110,7 +128,8 @@ std::vector<BatchResult> run_batch(std::span<const BatchJob> jobs, const BatchPl
                                    const BatchJobFn& run, const BatchDoneFn& done) {
     // No more files at once than --threads allows threads.
     const int threads = thread_limit();
-    const int at_once = std::min({std::clamp(plan.jobs, 1, max_concurrent_writes), threads, static_cast<int>(jobs.size())});
+    const int at_once = std::min(
+        {std::clamp(plan.jobs, 1, max_concurrent_writes), threads, static_cast<int>(jobs.size())});
     if (at_once <= 1) return run_in_order(jobs, plan.memory, run, done);
     std::vector<BatchResult> results(jobs.size());
     const std::uint64_t share = plan.memory / static_cast<std::uint64_t>(at_once);
@@ -142,9 +161,9 @@ std::string format_extension(std::string_view format) {
     return f && !f->extensions.empty() ? std::string(f->extensions.front()) : std::string();
 }
 
-int run_batch_command(std::string_view program, std::span<const std::string> inputs, const ParamValues& extra,
-                      std::string_view extension, bool force, std::uint64_t memory, const std::string& preset,
-                      const BatchJobFn& run) {
+int run_batch_command(std::string_view program, std::span<const std::string> inputs,
+                      const ParamValues& extra, std::string_view extension, bool force,
+                      std::uint64_t memory, const std::string& preset, const BatchJobFn& run) {
     const std::string& out_dir = extra.text("out-dir");
     const std::vector<BatchJob> jobs = batch_jobs(inputs, out_dir, extension);
     std::vector<std::string> all_inputs(inputs.begin(), inputs.end());
@@ -156,7 +175,8 @@ int run_batch_command(std::string_view program, std::span<const std::string> inp
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
     if (ec || !std::filesystem::is_directory(out_dir))
-        throw Error(out_dir, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
+        throw Error(out_dir,
+                    "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
     if (!preset_path.empty()) write_text_file(preset_path, preset);
 
     // --jobs defaults to 1: files at once were no faster on the real images and used more
@@ -164,11 +184,13 @@ int run_batch_command(std::string_view program, std::span<const std::string> inp
     const BatchPlan plan{.jobs = static_cast<int>(extra.number("jobs")), .memory = memory};
     std::vector<BatchResult> results;
     {
-        Progress progress(program, jobs.size(), Progress::choose(extra.flag("progress"), extra.flag("quiet")));
+        Progress progress(program, jobs.size(),
+                          Progress::choose(extra.flag("progress"), extra.flag("quiet")));
         set_diagnostic_sink([&](std::string_view text) { progress.message(text); });
         try {
-            results = run_batch(jobs, plan, run,
-                                [&](std::size_t, const BatchResult& r) { progress.file_done(r.ok ? r.pixels : 0); });
+            results = run_batch(jobs, plan, run, [&](std::size_t, const BatchResult& r) {
+                progress.file_done(r.ok ? r.pixels : 0);
+            });
         } catch (...) {
             set_diagnostic_sink(nullptr);
             throw;

@@ -69,9 +69,9 @@ std::string format_extension(std::string_view format);
 // unless `force`, none the same file as another), DIR created, the preset (`preset`, "" for
 // none) written, then `run` on every file with the progress line and the failures reported.
 // Returns the exit status.
-int run_batch_command(std::string_view program, std::span<const std::string> inputs, const ParamValues& extra,
-                      std::string_view extension, bool force, std::uint64_t memory, const std::string& preset,
-                      const BatchJobFn& run);
+int run_batch_command(std::string_view program, std::span<const std::string> inputs,
+                      const ParamValues& extra, std::string_view extension, bool force,
+                      std::uint64_t memory, const std::string& preset, const BatchJobFn& run);
 
 // The end of a batch: every failure as "PROGRAM: message" on stderr (the message names the
 // file); returns the exit status, 1 if any failed.

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "cli/preset.hpp"
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -9,9 +12,6 @@
 #include <cstring>
 #include <filesystem>
 #include <random>
-
-#include <signal.h>
-#include <unistd.h>
 
 #include "cli/batch.hpp"
 #include "cli/common.hpp"
@@ -23,37 +23,48 @@ namespace hdrtone::cli {
 namespace {
 
 constexpr std::array<ParamSpec, 2> preset_specs{{
-    {.name = "preset", .type = ParamType::text,
-     .help = "read options from FILE (name = value lines) before the command line's", .auto_default = "none",
+    {.name = "preset",
+     .type = ParamType::text,
+     .help = "read options from FILE (name = value lines) before the command line's",
+     .auto_default = "none",
      .text_syntax = "FILE"},
-    {.name = "save-preset", .type = ParamType::text,
-     .help = "write the options that differ from their defaults to FILE, for --preset", .auto_default = "none",
+    {.name = "save-preset",
+     .type = ParamType::text,
+     .help = "write the options that differ from their defaults to FILE, for --preset",
+     .auto_default = "none",
      .text_syntax = "FILE"},
 }};
 
 constexpr std::uint64_t max_preset_bytes = 1 << 20;
 
 std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+        s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+        s.remove_suffix(1);
     return s;
 }
 
 // The value of one setting as --preset reads it back; "" when it has its default.
-std::string changed_value(const ParamSpec& p, const ParamValues& values, const ParamValues& defaults) {
+std::string changed_value(const ParamSpec& p, const ParamValues& values,
+                          const ParamValues& defaults) {
     switch (p.type) {
         case ParamType::flag:
-            return values.flag(p.name) == defaults.flag(p.name) ? "" : values.flag(p.name) ? "true" : "false";
+            return values.flag(p.name) == defaults.flag(p.name) ? ""
+                   : values.flag(p.name)                        ? "true"
+                                                                : "false";
         case ParamType::choice:
         case ParamType::text:
             return values.text(p.name) == defaults.text(p.name) ? "" : values.text(p.name);
-        default: break;
+        default:
+            break;
     }
     const auto v = values.optional_number(p.name);
     if (!v || v == defaults.optional_number(p.name)) return "";
     if (std::isinf(*v)) return "inf";
     char buf[32];
-    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, *v);  // shortest text that reads back exactly
+    auto [end, ec] =
+        std::to_chars(buf, buf + sizeof buf, *v);  // shortest text that reads back exactly
     return std::string(buf, ec == std::errc() ? end : buf);
 }
 
@@ -61,14 +72,16 @@ std::string changed_value(const ParamSpec& p, const ParamValues& values, const P
 
 std::span<const ParamSpec> preset_options() { return preset_specs; }
 
-void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs, std::vector<std::string>& outputs) {
+void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs,
+                      std::vector<std::string>& outputs) {
     if (const std::string& in = extra.text("preset"); !in.empty()) inputs.push_back(in);
     if (const std::string& out = extra.text("save-preset"); !out.empty()) outputs.push_back(out);
 }
 
-bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra, bool force,
-                       const std::string& preset) {
-    if (!positional.empty() || extra.text("save-preset").empty() || !extra.text("out-dir").empty()) return false;
+bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra,
+                       bool force, const std::string& preset) {
+    if (!positional.empty() || extra.text("save-preset").empty() || !extra.text("out-dir").empty())
+        return false;
     std::vector<std::string> inputs, outputs;
     add_preset_files(extra, inputs, outputs);
     check_outputs(inputs, outputs, force);
@@ -102,9 +115,13 @@ void apply_preset(const std::string& path, std::span<OptionGroup> settings) {
                 break;
             }
         }
-        if (!spec) throw Error(path, at, "unknown option " + quote_name(name) + " (names are written without --)");
+        if (!spec)
+            throw Error(path, at,
+                        "unknown option " + quote_name(name) + " (names are written without --)");
         if (spec->type == ParamType::flag && value != "true" && value != "false")
-            throw Error(path, at, std::string(name) + " is a switch: expected true or false, got " + quote_name(value));
+            throw Error(path, at,
+                        std::string(name) + " is a switch: expected true or false, got " +
+                            quote_name(value));
         try {
             set_param(group->owner, *spec, *group->values, value);
         } catch (const UsageError& e) {
@@ -113,8 +130,8 @@ void apply_preset(const std::string& path, std::span<OptionGroup> settings) {
     }
 }
 
-std::vector<std::string> parse_command_line(std::span<char* const> args, std::span<OptionGroup> settings,
-                                            ParamValues& extra) {
+std::vector<std::string> parse_command_line(std::span<char* const> args,
+                                            std::span<OptionGroup> settings, ParamValues& extra) {
     extra.merge(default_values(batch_options()));
     extra.merge(default_values(preset_options()));
     std::vector<OptionGroup> groups(settings.begin(), settings.end());
@@ -141,8 +158,9 @@ std::string preset_text(std::string_view heading, std::span<const OptionGroup> s
             const std::string value = changed_value(p, *g.values, defaults);
             if (value.empty()) continue;
             if (value.find_first_of("\n\r") != std::string::npos || trim(value) != value)
-                throw UsageError("--" + std::string(p.name) + " " + quote_name(value) +
-                                 " cannot be saved in a preset (line breaks or surrounding spaces)");
+                throw UsageError(
+                    "--" + std::string(p.name) + " " + quote_name(value) +
+                    " cannot be saved in a preset (line breaks or surrounding spaces)");
             out += std::string(p.name) + " = " + value + "\n";
         }
     }
@@ -176,8 +194,10 @@ void write_text_file(const std::string& path, const std::string& text) {
     } else {
         const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
         const int write_errno = errno;
-        if (std::fclose(f) != 0 || !written) failure = "cannot write: " + std::string(std::strerror(written ? errno : write_errno));
-        else if (std::rename(temp.c_str(), target.c_str()) != 0) failure = "cannot write: " + std::string(std::strerror(errno));
+        if (std::fclose(f) != 0 || !written)
+            failure = "cannot write: " + std::string(std::strerror(written ? errno : write_errno));
+        else if (std::rename(temp.c_str(), target.c_str()) != 0)
+            failure = "cannot write: " + std::string(std::strerror(errno));
         if (!failure.empty()) ::unlink(temp.c_str());
     }
     ::pthread_sigmask(SIG_SETMASK, &old, nullptr);

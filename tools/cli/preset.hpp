@@ -19,17 +19,18 @@ std::span<const ParamSpec> preset_options();
 // Parses args into `settings` (the command's options, which presets hold) and into `extra` (the
 // batch and preset options, which they do not). With --preset FILE, the settings are set to
 // their defaults, then FILE's, then the command line's. Throws UsageError; Error for FILE.
-std::vector<std::string> parse_command_line(std::span<char* const> args, std::span<OptionGroup> settings,
-                                            ParamValues& extra);
+std::vector<std::string> parse_command_line(std::span<char* const> args,
+                                            std::span<OptionGroup> settings, ParamValues& extra);
 
 // Appends the --preset file to a run's inputs and the --save-preset file to its outputs, for
 // check_outputs.
-void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs, std::vector<std::string>& outputs);
+void add_preset_files(const ParamValues& extra, std::vector<std::string>& inputs,
+                      std::vector<std::string>& outputs);
 
 // `COMMAND --save-preset FILE` without files (nor --out-dir): checks FILE as an output and
 // writes `preset` to it; false when the command line asks for more.
-bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra, bool force,
-                       const std::string& preset);
+bool write_preset_only(std::span<const std::string> positional, const ParamValues& extra,
+                       bool force, const std::string& preset);
 
 // Applies the options of a preset file to `settings`. Errors name FILE:line.
 void apply_preset(const std::string& path, std::span<OptionGroup> settings);

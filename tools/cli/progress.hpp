@@ -13,7 +13,7 @@
 namespace hdrtone::cli {
 
 class Progress {
-public:
+  public:
     enum class Mode { plain, bar, quiet };  // plain: messages only; quiet: nothing but errors
 
     // --progress forces the bar, --quiet removes it and the messages; otherwise the bar is
@@ -29,9 +29,10 @@ public:
     // One diagnostic (without its newline); dropped in quiet mode.
     void message(std::string_view text);
     // "3/10 files, 12.4 Mpx/s, 0:07 left": the bar's text for these counts (seconds elapsed).
-    static std::string line(std::size_t done, std::size_t files, std::uint64_t pixels, double seconds);
+    static std::string line(std::size_t done, std::size_t files, std::uint64_t pixels,
+                            double seconds);
 
-private:
+  private:
     void draw_locked();
 
     std::mutex mutex_;
