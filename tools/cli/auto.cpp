@@ -147,9 +147,8 @@ ParamValues auto_tune(const OperatorSpec& op, const Image& image, const ParamVal
     }
     std::string fragment;
     ParamValues chosen = with(values_chosen, &fragment);
-    std::cerr << program
-              << ": --auto: " << (fragment.empty() ? "(the automatic defaults)" : fragment) << '\n'
-              << program << ": --auto: " << summary << check << '\n';
+    diagnostic(std::string(program) + ": --auto: " + (fragment.empty() ? "(the automatic defaults)" : fragment) + '\n' +
+               std::string(program) + ": --auto: " + summary + check);
     return chosen;
 }
 
