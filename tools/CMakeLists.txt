@@ -5,6 +5,25 @@ target_link_libraries(hdrtone_cli PUBLIC hdrtone::hdrtone)
 target_include_directories(hdrtone_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(hdrtone_cli PRIVATE -Wall -Wextra -Wno-missing-field-initializers -Wno-restrict)
 
+# hdrtone view: the page template, its script and one GLSL file per live operator, embedded as
+# raw strings (tools/view/embed.cmake); the view command also uses the library's internal zlib,
+# half-float and luminance-statistics code (src/).
+file(GLOB HDRTONE_VIEW_SHADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/view/shaders/*.glsl")
+list(SORT HDRTONE_VIEW_SHADERS)
+string(REPLACE ";" "|" HDRTONE_VIEW_SHADER_ARG "${HDRTONE_VIEW_SHADERS}")  # one argument
+set(HDRTONE_VIEW_ASSETS "${CMAKE_CURRENT_BINARY_DIR}/generated/cli/view_assets.hpp")
+add_custom_command(OUTPUT "${HDRTONE_VIEW_ASSETS}"
+    COMMAND ${CMAKE_COMMAND} -DOUT=${HDRTONE_VIEW_ASSETS}
+        -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/view/page.html
+        -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/view/view.js
+        "-DSHADERS=${HDRTONE_VIEW_SHADER_ARG}"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html
+        ${CMAKE_CURRENT_SOURCE_DIR}/view/view.js ${HDRTONE_VIEW_SHADERS}
+    COMMENT "Embedding the viewer page and shaders" VERBATIM)
+target_sources(hdrtone_cli PRIVATE "${HDRTONE_VIEW_ASSETS}")
+target_include_directories(hdrtone_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" "${PROJECT_SOURCE_DIR}/src")
+
 add_executable(hdrtone hdrtone.cpp)
 target_link_libraries(hdrtone PRIVATE hdrtone_cli)
 install(TARGETS hdrtone RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -35,6 +35,7 @@ int run_scene(std::span<char* const> args);
 int run_score(std::span<char* const> args);
 int run_rank(std::span<char* const> args);
 int run_version(std::span<char* const> args);
+int run_view(std::span<char* const> args);
 // Hidden (not in help): tiles an image to a given size, for the benchmarks.
 int run_tile(std::span<char* const> args);
 

@@ -22,6 +22,7 @@ const std::array command_table{
     Command{"list", "[--names]", "every operator with its parameters", run_list},
     Command{"help", "[operator|command]", "help on one operator or command", run_help},
     Command{"version", "", "the version", run_version},
+    Command{"view", "IN OUT.html [--compare IN2] [--title T]", "a self-contained HTML viewer (WebGL2) of an HDR image", run_view},
     Command{"tile", "IN OUT --width W --height H", "tile an image (benchmarks)", run_tile, false},
 };
 

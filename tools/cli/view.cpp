@@ -1,0 +1,354 @@
+// SPDX-License-Identifier: MIT
+// hdrtone view IN OUT.html: one self-contained HTML file that shows an HDR image with WebGL2,
+// running the registry's pointwise and global operators live (one GLSL file per operator under
+// tools/view/shaders), with the operators' parameters, defaults and ranges written into the
+// page from the registry. The page makes no network request: its script, style and shaders
+// are inline, and the pixels are half floats, byte-shuffled, zlib-compressed (src/io/deflate)
+// and base64-encoded, inflated in the page by DecompressionStream('deflate').
+//
+// The statistics the operators need (log-averages with each operator's own offset, maxima,
+// means, percentiles) are computed here with the library's functions at EV 0 and written as
+// numbers; the page scales them for other exposures (maxima, means and percentiles scale
+// exactly by 2^EV) and recomputes only the log-averages, whose offset does not scale.
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "cli/help.hpp"
+#include "cli/view_assets.hpp"
+#include "hdrtone/color.hpp"
+#include "hdrtone/error.hpp"
+#include "hdrtone/io.hpp"
+#include "hdrtone/stats.hpp"
+#include "hdrtone/tmo/reinhard02.hpp"
+#include "io/deflate.hpp"
+#include "io/half.hpp"
+#include "tmo/color_transfer.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::cli {
+
+namespace {
+
+constexpr std::array<std::string_view, 0> no_choices{};
+
+constexpr std::array<ParamSpec, 3> view_specs{{
+    {.name = "title", .type = ParamType::text, .help = "title of the page (default: IN's file name)",
+     .text_syntax = "TEXT"},
+    {.name = "compare", .type = ParamType::text,
+     .help = "a second image of the same size, for A/B comparison (split wipe and toggle)",
+     .text_syntax = "IN2"},
+    {.name = "force", .type = ParamType::flag, .help = "allow OUT to be IN"},
+}};
+
+// Pointwise and global operators the page has no shader for, and why: they are not offered
+// live. tests/tools/view_cli_test.cpp checks that every pointwise or global operator of the
+// registry has a shader or is listed here.
+struct BakedOnly {
+    std::string_view name, reason;
+};
+constexpr std::array baked_only{
+    BakedOnly{"mantiuk08",
+              "its tone curve comes from a quadratic programme over the image's contrast histogram "
+              "and a display model, solved on the CPU (not a closed formula)"},
+};
+
+// The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
+// log-average, as their sources define them (src/tmo/<operator>.cpp).
+struct LogDelta {
+    std::string_view op;
+    double delta;
+};
+constexpr std::array log_deltas{LogDelta{"reinhard02", 1e-5}, LogDelta{"drago03", 1e-4},
+                                LogDelta{"reinhard05", 2.3e-5}};
+
+// The shortest text that reads back as v; a value that is a float (the registry's defaults come
+// from float members) as the shortest float, 0.18 rather than 0.18000000715255737.
+std::string number(double v) {
+    if (!std::isfinite(v)) return "null";
+    char buf[32];
+    const auto f = static_cast<float>(v);
+    auto [end, ec] = static_cast<double>(f) == v ? std::to_chars(buf, buf + sizeof buf, f)
+                                                 : std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, end) : "null";
+}
+
+std::string json_string(std::string_view s) {
+    std::string out = "\"";
+    for (char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += ch;
+        } else if (c < 0x20 || c == '<' || c == '>' || c == '&') {
+            // < > & escaped too, so that no text closes the <script> element holding the JSON.
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", c);
+            out += buf;
+        } else {
+            out += ch;
+        }
+    }
+    return out + '"';
+}
+
+std::string_view type_name(ParamType t) {
+    switch (t) {
+        case ParamType::real: return "real";
+        case ParamType::integer: return "integer";
+        case ParamType::flag: return "flag";
+        case ParamType::choice: return "choice";
+        case ParamType::text: return "text";
+    }
+    return "real";
+}
+
+std::string param_json(const ParamSpec& p) {
+    std::string s = "{\"name\":" + json_string(p.name) + ",\"type\":\"" + std::string(type_name(p.type)) +
+                    "\",\"help\":" + json_string(p.help) + ",\"unit\":" + json_string(p.unit) +
+                    ",\"default\":" + number(p.default_value) + ",\"auto\":" + json_string(p.auto_default) +
+                    ",\"min\":" + number(p.min) + ",\"max\":" + number(p.max) +
+                    ",\"min_exclusive\":" + (p.min_exclusive ? "true" : "false") +
+                    ",\"max_exclusive\":" + (p.max_exclusive ? "true" : "false") +
+                    ",\"allow_infinity\":" + (p.allow_infinity ? "true" : "false") +
+                    ",\"default_choice\":" + json_string(p.default_choice) +
+                    ",\"range\":" + json_string(describe_range(p)) + ",\"choices\":[";
+    for (std::size_t i = 0; i < p.choices.size(); ++i) s += (i ? "," : "") + json_string(p.choices[i]);
+    return s + "]}";
+}
+
+const view_assets::Shader* find_shader(std::string_view name) {
+    for (const auto& s : view_assets::shaders)
+        if (s.name == name) return &s;
+    return nullptr;
+}
+
+std::string operators_json() {
+    std::string s = "[";
+    bool first = true;
+    for (const OperatorSpec* op : operators()) {
+        const bool live = op->scope != Scope::local && find_shader(op->name);
+        std::string_view why = op->scope == Scope::local ? "a local operator (neighbourhoods, solvers)" : "";
+        for (const BakedOnly& b : baked_only)
+            if (b.name == op->name) why = b.reason;
+        if (!live && why.empty()) why = "no shader";
+        s += first ? "" : ",";
+        first = false;
+        s += "{\"name\":" + json_string(op->name) + ",\"summary\":" + json_string(op->summary) +
+             ",\"output\":" + json_string(output_kind_name(op->output)) + ",\"scope\":" +
+             json_string(scope_name(op->scope)) + ",\"local_switch\":" + json_string(op->local_switch) +
+             ",\"live\":" + (live ? "true" : "false") + ",\"baked_only\":" + json_string(live ? "" : why) +
+             ",\"params\":[";
+        bool first_param = true;
+        for (auto list : {op->params, pipeline_params(*op)})
+            for (const ParamSpec& p : list) {
+                s += (first_param ? "" : ",") + param_json(p);
+                first_param = false;
+            }
+        s += "]}";
+    }
+    return s + "]";
+}
+
+// The value at fraction q of the sorted positive luminances, as reinhard02_estimate_key takes it.
+double percentile(std::vector<float>& positive, double q) {
+    if (positive.empty()) return 0;
+    const auto k = static_cast<std::size_t>(q * static_cast<double>(positive.size() - 1));
+    std::nth_element(positive.begin(), positive.begin() + static_cast<long>(k), positive.end());
+    return positive[k];
+}
+
+// The statistics of `image` (already cleaned: finite values >= 0) at EV 0.
+std::string stats_json(const Image& image) {
+    std::string s = "{\"max_value\":" + number(max_value(image)) + ",\"min_value\":" + number(min_value(image)) +
+                    ",\"max_luminance\":" + number(tmo::max_luminance(image));
+    const std::vector<float> lum = luminance_plane(image);
+    std::array<double, 3> mean{};
+    for (std::size_t i = 0; i < image.pixel_count(); ++i)
+        for (int c = 0; c < 3; ++c) mean[c] += image.values().data()[3 * i + c];
+    for (double& m : mean) m /= static_cast<double>(std::max<std::size_t>(1, image.pixel_count()));
+    s += ",\"channel_mean\":[" + number(mean[0]) + "," + number(mean[1]) + "," + number(mean[2]) + "]";
+    std::vector<float> positive;
+    for (float l : lum)
+        if (l > 0.0f) positive.push_back(l);
+    s += ",\"p01\":" + number(percentile(positive, 0.01)) + ",\"p99\":" + number(percentile(positive, 0.99));
+    s += ",\"log\":{";
+    for (std::size_t i = 0; i < log_deltas.size(); ++i) {
+        const tmo::LuminanceStats st = tmo::luminance_stats(image, log_deltas[i].delta);
+        s += (i ? "," : "") + json_string(log_deltas[i].op) + ":{\"delta\":" + number(log_deltas[i].delta) +
+             ",\"log_average\":" + number(st.log_average) + ",\"max\":" + number(st.max) +
+             ",\"min_positive\":" + number(st.min_positive) + ",\"mean\":" + number(st.mean) + "}";
+        if (log_deltas[i].op == "reinhard02")
+            s += std::string(",\"reinhard02_auto_key\":") +
+                 number(tmo::reinhard02_estimate_key(lum, st.log_average));
+    }
+    return s + "}}";
+}
+
+// Half floats (the largest finite half for anything above it), high bytes of every sample
+// first and low bytes after: the high bytes (sign, exponent, top of the mantissa) repeat a lot
+// and deflate far better on their own.
+std::vector<unsigned char> shuffled_halves(const Image& image) {
+    const std::size_t n = 3 * image.pixel_count();
+    std::vector<unsigned char> out(2 * n);
+    const float* v = image.values().data();
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint16_t h = io::float_to_half(std::min(v[i], 65504.0f));
+        out[i] = static_cast<unsigned char>(h >> 8);
+        out[n + i] = static_cast<unsigned char>(h & 0xff);
+    }
+    return out;
+}
+
+std::string base64(std::span<const unsigned char> in) {
+    static constexpr char table[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 2 < in.size(); i += 3) {
+        const unsigned v = in[i] << 16 | in[i + 1] << 8 | in[i + 2];
+        for (int k = 18; k >= 0; k -= 6) out += table[(v >> k) & 63];
+    }
+    if (i < in.size()) {
+        const unsigned v = in[i] << 16 | (i + 1 < in.size() ? in[i + 1] << 8 : 0);
+        out += table[(v >> 18) & 63];
+        out += table[(v >> 12) & 63];
+        out += i + 1 < in.size() ? table[(v >> 6) & 63] : '=';
+        out += '=';
+    }
+    return out;
+}
+
+// Operators see NaN, infinities and negative values as 0 (tone_map's rule): cleaned once here.
+Image cleaned(Image image) {
+    for (float& v : image.values()) v = finite_non_negative(v);
+    return image;
+}
+
+struct Embedded {
+    std::string name, stats, data;
+};
+
+Embedded embed(const std::string& path, const Image& image) {
+    const std::vector<unsigned char> z = io::zlib_compress(shuffled_halves(image));
+    return {std::filesystem::path(path).filename().string(), stats_json(image), base64(z)};
+}
+
+void replace_all(std::string& s, std::string_view from, std::string_view to) {
+    for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+        s.replace(at, from.size(), to);
+}
+
+// Writes `text` to a temporary file in OUT's folder and renames it over OUT when complete.
+void write_atomically(const std::string& path, const std::string& text) {
+    const std::filesystem::path target(path);
+    std::random_device rd;
+    char name[32];
+    std::snprintf(name, sizeof name, ".hdrtone-%08x.tmp", static_cast<unsigned>(rd()));
+    const std::filesystem::path tmp = target.parent_path() / name;
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f.write(text.data(), static_cast<std::streamsize>(text.size()));
+        f.close();
+        if (!f) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+            throw Error(path, "cannot write the page");
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, target, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw Error(path, "cannot write the page (" + ec.message() + ")");
+    }
+}
+
+}  // namespace
+
+int run_view(std::span<char* const> args) {
+    constexpr std::string_view program = "hdrtone view";
+    return guarded(program, [&] {
+        if (wants_help(args)) {
+            std::cout << "usage: hdrtone view IN OUT.html [options]\n\nWrites one self-contained HTML file "
+                         "(no network access) that shows IN with WebGL2:\nexposure, every pointwise and "
+                         "global operator with its parameters, --encode,\nzoom and pan, a pixel probe; the "
+                         "state is in the URL fragment\n(#op=reinhard02&key=0.18&ev=0&zoom=1&x=0&y=0&ui=0).\n\n"
+                         "options:\n"
+                      << options_help(view_specs) << options_help(input_options());
+            return 0;
+        }
+        ParamValues view_values = default_values(view_specs);
+        ParamValues in_values = default_values(input_options());
+        std::array<OptionGroup, 2> groups{{{"", view_specs, &view_values}, {"", input_options(), &in_values}}};
+        auto positional = parse_args(args, groups);
+        expect_positional(program, positional, 2, "IN OUT.html [--compare IN2] [--title T]");
+        const std::string& in_path = positional[0];
+        const std::string& out_path = positional[1];
+        const std::string compare_path = view_values.text("compare");
+        std::vector<std::string> inputs{in_path};
+        if (!compare_path.empty()) inputs.push_back(compare_path);
+        check_outputs(inputs, std::span<const std::string>(&out_path, 1), view_values.flag("force"));
+
+        const ReadOptions options = read_options(in_values, 12 + 8 + 6);
+        const Image image = cleaned(std::move(load(in_path, options, program).image));
+        std::vector<Embedded> images{embed(in_path, image)};
+        if (!compare_path.empty()) {
+            const Image other = cleaned(std::move(load(compare_path, options, program).image));
+            if (other.width() != image.width() || other.height() != image.height())
+                throw UsageError("--compare " + compare_path + " is " + std::to_string(other.width()) + "x" +
+                                 std::to_string(other.height()) + ", IN is " + std::to_string(image.width()) +
+                                 "x" + std::to_string(image.height()) + " (the sizes must be equal)");
+            images.push_back(embed(compare_path, other));
+        }
+
+        std::string title = view_values.text("title");
+        if (title.empty()) title = images[0].name;
+        std::string config = "{\"title\":" + json_string(title) + ",\"width\":" + std::to_string(image.width()) +
+                             ",\"height\":" + std::to_string(image.height()) + ",\"operators\":" +
+                             operators_json() + ",\"shaders\":{";
+        for (std::size_t i = 0; i < view_assets::shaders.size(); ++i)
+            config += (i ? "," : "") + json_string(view_assets::shaders[i].name) + ":" +
+                      json_string(view_assets::shaders[i].source);
+        config += "},\"images\":[";
+        for (std::size_t i = 0; i < images.size(); ++i)
+            config += (i ? "," : "") + std::string("{\"name\":") + json_string(images[i].name) +
+                      ",\"stats\":" + images[i].stats + "}";
+        config += "]}";
+
+        std::string data;
+        for (std::size_t i = 0; i < images.size(); ++i)
+            data += "<script type=\"application/octet-stream\" id=\"hdrtone-data-" + std::to_string(i) +
+                    "\">" + images[i].data + "</script>\n";
+
+        std::string page(view_assets::page);
+        std::string html_title;
+        for (char ch : title) {
+            if (ch == '<') html_title += "&lt;";
+            else if (ch == '>') html_title += "&gt;";
+            else if (ch == '&') html_title += "&amp;";
+            else html_title += ch;
+        }
+        replace_all(page, "{{TITLE}}", html_title);
+        replace_all(page, "{{CONFIG}}", config);
+        replace_all(page, "{{SCRIPT}}", view_assets::script);
+        replace_all(page, "{{DATA}}", data);
+        write_atomically(out_path, page);
+        return 0;
+    });
+}
+
+}  // namespace hdrtone::cli
