@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// The viewer in a real browser (Debian's chromium, headless, software WebGL):
+//   - for every live operator, at its defaults and at one other setting, a screenshot of the page
+//     at ui=0&zoom=1 equals `hdrtone OP IN OUT.png` within one code value on >= 99.9 % of the
+//     samples, on crops of real images;
+//   - no request leaves the page (DevTools Network events, the document itself excepted);
+//   - the probe shows the file's values; the fragment round-trips the state.
+// usage: node view_test.mjs --hdrtone BIN --work DIR --node-modules DIR --data DIR
+// Exit 77 (CTest: skipped) only when chromium is missing and cannot be installed.
+import {spawnSync} from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const arg = (name) => { const i = process.argv.indexOf('--' + name); return i > 0 ? process.argv[i + 1] : undefined; };
+const hdrtone = arg('hdrtone'), work = arg('work'), nodeDir = arg('node-modules'), data = arg('data');
+fs.mkdirSync(work, {recursive: true});
+
+// ---- setup: chromium from Debian, puppeteer-core from npm into the build folder -------------
+const {findChromium, launch, open} = await import('./browser.mjs');
+let chromium = findChromium();
+if (!chromium && process.getuid && process.getuid() === 0) {
+    console.log('installing chromium (apt-get install -y chromium)');
+    spawnSync('apt-get', ['install', '-y', '-qq', 'chromium'], {stdio: 'inherit', env: {...process.env, DEBIAN_FRONTEND: 'noninteractive'}});
+    chromium = findChromium();
+}
+if (!chromium) {
+    console.log('SKIP: chromium is not installed and cannot be installed here (apt-get install chromium)');
+    process.exit(77);
+}
+if (!fs.existsSync(path.join(nodeDir, 'node_modules', 'puppeteer-core'))) {
+    fs.mkdirSync(nodeDir, {recursive: true});
+    const r = spawnSync('npm', ['install', '--prefix', nodeDir, '--no-audit', '--no-fund', 'puppeteer-core@26'], {stdio: 'inherit'});
+    if (r.status !== 0) throw new Error('npm install puppeteer-core failed');
+}
+
+let failures = 0;
+function check(ok, message) {
+    if (!ok) { ++failures; console.log('FAIL ' + message); } else console.log('ok   ' + message);
+}
+function run(args) {
+    const r = spawnSync(hdrtone, args, {encoding: 'utf8'});
+    if (r.status !== 0) throw new Error('hdrtone ' + args.join(' ') + ': ' + r.stderr);
+}
+
+// One setting besides the defaults for every live operator: a parameter of its own, or the
+// exposure and encoding for the ones without. A live operator missing here fails the test.
+const other = {
+    'clamp': 'ev=2', 'equalize': 'from-min=1&ev=-1', 'equalize-clamp': 'value=4', 'gamma': 'gamma=1.5',
+    'clamp-gamma': 'value=8&gamma=2.6', 'reinhard02': 'key=0.36&white=inf&ev=1.5', 'drago03': 'bias=0.7&color=mantiuk09',
+    'reinhard05': 'brightness=2&chromatic=0.5&light=0.7', 'aces': 'ev=1&encode=gamma:2.2', 'aces-hill': 'ev=-1&encode=linear',
+    'hable': 'white=6', 'agx': 'look=punchy', 'pbr-neutral': 'ev=2', 'lottes': 'ev=-2&encode=gamma:1.8',
+    'reinhard-extended': 'white=3&saturation=0.6',
+};
+function cliArgs(fragment) {
+    const out = [];
+    for (const [k, v] of new URLSearchParams(fragment)) {
+        const name = k === 'ev' ? 'exposure' : k;
+        if (v === '1' && ['from-min', 'auto-key'].includes(k)) out.push('--' + name);
+        else if (v !== '0' || !['from-min', 'auto-key'].includes(k)) out.push('--' + name, v);
+    }
+    return out;
+}
+
+// A real image cropped to 512 x 256 (hdrtone tile keeps the top-left corner of a larger image).
+const sources = ['hdr/empty_warehouse_01_1k.hdr', 'hdr/mpi_atrium_3.hdr', 'exr/Desk.exr'];
+const W = 512, H = 256;
+const browser = await launch(path.join(nodeDir, 'node_modules'), chromium);
+const compare = await browser.newPage();
+const t0 = Date.now();
+try {
+    for (const [index, source] of sources.entries()) {
+        const crop = path.join(work, 'crop' + index + '.pfm');
+        run(['tile', path.join(data, source), crop, '--width', String(W), '--height', String(H)]);
+        const html = path.join(work, 'view' + index + '.html');
+        run(['view', crop, html, '--title', source]);
+        const config = JSON.parse(/<script type="application\/json" id="hdrtone-config">(.*?)<\/script>/s.exec(fs.readFileSync(html, 'utf8'))[1]);
+        const live = config.operators.filter((o) => o.live).map((o) => o.name);
+        if (index === 0) {
+            check(live.length >= 10, live.length + ' live operators: ' + live.join(' '));
+            for (const o of live) check(other[o] !== undefined, o + ' has a non-default setting in the test');
+        }
+        const {page, requests, errors} = await open(browser, 'file://' + html, W + 40, H + 40);
+        for (const op of live) {
+            for (const setting of ['', other[op] || '']) {
+                const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
+                run([op, crop, png, ...cliArgs(setting)]);
+                const hash = '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0';
+                await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, hash);
+                await page.evaluate(() => window.hdrtoneView.render());
+                const shot = await page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64'});
+                const r = await compare.evaluate(async (a, b) => {
+                    const pixels = async (b64) => {
+                        const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+                        const bmp = await createImageBitmap(new Blob([bytes], {type: 'image/png'}), {colorSpaceConversion: 'none', premultiplyAlpha: 'none'});
+                        const c = new OffscreenCanvas(bmp.width, bmp.height);
+                        const g = c.getContext('2d', {colorSpace: 'srgb'});
+                        g.drawImage(bmp, 0, 0);
+                        return {w: bmp.width, h: bmp.height, d: g.getImageData(0, 0, bmp.width, bmp.height).data};
+                    };
+                    const A = await pixels(a), B = await pixels(b);
+                    if (A.w !== B.w || A.h !== B.h) return {size: [A.w, A.h, B.w, B.h]};
+                    let within = 0, total = 0, max = 0, worst = null;
+                    for (let i = 0; i < A.d.length; ++i) {
+                        if (i % 4 === 3) continue;
+                        const d = Math.abs(A.d[i] - B.d[i]);
+                        ++total;
+                        if (d <= 1) ++within;
+                        if (d > max) { max = d; worst = {x: (i >> 2) % A.w, y: Math.floor((i >> 2) / A.w), c: i % 4, page: A.d[i], cli: B.d[i]}; }
+                    }
+                    return {fraction: within / total, max, worst};
+                }, shot, fs.readFileSync(png).toString('base64'));
+                const label = `${source} ${op} ${setting || 'defaults'}`;
+                if (r.size) check(false, label + ': sizes differ ' + r.size);
+                else check(r.fraction >= 0.999, `${label}: ${(100 * r.fraction).toFixed(3)} % within 1 code value, max ${r.max}` +
+                           (r.max > 1 ? ' at ' + JSON.stringify(r.worst) : ''));
+            }
+        }
+        if (index === 0) {
+            // The probe shows the file's values (as embedded: half floats, relative error <= 2^-11).
+            const pfm = fs.readFileSync(crop);
+            let header = 0;
+            for (let lines = 0; lines < 3; ++header) if (pfm[header] === 10) ++lines;
+            const file = (x, y, c) => pfm.readFloatLE(header + 12 * ((H - 1 - y) * W + x) + 4 * c);  // PFM rows bottom-up
+            for (const [x, y] of [[0, 0], [100, 50], [W - 1, H - 1], [300, 20]]) {
+                const p = await page.evaluate((x, y) => window.hdrtoneView.probe(x, y), x, y);
+                const ok = [0, 1, 2].every((c) => Math.abs(p.rgb[c] - file(x, y, c)) <= Math.abs(file(x, y, c)) * 2 ** -11 + 1e-7);
+                check(ok, `probe (${x}, ${y}): ${p.rgb.map((v) => v.toPrecision(5))} vs file ${[0, 1, 2].map((c) => file(x, y, c).toPrecision(5))}, code ${p.code}`);
+            }
+            // The fragment round-trips: a state set by URL is written back with the same values.
+            const state = '#op=drago03&bias=0.7&saturation=0.8&color=mantiuk09&ev=1.5&encode=gamma%3A2.2&zoom=2&x=10&y=5&ui=0';
+            await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, state);
+            const back = await page.evaluate(() => { window.hdrtoneView.render(); return location.hash; });
+            const a = new URLSearchParams(state.slice(1)), b = new URLSearchParams(back.slice(1));
+            check([...a].every(([k, v]) => b.get(k) === v), 'fragment round trip: ' + back);
+            const reload = await open(browser, 'file://' + html + back, W + 40, H + 40);
+            const again = await reload.page.evaluate(() => location.hash);
+            check(again === back, 'the fragment reproduces the view after a reload: ' + again);
+            await reload.page.close();
+            check(reload.requests.length === 1, 'reloaded page: no request besides the document (' + reload.requests.length + ')');
+        }
+        check(errors.length === 0, source + ': no script error ' + errors.join(' | '));
+        check(requests.length === 1 && requests[0].startsWith('file://'), source + ': requests seen by DevTools: ' + JSON.stringify(requests) +
+              ' (only the document itself is allowed)');
+        await page.close();
+    }
+} finally {
+    await browser.close();
+}
+console.log(`${failures} failure(s), ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+process.exit(failures ? 1 : 0);
