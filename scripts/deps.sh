@@ -21,6 +21,10 @@ pkg-config --exists OpenEXR 2>/dev/null || need+=(libopenexr-dev)
 command -v exrmaketiled >/dev/null || need+=(openexr)
 /usr/bin/python3 -c "import cv2" 2>/dev/null || need+=(python3-opencv)
 [ -n "$(find /usr/lib -path '*coders/exr.so' 2>/dev/null | head -1)" ] || need+=(libmagickcore-6.q16-6-extra)
+# The viewer's browser test (tests/view): headless chromium with software WebGL, driven from node.
+command -v chromium >/dev/null || need+=(chromium)
+command -v node >/dev/null || need+=(nodejs)
+command -v npm >/dev/null || need+=(npm)
 if [ ${#need[@]} -gt 0 ]; then
     echo "installing: ${need[*]}"
     sudo=""; [ "$(id -u)" -eq 0 ] || sudo=sudo

@@ -45,6 +45,8 @@ add_test(NAME package.find_package_consumer
         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.cmake)
 set_tests_properties(package.find_package_consumer PROPERTIES TIMEOUT 600)
 
+add_subdirectory(view)
+
 # OpenEXR's own library (Debian's libopenexr-dev), test-only: the reference decoder the EXR
 # tests compare whole files with, and the chunk helper the codec tests compare blocks with.
 find_package(PkgConfig QUIET)

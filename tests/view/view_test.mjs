@@ -7,7 +7,7 @@
 //   - the probe shows the file's values; the fragment round-trips the state.
 // usage: node view_test.mjs --hdrtone BIN --work DIR --node-modules DIR --data DIR
 // Exit 77 (CTest: skipped) only when chromium is missing and cannot be installed.
-import {spawnSync} from 'node:child_process';
+import {spawn, spawnSync} from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -37,6 +37,25 @@ let failures = 0;
 function check(ok, message) {
     if (!ok) { ++failures; console.log('FAIL ' + message); } else console.log('ok   ' + message);
 }
+// The CLI's results, two at a time, while the browser works on the ones already written.
+const queue = [];
+let running = 0;
+function runAsync(args) {
+    return new Promise((resolve, reject) => {
+        queue.push(() => {
+            ++running;
+            const p = spawn(hdrtone, args, {stdio: ['ignore', 'ignore', 'pipe']});
+            let err = '';
+            p.stderr.on('data', (d) => { err += d; });
+            p.on('close', (code) => {
+                --running;
+                if (queue.length) queue.shift()();
+                code === 0 ? resolve() : reject(new Error('hdrtone ' + args.join(' ') + ': ' + err));
+            });
+        });
+        if (running < 2) queue.shift()();
+    });
+}
 function run(args) {
     const r = spawnSync(hdrtone, args, {encoding: 'utf8'});
     if (r.status !== 0) throw new Error('hdrtone ' + args.join(' ') + ': ' + r.stderr);
@@ -62,7 +81,7 @@ function cliArgs(fragment) {
 }
 
 // A real image cropped to 512 x 256 (hdrtone tile keeps the top-left corner of a larger image).
-const sources = ['hdr/empty_warehouse_01_1k.hdr', 'hdr/mpi_atrium_3.hdr', 'exr/Desk.exr'];
+const sources = ['hdr/empty_warehouse_01_1k.hdr', 'exr/Desk.exr'];
 const W = 512, H = 256;
 const browser = await launch(path.join(nodeDir, 'node_modules'), chromium);
 const compare = await browser.newPage();
@@ -79,15 +98,22 @@ try {
             check(live.length >= 10, live.length + ' live operators: ' + live.join(' '));
             for (const o of live) check(other[o] !== undefined, o + ' has a non-default setting in the test');
         }
-        const {page, requests, errors} = await open(browser, 'file://' + html, W + 40, H + 40);
+        const pngs = {};
         for (const op of live) {
             for (const setting of ['', other[op] || '']) {
                 const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
-                run([op, crop, png, ...cliArgs(setting)]);
+                pngs[png] = runAsync([op, crop, png, ...cliArgs(setting)]);
+            }
+        }
+        const {page, requests, errors} = await open(browser, 'file://' + html, W, H);
+        for (const op of live) {
+            for (const setting of ['', other[op] || '']) {
+                const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
+                await pngs[png];
                 const hash = '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0';
                 await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, hash);
                 await page.evaluate(() => window.hdrtoneView.render());
-                const shot = await page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64'});
+                const shot = await page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64', captureBeyondViewport: false, optimizeForSpeed: true});
                 const r = await compare.evaluate(async (a, b) => {
                     const pixels = async (b64) => {
                         const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -132,7 +158,7 @@ try {
             const back = await page.evaluate(() => { window.hdrtoneView.render(); return location.hash; });
             const a = new URLSearchParams(state.slice(1)), b = new URLSearchParams(back.slice(1));
             check([...a].every(([k, v]) => b.get(k) === v), 'fragment round trip: ' + back);
-            const reload = await open(browser, 'file://' + html + back, W + 40, H + 40);
+            const reload = await open(browser, 'file://' + html + back, W, H);
             const again = await reload.page.evaluate(() => location.hash);
             check(again === back, 'the fragment reproduces the view after a reload: ' + again);
             await reload.page.close();

@@ -75,15 +75,23 @@ struct LogDelta {
 constexpr std::array log_deltas{LogDelta{"reinhard02", 1e-5}, LogDelta{"drago03", 1e-4},
                                 LogDelta{"reinhard05", 2.3e-5}};
 
-// The shortest text that reads back as v; a value that is a float (the registry's defaults come
-// from float members) as the shortest float, 0.18 rather than 0.18000000715255737.
+// The shortest text that reads back as v (null for infinities and NaN, which JSON lacks).
 std::string number(double v) {
     if (!std::isfinite(v)) return "null";
     char buf[32];
-    const auto f = static_cast<float>(v);
-    auto [end, ec] = static_cast<double>(f) == v ? std::to_chars(buf, buf + sizeof buf, f)
-                                                 : std::to_chars(buf, buf + sizeof buf, v);
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
     return ec == std::errc() ? std::string(buf, end) : "null";
+}
+
+// A parameter's default or bound: the registry's defaults come from float members, so a value
+// that is a float is written as the shortest float (0.18, not 0.18000000715255737); the page
+// rounds parameters to float (Math.fround) as the operators' structs do.
+std::string param_number(double v) {
+    const auto f = static_cast<float>(v);
+    if (!std::isfinite(v) || static_cast<double>(f) != v) return number(v);
+    char buf[32];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, f);
+    return ec == std::errc() ? std::string(buf, end) : number(v);
 }
 
 std::string json_string(std::string_view s) {
@@ -119,8 +127,8 @@ std::string_view type_name(ParamType t) {
 std::string param_json(const ParamSpec& p) {
     std::string s = "{\"name\":" + json_string(p.name) + ",\"type\":\"" + std::string(type_name(p.type)) +
                     "\",\"help\":" + json_string(p.help) + ",\"unit\":" + json_string(p.unit) +
-                    ",\"default\":" + number(p.default_value) + ",\"auto\":" + json_string(p.auto_default) +
-                    ",\"min\":" + number(p.min) + ",\"max\":" + number(p.max) +
+                    ",\"default\":" + param_number(p.default_value) + ",\"auto\":" + json_string(p.auto_default) +
+                    ",\"min\":" + param_number(p.min) + ",\"max\":" + param_number(p.max) +
                     ",\"min_exclusive\":" + (p.min_exclusive ? "true" : "false") +
                     ",\"max_exclusive\":" + (p.max_exclusive ? "true" : "false") +
                     ",\"allow_infinity\":" + (p.allow_infinity ? "true" : "false") +
