@@ -192,7 +192,22 @@ std::string stats_json(const Image& image) {
     std::vector<float> positive;
     for (float l : lum)
         if (l > 0.0f) positive.push_back(l);
-    s += ",\"p01\":" + number(percentile(positive, 0.01)) + ",\"p99\":" + number(percentile(positive, 0.99));
+    const double p01 = percentile(positive, 0.01);
+    s += ",\"p01\":" + number(p01) + ",\"p99\":" + number(percentile(positive, 0.99));
+    // The page's histogram of log2 luminance (positive pixels), from 2 stops below the 1st
+    // percentile to 1 stop above the largest luminance.
+    constexpr int bins = 128;
+    const double max_l = tmo::max_luminance(image);
+    const double lo = (p01 > 0 ? std::log2(p01) : -10.0) - 2.0;
+    const double hi = std::max((max_l > 0 ? std::log2(max_l) : 0.0) + 1.0, lo + 1.0);
+    std::array<std::uint64_t, bins> counts{};
+    for (float l : positive) {
+        const double b = std::floor((std::log2(l) - lo) / (hi - lo) * bins);
+        ++counts[static_cast<std::size_t>(std::clamp(b, 0.0, bins - 1.0))];
+    }
+    s += ",\"histogram\":{\"lo\":" + number(lo) + ",\"hi\":" + number(hi) + ",\"bins\":[";
+    for (int i = 0; i < bins; ++i) s += (i ? "," : "") + std::to_string(counts[i]);
+    s += "]}";
     s += ",\"log\":{";
     for (std::size_t i = 0; i < log_deltas.size(); ++i) {
         const tmo::LuminanceStats st = tmo::luminance_stats(image, log_deltas[i].delta);

@@ -15,9 +15,13 @@ const opByName = Object.fromEntries(ops.map((o) => [o.name, o]));
 // ---- data: base64 -> zlib -> high bytes then low bytes of every half float ------------------
 async function decodeImage(index) {
     const text = $('hdrtone-data-' + index).textContent;
-    const bin = atob(text);
-    const bytes = new Uint8Array(bin.length);
-    for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    let bytes;
+    if (Uint8Array.fromBase64) bytes = Uint8Array.fromBase64(text.trim());
+    else {
+        const bin = atob(text.trim());
+        bytes = new Uint8Array(bin.length);
+        for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    }
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate'));
     const raw = new Uint8Array(await new Response(stream).arrayBuffer());
     const n = raw.length / 2;
@@ -382,7 +386,8 @@ function render() {
     $('zoom-text').textContent = (state.zoom >= 1 ? state.zoom.toFixed(2).replace(/\.?0+$/, '') + ':1' : '1:' + (1 / state.zoom).toFixed(2).replace(/\.?0+$/, ''));
     $('ab-side').textContent = b ? (state.side === 'split' ? 'split (drag with Shift)' : 'showing ' + state.side.toUpperCase()) : '';
     saveFragment();
-    drawHistogram();
+    if (frames === 1) setTimeout(drawHistogram, 0);  // not on the first frame's path
+    else drawHistogram();
 }
 let pending = false;
 function schedule() {
@@ -520,18 +525,10 @@ function showProbe(p) {
 
 // ---- histogram of log2 luminance with the tone curve over it --------------------------------
 let histogram = null;
-const histBins = 128;
+// Computed by hdrtone from the file (stats.histogram: counts of log2 L over [lo, hi]).
 function computeHistogram() {
-    const v = floats(images[0]), n = W * H, [lo, hi] = logRange(images[0]);
-    const range = [lo - 2, hi + 1];
-    const bins = new Float64Array(histBins);
-    for (let i = 0; i < n; ++i) {
-        const l = lum(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-        if (!(l > 0)) continue;
-        const b = Math.floor((Math.log2(l) - range[0]) / (range[1] - range[0]) * histBins);
-        bins[Math.max(0, Math.min(histBins - 1, b))] += 1;
-    }
-    histogram = {bins, range};
+    const h = images[0].stats.histogram;
+    histogram = {bins: h.bins, range: [h.lo, h.hi]};
 }
 // The tone curve: the current operator's shader run on grey pixels spanning the histogram's
 // range (a strip drawn off screen), read back as code values.
@@ -541,7 +538,7 @@ function toneCurve() {
     if (!curveTarget) {
         const tex = gl.createTexture();
         gl.bindTexture(gl.TEXTURE_2D, tex);
-        gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, histBins, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, null);
+        gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA8, histogram.bins.length, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, null);
         const fb = gl.createFramebuffer();
         gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
         gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tex, 0);
@@ -549,6 +546,7 @@ function toneCurve() {
         curveTarget = {fb, greyTex};
         gl.bindFramebuffer(gl.FRAMEBUFFER, null);
     }
+    const histBins = histogram.bins.length;
     const grey = new Float32Array(3 * histBins);
     for (let i = 0; i < histBins; ++i) grey.fill(2 ** (histogram.range[0] + (i + 0.5) / histBins * (histogram.range[1] - histogram.range[0])), 3 * i, 3 * i + 3);
     gl.bindTexture(gl.TEXTURE_2D, curveTarget.greyTex);
@@ -575,6 +573,7 @@ function drawHistogram() {
     if (!histogram) computeHistogram();
     const c = $('hist'), g = c.getContext('2d'), w = c.width, h = c.height;
     g.clearRect(0, 0, w, h);
+    const histBins = histogram.bins.length;
     const max = Math.max(...histogram.bins) || 1;
     g.fillStyle = '#666';
     for (let i = 0; i < histBins; ++i) {
@@ -644,17 +643,22 @@ function initInput() {
 // ---- start ---------------------------------------------------------------------------------
 const start = performance.now();
 const ready = (async () => {
+    const marks = {};
     for (let i = 0; i < config.images.length; ++i) {
         const halves = await decodeImage(i);
+        if (!i) marks.decoded_ms = performance.now();
         images.push({stats: config.images[i].stats, halves, tiles: uploadTiles(halves)});
     }
+    marks.uploaded_ms = performance.now();
     applyFragment();
     initControls();
     buildControls();
     initInput();
     render();
     gl.finish();
-    return performance.now() - start;
+    // Milliseconds from navigation (the time origin) and from this script's start to the first
+    // frame drawn (bench/view.sh reads them).
+    return {first_frame_ms: performance.now(), script_start_ms: start, ...marks};
 })();
 // For tests and scripts: the state, the probe and the number of frames drawn.
 window.hdrtoneView = {ready, state, probe, fragment, frames: () => frames, render: () => { render(); gl.finish(); return frames; }};
