@@ -411,7 +411,7 @@ function buildControls() {
     box.replaceChildren();
     for (const s of op.params) {
         if (s.name === 'exposure' || s.name === op.local_switch) continue;
-        const label = el('label', {title: s.help}, s.name + (s.unit ? ' [' + s.unit + ']' : '') + ' ');
+        const label = el('label', {title: s.help + ' (' + s.range + ')'}, s.name + (s.unit ? ' [' + s.unit + ']' : '') + ' ');
         const row = el('div', {className: 'row'});
         const set = (text) => {
             try { state.params[s.name] = parseValue(s, text); messages.length = 0; } catch (e) { messages.splice(0, messages.length, e.message); }
@@ -445,7 +445,7 @@ function buildControls() {
                 row.append(el('span', {className: 'help'}, 'auto'), cb);
             }
         }
-        box.append(label, row, el('div', {className: 'help'}, s.help + ' (' + s.range + ')'));
+        box.append(label, row);  // the help and the range are the label's tooltip
     }
     $('ev').value = state.params.exposure;
     $('ev-num').value = state.params.exposure;
