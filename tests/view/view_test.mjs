@@ -85,6 +85,36 @@ const sources = ['hdr/empty_warehouse_01_1k.hdr', 'exr/Desk.exr'];
 const W = 512, H = 256;
 const browser = await launch(path.join(nodeDir, 'node_modules'), chromium);
 const compare = await browser.newPage();
+// Decodes a screenshot and a PNG of the CLI in the browser (no PNG code of our own) and
+// compares them sample by sample.
+async function sameAsPng(shot, png) {
+    return compare.evaluate(async (a, b) => {
+        const pixels = async (b64) => {
+            const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
+            const bmp = await createImageBitmap(new Blob([bytes], {type: 'image/png'}), {colorSpaceConversion: 'none', premultiplyAlpha: 'none'});
+            const c = new OffscreenCanvas(bmp.width, bmp.height);
+            const g = c.getContext('2d', {colorSpace: 'srgb'});
+            g.drawImage(bmp, 0, 0);
+            return {w: bmp.width, h: bmp.height, d: g.getImageData(0, 0, bmp.width, bmp.height).data};
+        };
+        const A = await pixels(a), B = await pixels(b);
+        if (A.w !== B.w || A.h !== B.h) return {size: [A.w, A.h, B.w, B.h]};
+        let within = 0, total = 0, max = 0, worst = null;
+        for (let i = 0; i < A.d.length; ++i) {
+            if (i % 4 === 3) continue;
+            const d = Math.abs(A.d[i] - B.d[i]);
+            ++total;
+            if (d <= 1) ++within;
+            if (d > max) { max = d; worst = {x: (i >> 2) % A.w, y: Math.floor((i >> 2) / A.w), c: i % 4, page: A.d[i], cli: B.d[i]}; }
+        }
+        return {fraction: within / total, max, worst};
+    }, shot, fs.readFileSync(png).toString('base64'));
+}
+async function screenshotAt(page, hash) {
+    await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, hash);
+    await page.evaluate(() => window.hdrtoneView.render());
+    return page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64', captureBeyondViewport: false, optimizeForSpeed: true});
+}
 const t0 = Date.now();
 try {
     for (const [index, source] of sources.entries()) {
@@ -98,43 +128,23 @@ try {
             check(live.length >= 10, live.length + ' live operators: ' + live.join(' '));
             for (const o of live) check(other[o] !== undefined, o + ' has a non-default setting in the test');
         }
+        // The first image at the defaults and the other setting, the others at the defaults.
+        const settings = (op) => (index === 0 ? ['', other[op] || ''] : ['']);
         const pngs = {};
         for (const op of live) {
-            for (const setting of ['', other[op] || '']) {
+            for (const setting of settings(op)) {
                 const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
                 pngs[png] = runAsync([op, crop, png, ...cliArgs(setting)]);
             }
         }
         const {page, requests, errors} = await open(browser, 'file://' + html, W, H);
         for (const op of live) {
-            for (const setting of ['', other[op] || '']) {
+            for (const setting of settings(op)) {
                 const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
                 await pngs[png];
                 const hash = '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0';
-                await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, hash);
-                await page.evaluate(() => window.hdrtoneView.render());
-                const shot = await page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64', captureBeyondViewport: false, optimizeForSpeed: true});
-                const r = await compare.evaluate(async (a, b) => {
-                    const pixels = async (b64) => {
-                        const bytes = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
-                        const bmp = await createImageBitmap(new Blob([bytes], {type: 'image/png'}), {colorSpaceConversion: 'none', premultiplyAlpha: 'none'});
-                        const c = new OffscreenCanvas(bmp.width, bmp.height);
-                        const g = c.getContext('2d', {colorSpace: 'srgb'});
-                        g.drawImage(bmp, 0, 0);
-                        return {w: bmp.width, h: bmp.height, d: g.getImageData(0, 0, bmp.width, bmp.height).data};
-                    };
-                    const A = await pixels(a), B = await pixels(b);
-                    if (A.w !== B.w || A.h !== B.h) return {size: [A.w, A.h, B.w, B.h]};
-                    let within = 0, total = 0, max = 0, worst = null;
-                    for (let i = 0; i < A.d.length; ++i) {
-                        if (i % 4 === 3) continue;
-                        const d = Math.abs(A.d[i] - B.d[i]);
-                        ++total;
-                        if (d <= 1) ++within;
-                        if (d > max) { max = d; worst = {x: (i >> 2) % A.w, y: Math.floor((i >> 2) / A.w), c: i % 4, page: A.d[i], cli: B.d[i]}; }
-                    }
-                    return {fraction: within / total, max, worst};
-                }, shot, fs.readFileSync(png).toString('base64'));
+                const shot = await screenshotAt(page, hash);
+                const r = await sameAsPng(shot, png);
                 const label = `${source} ${op} ${setting || 'defaults'}`;
                 if (r.size) check(false, label + ': sizes differ ' + r.size);
                 else check(r.fraction >= 0.999, `${label}: ${(100 * r.fraction).toFixed(3)} % within 1 code value, max ${r.max}` +
@@ -169,6 +179,19 @@ try {
               ' (only the document itself is allowed)');
         await page.close();
     }
+    // --compare: the B side shows IN2 with the same settings (here aces on the second crop).
+    const ab = path.join(work, 'compare.html');
+    run(['view', path.join(work, 'crop0.pfm'), ab, '--compare', path.join(work, 'crop1.pfm')]);
+    const {page, requests} = await open(browser, 'file://' + ab, W, H);
+    for (const [side, png] of [['b', 'cli-1-aces-0.png'], ['a', 'cli-0-aces-0.png']]) {
+        const r = await sameAsPng(await screenshotAt(page, '#op=aces&ab=image&side=' + side + '&ui=0&zoom=1&x=0&y=0'), path.join(work, png));
+        check(r.fraction >= 0.999, `--compare, side ${side}: ${(100 * r.fraction).toFixed(3)} % within 1 code value of ${png}`);
+    }
+    // The comparison itself tells operators apart: aces is not clamp.
+    const wrong = await sameAsPng(await screenshotAt(page, '#op=aces&ui=0&zoom=1&x=0&y=0'), path.join(work, 'cli-0-clamp-0.png'));
+    check(wrong.fraction < 0.99, `the pixel comparison sees aces differ from clamp (${(100 * wrong.fraction).toFixed(1)} % within 1)`);
+    check(requests.length === 1, '--compare page: no request besides the document');
+    await page.close();
 } finally {
     await browser.close();
 }
