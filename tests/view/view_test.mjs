@@ -179,6 +179,19 @@ try {
               ' (only the document itself is allowed)');
         await page.close();
     }
+    // --bake: a local operator rendered by hdrtone at view time is shown exactly.
+    const bakedPage = path.join(work, 'baked.html');
+    run(['view', path.join(work, 'crop0.pfm'), bakedPage, '--bake', 'durand02,mantiuk08']);
+    for (const op of ['durand02', 'mantiuk08']) {
+        const png = path.join(work, 'cli-baked-' + op + '.png');
+        run([op, path.join(work, 'crop0.pfm'), png]);
+        const b = await open(browser, 'file://' + bakedPage, W, H);
+        const r = await sameAsPng(await screenshotAt(b.page, '#op=' + op + '&ui=0&zoom=1&x=0&y=0'), png);
+        check(r.fraction === 1 && r.max === 0, `--bake ${op}: ${(100 * r.fraction).toFixed(3)} % equal to the CLI's PNG, max ${r.max}`);
+        check(b.requests.length === 1 && b.errors.length === 0, `--bake page: no request, no error ${b.errors.join(' | ')}`);
+        await b.page.close();
+    }
+
     // --compare: the B side shows IN2 with the same settings (here aces on the second crop).
     const ab = path.join(work, 'compare.html');
     run(['view', path.join(work, 'crop0.pfm'), ab, '--compare', path.join(work, 'crop1.pfm')]);

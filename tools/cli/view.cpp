@@ -35,6 +35,7 @@
 #include "hdrtone/stats.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "io/deflate.hpp"
+#include "io/encode.hpp"
 #include "io/half.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
@@ -43,14 +44,15 @@ namespace hdrtone::cli {
 
 namespace {
 
-constexpr std::array<std::string_view, 0> no_choices{};
-
-constexpr std::array<ParamSpec, 3> view_specs{{
+constexpr std::array<ParamSpec, 4> view_specs{{
     {.name = "title", .type = ParamType::text, .help = "title of the page (default: IN's file name)",
      .text_syntax = "TEXT"},
     {.name = "compare", .type = ParamType::text,
      .help = "a second image of the same size, for A/B comparison (split wipe and toggle)",
      .text_syntax = "IN2"},
+    {.name = "bake", .type = ParamType::text,
+     .help = "operators rendered by hdrtone now, at their defaults, and shown as they are (local ones)",
+     .text_syntax = "OP,OP,..."},
     {.name = "force", .type = ParamType::flag, .help = "allow OUT to be IN"},
 }};
 
@@ -270,6 +272,29 @@ Embedded embed(const std::string& path, const Image& image) {
     return {std::filesystem::path(path).filename().string(), stats_json(image), base64(z)};
 }
 
+// `op` run by tone_map at its defaults, as 8-bit RGB codes quantised as the PNG writer does,
+// compressed and base64-encoded like the HDR data.
+std::string baked(const OperatorSpec& op, const Image& image) {
+    const Image result = tone_map(op, image, default_values(op));
+    std::vector<unsigned char> codes(3 * result.pixel_count());
+    const auto v = result.values();
+    for (std::size_t i = 0; i < codes.size(); ++i) codes[i] = static_cast<unsigned char>(io::quantise(v[i], 255));
+    return base64(io::zlib_compress(codes));
+}
+
+std::vector<const OperatorSpec*> bake_list(std::string_view text) {
+    std::vector<const OperatorSpec*> ops;
+    while (!text.empty()) {
+        const std::size_t comma = text.find(',');
+        const std::string_view name = text.substr(0, comma);
+        const OperatorSpec* op = find_operator(name);
+        if (!op) throw UsageError("--bake: unknown operator \"" + std::string(name) + "\" (see hdrtone list)");
+        ops.push_back(op);
+        text = comma == std::string_view::npos ? std::string_view() : text.substr(comma + 1);
+    }
+    return ops;
+}
+
 void replace_all(std::string& s, std::string_view from, std::string_view to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
         s.replace(at, from.size(), to);
@@ -326,6 +351,7 @@ int run_view(std::span<char* const> args) {
         if (!compare_path.empty()) inputs.push_back(compare_path);
         check_outputs(inputs, std::span<const std::string>(&out_path, 1), view_values.flag("force"));
 
+        const std::vector<const OperatorSpec*> bake = bake_list(view_values.text("bake"));
         const ReadOptions options = read_options(in_values, 12 + 8 + 6);
         const Image image = cleaned(std::move(load(in_path, options, program).image));
         std::vector<Embedded> images{embed(in_path, image)};
@@ -350,9 +376,15 @@ int run_view(std::span<char* const> args) {
         for (std::size_t i = 0; i < images.size(); ++i)
             config += (i ? "," : "") + std::string("{\"name\":") + json_string(images[i].name) +
                       ",\"stats\":" + images[i].stats + "}";
+        config += "],\"baked\":[";
+        std::string data;
+        for (std::size_t i = 0; i < bake.size(); ++i) {
+            config += (i ? "," : "") + json_string(bake[i]->name);
+            data += "<script type=\"application/octet-stream\" id=\"hdrtone-baked-" + std::to_string(i) + "\">" +
+                    baked(*bake[i], image) + "</script>\n";
+        }
         config += "]}";
 
-        std::string data;
         for (std::size_t i = 0; i < images.size(); ++i)
             data += "<script type=\"application/octet-stream\" id=\"hdrtone-data-" + std::to_string(i) +
                     "\">" + images[i].data + "</script>\n";

@@ -11,10 +11,13 @@ const f32 = Math.fround;
 const ops = config.operators;
 const liveOps = ops.filter((o) => o.live);
 const opByName = Object.fromEntries(ops.map((o) => [o.name, o]));
+// Operators rendered by hdrtone at view time (--bake), shown as they are: no parameters.
+const baked = new Set(config.baked);
+const shown = (name) => (opByName[name] && opByName[name].live) || baked.has(name);
 
 // ---- data: base64 -> zlib -> high bytes then low bytes of every half float ------------------
-async function decodeImage(index) {
-    const text = $('hdrtone-data-' + index).textContent;
+async function inflate(id) {
+    const text = $(id).textContent;
     let bytes;
     if (Uint8Array.fromBase64) bytes = Uint8Array.fromBase64(text.trim());
     else {
@@ -23,7 +26,10 @@ async function decodeImage(index) {
         for (let i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
     }
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate'));
-    const raw = new Uint8Array(await new Response(stream).arrayBuffer());
+    return new Uint8Array(await new Response(stream).arrayBuffer());
+}
+async function decodeImage(index) {
+    const raw = await inflate('hdrtone-data-' + index);
     const n = raw.length / 2;
     const halves = new Uint16Array(n);
     for (let i = 0; i < n; ++i) halves[i] = (raw[i] << 8) | raw[n + i];
@@ -192,14 +198,18 @@ function applyFragment() {
     messages.length = 0;
     if (q.has('op')) {
         const o = opByName[q.get('op')];
-        if (o && o.live) state.op = o.name;
-        else messages.push(o ? q.get('op') + ' is not live: ' + o.baked_only : 'unknown operator ' + q.get('op'));
+        if (o && shown(o.name)) state.op = o.name;
+        else messages.push(o ? q.get('op') + ' is not live: ' + o.baked_only + ' (hdrtone view --bake ' + o.name + ')' : 'unknown operator ' + q.get('op'));
     }
     const op = opByName[state.op];
     state.params = defaults(op);
+    if (baked.has(op.name) && !op.live) {  // at its defaults, EV 0: the parameters are fixed
+        messages.push(op.name + ': rendered by hdrtone at its defaults (--bake); parameters and exposure are fixed');
+        state.params.exposure = 0;
+    }
     for (const s of op.params) {
         const key = s.name === 'exposure' ? 'ev' : s.name;
-        if (!q.has(key)) continue;
+        if (!q.has(key) || (baked.has(op.name) && !op.live)) continue;
         try { state.params[s.name] = parseValue(s, q.get(key)); } catch (e) { messages.push(e.message); }
     }
     if (op.local_switch && state.params[op.local_switch]) {
@@ -220,7 +230,7 @@ function applyFragment() {
 function fragment() {
     const op = opByName[state.op];
     const parts = ['op=' + state.op];
-    for (const s of op.params) {
+    for (const s of isBaked(state.op) ? [] : op.params) {
         if (op.local_switch === s.name) continue;
         parts.push((s.name === 'exposure' ? 'ev' : s.name) + '=' + encodeURIComponent(valueText(s, state.params[s.name])));
     }
@@ -272,7 +282,7 @@ gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
 
 // Images wider or taller than the texture limit are split into tiles of at most that size,
 // each drawn with its own origin.
-function uploadTiles(halves) {
+function uploadTiles(pixels, internal = gl.RGB16F, type = gl.HALF_FLOAT) {
     const tiles = [];
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     for (let y0 = 0; y0 < H; y0 += maxTexture) {
@@ -287,7 +297,7 @@ function uploadTiles(halves) {
             gl.pixelStorei(gl.UNPACK_ROW_LENGTH, W);
             gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, x0);
             gl.pixelStorei(gl.UNPACK_SKIP_ROWS, y0);
-            gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGB16F, w, h, 0, gl.RGB, gl.HALF_FLOAT, halves);
+            gl.texImage2D(gl.TEXTURE_2D, 0, internal, w, h, 0, gl.RGB, type, pixels);
             tiles.push({tex, x0, y0, w, h});
         }
     }
@@ -304,8 +314,14 @@ function setUniform(u, v) {
     else gl.uniform1f(u.loc, v);
 }
 // Draws `opName` with `params` on image `img` into the canvas columns [x0, x1).
+const isBaked = (name) => baked.has(name) && !opByName[name].live;
 function drawSide(opName, params, img, x0, x1, targetHeight = canvas.height) {
-    const op = opByName[opName];
+    if (isBaked(opName) && img.baked) {
+        img = {stats: img.stats, tiles: img.baked[opName]};
+        opName = 'baked';
+        params = {exposure: 0};
+    }
+    const op = opByName[opName] || {name: opName, output: 'display-encoded', params: []};
     const {pr, uniforms} = program(opName);
     gl.useProgram(pr);
     const scale = f32(2 ** params.exposure);
@@ -377,7 +393,8 @@ function render() {
             drawSide(state.op, state.params, images[0], 0, split);
             drawSide(b.op, b.params, b.img, split, cw);
         }
-        $('error').textContent = messages.join('\n');
+        $('messages').textContent = messages.join('\n');
+        $('error').textContent = '';
     } catch (e) {
         $('error').textContent = String(e.message || e);
         throw e;
@@ -409,7 +426,8 @@ function buildControls() {
     $('op-help').textContent = op.summary + ' (' + op.scope + ', ' + op.output + ')';
     const box = $('params');
     box.replaceChildren();
-    for (const s of op.params) {
+    if (isBaked(op.name)) box.append(el('div', {className: 'help'}, 'rendered by hdrtone at its defaults (--bake)'));
+    for (const s of isBaked(op.name) ? [] : op.params) {
         if (s.name === 'exposure' || s.name === op.local_switch) continue;
         const label = el('label', {title: s.help + ' (' + s.range + ')'}, s.name + (s.unit ? ' [' + s.unit + ']' : '') + ' ');
         const row = el('div', {className: 'row'});
@@ -461,7 +479,8 @@ function setExposure(ev) {
 }
 function initControls() {
     $('title').textContent = config.title + ' (' + W + 'x' + H + ')';
-    $('op').replaceChildren(...liveOps.map((o) => el('option', {value: o.name, textContent: o.name})));
+    $('op').replaceChildren(...liveOps.map((o) => el('option', {value: o.name, textContent: o.name})),
+        ...config.baked.filter(isBaked).map((n) => el('option', {value: n, textContent: n + ' (baked, defaults)'})));
     const ab = $('ab');
     if (images[1]) ab.append(el('option', {value: 'image', textContent: 'IN2: ' + config.images[1].name}));
     for (const o of liveOps) ab.append(el('option', {value: 'op:' + o.name, textContent: 'operator ' + o.name + ' (defaults)'}));
@@ -469,7 +488,7 @@ function initControls() {
         const ev = state.params.exposure;
         state.op = $('op').value;
         state.params = defaults(opByName[state.op]);
-        state.params.exposure = ev;
+        state.params.exposure = isBaked(state.op) ? 0 : ev;
         buildControls();
         schedule();
     };
@@ -480,8 +499,9 @@ function initControls() {
     $('ab-toggle').onclick = () => toggleSide();
     $('fit').onclick = () => { state.fit = true; schedule(); };
     $('one').onclick = () => zoomAt(1, canvas.width / 2, canvas.height / 2);
-    const baked = ops.filter((o) => !o.live);
-    $('baked').textContent = 'not live: ' + baked.map((o) => o.name + ' (' + o.baked_only + ')').join('; ');
+    const notLive = ops.filter((o) => !o.live);
+    $('baked').textContent = 'not live: ' + notLive.map((o) => o.name + (baked.has(o.name) ? ' [baked]' : '') + ' (' + o.baked_only + ')').join('; ') +
+        '. hdrtone view IN OUT --bake op,op renders them at view time.';
 }
 function toggleSide() {
     if (!sideB()) return;
@@ -580,6 +600,7 @@ function drawHistogram() {
         const bh = Math.sqrt(histogram.bins[i] / max) * (h - 12);
         g.fillRect(i * w / histBins, h - 12 - bh, w / histBins, bh);
     }
+    if (isBaked(state.op)) return;  // no curve for a baked result
     const curve = toneCurve();
     g.strokeStyle = '#fc3';
     g.beginPath();
@@ -650,6 +671,9 @@ const ready = (async () => {
         images.push({stats: config.images[i].stats, halves, tiles: uploadTiles(halves)});
     }
     marks.uploaded_ms = performance.now();
+    images[0].baked = {};
+    for (const [i, name] of config.baked.entries())
+        images[0].baked[name] = uploadTiles(await inflate('hdrtone-baked-' + i), gl.RGB8, gl.UNSIGNED_BYTE);
     applyFragment();
     initControls();
     buildControls();
