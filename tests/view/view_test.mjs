@@ -179,6 +179,19 @@ try {
               ' (only the document itself is allowed)');
         await page.close();
     }
+    // Tiling: with textures limited to 200 pixels the image is drawn from 3 x 2 textures.
+    {
+        const t = await open(browser, 'file://' + path.join(work, 'view0.html') + '?max-texture=200', W, H);
+        for (const [op, setting] of [['reinhard02', ''], ['drago03', other.drago03]]) {
+            const png = path.join(work, `cli-0-${op}-${setting ? 1 : 0}.png`);
+            const r = await sameAsPng(await screenshotAt(t.page, '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0'), png);
+            check(r.fraction >= 0.999, `tiled (textures of 200 pixels) ${op}: ${(100 * r.fraction).toFixed(3)} % within 1 code value, max ${r.max}`);
+        }
+        const tiles = await t.page.evaluate(() => window.hdrtoneView.tiles());
+        check(tiles === 6, 'tiled into ' + tiles + ' textures');
+        await t.page.close();
+    }
+
     // --bake: a local operator rendered by hdrtone at view time is shown exactly.
     const bakedPage = path.join(work, 'baked.html');
     run(['view', path.join(work, 'crop0.pfm'), bakedPage, '--bake', 'durand02,mantiuk08']);

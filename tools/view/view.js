@@ -249,7 +249,10 @@ function saveFragment() {
 const canvas = $('view');
 const gl = canvas.getContext('webgl2', {antialias: false, preserveDrawingBuffer: true, premultipliedAlpha: false, alpha: false});
 if (!gl) { $('error').textContent = 'WebGL2 is not available in this browser.'; throw new Error('no WebGL2'); }
-const maxTexture = gl.getParameter(gl.MAX_TEXTURE_SIZE);
+// The GPU's limit, or a smaller one from the query string (?max-texture=N), which lets the tests
+// exercise the tiling on small images.
+const maxTexture = Math.min(gl.getParameter(gl.MAX_TEXTURE_SIZE),
+                            Number(new URLSearchParams(location.search).get('max-texture')) || Infinity);
 const vertexSource = '#version 300 es\nin vec2 a;\nvoid main() { gl_Position = vec4(a, 0.0, 1.0); }\n';
 const programs = {};
 function compile(type, source) {
@@ -345,6 +348,8 @@ function drawSide(opName, params, img, x0, x1, targetHeight = canvas.height) {
     }
     gl.enable(gl.SCISSOR_TEST);
     gl.scissor(x0, 0, x1 - x0, targetHeight);
+    gl.clearColor(0.125, 0.125, 0.125, 1);
+    gl.clear(gl.COLOR_BUFFER_BIT);
     for (const t of img.tiles) {
         gl.activeTexture(gl.TEXTURE0);
         gl.bindTexture(gl.TEXTURE_2D, t.tex);
@@ -685,5 +690,5 @@ const ready = (async () => {
     return {first_frame_ms: performance.now(), script_start_ms: start, ...marks};
 })();
 // For tests and scripts: the state, the probe and the number of frames drawn.
-window.hdrtoneView = {ready, state, probe, fragment, frames: () => frames, render: () => { render(); gl.finish(); return frames; }};
+window.hdrtoneView = {ready, state, probe, fragment, tiles: () => images[0].tiles.length, frames: () => frames, render: () => { render(); gl.finish(); return frames; }};
 })();

@@ -7,9 +7,9 @@ precision highp float;
 precision highp int;
 precision highp sampler2D;
 
-uniform sampler2D u_image;  // RGB16F, row 0 = the top row of the file
-uniform ivec2 u_size;       // image width, height
-uniform vec2 u_origin;      // image coordinate at the top-left corner of the canvas
+uniform sampler2D u_image;  // RGB16F, row 0 = the top row of the tile
+uniform ivec2 u_size;       // tile width, height
+uniform vec2 u_origin;      // tile coordinate at the top-left corner of the canvas
 uniform float u_zoom;       // canvas pixels per image pixel
 uniform float u_canvas_height;
 uniform float u_scale;      // 2^EV, rounded to float as tone_map does
@@ -77,10 +77,8 @@ vec3 false_colour(float t) {
 void main() {
     vec2 canvas = vec2(gl_FragCoord.x, u_canvas_height - gl_FragCoord.y);
     vec2 p = floor(canvas / u_zoom + u_origin);
-    if (p.x < 0.0 || p.y < 0.0 || p.x >= float(u_size.x) || p.y >= float(u_size.y)) {
-        frag = vec4(0.125, 0.125, 0.125, 1.0);
-        return;
-    }
+    // Outside this texture (one tile of the image): left to the other tiles or the background.
+    if (p.x < 0.0 || p.y < 0.0 || p.x >= float(u_size.x) || p.y >= float(u_size.y)) discard;
     vec3 c = texelFetch(u_image, ivec2(p), 0).rgb;
     // tone_map: NaN, infinite and negative values become 0; exposure never overflows.
     for (int i = 0; i < 3; ++i) c[i] = (c[i] > 0.0 && c[i] <= largest) ? min(c[i] * u_scale, largest) : 0.0;
