@@ -107,6 +107,18 @@ TEST(ViewCli, EmbedsTheLibrarysStatistics) {
     EXPECT_EQ(config.find("\"width\":1024,\"height\":512") != std::string::npos, true);
 }
 
+TEST(ViewCli, BakesRequestedOperatorsAndCompareImages) {
+    TempDir dir;
+    const std::string in = test::data_file("hdr/mpi_atrium_3.hdr").string();
+    const std::string out = (dir / "b.html").string();
+    ASSERT_EQ(run_tool("hdrtone", {"view", in, out, "--bake", "durand02,mantiuk08", "--compare", in}).status, 0);
+    const std::string page = read_bytes(out);
+    EXPECT_NE(config_of(page).find("\"baked\":[\"durand02\",\"mantiuk08\"]"), std::string::npos);
+    EXPECT_NE(page.find("id=\"hdrtone-baked-1\""), std::string::npos);
+    EXPECT_NE(page.find("id=\"hdrtone-data-1\""), std::string::npos);
+    EXPECT_EQ(page.find("id=\"hdrtone-baked-2\""), std::string::npos);
+}
+
 TEST(ViewCli, Errors) {
     TempDir dir;
     const std::string out = (dir / "v.html").string();
@@ -122,6 +134,10 @@ TEST(ViewCli, Errors) {
     const std::string in = test::data_file("hdr/mpi_atrium_3.hdr").string();
     EXPECT_EQ(run_tool("hdrtone", {"view", in, in}).status, 2);
     EXPECT_EQ(run_tool("hdrtone", {"view", in, out, "--bogus"}).status, 2);
+    const auto bake = run_tool("hdrtone", {"view", in, out, "--bake", "durand02,nope"});
+    EXPECT_EQ(bake.status, 2);
+    EXPECT_NE(bake.err.find("unknown operator \"nope\""), std::string::npos) << bake.err;
+    EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace
