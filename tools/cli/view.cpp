@@ -45,14 +45,14 @@ namespace hdrtone::cli {
 namespace {
 
 constexpr std::array<ParamSpec, 4> view_specs{{
-    {.name = "title", .type = ParamType::text, .help = "title of the page (default: IN's file name)",
+    {.name = "title", .type = ParamType::text, .help = "title of the page", .auto_default = "IN's file name",
      .text_syntax = "TEXT"},
     {.name = "compare", .type = ParamType::text,
      .help = "a second image of the same size, for A/B comparison (split wipe and toggle)",
-     .text_syntax = "IN2"},
+     .auto_default = "none", .text_syntax = "IN2"},
     {.name = "bake", .type = ParamType::text,
      .help = "operators rendered by hdrtone now, at their defaults, and shown as they are (local ones)",
-     .text_syntax = "OP,OP,..."},
+     .auto_default = "none", .text_syntax = "OP,OP,..."},
     {.name = "force", .type = ParamType::flag, .help = "allow OUT to be IN"},
 }};
 
