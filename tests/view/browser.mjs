@@ -14,7 +14,7 @@ export async function launch(nodeModules, executablePath) {
         executablePath,
         headless: true,
         args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist',
-               '--force-color-profile=srgb', '--no-sandbox', '--allow-file-access-from-files=false',
+               '--force-color-profile=srgb', '--no-sandbox',
                '--disable-background-networking', '--disable-component-update', '--no-first-run'],
     });
 }
