@@ -1,0 +1,65 @@
+// SPDX-License-Identifier: MIT
+// Ferwerda et al. 1996, threshold-versus-intensity matching (operators.md section 2.12),
+// written from the paper. Luminance HDR's version renders black with its defaults and swaps
+// R and G (operators.md); none of that is reproduced here.
+
+#include "hdrtone/tmo/ferwerda96.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "core/map.hpp"
+#include "tmo/color_transfer.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double rod_saturation = 100.0;                 // sigma of k, cd/m^2 (Walraven-Valeton)
+constexpr std::array<double, 3> rod_tint{1.05, 0.97, 1.27};  // the rod signal's RGB
+
+}  // namespace
+
+double ferwerda96_log_tvi_photopic(double l) {
+    const double x = std::log10(std::max(l, 1e-30));
+    if (x <= -2.6) return -0.72;
+    if (x >= 1.9) return x - 1.255;
+    return std::pow(0.249 * x + 0.65, 2.7) - 0.72;
+}
+
+double ferwerda96_log_tvi_scotopic(double l) {
+    const double x = std::log10(std::max(l, 1e-30));
+    if (x <= -3.94) return -2.86;
+    if (x >= -1.44) return x - 0.395;
+    return std::pow(0.405 * x + 1.6, 2.18) - 2.86;
+}
+
+Image ferwerda96(Image image, const Ferwerda96Params& params) {
+    const double l_dmax = params.display_max;
+    const double l_da = params.display_adaptation ? *params.display_adaptation : l_dmax / 2;
+    const double l_wa = params.world_adaptation ? *params.world_adaptation : max_luminance(image) / 2.0;
+    if (!(l_wa > 0)) {  // a black image (the default L_wa of a black image is 0)
+        map_values_in_place(image, [](float) { return 0.0f; });
+        return with_kind(std::move(image), ImageKind::display_linear);
+    }
+    // The scale factors of eq. 7 (cones) and 8 (rods), and the rods' share k.
+    const double m_c = std::pow(10.0, ferwerda96_log_tvi_photopic(l_da) - ferwerda96_log_tvi_photopic(l_wa));
+    const double m_r = std::pow(10.0, ferwerda96_log_tvi_scotopic(l_da) - ferwerda96_log_tvi_scotopic(l_wa));
+    const double k = std::max(0.0, (rod_saturation - l_wa / 4) / (rod_saturation + l_wa));
+    const float cone = static_cast<float>(m_c / l_dmax);
+    std::array<float, 3> rod{};
+    for (int c = 0; c < 3; ++c) rod[c] = static_cast<float>(rod_tint[c] * m_r * k / l_dmax);
+    Image out = map_pixels(std::move(image), [&](const float* in, float* o) {
+        const float l = pixel_luminance(in);
+        const float r = finite_non_negative(in[0]), g = finite_non_negative(in[1]), b = finite_non_negative(in[2]);
+        o[0] = std::clamp(cone * r + rod[0] * l, 0.0f, 1.0f);
+        o[1] = std::clamp(cone * g + rod[1] * l, 0.0f, 1.0f);
+        o[2] = std::clamp(cone * b + rod[2] * l, 0.0f, 1.0f);
+    });
+    return with_kind(std::move(out), ImageKind::display_linear);
+}
+
+}  // namespace hdrtone::tmo

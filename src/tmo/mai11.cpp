@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: MIT
+// Mai et al. 2011, the MSE-optimal tone curve for a histogram (operators.md section 2.11).
+
+#include "hdrtone/tmo/mai11.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "core/fast_math.hpp"
+#include "core/map.hpp"
+#include "hdrtone/parallel.hpp"
+#include "tmo/color_transfer.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double log10_of_2 = 0.30102999566398119521;
+
+// log10 of a value floored at Mai11Curve::floor_value (pfstmo's floor: zeros and the
+// darkest values share the bin of 1e-5).
+inline float floored_log10(float v) {
+    return fast_log2(std::max(v, Mai11Curve::floor_value)) * static_cast<float>(log10_of_2);
+}
+
+}  // namespace
+
+float Mai11Curve::operator()(float value) const {
+    const double t = (floored_log10(value) - log_min) / delta;  // position in bins
+    if (!(t > 0.0)) return nodes.front();
+    if (t >= bins) return nodes.back();
+    const int i = static_cast<int>(t);
+    const double f = t - i;
+    return static_cast<float>(nodes[i] + (nodes[i + 1] - nodes[i]) * f);
+}
+
+Mai11Curve mai11_curve(const std::vector<double>& counts) {
+    // Eq. 17: with p_k the probability of bin k, the slope minimising the expected squared
+    // error of the quantised curve is p_k^(1/3) / (delta sum_j p_j^(1/3)); the curve's rise
+    // over bin k is s_k delta, so the rises sum to 1. (pfstmo accumulates the rise of bin k at
+    // node k instead of k + 1, which moves its curve one bin, 0.1 decade, to the left.)
+    Mai11Curve curve;
+    curve.nodes.assign(Mai11Curve::bins + 1, 0.0f);
+    double total = 0;
+    for (double c : counts) total += c;
+    std::array<double, Mai11Curve::bins> rise{};
+    double sum = 0;
+    for (int k = 0; k < Mai11Curve::bins; ++k) {
+        const double p = total > 0 ? counts[k] / total : 1.0 / Mai11Curve::bins;
+        rise[k] = std::cbrt(p);
+        sum += rise[k];
+    }
+    double v = 0;
+    for (int k = 0; k < Mai11Curve::bins; ++k) {
+        v += rise[k] / sum;
+        curve.nodes[k + 1] = static_cast<float>(std::min(v, 1.0));
+    }
+    curve.nodes.back() = 1.0f;
+    return curve;
+}
+
+std::vector<double> mai11_histogram(const Image& image) {
+    using Hist = std::array<double, Mai11Curve::bins>;
+    const int w = image.width();
+    const Hist hist = parallel_reduce_rows(
+        image.height(), w, Hist{},
+        [&](const RowChunk& c) {
+            Hist h{};
+            for (int y = c.y0; y < c.y1; ++y) {
+                const float* px = image.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const double t = (floored_log10(pixel_luminance(px + 3 * x)) - Mai11Curve::log_min) /
+                                     Mai11Curve::delta;
+                    if (t >= 0 && t < Mai11Curve::bins) h[static_cast<int>(t)] += 1;
+                }
+            }
+            return h;
+        },
+        [](Hist a, const Hist& b) {
+            for (int k = 0; k < Mai11Curve::bins; ++k) a[k] += b[k];
+            return a;
+        });
+    return {hist.begin(), hist.end()};
+}
+
+Image mai11(Image image, const Mai11Params&) {
+    const Mai11Curve curve = mai11_curve(mai11_histogram(image));
+    // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
+    map_values_in_place(image, [&](float v) { return curve(finite_non_negative(v)); });
+    return with_kind(std::move(image), ImageKind::display_encoded);
+}
+
+}  // namespace hdrtone::tmo

@@ -1,0 +1,113 @@
+// SPDX-License-Identifier: MIT
+// kimkautz08 against a straightforward implementation of the paper's equations written here
+// (double precision, std::sort for the percentiles), on real images; hand-computed values on a
+// small image; properties.
+
+#include "hdrtone/tmo/kimkautz08.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
+#include "support/test_support.hpp"
+
+namespace hdrtone::tmo {
+namespace {
+
+double y709(std::span<const float, 3> p) { return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2]; }
+
+// Eqs. 6-8 and the 1 %-99 % stretch, pixel by pixel; returns the output luminance of each pixel.
+std::vector<double> reference(const Image& img, double c1, double c2) {
+    std::vector<double> l;
+    for (int y = 0; y < img.height(); ++y)
+        for (int x = 0; x < img.width(); ++x) l.push_back(std::log(y709(img.at(x, y)) + 1e-6));
+    double mu = 0;
+    for (double v : l) mu += v;
+    mu /= l.size();
+    const double d0 = *std::max_element(l.begin(), l.end()) - *std::min_element(l.begin(), l.end());
+    const double k1 = std::log(300.0 / 0.3) / d0, sigma = d0 / c1;
+    std::vector<double> ld;
+    for (double v : l) {
+        const double w = std::exp(-(v - mu) * (v - mu) / (2 * sigma * sigma));
+        ld.push_back(std::exp(c2 * ((1 - k1) * w + k1) * (v - mu) + mu));
+    }
+    std::vector<double> sorted = ld;
+    std::sort(sorted.begin(), sorted.end());
+    const double lo = sorted[static_cast<std::size_t>(0.01 * sorted.size())];
+    const double hi = sorted[static_cast<std::size_t>(0.99 * sorted.size())];
+    for (double& v : ld) v = std::clamp((v - lo) / (hi - lo), 0.0, 1.0);
+    return ld;
+}
+
+TEST(KimKautz08, MatchesStraightforwardImplementation) {
+    for (const char* name : {"hdr/mpi_atrium_3.hdr", "hdr/forest_slope_1k.hdr"}) {
+        const Image img = read_image(test::data_file(name)).image;
+        for (const auto& [c1, c2] : {std::pair{3.0f, 0.5f}, std::pair{1.0f, 1.2f}}) {
+            const std::vector<double> ref = reference(img, c1, c2);
+            const Image out = kimkautz08(img, {.c1 = c1, .c2 = c2});
+            double worst = 0;
+            for (int y = 0, i = 0; y < img.height(); ++y)
+                for (int x = 0; x < img.width(); ++x, ++i) {
+                    const double lin = y709(img.at(x, y));
+                    if (!(lin > 0)) continue;
+                    for (int c = 0; c < 3; ++c)  // plain ratio
+                        worst = std::max(worst, std::abs(out.at(x, y)[c] - img.at(x, y)[c] * ref[i] / lin));
+                }
+            EXPECT_LT(worst, 2e-4) << name << " c1 " << c1 << " c2 " << c2;
+        }
+    }
+}
+
+TEST(KimKautz08, HandComputedSmallImage) {
+    // 200 grey pixels, 100 at e^-2 and 100 at e^2 (l = -2, 2 up to the 1e-6): mu = 0, d0 = 4,
+    // k1 = ln(1000) / 4, sigma = 4 / 3, w = exp(-4 / (2 * 16 / 9)) = exp(-9 / 8) at both.
+    // L_d = exp(+-2 c2 k2); the 1st and 99th percentiles are the two levels: 0 and 1.
+    Image img(200, 1);
+    for (int x = 0; x < 200; ++x)
+        for (int c = 0; c < 3; ++c) img.at(x, 0)[c] = x < 100 ? std::exp(-2.0f) : std::exp(2.0f);
+    // one mid pixel at l = 0.5 moves the stretch by a known amount
+    img.at(150, 0)[0] = img.at(150, 0)[1] = img.at(150, 0)[2] = std::exp(0.5f);
+    const Image out = kimkautz08(img, {.c1 = 3.0f, .c2 = 0.5f});
+    EXPECT_NEAR(out.at(0, 0)[1], 0.0f, 1e-6);
+    EXPECT_NEAR(out.at(199, 0)[1], 1.0f, 1e-6);
+    // mu = 0.5 / 200 (with 99 pixels at 2): recompute the mid pixel's value by hand
+    const double mu = (100 * -2.0 + 99 * 2.0 + 0.5) / 200, d0 = 4.0, k1 = std::log(1000.0) / d0, s = d0 / 3.0;
+    auto ld = [&](double l) {
+        const double w = std::exp(-(l - mu) * (l - mu) / (2 * s * s));
+        return std::exp(0.5 * ((1 - k1) * w + k1) * (l - mu) + mu);
+    };
+    const double expect = (ld(0.5) - ld(-2.0)) / (ld(2.0) - ld(-2.0));
+    EXPECT_NEAR(out.at(150, 0)[1], expect, 2e-5);
+}
+
+TEST(KimKautz08, RangeAndThreads) {
+    const Image img = read_image(test::data_file("hdr/kiara_1_dawn_1k.hdr")).image;
+    set_thread_limit(1);
+    const Image a = kimkautz08(img);
+    set_thread_limit(3);
+    const Image b = kimkautz08(img);
+    set_thread_limit(0);
+    EXPECT_TRUE(a == b);
+    std::size_t white = 0, black = 0, n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x, ++n) {
+            const double l = y709(a.at(x, y));
+            ASSERT_TRUE(std::isfinite(l));
+            ASSERT_LE(l, 1.0 + 1e-5);
+            white += l >= 1.0 - 1e-6;
+            black += l <= 1e-6;
+        }
+    // about 1 % of the pixels at each end (ties at the percentile values included)
+    EXPECT_GT(white, n / 200);
+    EXPECT_LT(white, n / 50);
+    EXPECT_GT(black, n / 200);
+    EXPECT_LT(black, n / 50);
+    EXPECT_TRUE(kimkautz08(Image{}).empty());
+}
+
+}  // namespace
+}  // namespace hdrtone::tmo
