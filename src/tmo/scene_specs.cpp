@@ -88,7 +88,7 @@ const OperatorSpec mai11 = typed_operator<Mai11Params>({
                  "20(6) 2011",
     .output = OutputKind::display_encoded,
     .scope = Scope::global,
-    .work_bytes_per_pixel = 4,
+    .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
 }, [](Image img, const Mai11Params& p) { return tmo::mai11(std::move(img), p); });
 
 const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
@@ -104,7 +104,7 @@ const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
     .scope = Scope::global,
     .params = kimkautz08_params,
     .tunables = kimkautz08_tunables,
-    .work_bytes_per_pixel = 12,  // the luminance plane and the percentile selection's bucket
+    .work_bytes_per_pixel = 18,  // luminance plane + percentile buckets: measured peak 26 B/px
 }, [](Image img, const KimKautz08Params& p) { return tmo::kimkautz08(std::move(img), p); });
 
 const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
@@ -120,7 +120,7 @@ const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
     .scope = Scope::global,
     .params = vanhateren06_params,
     .tunables = vanhateren06_tunables,
-    .work_bytes_per_pixel = 4,
+    .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
 }, [](Image img, const VanHateren06Params& p) { return tmo::vanhateren06(std::move(img), p); });
 
 const OperatorSpec ferwerda96 = typed_operator<Ferwerda96Params>({
@@ -137,7 +137,7 @@ const OperatorSpec ferwerda96 = typed_operator<Ferwerda96Params>({
     .scope = Scope::global,
     .params = ferwerda96_params,
     .tunables = ferwerda96_tunables,
-    .work_bytes_per_pixel = 4,
+    .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
 }, [](Image img, const Ferwerda96Params& p) { return tmo::ferwerda96(std::move(img), p); });
 
 const OperatorSpec pattanaik00 = typed_operator<Pattanaik00Params>({
@@ -157,7 +157,7 @@ const OperatorSpec pattanaik00 = typed_operator<Pattanaik00Params>({
     .local_switch = "local",
     .params = pattanaik00_params,
     .tunables = pattanaik00_tunables,
-    .work_bytes_per_pixel = 12,  // --local: the luminance and log5 luminance planes
+    .work_bytes_per_pixel = 26,  // --local: luminance and log5 planes, measured peak 26 B/px in all
 }, [](Image img, const Pattanaik00Params& p) { return tmo::pattanaik00(std::move(img), p); });
 
 }  // namespace hdrtone::specs
