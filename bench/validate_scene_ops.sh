@@ -8,7 +8,10 @@
 #    (compare_display.py: each divided by its own 99.5th-percentile luminance, gamma 2.2), PSNR.
 #    pfstmo reads the image as hdrtone decoded it (a PFM written by `hdrtone convert`): pfsin
 #    does not divide out a Radiance EXPOSURE header, hdrtone does, and the models are not
-#    scale-invariant (absolute cd/m^2).
+#    scale-invariant (absolute cd/m^2). pattanaik00's default --luminance-scale 179 (Radiance's
+#    luminous efficacy) is pfstmo's -m 179. pfstmo --local never computes the adaptation state
+#    from the image (its display mapping keeps the model's initial 60 cd/m^2); ours does, so
+#    the local column is also given against ours with --cone 60 --rod 60, the same state.
 # 2. Luminance HDR (`luminance-hdr-cli --tmo X`, its defaults): TMQI (`hdrtone score`) of its
 #    8-bit PNG and of ours (defaults, --encode srgb for the display-linear ones). Its CLI writes
 #    linear operators without a transfer curve unless -G is given, so it is scored both ways
@@ -46,23 +49,25 @@ lhdr_name() {
 q() { "$hdrtone" score "$1" "$2" 2>/dev/null | sed -n 's/^Q //p'; }
 
 echo "## pfstmo (PSNR at the same display scale; >= 20 dB required)"
-echo "| image | pattanaik00 | pattanaik00 --local | mai11 | mai11 raw values |"
-echo "|---|---|---|---|---|"
+echo "| image | pattanaik00 | pattanaik00 --local | --local, state 60 cd/m^2 | mai11 | mai11 raw values |"
+echo "|---|---|---|---|---|---|"
 for image in $images; do
     hdr=$data/hdr/$image.hdr
     "$hdrtone" convert "$hdr" "$work/in.pfm" --force 2>/dev/null
     pfsin "$work/in.pfm" > "$work/in.pfs"
-    pfstmo_pattanaik00 < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_p.pfm" 2>/dev/null
-    pfstmo_pattanaik00 --local < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_pl.pfm" 2>/dev/null
+    pfstmo_pattanaik00 -m 179 < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_p.pfm" 2>/dev/null
+    pfstmo_pattanaik00 -m 179 --local < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_pl.pfm" 2>/dev/null
     pfstmo_mai11 < "$work/in.pfs" 2>/dev/null | pfsout "$work/ref_m.pfm" 2>/dev/null
     "$hdrtone" pattanaik00 "$hdr" "$work/p.pfm" --encode linear 2>/dev/null
     "$hdrtone" pattanaik00 "$hdr" "$work/pl.pfm" --encode linear --local 2>/dev/null
+    "$hdrtone" pattanaik00 "$hdr" "$work/pl60.pfm" --encode linear --local --cone 60 --rod 60 2>/dev/null
     "$hdrtone" mai11 "$hdr" "$work/m.pfm" 2>/dev/null
     p=$($compare "$work/ref_p.pfm" "$work/p.pfm" --png "$out/pattanaik00_pfstmo_$image.png")
     pl=$($compare "$work/ref_pl.pfm" "$work/pl.pfm" --png "$out/pattanaik00_local_pfstmo_$image.png")
     m=$($compare "$work/ref_m.pfm" "$work/m.pfm" --png "$out/mai11_pfstmo_$image.png")
     mr=$($compare "$work/ref_m.pfm" "$work/m.pfm" --raw)
-    echo "| $image | ${p#PSNR } | ${pl#PSNR } | ${m#PSNR } | ${mr#PSNR } |"
+    pl60=$($compare "$work/ref_pl.pfm" "$work/pl60.pfm")
+    echo "| $image | ${p#PSNR } | ${pl#PSNR } | ${pl60#PSNR } | ${m#PSNR } | ${mr#PSNR } |"
 done
 
 echo

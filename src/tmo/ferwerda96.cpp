@@ -38,6 +38,7 @@ double ferwerda96_log_tvi_scotopic(double l) {
 }
 
 Image ferwerda96(Image image, const Ferwerda96Params& params) {
+    if (const float s = params.luminance_scale; s != 1.0f) map_values_in_place(image, [s](float v) { return v * s; });
     const double l_dmax = params.display_max;
     const double l_da = params.display_adaptation ? *params.display_adaptation : l_dmax / 2;
     const double l_wa = params.world_adaptation ? *params.world_adaptation : max_luminance(image) / 2.0;

@@ -174,12 +174,31 @@ Pattanaik00State pattanaik00_step(const Pattanaik00State& s, double goal_cone, d
     return n;
 }
 
+namespace {
+
+// The model on an image in cd/m^2.
+Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik00State& state);
+
+void to_luminance_units(Image& image, float scale) {
+    if (scale != 1.0f) map_values_in_place(image, [scale](float v) { return v * scale; });
+}
+
+}  // namespace
+
 Image pattanaik00(Image image, const Pattanaik00Params& params) {
+    to_luminance_units(image, params.luminance_scale);
     const Pattanaik00State state = pattanaik00_state(image, params);
-    return pattanaik00(std::move(image), params, state);
+    return apply_model(std::move(image), params, state);
 }
 
 Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik00State& state) {
+    to_luminance_units(image, params.luminance_scale);
+    return apply_model(std::move(image), params, state);
+}
+
+namespace {
+
+Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik00State& state) {
     const DisplayMap display(state);
     const float inv_slope_d = static_cast<float>(1.0 / display.display_slope());
     const int w = image.width(), h = image.height();
@@ -232,5 +251,7 @@ Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik0
     });
     return with_kind(std::move(image), ImageKind::display_linear);
 }
+
+}  // namespace
 
 }  // namespace hdrtone::tmo

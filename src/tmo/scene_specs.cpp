@@ -21,6 +21,16 @@ namespace {
 using tmo::Ferwerda96Params, tmo::KimKautz08Params, tmo::Mai11Params, tmo::Pattanaik00Params,
     tmo::VanHateren06Params;
 
+// The calibration of the operators that model the eye's response to absolute luminance.
+constexpr ParamSpec luminance_scale_spec{
+    .name = "luminance-scale",
+    .help = "cd/m^2 per input unit; the default 179 (Radiance's luminous efficacy) turns an RGBE "
+            "file's radiance (W/(sr m^2)) into luminance; 1 for input already in cd/m^2",
+    .min = 0,
+    .max = 1e9,
+    .min_exclusive = true,
+};
+
 constexpr std::array kimkautz08_params{
     param<&KimKautz08Params::c1>({.name = "c1",
                                   .help = "fall-off c1: the Gaussian around the mean log luminance has sigma = "
@@ -37,6 +47,7 @@ constexpr std::array vanhateren06_params{
                                             .help = "pupil area: the input (cd/m^2) times it is the retinal "
                                                     "illuminance in trolands; larger is brighter",
                                             .unit = "mm^2", .min = 0, .max = 1000, .min_exclusive = true}),
+    param<&VanHateren06Params::luminance_scale>(luminance_scale_spec),
 };
 
 constexpr std::array ferwerda96_params{
@@ -49,23 +60,25 @@ constexpr std::array ferwerda96_params{
                                                   .unit = "cd/m^2", .auto_default = "display-max / 2",
                                                   .min = 0, .max = 1e5, .min_exclusive = true}),
     param<&Ferwerda96Params::world_adaptation>({.name = "world-adaptation",
-                                                .help = "the scene's adaptation luminance L_wa (input units, cd/m^2)",
+                                                .help = "the scene's adaptation luminance L_wa (cd/m^2, after --luminance-scale)",
                                                 .unit = "cd/m^2", .auto_default = "half the largest luminance",
                                                 .min = 0, .max = 1e9, .min_exclusive = true}),
+    param<&Ferwerda96Params::luminance_scale>(luminance_scale_spec),
 };
 
 constexpr std::array pattanaik00_params{
     param<&Pattanaik00Params::cone>({.name = "cone",
-                                     .help = "cone adaptation luminance A_cone (input units, cd/m^2)",
+                                     .help = "cone adaptation luminance A_cone (cd/m^2, after --luminance-scale)",
                                      .unit = "cd/m^2", .auto_default = "5 x the log-average luminance",
                                      .min = 0, .max = 1e9, .min_exclusive = true}),
     param<&Pattanaik00Params::rod>({.name = "rod",
-                                    .help = "rod adaptation luminance A_rod (input units, cd/m^2)",
+                                    .help = "rod adaptation luminance A_rod (cd/m^2, after --luminance-scale)",
                                     .unit = "cd/m^2", .auto_default = "5 x the log-average luminance",
                                     .min = 0, .max = 1e9, .min_exclusive = true}),
     param<&Pattanaik00Params::local>({.name = "local",
                                       .help = "local adaptation: each pixel adapts to the edge-preserving mean "
                                               "of the 9x9 disc around it (Pattanaik & Yee 2002)"}),
+    param<&Pattanaik00Params::luminance_scale>(luminance_scale_spec),
 };
 
 constexpr std::array kimkautz08_tunables{TunableParam{"c1", 0.5, 6, false}, TunableParam{"c2", 0.2, 1.5, false}};
@@ -113,7 +126,7 @@ const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
     .description =
         "I = L A_pupil trolands; the outer-segment signal x solves 0.09 x^5 + x^4 = 1 / (2.8e-3 + 1.6e-4 "
         "I) and the response 1 - x / x(0) is the display value (the cone's compressive signal, shown "
-        "as it is). Colour by ratio. Needs luminance in cd/m^2 (--exposure or --pupil-area calibrate).",
+        "as it is). Colour by ratio. Input times --luminance-scale is luminance in cd/m^2.",
     .reference = "J. H. van Hateren, Encoding of High Dynamic Range Video with a Model of Human Cones, "
                  "ACM TOG 25(4) 2006",
     .output = OutputKind::display_encoded,
@@ -130,7 +143,7 @@ const OperatorSpec ferwerda96 = typed_operator<Ferwerda96Params>({
         "C_d = (m_C C + v m_R k L) / L_dmax with m_C, m_R the ratios of the photopic and scotopic "
         "threshold luminances at the display and the world adaptation, k = max(0, (100 - L_wa / 4) / "
         "(100 + L_wa)) the rods' share and v = (1.05, 0.97, 1.27) their tint; clamped to [0, 1]. Input "
-        "in cd/m^2.",
+        "times --luminance-scale in cd/m^2.",
     .reference = "J. A. Ferwerda, S. N. Pattanaik, P. Shirley, D. P. Greenberg, A Model of Visual "
                  "Adaptation for Realistic Image Synthesis, Proc. SIGGRAPH 96",
     .output = OutputKind::display_linear,
@@ -148,7 +161,7 @@ const OperatorSpec pattanaik00 = typed_operator<Pattanaik00Params>({
         "unless given; --local: per pixel, the edge-preserving mean of its 9x9 disc); the scene's "
         "response range (white 5 A, dark A / 6.4) is mapped into the display's (adapted to 25 cd/m^2) "
         "and inverted through the display's cone response; rods add achromatic light, the cone "
-        "response's slope sets the saturation. Input in cd/m^2.",
+        "response's slope sets the saturation. Input times --luminance-scale is luminance in cd/m^2.",
     .reference = "S. N. Pattanaik, J. Tumblin, H. Yee, D. P. Greenberg, Time-Dependent Visual Adaptation "
                  "for Fast Realistic Image Display, Proc. SIGGRAPH 2000; S. N. Pattanaik, H. Yee, Adaptive "
                  "Gain Control for High Dynamic Range Image Display, SCCG 2002",

@@ -81,7 +81,7 @@ double vanhateren06_response(double trolands) {
 
 Image vanhateren06(Image image, const VanHateren06Params& params) {
     const LuminanceStats stats = luminance_stats(image, 0.0);
-    const float area = params.pupil_area;
+    const float area = params.pupil_area * params.luminance_scale;
     const ResponseTable table(stats.min_positive * area, stats.max * area);
     Image out = map_luminance_curve(
         std::move(image), ColorParams{}, [&](float l) { return table(l * area); }, [](float) { return 1.0f; });

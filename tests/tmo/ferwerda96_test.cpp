@@ -53,7 +53,7 @@ TEST(Ferwerda96, MatchesStraightforwardImplementation) {
         const double mc = tvi_p(l_da) / tvi_p(l_wa), mr = tvi_s(l_da) / tvi_s(l_wa);
         const double k = std::max(0.0, (100 - l_wa / 4) / (100 + l_wa));
         const double v[3] = {1.05, 0.97, 1.27};
-        const Image out = ferwerda96(img);
+        const Image out = ferwerda96(img, {.luminance_scale = 1.0f});
         double worst = 0, mean = 0;
         for (int y = 0; y < img.height(); ++y)
             for (int x = 0; x < img.width(); ++x) {
@@ -74,7 +74,7 @@ TEST(Ferwerda96, ExplicitAdaptationAndRodTint) {
     // A grey scotopic scene: the rods dominate, so the result is tinted blue (v_B = 1.27).
     Image img(4, 1);
     for (float& v : img.values()) v = 1e-3f;
-    const Image out = ferwerda96(img, {.display_max = 100, .display_adaptation = 10.0f, .world_adaptation = 1e-3f});
+    const Image out = ferwerda96(img, {.display_max = 100, .display_adaptation = 10.0f, .world_adaptation = 1e-3f, .luminance_scale = 1.0f});
     const double mc = tvi_p(10) / tvi_p(1e-3), mr = tvi_s(10) / tvi_s(1e-3), k = (100 - 1e-3 / 4) / (100 + 1e-3);
     EXPECT_NEAR(out.at(0, 0)[2], (mc * 1e-3 + 1.27 * mr * k * 1e-3) / 100, 1e-6);
     EXPECT_GT(out.at(0, 0)[2], out.at(0, 0)[0]);
@@ -93,6 +93,10 @@ TEST(Ferwerda96, RangeAndThreads) {
         ASSERT_LE(v, 1.0f);
     }
     EXPECT_TRUE(ferwerda96(Image{}).empty());
+    // --luminance-scale s is the input times s
+    Image scaled = img;
+    for (float& v : scaled.values()) v *= 179.0f;
+    EXPECT_TRUE(a == ferwerda96(scaled, {.luminance_scale = 1.0f}));
 }
 
 }  // namespace

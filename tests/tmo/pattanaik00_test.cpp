@@ -126,7 +126,9 @@ TEST(Pattanaik00, StateSteadyAndTimeStep) {
 TEST(Pattanaik00, MatchesStraightforwardImplementation) {
     for (const char* name : {"hdr/mpi_atrium_3.hdr", "hdr/forest_slope_1k.hdr", "hdr/studio_small_03_1k.hdr"}) {
         Image img = read_image(test::data_file(name)).image;
-        EXPECT_LT(worst_difference(pattanaik00(img), reference(img, false)), 2e-4) << name;
+        EXPECT_LT(worst_difference(pattanaik00(img, {.luminance_scale = 1.0f}), reference(img, false)), 2e-4) << name;
+        for (float& v : img.values()) v *= 179.0f;  // the default calibration, 179 cd/m^2 per unit
+        EXPECT_LT(worst_difference(pattanaik00(img, {.luminance_scale = 1.0f}), reference(img, false)), 2e-4) << name;
     }
 }
 
@@ -137,10 +139,10 @@ TEST(Pattanaik00, LocalMatchesStraightforwardImplementation) {
     for (int y = 0; y < 120; ++y)
         for (int x = 0; x < 160; ++x)
             for (int c = 0; c < 3; ++c) img.at(x, y)[c] = full.at(400 + x, 20 + y)[c];
-    const Image ours = pattanaik00(img, {.local = true});
+    const Image ours = pattanaik00(img, {.local = true, .luminance_scale = 1.0f});
     EXPECT_LT(worst_difference(ours, reference(img, true)), 1e-3);
     // local adaptation differs from the global model
-    EXPECT_GT(worst_difference(ours, pattanaik00(img)), 0.05);
+    EXPECT_GT(worst_difference(ours, pattanaik00(img, {.luminance_scale = 1.0f})), 0.05);
 }
 
 TEST(Pattanaik00, RangeAndThreads) {
@@ -161,6 +163,10 @@ TEST(Pattanaik00, RangeAndThreads) {
         EXPECT_GT(mean / a.values().size(), 0.05) << local;  // not black on an outdoor scene
     }
     EXPECT_TRUE(pattanaik00(Image{}).empty());
+    // --luminance-scale s is the input times s
+    Image scaled = img;
+    for (float& v : scaled.values()) v *= 179.0f;
+    EXPECT_TRUE(pattanaik00(img) == pattanaik00(scaled, {.luminance_scale = 1.0f}));
 }
 
 }  // namespace

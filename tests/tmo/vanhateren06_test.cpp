@@ -52,7 +52,7 @@ TEST(VanHateren06, MatchesPerPixelRoots) {
     for (const char* name : {"hdr/mpi_atrium_3.hdr", "hdr/adams_place_bridge_1k.hdr"}) {
         const Image img = read_image(test::data_file(name)).image;
         for (float area : {10.0f, 300.0f}) {
-            const Image out = vanhateren06(img, {.pupil_area = area});
+            const Image out = vanhateren06(img, {.pupil_area = area, .luminance_scale = 1.0f});
             const double x_max = bisect_root(0);
             double worst = 0;
             for (int y = 0; y < img.height(); y += 5)
@@ -82,6 +82,9 @@ TEST(VanHateren06, RangeAndThreads) {
         ASSERT_LE(v, 1.0f);
     }
     EXPECT_TRUE(vanhateren06(Image{}).empty());
+    // the default calibration (179 cd/m^2 per unit) is the same as a 179 times larger pupil
+    EXPECT_TRUE(vanhateren06(img) == vanhateren06(img, {.pupil_area = 1790.0f, .luminance_scale = 1.0f}));
+    EXPECT_FALSE(vanhateren06(img) == vanhateren06(img, {.luminance_scale = 1.0f}));
 }
 
 }  // namespace

@@ -31,6 +31,9 @@ struct Pattanaik00Params {
     std::optional<float> cone;  // A_cone, cd/m^2; nullopt: 5 x the log-average luminance
     std::optional<float> rod;   // A_rod, cd/m^2; nullopt: 5 x the log-average luminance
     bool local = false;         // adaptation per pixel from the edge-preserving local mean
+    // cd/m^2 per input unit. 179 is Radiance's luminous efficacy (lm/W): an RGBE file holds
+    // radiance in W/(sr m^2), and 179 times it is luminance in cd/m^2. Use 1 for input in cd/m^2.
+    float luminance_scale = 179.0f;
 };
 
 inline constexpr double pattanaik00_n = 0.73;  // exponent of the Naka-Rushton responses
@@ -38,8 +41,8 @@ inline constexpr double pattanaik00_n = 0.73;  // exponent of the Naka-Rushton r
 // Steady state at the given adaptation luminances: B_cone = 2e6 / (2e6 + A_cone),
 // B_rod = 0.04 / (0.04 + A_rod).
 Pattanaik00State pattanaik00_steady_state(double cone, double rod);
-// The static operator's state for an image: its parameters' levels, else 5 x the log-average
-// exp(mean ln(L + 1e-4)) - 1e-4 for both.
+// The static operator's state for an image already in cd/m^2 (luminance_scale applied): its
+// parameters' levels, else 5 x the log-average exp(mean ln(L + 1e-4)) - 1e-4.
 Pattanaik00State pattanaik00_state(const Image& image, const Pattanaik00Params& params);
 // One time step of dt seconds towards the goal luminances (paper, section 4: exponential
 // adaptation with t0 = 80 ms / 150 ms, bleaching with tau = 110 s / 400 s); for sequences.
@@ -52,7 +55,7 @@ double pattanaik00_sigma_rod(double a);
 
 // Takes the image by value: pass std::move(image) to tone-map it in place.
 Image pattanaik00(Image image, const Pattanaik00Params& params = {});
-// With an explicit adaptation state (params.cone and params.rod are then not used; with
+// With an explicit adaptation state in cd/m^2 (params.cone and params.rod are then not used; with
 // params.local the state still sets the display mapping, each pixel its own adaptation).
 Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik00State& state);
 

@@ -15,6 +15,9 @@ namespace hdrtone::tmo {
 
 struct VanHateren06Params {
     float pupil_area = 10.0f;  // A_pupil, mm^2: scales the input to trolands
+    // cd/m^2 per input unit. 179 is Radiance's luminous efficacy (lm/W): an RGBE file holds
+    // radiance in W/(sr m^2), and 179 times it is luminance in cd/m^2. Use 1 for input in cd/m^2.
+    float luminance_scale = 179.0f;
 };
 
 // The constants of the model (paper, section 3.2 and table 1).
