@@ -11,7 +11,7 @@
 #include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/vanhateren06.hpp"
-#include "tmo/operator_decl.hpp"
+#include "tmo/spec_helpers.hpp"
 #include "tmo/specs.hpp"
 
 namespace hdrtone::specs {
@@ -48,6 +48,8 @@ constexpr std::array vanhateren06_params{
                                                     "illuminance in trolands; larger is brighter",
                                             .unit = "mm^2", .min = 0, .max = 1000, .min_exclusive = true}),
     param<&VanHateren06Params::luminance_scale>(luminance_scale_spec),
+    saturation_param<&VanHateren06Params::color>(),
+    color_param<&VanHateren06Params::color>(),
 };
 
 constexpr std::array ferwerda96_params{
@@ -126,7 +128,7 @@ const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
     .description =
         "I = L A_pupil trolands; the outer-segment signal x solves 0.09 x^5 + x^4 = 1 / (2.8e-3 + 1.6e-4 "
         "I) and the response 1 - x / x(0) is the display value (the cone's compressive signal, shown "
-        "as it is). Colour by ratio. Input times --luminance-scale is luminance in cd/m^2.",
+        "as it is). Colour by ratio^s, s = 1/2.2 (the response is encoded). Input times --luminance-scale is luminance in cd/m^2.",
     .reference = "J. H. van Hateren, Encoding of High Dynamic Range Video with a Model of Human Cones, "
                  "ACM TOG 25(4) 2006",
     .output = OutputKind::display_encoded,

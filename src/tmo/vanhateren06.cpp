@@ -49,6 +49,13 @@ public:
         return values_[i] + (values_[i + 1] - values_[i]) * f;
     }
 
+    // d ln response / d ln I, for ColorMode::mantiuk09: from neighbouring nodes.
+    float slope(float trolands) const {
+        const float r = (*this)(trolands);
+        const float up = (*this)(trolands * 1.01f);
+        return r > 0.0f ? static_cast<float>(std::log(up / r) / std::log(1.01)) : 1.0f;
+    }
+
 private:
     double lo_ = 0, step_ = 1, inv_step_ = 1;
     std::vector<float> values_;
@@ -84,7 +91,8 @@ Image vanhateren06(Image image, const VanHateren06Params& params) {
     const float area = params.pupil_area * params.luminance_scale;
     const ResponseTable table(stats.min_positive * area, stats.max * area);
     Image out = map_luminance_curve(
-        std::move(image), ColorParams{}, [&](float l) { return table(l * area); }, [](float) { return 1.0f; });
+        std::move(image), params.color, [&](float l) { return table(l * area); },
+        [&](float l) { return table.slope(l * area); });
     // The ratio can push a saturated pixel's channel above the response, and above 1: the
     // display cannot show it, so it is clipped here (the result is final display values).
     map_values_in_place(out, [](float v) { return std::min(v, 1.0f); });

@@ -61,7 +61,7 @@ TEST(VanHateren06, MatchesPerPixelRoots) {
                     if (!(l > 0)) continue;
                     const double ld = 1.0 - bisect_root(l * area) / x_max;
                     for (int c = 0; c < 3; ++c)
-                        worst = std::max(worst, std::abs(out.at(x, y)[c] - std::min(1.0, img.at(x, y)[c] * ld / l)));
+                        worst = std::max(worst, std::abs(out.at(x, y)[c] - std::min(1.0, std::pow(img.at(x, y)[c] / l, 1 / 2.2) * ld)));
                 }
             EXPECT_LT(worst, 2e-5) << name << " area " << area;
             EXPECT_EQ(out.kind(), ImageKind::display_encoded);
