@@ -19,7 +19,7 @@
 # 3. Timings: whole processes, 4096x2048 (mpi_atrium_3 tiled by `hdrtone tile`), LHDR with
 #    PNG output; ours with PNG, PFM and PPM output, and `hdrtone convert` (read + write, no
 #    operator) to show where the time goes. /usr/bin/time elapsed seconds, best of RUNS (2).
-# Side-by-side PNGs (reference | hdrtone) go to OUT_DIR.
+# PARTS="pfstmo lhdr time" (the default) chooses the sections. Side-by-side PNGs (reference | hdrtone) go to OUT_DIR.
 set -eu
 here=$(cd "$(dirname "$0")" && pwd)
 build=${1:-$here/../build}
@@ -48,6 +48,8 @@ lhdr_name() {
 }
 q() { "$hdrtone" score "$1" "$2" 2>/dev/null | sed -n 's/^Q //p'; }
 
+parts=${PARTS:-"pfstmo lhdr time"}  # which of the three sections to run
+case " $parts " in *" pfstmo "*)
 echo "## pfstmo (PSNR at the same display scale; >= 20 dB required)"
 echo "| image | pattanaik00 | pattanaik00 --local | --local, state 60 cd/m^2 | mai11 | mai11 raw values |"
 echo "|---|---|---|---|---|---|"
@@ -69,7 +71,9 @@ for image in $images; do
     pl60=$($compare "$work/ref_pl.pfm" "$work/pl60.pfm")
     echo "| $image | ${p#PSNR } | ${pl#PSNR } | ${pl60#PSNR } | ${m#PSNR } | ${mr#PSNR } |"
 done
+;; esac
 
+case " $parts " in *" lhdr "*)
 echo
 echo "## Luminance HDR (TMQI Q of the 8-bit PNGs; ours must be >= LHDR's - 0.02)"
 echo "| image | operator | hdrtone | LHDR | LHDR -G 2.2 | ok |"
@@ -97,7 +101,9 @@ print('yes' if not v or float(sys.argv[1]) >= max(v) - 0.02 else 'NO')" "$qo" "$
         echo "| $image | $op | $qo | $ql | $qg | $ok |"
     done
 done
+;; esac
 
+case " $parts " in *" time "*)
 echo
 echo "## Whole-process time, 4096x2048 (best of $runs; seconds)"
 "$hdrtone" tile "$data/hdr/mpi_atrium_3.hdr" "$work/big.hdr" --width 4096 --height 2048 2>/dev/null
@@ -105,8 +111,7 @@ best() {  # best elapsed time of $runs runs of the command
     b=
     i=0
     while [ $i -lt "$runs" ]; do
-        t=$( { /usr/bin/time -f '%e' "$@" >/dev/null 2>/dev/null; } 2>&1 | tail -1)
-        case $t in *[!0-9.]*|'') t=fail ;; esac
+        if /usr/bin/time -f '%e' -o "$work/time" "$@" >/dev/null 2>&1; then t=$(tail -1 "$work/time"); else t=fail; fi
         if [ -z "$b" ] || { [ "$t" != fail ] && [ "$b" != fail ] && $python -c "import sys; sys.exit(0 if float(sys.argv[1]) < float(sys.argv[2]) else 1)" "$t" "$b"; }; then b=$t; fi
         i=$((i + 1))
     done
@@ -136,4 +141,4 @@ for ext in png pfm; do
 done
 printf '  convert big.hdr -> ppm (P6): %s\n' "$(best "$hdrtone" convert "$work/big.hdr" "$work/c.ppm" --binary)"
 printf '  info big.hdr (read only): %s\n' "$(best "$hdrtone" info "$work/big.hdr")"
-
+;; esac
