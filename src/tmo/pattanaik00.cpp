@@ -114,28 +114,6 @@ inline void map_pixel(float* p, float l, const Receptors& r, const DisplayMap& d
     }
 }
 
-// exp(-d^6) for d = |log5 L(q) - log5 L(p)|, tabulated: 49 exponentials per pixel otherwise.
-class EdgeWeight {
-public:
-    EdgeWeight() {
-        for (int k = 0; k <= size; ++k) {
-            const double d = k * (range / size);
-            table_[k] = static_cast<float>(std::exp(-std::pow(d, 6)));
-        }
-    }
-    float operator()(float d) const {
-        const float t = std::abs(d) * (size / range);
-        if (!(t < size)) return 0.0f;
-        const int i = static_cast<int>(t);
-        return table_[i] + (table_[i + 1] - table_[i]) * (t - static_cast<float>(i));
-    }
-
-private:
-    static constexpr int size = 4096;
-    static constexpr float range = 2.5f;  // exp(-2.5^6) = 6e-107: zero beyond
-    std::array<float, size + 1> table_{};
-};
-
 }  // namespace
 
 double pattanaik00_sigma_cone(double a) {
@@ -220,7 +198,11 @@ Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik0
     std::vector<float> log5(lum.size());
     const float inv_log2_5 = static_cast<float>(1.0 / std::log2(5.0));
     for_each_pixel(w, h, [&](std::size_t k) { log5[k] = fast_log2(std::max(lum[k], 1e-12f)) * inv_log2_5; });
-    static const EdgeWeight weight;
+    constexpr float log2_e = 1.4426950408889634f;
+    // half widths of the disc's rows: |kx| <= sqrt(16 - ky^2)
+    std::array<int, 2 * local_radius + 1> disc_half_width{};
+    for (int ky = -local_radius; ky <= local_radius; ++ky)
+        disc_half_width[ky + local_radius] = static_cast<int>(std::sqrt(static_cast<double>(local_radius * local_radius - ky * ky)));
     parallel_for_rows(h, w, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             float* px = image.row(y).data();
@@ -234,12 +216,16 @@ Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik0
                 const float centre = log5[i];
                 float sum = 0, num = 0;
                 for (int ky = std::max(-local_radius, -y); ky <= std::min(local_radius, h - 1 - y); ++ky) {
-                    const int half = static_cast<int>(std::sqrt(static_cast<float>(local_radius * local_radius - ky * ky)));
+                    const int half = disc_half_width[ky + local_radius];
                     const std::size_t row = static_cast<std::size_t>(y + ky) * w;
-                    for (int kx = std::max(-half, -x); kx <= std::min(half, w - 1 - x); ++kx) {
-                        const std::size_t q = row + x + kx;
-                        const float wq = weight(log5[q] - centre);
-                        sum += wq * lum[q];
+                    const int k0 = std::max(-half, -x), k1 = std::min(half, w - 1 - x);
+                    const float* lq = lum.data() + row + x;
+                    const float* gq = log5.data() + row + x;
+                    for (int kx = k0; kx <= k1; ++kx) {
+                        // exp(-d^6) as 2^(-d^6 log2 e): branch-free, so the row of taps vectorises
+                        const float d = gq[kx] - centre, d2 = d * d;
+                        const float wq = fast_exp2(-(d2 * d2 * d2) * log2_e);
+                        sum += wq * lq[kx];
                         num += wq;
                     }
                 }
