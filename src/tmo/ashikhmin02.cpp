@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+// Ashikhmin 2002 (operators.md section 2.8; formulas in include/hdrtone/tmo/ashikhmin02.hpp).
+
+#include "hdrtone/tmo/ashikhmin02.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "core/gaussian.hpp"
+#include "core/map.hpp"
+#include "tmo/color_transfer.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double display_max = 500.0;  // L_dmax, cd/m^2 (the paper's display)
+
+// C(L) of eq. 3, in float for the per-pixel passes and in double for the public function.
+template <typename T>
+T capacity(T l) {
+    if (l < T(0.0034)) return l / T(0.0014);
+    if (l < T(1)) return T(2.4483) + std::log(l / T(0.0034)) / T(0.4027);
+    if (l < T(7.2444)) return T(16.5630) + (l - T(1)) / T(0.4027);
+    return T(32.0693) + std::log(l / T(7.2444)) / T(0.0556);
+}
+
+}  // namespace
+
+double ashikhmin02_capacity(double l) { return capacity(l); }
+
+std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width, int height,
+                                          const Ashikhmin02Params& p) {
+    const float undecided = std::numeric_limits<float>::quiet_NaN();
+    std::vector<float> adapt(lum.size(), undecided);
+    Plane prev, cur, twice, scratch;  // G_{s-1}, G_s, G_2s
+    const float t = p.threshold;
+    for (int s = 1; s <= p.max_scale; ++s) {
+        gaussian_blur(lum, width, height, s, cur, scratch);
+        gaussian_blur(lum, width, height, 2.0 * s, twice, scratch);
+        const Plane& chosen = s == 1 ? cur : prev;
+        for_each_pixel(width, height, [&](std::size_t k) {
+            if (!std::isnan(adapt[k])) return;
+            // LC(s) >= t, written without a division (G_s may be 0: then LC is undefined and
+            // the pixel keeps growing its neighbourhood, as a flat black area should).
+            if (std::abs(cur[k] - twice[k]) >= t * cur[k] && cur[k] > 0.0f) adapt[k] = chosen[k];
+        });
+        std::swap(prev, cur);
+    }
+    for_each_pixel(width, height, [&](std::size_t k) {
+        if (std::isnan(adapt[k])) adapt[k] = prev[k];  // every scale within the threshold
+    });
+    return adapt;
+}
+
+void ashikhmin02_luminance(std::span<float> lum, int width, int height, const Ashikhmin02Params& p) {
+    if (lum.empty()) return;
+    const LuminanceStats stats = luminance_stats(lum, width, height, 1e-4);
+    const double c_min = ashikhmin02_capacity(stats.min_positive);
+    const double c_range = ashikhmin02_capacity(stats.max) - c_min;
+    if (!(stats.max > 0.0) || !(c_range > 0.0)) {  // black or flat: TM is undefined
+        for_each_pixel(width, height, [&](std::size_t k) { lum[k] = lum[k] > 0.0f ? 1.0f : 0.0f; });
+        return;
+    }
+    // TM(L) / L_dmax, so that the output is L_d / L_dmax.
+    const float cmin = static_cast<float>(c_min), inv_range = static_cast<float>(1.0 / c_range);
+    auto tm = [&](float l) { return std::max(0.0f, (capacity(l) - cmin) * inv_range); };
+    if (p.simple) {
+        for_each_pixel(width, height, [&](std::size_t k) { lum[k] = tm(lum[k]); });
+        return;
+    }
+    const std::vector<float> adapt = ashikhmin02_adaptation(lum, width, height, p);
+    const bool eq4 = p.detail == AshikhminDetail::capacity;
+    const float dmax = static_cast<float>(display_max);
+    for_each_pixel(width, height, [&](std::size_t k) {
+        const float l = lum[k], la = adapt[k];
+        if (!(la > 0.0f)) {
+            lum[k] = tm(l);
+            return;
+        }
+        const float tma = tm(la);
+        if (eq4) {
+            // In cd/m^2: TM(L_a) = dmax tma; the result divided by dmax again.
+            const float ca = capacity(la);
+            const float gain = ca > 0.0f ? capacity(dmax * tma) / ca : 0.0f;
+            lum[k] = std::max(0.0f, tma + gain * (l - la) / dmax);
+        } else {
+            lum[k] = l * tma / la;
+        }
+    });
+}
+
+Image ashikhmin02(Image image, const Ashikhmin02Params& params) {
+    Image out = map_luminance(std::move(image), params.color,
+                              [&](std::span<float> lum, int w, int h, std::vector<float>*) {
+                                  ashikhmin02_luminance(lum, w, h, params);
+                              });
+    return with_kind(std::move(out), ImageKind::display_linear);
+}
+
+}  // namespace hdrtone::tmo

@@ -1,0 +1,284 @@
+// SPDX-License-Identifier: MIT
+// Lischinski et al. 2006, automatic zone-based local adjustment (operators.md section 2.15;
+// the formulas are in include/hdrtone/tmo/lischinski06.hpp).
+
+#include "hdrtone/tmo/lischinski06.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
+
+#include "core/map.hpp"
+#include "tmo/color_transfer.hpp"
+#include "tmo/lischinski06_internal.hpp"
+#include "tmo/luminance_stats.hpp"
+
+namespace hdrtone::tmo {
+
+namespace {
+
+constexpr double log_average_delta = 1e-6;  // operators.md 0.4 (Lischinski, Kim-Kautz)
+constexpr double low_quantile = 0.01, high_quantile = 0.99;
+// Percentiles and medians come from a histogram of log2 L with this many bins per stop
+// (1/2048 stop from the exact value at most; integer counts, so the same at every thread count).
+constexpr int bins_per_stop = 1024;
+constexpr int histogram_bands = 16;     // partial histograms, one per band of rows
+
+// The value at quantile q (0..1) of `count` samples described by `hist` (bin i holds values in
+// [lo + i / R, lo + (i + 1) / R)): the centre of the bin holding the sample of rank
+// floor(q (count - 1)), counting from bin `first`.
+double hist_quantile(const std::vector<std::uint32_t>& hist, std::size_t first, std::size_t last,
+                     std::uint64_t count, double q, double lo) {
+    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(count - 1));
+    std::uint64_t seen = 0;
+    for (std::size_t i = first; i < last; ++i) {
+        seen += hist[i];
+        if (seen > rank) return lo + (static_cast<double>(i) + 0.5) / bins_per_stop;
+    }
+    return lo + (static_cast<double>(last) - 0.5) / bins_per_stop;
+}
+
+}  // namespace
+
+float LogLuminance::operator()(float l) const { return std::log2(std::max(l, floor)); }
+
+int ZonePlan::zone(double l) const {
+    const double z = std::ceil(l - log2_min);
+    if (!(z > 0)) return 0;  // also l = -inf
+    return static_cast<int>(std::min<double>(z, zone_count - 1));
+}
+
+float ZonePlan::target_of(double l) const {
+    if (!valid) return 0.0f;
+    if (mode == ZoneTargets::zones) return static_cast<float>(target[static_cast<std::size_t>(zone(l))]);
+    // Linear in l between the representatives of the non-empty zones, constant beyond.
+    double prev_l = std::numeric_limits<double>::quiet_NaN(), prev_g = 0;
+    for (int z = 0; z < zone_count; ++z) {
+        const double rz = log2_representative[static_cast<std::size_t>(z)];
+        if (std::isnan(rz)) continue;
+        const double gz = target[static_cast<std::size_t>(z)];
+        if (l <= rz) {
+            if (std::isnan(prev_l)) return static_cast<float>(gz);
+            return static_cast<float>(prev_g + (gz - prev_g) * (l - prev_l) / (rz - prev_l));
+        }
+        prev_l = rz;
+        prev_g = gz;
+    }
+    return static_cast<float>(prev_g);
+}
+
+ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, const Lischinski06Params& p) {
+    ZonePlan plan;
+    plan.mode = p.targets;
+    const LuminanceStats stats = luminance_stats(lum, width, height, log_average_delta);
+    if (!(stats.max > 0.0) || !(stats.min_positive > 0.0)) return plan;
+    plan.floor = static_cast<float>(stats.min_positive);
+    // One histogram of log2 L over the positive pixels, from log2 of the smallest one.
+    const double lo = std::floor(std::log2(stats.min_positive));
+    const auto bin_count = static_cast<std::size_t>((std::log2(stats.max) - lo) * bins_per_stop) + 2;
+    auto bin_of = [&](float l) {
+        const double b = (std::log2(static_cast<double>(l)) - lo) * bins_per_stop;
+        return std::min(bin_count - 1, static_cast<std::size_t>(std::max(0.0, b)));
+    };
+    using Hist = std::vector<std::uint32_t>;
+    const Hist hist = parallel_reduce(histogram_bands, Hist(bin_count, 0), [&](int band) {
+        Hist h(bin_count, 0);
+        const std::size_t n = lum.size();
+        const std::size_t k0 = n * static_cast<std::size_t>(band) / histogram_bands;
+        const std::size_t k1 = n * static_cast<std::size_t>(band + 1) / histogram_bands;
+        for (std::size_t k = k0; k < k1; ++k)
+            if (lum[k] > 0.0f) ++h[bin_of(lum[k])];
+        return h;
+    }, [](Hist a, const Hist& b) {
+        for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
+        return a;
+    });
+    std::uint64_t positive = 0;
+    for (std::uint32_t c : hist) positive += c;
+    plan.log2_min = hist_quantile(hist, 0, bin_count, positive, low_quantile, lo);
+    plan.log2_max = hist_quantile(hist, 0, bin_count, positive, high_quantile, lo);
+    plan.zone_count = 1 + static_cast<int>(std::max(0.0, std::ceil(plan.log2_max - plan.log2_min)));
+    plan.log2_representative.assign(static_cast<std::size_t>(plan.zone_count), std::numeric_limits<double>::quiet_NaN());
+    plan.target = plan.log2_representative;
+    // Reinhard's automatic key and white (JGT 2002), from the same percentiles.
+    const double range = plan.log2_max - plan.log2_min;
+    const double log2_av = std::log2(stats.log_average);
+    const double key = p.key_scale * (range > 0 ? 0.18 * std::pow(4.0, (2 * log2_av - plan.log2_min - plan.log2_max) / range) : 0.18);
+    const double white = 1.5 * std::exp2(range - 5.0);
+    // The zones' bins: zone z holds l in (log2_min + z - 1, log2_min + z], zone 0 everything
+    // up to log2_min, the last zone everything above; a bin belongs to the zone of its centre,
+    // and zones are increasing with the bin, so zone z is bins [begin[z], begin[z + 1]).
+    std::vector<std::size_t> begin(static_cast<std::size_t>(plan.zone_count) + 1, bin_count);
+    int next = 0;
+    for (std::size_t i = 0; i < bin_count && next < plan.zone_count; ++i)
+        for (const int z = plan.zone(lo + (static_cast<double>(i) + 0.5) / bins_per_stop); next <= z; ++next)
+            begin[static_cast<std::size_t>(next)] = i;
+    for (int z = 0; z < plan.zone_count; ++z) {
+        const auto zi = static_cast<std::size_t>(z);
+        std::uint64_t pixels = 0;
+        for (std::size_t i = begin[zi]; i < begin[zi + 1]; ++i) pixels += hist[i];
+        if (pixels == 0) continue;
+        const double lr = hist_quantile(hist, begin[zi], begin[zi + 1], pixels, 0.5, lo);
+        const double r = std::exp2(lr);
+        const double rs = key * r / stats.log_average;
+        const double f = rs * (1 + rs / (white * white)) / (1 + rs);
+        plan.log2_representative[zi] = lr;
+        plan.target[zi] = std::log2(f / r);
+    }
+    plan.valid = true;
+    return plan;
+}
+
+namespace {
+
+// The coupling lambda / (|l_p - l_q|^alpha + eps) of two pixels whose log2 luminances differ
+// by d.
+struct Affinity {
+    float lambda, eps, alpha;
+    explicit Affinity(const Lischinski06Params& p) : lambda(p.lambda), eps(p.epsilon), alpha(p.edge_exponent) {}
+    float operator()(float d) const {
+        d = std::abs(d);
+        return lambda / ((alpha == 1.0f ? d : std::pow(d, alpha)) + eps);
+    }
+};
+
+// The pixels of the solve grid's cell (cx, cy) at aggregation `factor`.
+struct Block {
+    int x0, x1, y0, y1;
+};
+Block block_of(int cx, int cy, int factor, int width, int height) {
+    return {cx * factor, std::min(width, (cx + 1) * factor), cy * factor, std::min(height, (cy + 1) * factor)};
+}
+
+// Joint bilateral upsampling (Kopf et al. 2007) of the exposure of the solve grid: each pixel
+// takes the bilinear weights of the four nearest cells, each times
+// exp(-(l_p - l_cell)^2 / (2 sigma^2)), so a pixel inside the sun takes the exposure of the
+// cells inside the sun, not of the cell its edge cuts in two.
+constexpr float upsample_sigma = 1.0f;  // stops of log2 luminance
+
+std::vector<float> upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
+                                     const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
+                                     int factor) {
+    std::vector<float> e(lum.size());
+    const float inv2s2 = 1.0f / (2.0f * upsample_sigma * upsample_sigma);
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            const float py = (y + 0.5f) / factor - 0.5f;
+            const int j0 = static_cast<int>(std::floor(py));
+            const float ty = py - j0;
+            const int ja = std::clamp(j0, 0, ch - 1), jb = std::clamp(j0 + 1, 0, ch - 1);
+            for (int x = 0; x < width; ++x) {
+                const float px = (x + 0.5f) / factor - 0.5f;
+                const int i0 = static_cast<int>(std::floor(px));
+                const float tx = px - i0;
+                const int ia = std::clamp(i0, 0, cw - 1), ib = std::clamp(i0 + 1, 0, cw - 1);
+                const std::size_t k = static_cast<std::size_t>(y) * width + x;
+                const float l = logl(lum[k]);
+                float sw = 0, se = 0;
+                auto tap = [&](int i, int j, float wgt) {
+                    const std::size_t kc = static_cast<std::size_t>(j) * cw + i;
+                    const float d = l - coarse_logl[kc];
+                    const float wr = wgt * (std::exp(-d * d * inv2s2) + 1e-6f);
+                    sw += wr;
+                    se += wr * static_cast<float>(coarse[kc]);
+                };
+                tap(ia, ja, (1 - tx) * (1 - ty));
+                tap(ib, ja, tx * (1 - ty));
+                tap(ia, jb, (1 - tx) * ty);
+                tap(ib, jb, tx * ty);
+                e[k] = se / sw;
+            }
+        }
+    });
+    return e;
+}
+
+}  // namespace
+
+int lischinski06_factor(int width, int height, const Lischinski06Params& p) {
+    const double n = static_cast<double>(width) * height;
+    if (n <= p.solve_pixels) return 1;
+    int f = static_cast<int>(std::ceil(std::sqrt(n / p.solve_pixels)));
+    while (static_cast<double>((width + f - 1) / f) * ((height + f - 1) / f) > p.solve_pixels) ++f;
+    return f;
+}
+
+GridSystem lischinski06_system(std::span<const float> lum, int width, int height, const Lischinski06Params& p,
+                               const ZonePlan& plan, int factor, std::vector<double>* b, Plane* mean_logl) {
+    const LogLuminance logl{plan.floor};
+    const Affinity affinity(p);
+    GridSystem a;
+    a.width = (width + factor - 1) / factor;
+    a.height = (height + factor - 1) / factor;
+    const std::size_t n = static_cast<std::size_t>(a.width) * a.height;
+    a.east.resize(n);
+    a.south.resize(n);
+    if (factor == 1) {
+        a.data_value = p.data_weight;
+    } else {
+        a.data.resize(n);
+        if (mean_logl) mean_logl->resize(n);
+    }
+    if (b) b->resize(n);
+    auto at = [&](int x, int y) { return logl(lum[static_cast<std::size_t>(y) * width + x]); };
+    parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
+        for (int cy = c.y0; cy < c.y1; ++cy)
+            for (int cx = 0; cx < a.width; ++cx) {
+                const Block blk = block_of(cx, cy, factor, width, height);
+                double sum_l = 0, sum_g = 0, east = 0, south = 0;
+                for (int y = blk.y0; y < blk.y1; ++y)
+                    for (int x = blk.x0; x < blk.x1; ++x) {
+                        const float l = at(x, y);
+                        sum_l += l;
+                        sum_g += plan.target_of(l);
+                        // P^T A P: the couplings of the fine edges leaving the block to the
+                        // right and below (those inside it cancel).
+                        if (x == blk.x1 - 1 && x + 1 < width) east += affinity(at(x + 1, y) - l);
+                        if (y == blk.y1 - 1 && y + 1 < height) south += affinity(at(x, y + 1) - l);
+                    }
+                const std::size_t k = static_cast<std::size_t>(cy) * a.width + cx;
+                const double count = static_cast<double>(blk.x1 - blk.x0) * (blk.y1 - blk.y0);
+                a.east[k] = static_cast<float>(east);
+                a.south[k] = static_cast<float>(south);
+                if (factor > 1) a.data[k] = static_cast<float>(p.data_weight * count);
+                if (b) (*b)[k] = p.data_weight * sum_g;
+                if (factor > 1 && mean_logl) (*mean_logl)[k] = static_cast<float>(sum_l / count);
+            }
+    });
+    return a;
+}
+
+std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
+                                         const Lischinski06Params& p, PcgResult* result) {
+    const ZonePlan plan = lischinski06_zones(lum, width, height, p);
+    if (!plan.valid || lum.empty()) {
+        if (result) *result = PcgResult{.converged = true};
+        return std::vector<float>(lum.size(), 0.0f);
+    }
+    const int factor = lischinski06_factor(width, height, p);
+    std::vector<double> b;
+    Plane mean_logl;
+    const GridSystem a = lischinski06_system(lum, width, height, p, plan, factor, &b, &mean_logl);
+    // Initial guess: the targets themselves (b / data).
+    std::vector<double> e(b.size());
+    for (std::size_t k = 0; k < e.size(); ++k) e[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
+    const PcgResult r = grid_pcg(a, b, e, p.tolerance, p.max_iterations);
+    if (result) *result = r;
+    if (factor == 1) return std::vector<float>(e.begin(), e.end());
+    b = {};
+    return upsample_exposure(lum, width, height, LogLuminance{plan.floor}, e, mean_logl,
+                             a.width, a.height, factor);
+}
+
+Image lischinski06(Image image, const Lischinski06Params& params) {
+    std::vector<float> lum = luminance_plane(image);
+    {
+        const std::vector<float> e = lischinski06_exposure(lum, image.width(), image.height(), params);
+        for_each_pixel(image.width(), image.height(), [&](std::size_t k) { lum[k] *= std::exp2(e[k]); });
+    }
+    return with_kind(apply_color(std::move(image), lum, params.color), ImageKind::display_linear);
+}
+
+}  // namespace hdrtone::tmo

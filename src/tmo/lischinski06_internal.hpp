@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Internal pieces of lischinski06, exposed for the tests: the zone targets, the system and the
+// solve, so that the tests can check the solver against a dense direct solve of the same
+// equations and the residual of the output.
+
+#include <span>
+#include <vector>
+
+#include "core/grid_pcg.hpp"
+#include "hdrtone/tmo/lischinski06.hpp"
+
+namespace hdrtone::tmo {
+
+struct ZonePlan {
+    double log2_min = 0;           // log2 L_min (1st percentile of the positive luminances)
+    double log2_max = 0;           // log2 L_max (99th percentile)
+    int zone_count = 0;            // zones 0 .. zone_count - 1
+    std::vector<double> log2_representative;  // log2 R_z; NaN for an empty zone
+    std::vector<double> target;    // g_z in stops; NaN for an empty zone
+    ZoneTargets mode = ZoneTargets::interpolated;
+    bool valid = false;            // false: no positive luminance, the exposure is 0
+    float floor = 1.0f;            // the smallest positive luminance (LogLuminance's floor)
+
+    // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
+    int zone(double l) const;
+    // g_p for a pixel of log2 luminance l.
+    float target_of(double l) const;
+};
+
+// The log2 luminance the affinities see: L below the smallest positive value takes it.
+struct LogLuminance {
+    float floor = 0;  // smallest positive luminance
+    float operator()(float l) const;
+};
+
+ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, const Lischinski06Params& p);
+
+// The side of the square blocks the system is solved on: 1 when the image has at most
+// p.solve_pixels pixels, else the smallest factor whose grid has at most that many.
+int lischinski06_factor(int width, int height, const Lischinski06Params& p);
+
+// The system (w I + lambda L_g) e = w g of the header (factor 1), or for factor f > 1 its
+// Galerkin restriction P^T A P, P^T b to piecewise-constant exposure maps on f x f blocks
+// (data w * pixels of the block, couplings summed over the edges between two blocks); b and
+// the blocks' mean log2 luminance (factor > 1 only) when asked.
+GridSystem lischinski06_system(std::span<const float> lum, int width, int height, const Lischinski06Params& p,
+                               const ZonePlan& plan, int factor, std::vector<double>* b, Plane* mean_logl = nullptr);
+
+// The exposure map e (stops) of every pixel: the system solved by grid_pcg from e = g, then
+// (factor > 1) joint bilateral upsampling; `result` receives the solve's iterations and
+// relative residual.
+std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
+                                         const Lischinski06Params& p, PcgResult* result = nullptr);
+
+}  // namespace hdrtone::tmo
