@@ -297,7 +297,6 @@ PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<dou
             }
             return t;
         }, [](double u, double v) { return u + v; });
-        if (std::getenv("PCG_DEBUG") && result.iterations % 10 == 0) std::fprintf(stderr, "it %d rel %g\n", result.iterations, std::sqrt(rr) / b_norm);
         const double rz_new = precondition();
         update_direction(rz_new / rz);
         rz = rz_new;
