@@ -250,26 +250,32 @@ GridSystem lischinski06_system(std::span<const float> lum, int width, int height
     return a;
 }
 
-std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
-                                         const Lischinski06Params& p, PcgResult* result) {
-    const ZonePlan plan = lischinski06_zones(lum, width, height, p);
-    if (!plan.valid || lum.empty()) {
-        if (result) *result = PcgResult{.converged = true};
-        return std::vector<float>(lum.size(), 0.0f);
+Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height, const Lischinski06Params& p) {
+    Lischinski06Solve s;
+    s.plan = lischinski06_zones(lum, width, height, p);
+    s.factor = lischinski06_factor(width, height, p);
+    if (!s.plan.valid || lum.empty()) {
+        s.result.converged = true;
+        return s;
     }
-    const int factor = lischinski06_factor(width, height, p);
     std::vector<double> b;
-    Plane mean_logl;
-    const GridSystem a = lischinski06_system(lum, width, height, p, plan, factor, &b, &mean_logl);
+    const GridSystem a = lischinski06_system(lum, width, height, p, s.plan, s.factor, &b, &s.mean_logl);
+    s.width = a.width;
+    s.height = a.height;
     // Initial guess: the targets themselves (b / data).
-    std::vector<double> e(b.size());
-    for (std::size_t k = 0; k < e.size(); ++k) e[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
-    const PcgResult r = grid_pcg(a, b, e, p.tolerance, p.max_iterations);
-    if (result) *result = r;
-    if (factor == 1) return std::vector<float>(e.begin(), e.end());
-    b = {};
-    return upsample_exposure(lum, width, height, LogLuminance{plan.floor}, e, mean_logl,
-                             a.width, a.height, factor);
+    s.exposure.resize(b.size());
+    for (std::size_t k = 0; k < b.size(); ++k) s.exposure[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
+    s.result = grid_pcg(a, b, s.exposure, p.tolerance, p.max_iterations);
+    return s;
+}
+
+std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
+                                         const Lischinski06Params& p) {
+    const Lischinski06Solve s = lischinski06_solve(lum, width, height, p);
+    if (s.exposure.empty()) return std::vector<float>(lum.size(), 0.0f);
+    if (s.factor == 1) return std::vector<float>(s.exposure.begin(), s.exposure.end());
+    return upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure, s.mean_logl, s.width,
+                             s.height, s.factor);
 }
 
 Image lischinski06(Image image, const Lischinski06Params& params) {

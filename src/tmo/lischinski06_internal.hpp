@@ -47,10 +47,21 @@ int lischinski06_factor(int width, int height, const Lischinski06Params& p);
 GridSystem lischinski06_system(std::span<const float> lum, int width, int height, const Lischinski06Params& p,
                                const ZonePlan& plan, int factor, std::vector<double>* b, Plane* mean_logl = nullptr);
 
-// The exposure map e (stops) of every pixel: the system solved by grid_pcg from e = g, then
-// (factor > 1) joint bilateral upsampling; `result` receives the solve's iterations and
-// relative residual.
+// The solve: the exposure on the solve grid (width x height, f x f blocks; the image itself
+// for factor 1), in double as grid_pcg leaves it, and the solver's report.
+struct Lischinski06Solve {
+    ZonePlan plan;
+    int factor = 1;
+    int width = 0, height = 0;
+    std::vector<double> exposure;  // empty when the image has no positive luminance
+    Plane mean_logl;               // per block, factor > 1 only
+    PcgResult result;
+};
+Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height, const Lischinski06Params& p);
+
+// The exposure map e (stops) of every pixel: the solve, then (factor > 1) the joint bilateral
+// upsampling.
 std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
-                                         const Lischinski06Params& p, PcgResult* result = nullptr);
+                                         const Lischinski06Params& p);
 
 }  // namespace hdrtone::tmo
