@@ -153,41 +153,43 @@ Block block_of(int cx, int cy, int factor, int width, int height) {
 }
 
 // Joint bilateral upsampling (Kopf et al. 2007) of the exposure of the solve grid: each pixel
-// takes the bilinear weights of the four nearest cells, each times
-// exp(-(l_p - l_cell)^2 / (2 sigma^2)), so a pixel inside the sun takes the exposure of the
-// cells inside the sun, not of the cell its edge cuts in two.
+// averages the 3 x 3 cells around its own with a tent weight of 1.5 cells in x and y, each
+// times a range weight 1 / (1 + ((l_p - l_cell) / sigma)^2)^2 on log2 luminance. The wide
+// footprint matters at sharp edges: a pixel just outside the sun whose own cell is cut by the
+// sun's edge (and has its mean luminance between the two sides) still finds cells wholly
+// outside, and takes their exposure instead of the cut cell's (which would darken a ring
+// around the sun: measured 0.17 stops with the four bilinear taps).
 constexpr float upsample_sigma = 1.0f;  // stops of log2 luminance
 
 std::vector<float> upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
                                      const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
                                      int factor) {
     std::vector<float> e(lum.size());
-    const float inv2s2 = 1.0f / (2.0f * upsample_sigma * upsample_sigma);
+    const float inv_sigma = 1.0f / upsample_sigma, inv_f = 1.0f / static_cast<float>(factor);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
-            const float py = (y + 0.5f) / factor - 0.5f;
-            const int j0 = static_cast<int>(std::floor(py));
-            const float ty = py - j0;
-            const int ja = std::clamp(j0, 0, ch - 1), jb = std::clamp(j0 + 1, 0, ch - 1);
+            const int cy = y / factor;
+            const float py = (y + 0.5f) * inv_f - 0.5f;  // position in cell units
             for (int x = 0; x < width; ++x) {
-                const float px = (x + 0.5f) / factor - 0.5f;
-                const int i0 = static_cast<int>(std::floor(px));
-                const float tx = px - i0;
-                const int ia = std::clamp(i0, 0, cw - 1), ib = std::clamp(i0 + 1, 0, cw - 1);
+                const int cx = x / factor;
+                const float px = (x + 0.5f) * inv_f - 0.5f;
                 const std::size_t k = static_cast<std::size_t>(y) * width + x;
                 const float l = logl(lum[k]);
                 float sw = 0, se = 0;
-                auto tap = [&](int i, int j, float wgt) {
-                    const std::size_t kc = static_cast<std::size_t>(j) * cw + i;
-                    const float d = l - coarse_logl[kc];
-                    const float wr = wgt * (std::exp(-d * d * inv2s2) + 1e-6f);
-                    sw += wr;
-                    se += wr * static_cast<float>(coarse[kc]);
-                };
-                tap(ia, ja, (1 - tx) * (1 - ty));
-                tap(ib, ja, tx * (1 - ty));
-                tap(ia, jb, (1 - tx) * ty);
-                tap(ib, jb, tx * ty);
+                for (int j = std::max(0, cy - 1); j <= std::min(ch - 1, cy + 1); ++j) {
+                    const float wy = 1.5f - std::abs(py - static_cast<float>(j));
+                    if (wy <= 0) continue;
+                    for (int i = std::max(0, cx - 1); i <= std::min(cw - 1, cx + 1); ++i) {
+                        const float wx = 1.5f - std::abs(px - static_cast<float>(i));
+                        if (wx <= 0) continue;
+                        const std::size_t kc = static_cast<std::size_t>(j) * cw + i;
+                        const float d = (l - coarse_logl[kc]) * inv_sigma;
+                        const float q = 1.0f + d * d;
+                        const float wgt = wx * wy * (1.0f / (q * q) + 1e-6f);
+                        sw += wgt;
+                        se += wgt * static_cast<float>(coarse[kc]);
+                    }
+                }
                 e[k] = se / sw;
             }
         }
