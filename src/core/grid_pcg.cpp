@@ -32,7 +32,8 @@ inline double diagonal(const GridSystem& a, std::size_t k, int x, int y) {
 // the couplings are large). The vectors are double: with couplings 1e5 times the data weight,
 // as edge-aware systems have, the rounding of a float x alone leaves a relative residual of
 // 1e-3..1e-2, so no useful tolerance could be reached.
-inline double apply_row_pixel(const GridSystem& a, std::span<const double> v, std::size_t k, int x, int y) {
+inline double apply_row_pixel(const GridSystem& a, std::span<const double> v, std::size_t k, int x,
+                              int y) {
     const std::size_t w = static_cast<std::size_t>(a.width);
     const double vk = v[k];
     double s = static_cast<double>(a.data.empty() ? a.data_value : a.data[k]) * vk;
@@ -45,35 +46,43 @@ inline double apply_row_pixel(const GridSystem& a, std::span<const double> v, st
 
 // y = A v, and sum_k v_k y_k (or, with `minus`, y = minus - A v and sum y_k^2).
 template <bool Residual>
-double multiply(const GridSystem& a, std::span<const double> v, std::span<double> y, std::span<const double> minus) {
-    return parallel_reduce_rows(a.height, a.width, 0.0, [&](const RowChunk& c) {
-        double s = 0;
-        for (int yy = c.y0; yy < c.y1; ++yy) {
-            const std::size_t row = static_cast<std::size_t>(yy) * a.width;
-            for (int x = 0; x < a.width; ++x) {
-                const std::size_t k = row + x;
-                const double av = apply_row_pixel(a, v, k, x, yy);
-                if constexpr (Residual) {
-                    const double r = minus[k] - av;
-                    y[k] = r;
-                    s += static_cast<double>(r) * r;
-                } else {
-                    y[k] = av;
-                    s += static_cast<double>(v[k]) * av;
+double multiply(const GridSystem& a, std::span<const double> v, std::span<double> y,
+                std::span<const double> minus) {
+    return parallel_reduce_rows(
+        a.height, a.width, 0.0,
+        [&](const RowChunk& c) {
+            double s = 0;
+            for (int yy = c.y0; yy < c.y1; ++yy) {
+                const std::size_t row = static_cast<std::size_t>(yy) * a.width;
+                for (int x = 0; x < a.width; ++x) {
+                    const std::size_t k = row + x;
+                    const double av = apply_row_pixel(a, v, k, x, yy);
+                    if constexpr (Residual) {
+                        const double r = minus[k] - av;
+                        y[k] = r;
+                        s += static_cast<double>(r) * r;
+                    } else {
+                        y[k] = av;
+                        s += static_cast<double>(v[k]) * av;
+                    }
                 }
             }
-        }
-        return s;
-    }, [](double p, double q) { return p + q; });
+            return s;
+        },
+        [](double p, double q) { return p + q; });
 }
 
 double squared_norm(const GridSystem& a, std::span<const double> v) {
-    return parallel_reduce_rows(a.height, a.width, 0.0, [&](const RowChunk& c) {
-        double s = 0;
-        const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
-        for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k) s += static_cast<double>(v[k]) * v[k];
-        return s;
-    }, [](double p, double q) { return p + q; });
+    return parallel_reduce_rows(
+        a.height, a.width, 0.0,
+        [&](const RowChunk& c) {
+            double s = 0;
+            const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
+            for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k)
+                s += static_cast<double>(v[k]) * v[k];
+            return s;
+        },
+        [](double p, double q) { return p + q; });
 }
 
 // The coarse grid of the V-cycle: 2x2 blocks, data summed over the block (the Galerkin
@@ -141,7 +150,7 @@ constexpr int coarsest_sweeps = 8;
 
 // The V-cycle preconditioner: the coarse systems and their working planes.
 class Multigrid {
-public:
+  public:
     explicit Multigrid(const GridSystem& a) : fine_(a) {
         const GridSystem* s = &a;
         while (std::max(s->width, s->height) > coarsest_side) {
@@ -159,8 +168,9 @@ public:
     // z = V(r), u starting from 0 on every level.
     void apply(std::span<const double> r, std::span<double> z) { cycle(0, fine_, r, z); }
 
-private:
-    void cycle(std::size_t level, const GridSystem& a, std::span<const double> f, std::span<double> u) {
+  private:
+    void cycle(std::size_t level, const GridSystem& a, std::span<const double> f,
+               std::span<double> u) {
         std::fill(u.begin(), u.end(), 0.0f);
         if (level == coarse_.size()) {  // a few pixels: symmetric sweeps until nearly solved
             for (int i = 0; i < coarsest_sweeps; ++i) {
@@ -213,7 +223,8 @@ void grid_multiply(const GridSystem& a, std::span<const double> x, std::span<dou
     multiply<false>(a, x, y, {});
 }
 
-double grid_relative_residual(const GridSystem& a, std::span<const double> b, std::span<const double> x) {
+double grid_relative_residual(const GridSystem& a, std::span<const double> b,
+                              std::span<const double> x) {
     const std::size_t w = static_cast<std::size_t>(a.width);
     double rr = 0, bb = 0;
     for (int y = 0; y < a.height; ++y)
@@ -237,8 +248,8 @@ double grid_relative_residual(const GridSystem& a, std::span<const double> b, st
     return std::sqrt(rr / bb);
 }
 
-PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<double> x, double tolerance,
-                   int max_iterations) {
+PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<double> x,
+                   double tolerance, int max_iterations) {
     PcgResult result;
     const std::size_t n = static_cast<std::size_t>(a.width) * static_cast<std::size_t>(a.height);
     if (n == 0) {
@@ -258,16 +269,21 @@ PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<dou
     // z = M r into q, and r.z.
     auto precondition = [&]() {
         mg.apply(r, q);
-        return parallel_reduce_rows(a.height, a.width, 0.0, [&](const RowChunk& c) {
-            double s = 0;
-            const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
-            for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k) s += static_cast<double>(r[k]) * q[k];
-            return s;
-        }, [](double u, double v) { return u + v; });
+        return parallel_reduce_rows(
+            a.height, a.width, 0.0,
+            [&](const RowChunk& c) {
+                double s = 0;
+                const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
+                for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k)
+                    s += static_cast<double>(r[k]) * q[k];
+                return s;
+            },
+            [](double u, double v) { return u + v; });
     };
     // p = z + beta p (beta = 0: a fresh direction).
     auto update_direction = [&](double beta) {
-        for_each_pixel(a.width, a.height, [&](std::size_t k) { p[k] = beta == 0.0 ? q[k] : q[k] + beta * p[k]; });
+        for_each_pixel(a.width, a.height,
+                       [&](std::size_t k) { p[k] = beta == 0.0 ? q[k] : q[k] + beta * p[k]; });
     };
     double rz = precondition();
     update_direction(0.0);
@@ -287,16 +303,19 @@ PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<dou
         const double pq = multiply<false>(a, p, q, {});
         if (!(pq > 0)) break;  // p = 0: nothing left to reduce
         const double alpha = rz / pq;
-        rr = parallel_reduce_rows(a.height, a.width, 0.0, [&](const RowChunk& c) {
-            double t = 0;
-            const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
-            for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k) {
-                x[k] += alpha * p[k];
-                r[k] -= alpha * q[k];
-                t += static_cast<double>(r[k]) * r[k];
-            }
-            return t;
-        }, [](double u, double v) { return u + v; });
+        rr = parallel_reduce_rows(
+            a.height, a.width, 0.0,
+            [&](const RowChunk& c) {
+                double t = 0;
+                const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
+                for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k) {
+                    x[k] += alpha * p[k];
+                    r[k] -= alpha * q[k];
+                    t += static_cast<double>(r[k]) * r[k];
+                }
+                return t;
+            },
+            [](double u, double v) { return u + v; });
         const double rz_new = precondition();
         update_direction(rz_new / rz);
         rz = rz_new;

@@ -46,7 +46,8 @@ struct PcgResult {
 void grid_multiply(const GridSystem& a, std::span<const double> x, std::span<double> y);
 
 // ||b - A x||_2 / ||b||_2, in double (1 when b = 0 and x != 0, 0 when both are 0).
-double grid_relative_residual(const GridSystem& a, std::span<const double> b, std::span<const double> x);
+double grid_relative_residual(const GridSystem& a, std::span<const double> b,
+                              std::span<const double> x);
 
 // Solves A x = b starting from the x given, until ||b - A x|| <= tolerance ||b|| or
 // max_iterations. The recursive residual decides when to stop, and the true one is then

@@ -57,7 +57,8 @@ std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width,
     return adapt;
 }
 
-void ashikhmin02_luminance(std::span<float> lum, int width, int height, const Ashikhmin02Params& p) {
+void ashikhmin02_luminance(std::span<float> lum, int width, int height,
+                           const Ashikhmin02Params& p) {
     if (lum.empty()) return;
     const LuminanceStats stats = luminance_stats(lum, width, height, 1e-4);
     const double c_min = ashikhmin02_capacity(stats.min_positive);

@@ -24,7 +24,7 @@ constexpr double low_quantile = 0.01, high_quantile = 0.99;
 // Percentiles and medians come from a histogram of log2 L with this many bins per stop
 // (1/2048 stop from the exact value at most; integer counts, so the same at every thread count).
 constexpr int bins_per_stop = 1024;
-constexpr int histogram_bands = 16;     // partial histograms, one per band of rows
+constexpr int histogram_bands = 16;  // partial histograms, one per band of rows
 
 // The value at quantile q (0..1) of `count` samples described by `hist` (bin i holds values in
 // [lo + i / R, lo + (i + 1) / R)): the centre of the bin holding the sample of rank
@@ -52,7 +52,8 @@ int ZonePlan::zone(double l) const {
 
 float ZonePlan::target_of(double l) const {
     if (!valid) return 0.0f;
-    if (mode == ZoneTargets::zones) return static_cast<float>(target[static_cast<std::size_t>(zone(l))]);
+    if (mode == ZoneTargets::zones)
+        return static_cast<float>(target[static_cast<std::size_t>(zone(l))]);
     // Linear in l between the representatives of the non-empty zones, constant beyond.
     double prev_l = std::numeric_limits<double>::quiet_NaN(), prev_g = 0;
     for (int z = 0; z < zone_count; ++z) {
@@ -69,7 +70,8 @@ float ZonePlan::target_of(double l) const {
     return static_cast<float>(prev_g);
 }
 
-ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, const Lischinski06Params& p) {
+ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
+                            const Lischinski06Params& p) {
     ZonePlan plan;
     plan.mode = p.targets;
     const LuminanceStats stats = luminance_stats(lum, width, height, log_average_delta);
@@ -77,35 +79,43 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, c
     plan.floor = static_cast<float>(stats.min_positive);
     // One histogram of log2 L over the positive pixels, from log2 of the smallest one.
     const double lo = std::floor(std::log2(stats.min_positive));
-    const auto bin_count = static_cast<std::size_t>((std::log2(stats.max) - lo) * bins_per_stop) + 2;
+    const auto bin_count =
+        static_cast<std::size_t>((std::log2(stats.max) - lo) * bins_per_stop) + 2;
     auto bin_of = [&](float l) {
         const double b = (std::log2(static_cast<double>(l)) - lo) * bins_per_stop;
         return std::min(bin_count - 1, static_cast<std::size_t>(std::max(0.0, b)));
     };
     using Hist = std::vector<std::uint32_t>;
-    const Hist hist = parallel_reduce(histogram_bands, Hist(bin_count, 0), [&](int band) {
-        Hist h(bin_count, 0);
-        const std::size_t n = lum.size();
-        const std::size_t k0 = n * static_cast<std::size_t>(band) / histogram_bands;
-        const std::size_t k1 = n * static_cast<std::size_t>(band + 1) / histogram_bands;
-        for (std::size_t k = k0; k < k1; ++k)
-            if (lum[k] > 0.0f) ++h[bin_of(lum[k])];
-        return h;
-    }, [](Hist a, const Hist& b) {
-        for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
-        return a;
-    });
+    const Hist hist = parallel_reduce(
+        histogram_bands, Hist(bin_count, 0),
+        [&](int band) {
+            Hist h(bin_count, 0);
+            const std::size_t n = lum.size();
+            const std::size_t k0 = n * static_cast<std::size_t>(band) / histogram_bands;
+            const std::size_t k1 = n * static_cast<std::size_t>(band + 1) / histogram_bands;
+            for (std::size_t k = k0; k < k1; ++k)
+                if (lum[k] > 0.0f) ++h[bin_of(lum[k])];
+            return h;
+        },
+        [](Hist a, const Hist& b) {
+            for (std::size_t i = 0; i < a.size(); ++i) a[i] += b[i];
+            return a;
+        });
     std::uint64_t positive = 0;
     for (std::uint32_t c : hist) positive += c;
     plan.log2_min = hist_quantile(hist, 0, bin_count, positive, low_quantile, lo);
     plan.log2_max = hist_quantile(hist, 0, bin_count, positive, high_quantile, lo);
     plan.zone_count = 1 + static_cast<int>(std::max(0.0, std::ceil(plan.log2_max - plan.log2_min)));
-    plan.log2_representative.assign(static_cast<std::size_t>(plan.zone_count), std::numeric_limits<double>::quiet_NaN());
+    plan.log2_representative.assign(static_cast<std::size_t>(plan.zone_count),
+                                    std::numeric_limits<double>::quiet_NaN());
     plan.target = plan.log2_representative;
     // Reinhard's automatic key and white (JGT 2002), from the same percentiles.
     const double range = plan.log2_max - plan.log2_min;
     const double log2_av = std::log2(stats.log_average);
-    const double key = p.key_scale * (range > 0 ? 0.18 * std::pow(4.0, (2 * log2_av - plan.log2_min - plan.log2_max) / range) : 0.18);
+    const double key =
+        p.key_scale *
+        (range > 0 ? 0.18 * std::pow(4.0, (2 * log2_av - plan.log2_min - plan.log2_max) / range)
+                   : 0.18);
     const double white = 1.5 * std::exp2(range - 5.0);
     // The zones' bins: zone z holds l in (log2_min + z - 1, log2_min + z], zone 0 everything
     // up to log2_min, the last zone everything above; a bin belongs to the zone of its centre,
@@ -113,7 +123,8 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, c
     std::vector<std::size_t> begin(static_cast<std::size_t>(plan.zone_count) + 1, bin_count);
     int next = 0;
     for (std::size_t i = 0; i < bin_count && next < plan.zone_count; ++i)
-        for (const int z = plan.zone(lo + (static_cast<double>(i) + 0.5) / bins_per_stop); next <= z; ++next)
+        for (const int z = plan.zone(lo + (static_cast<double>(i) + 0.5) / bins_per_stop);
+             next <= z; ++next)
             begin[static_cast<std::size_t>(next)] = i;
     for (int z = 0; z < plan.zone_count; ++z) {
         const auto zi = static_cast<std::size_t>(z);
@@ -137,7 +148,8 @@ namespace {
 // by d.
 struct Affinity {
     float lambda, eps, alpha;
-    explicit Affinity(const Lischinski06Params& p) : lambda(p.lambda), eps(p.epsilon), alpha(p.edge_exponent) {}
+    explicit Affinity(const Lischinski06Params& p)
+        : lambda(p.lambda), eps(p.epsilon), alpha(p.edge_exponent) {}
     float operator()(float d) const {
         d = std::abs(d);
         return lambda / ((alpha == 1.0f ? d : std::pow(d, alpha)) + eps);
@@ -149,7 +161,8 @@ struct Block {
     int x0, x1, y0, y1;
 };
 Block block_of(int cx, int cy, int factor, int width, int height) {
-    return {cx * factor, std::min(width, (cx + 1) * factor), cy * factor, std::min(height, (cy + 1) * factor)};
+    return {cx * factor, std::min(width, (cx + 1) * factor), cy * factor,
+            std::min(height, (cy + 1) * factor)};
 }
 
 // Joint bilateral upsampling (Kopf et al. 2007) of the exposure of the solve grid: each pixel
@@ -161,9 +174,9 @@ Block block_of(int cx, int cy, int factor, int width, int height) {
 // around the sun: measured 0.17 stops with the four bilinear taps).
 constexpr float upsample_sigma = 1.0f;  // stops of log2 luminance
 
-std::vector<float> upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
-                                     const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
-                                     int factor) {
+std::vector<float> upsample_exposure(std::span<const float> lum, int width, int height,
+                                     LogLuminance logl, const std::vector<double>& coarse,
+                                     const Plane& coarse_logl, int cw, int ch, int factor) {
     std::vector<float> e(lum.size());
     const float inv_sigma = 1.0f / upsample_sigma, inv_f = 1.0f / static_cast<float>(factor);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
@@ -207,8 +220,9 @@ int lischinski06_factor(int width, int height, const Lischinski06Params& p) {
     return f;
 }
 
-GridSystem lischinski06_system(std::span<const float> lum, int width, int height, const Lischinski06Params& p,
-                               const ZonePlan& plan, int factor, std::vector<double>* b, Plane* mean_logl) {
+GridSystem lischinski06_system(std::span<const float> lum, int width, int height,
+                               const Lischinski06Params& p, const ZonePlan& plan, int factor,
+                               std::vector<double>* b, Plane* mean_logl) {
     const LogLuminance logl{plan.floor};
     const Affinity affinity(p);
     GridSystem a;
@@ -235,8 +249,8 @@ GridSystem lischinski06_system(std::span<const float> lum, int width, int height
                         const float l = at(x, y);
                         sum_l += l;
                         sum_g += plan.target_of(l);
-                        // P^T A P: the couplings of the fine edges leaving the block to the
-                        // right and below (those inside it cancel).
+                        // P^T A P: the fine edges leaving the block to the right and below
+                        // (the couplings inside it cancel).
                         if (x == blk.x1 - 1 && x + 1 < width) east += affinity(at(x + 1, y) - l);
                         if (y == blk.y1 - 1 && y + 1 < height) south += affinity(at(x, y + 1) - l);
                     }
@@ -252,7 +266,8 @@ GridSystem lischinski06_system(std::span<const float> lum, int width, int height
     return a;
 }
 
-Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height, const Lischinski06Params& p) {
+Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height,
+                                     const Lischinski06Params& p) {
     Lischinski06Solve s;
     s.plan = lischinski06_zones(lum, width, height, p);
     s.factor = lischinski06_factor(width, height, p);
@@ -261,12 +276,14 @@ Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int 
         return s;
     }
     std::vector<double> b;
-    const GridSystem a = lischinski06_system(lum, width, height, p, s.plan, s.factor, &b, &s.mean_logl);
+    const GridSystem a =
+        lischinski06_system(lum, width, height, p, s.plan, s.factor, &b, &s.mean_logl);
     s.width = a.width;
     s.height = a.height;
     // Initial guess: the targets themselves (b / data).
     s.exposure.resize(b.size());
-    for (std::size_t k = 0; k < b.size(); ++k) s.exposure[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
+    for (std::size_t k = 0; k < b.size(); ++k)
+        s.exposure[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
     s.result = grid_pcg(a, b, s.exposure, p.tolerance, p.max_iterations);
     return s;
 }
@@ -276,15 +293,17 @@ std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, 
     const Lischinski06Solve s = lischinski06_solve(lum, width, height, p);
     if (s.exposure.empty()) return std::vector<float>(lum.size(), 0.0f);
     if (s.factor == 1) return std::vector<float>(s.exposure.begin(), s.exposure.end());
-    return upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure, s.mean_logl, s.width,
-                             s.height, s.factor);
+    return upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure,
+                             s.mean_logl, s.width, s.height, s.factor);
 }
 
 Image lischinski06(Image image, const Lischinski06Params& params) {
     std::vector<float> lum = luminance_plane(image);
     {
-        const std::vector<float> e = lischinski06_exposure(lum, image.width(), image.height(), params);
-        for_each_pixel(image.width(), image.height(), [&](std::size_t k) { lum[k] *= std::exp2(e[k]); });
+        const std::vector<float> e =
+            lischinski06_exposure(lum, image.width(), image.height(), params);
+        for_each_pixel(image.width(), image.height(),
+                       [&](std::size_t k) { lum[k] *= std::exp2(e[k]); });
     }
     return with_kind(apply_color(std::move(image), lum, params.color), ImageKind::display_linear);
 }

@@ -13,14 +13,14 @@
 namespace hdrtone::tmo {
 
 struct ZonePlan {
-    double log2_min = 0;           // log2 L_min (1st percentile of the positive luminances)
-    double log2_max = 0;           // log2 L_max (99th percentile)
-    int zone_count = 0;            // zones 0 .. zone_count - 1
+    double log2_min = 0;  // log2 L_min (1st percentile of the positive luminances)
+    double log2_max = 0;  // log2 L_max (99th percentile)
+    int zone_count = 0;   // zones 0 .. zone_count - 1
     std::vector<double> log2_representative;  // log2 R_z; NaN for an empty zone
-    std::vector<double> target;    // g_z in stops; NaN for an empty zone
+    std::vector<double> target;               // g_z in stops; NaN for an empty zone
     ZoneTargets mode = ZoneTargets::interpolated;
-    bool valid = false;            // false: no positive luminance, the exposure is 0
-    float floor = 1.0f;            // the smallest positive luminance (LogLuminance's floor)
+    bool valid = false;  // false: no positive luminance, the exposure is 0
+    float floor = 1.0f;  // the smallest positive luminance (LogLuminance's floor)
 
     // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
     int zone(double l) const;
@@ -34,18 +34,25 @@ struct LogLuminance {
     float operator()(float l) const;
 };
 
-ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height, const Lischinski06Params& p);
+ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
+                            const Lischinski06Params& p);
 
 // The side of the square blocks the system is solved on: 1 when the image has at most
 // p.solve_pixels pixels, else the smallest factor whose grid has at most that many.
 int lischinski06_factor(int width, int height, const Lischinski06Params& p);
 
 // The system (w I + lambda L_g) e = w g of the header (factor 1), or for factor f > 1 its
-// Galerkin restriction P^T A P, P^T b to piecewise-constant exposure maps on f x f blocks
-// (data w * pixels of the block, couplings summed over the edges between two blocks); b and
-// the blocks' mean log2 luminance (factor > 1 only) when asked.
-GridSystem lischinski06_system(std::span<const float> lum, int width, int height, const Lischinski06Params& p,
-                               const ZonePlan& plan, int factor, std::vector<double>* b, Plane* mean_logl = nullptr);
+// Galerkin restriction P^T A P, P^T b to exposure maps constant on f x f blocks (the best such
+// map in the energy norm): data w * (pixels of the block), b the sum of w g over the block,
+// and as the coupling of two blocks the sum of the f fine couplings across their common side.
+// Measured on mpi_atrium_3 with 4x4 blocks: 0.105 stops from the full-resolution result on
+// average. Taking the mean of the f couplings instead (the same energy rediscretised on the
+// blocks) comes closer (0.058) but brought back a dark ring next to a synthetic sun (0.17
+// stops against 0.04: tests/tmo/lischinski06_test.cpp), so the Galerkin form stays.
+// b and the blocks' mean log2 luminance (factor > 1 only) when asked.
+GridSystem lischinski06_system(std::span<const float> lum, int width, int height,
+                               const Lischinski06Params& p, const ZonePlan& plan, int factor,
+                               std::vector<double>* b, Plane* mean_logl = nullptr);
 
 // The solve: the exposure on the solve grid (width x height, f x f blocks; the image itself
 // for factor 1), in double as grid_pcg leaves it, and the solver's report.
@@ -57,7 +64,8 @@ struct Lischinski06Solve {
     Plane mean_logl;               // per block, factor > 1 only
     PcgResult result;
 };
-Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height, const Lischinski06Params& p);
+Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int height,
+                                     const Lischinski06Params& p);
 
 // The exposure map e (stops) of every pixel: the solve, then (factor > 1) the joint bilateral
 // upsampling.

@@ -33,7 +33,8 @@ GridSystem random_system(int w, int h, double decades, unsigned seed, bool data_
         for (int x = 0; x < w; ++x) {
             const std::size_t k = static_cast<std::size_t>(y) * w + x;
             a.east[k] = x + 1 < w ? static_cast<float>(std::pow(10.0, decades * u(rng) - 1)) : 0.0f;
-            a.south[k] = y + 1 < h ? static_cast<float>(std::pow(10.0, decades * u(rng) - 1)) : 0.0f;
+            a.south[k] =
+                y + 1 < h ? static_cast<float>(std::pow(10.0, decades * u(rng) - 1)) : 0.0f;
             if (data_plane) a.data[k] = static_cast<float>(0.01 + u(rng));
         }
     return a;
@@ -84,7 +85,8 @@ std::vector<double> cholesky_solve(std::vector<double> m, std::vector<double> b)
     return b;
 }
 
-double dense_relative_residual(const std::vector<double>& m, const std::vector<double>& b, const std::vector<double>& x) {
+double dense_relative_residual(const std::vector<double>& m, const std::vector<double>& b,
+                               const std::vector<double>& x) {
     const std::size_t n = b.size();
     double rr = 0, bb = 0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -103,8 +105,9 @@ struct Case {
 };
 
 TEST(GridPcg, AgreesWithDenseCholesky) {
-    const Case cases[] = {{1, 1, 2, false}, {1, 17, 4, false}, {23, 1, 4, true}, {16, 16, 0, false},
-                          {33, 20, 4, false}, {31, 29, 8, true}, {40, 25, 8, false}};
+    const Case cases[] = {{1, 1, 2, false},   {1, 17, 4, false},  {23, 1, 4, true},
+                          {16, 16, 0, false}, {33, 20, 4, false}, {31, 29, 8, true},
+                          {40, 25, 8, false}};
     unsigned seed = 1;
     for (const Case& c : cases) {
         const GridSystem a = random_system(c.w, c.h, c.decades, seed++, c.data_plane);
@@ -120,7 +123,8 @@ TEST(GridPcg, AgreesWithDenseCholesky) {
         EXPECT_TRUE(r.converged) << c.w << "x" << c.h;
         EXPECT_LE(r.relative_residual, tolerance);
         const double dense_res = dense_relative_residual(m, b, x);
-        EXPECT_LE(dense_res, 1.02 * tolerance) << c.w << "x" << c.h << " reported " << r.relative_residual;
+        EXPECT_LE(dense_res, 1.02 * tolerance)
+            << c.w << "x" << c.h << " reported " << r.relative_residual;
         EXPECT_NEAR(grid_relative_residual(a, b, x), dense_res, 0.02 * dense_res + 1e-11);
         double err = 0, scale = 0;
         for (std::size_t k = 0; k < n; ++k) {
@@ -128,7 +132,8 @@ TEST(GridPcg, AgreesWithDenseCholesky) {
             scale = std::max(scale, std::abs(ref[k]));
         }
         // ||x - x*|| <= cond(A) * residual.
-        EXPECT_LE(err, 1e-5 * scale) << c.w << "x" << c.h << " after " << r.iterations << " iterations";
+        EXPECT_LE(err, 1e-5 * scale)
+            << c.w << "x" << c.h << " after " << r.iterations << " iterations";
     }
 }
 

@@ -30,7 +30,8 @@ std::vector<float> downscaled_luminance(const Image& img, int factor, int& w, in
         for (int x = 0; x < w; ++x) {
             double s = 0;
             for (int j = 0; j < factor; ++j)
-                for (int i = 0; i < factor; ++i) s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
+                for (int i = 0; i < factor; ++i)
+                    s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
             lum[static_cast<std::size_t>(y) * w + x] = static_cast<float>(s / (factor * factor));
         }
     return lum;
@@ -49,36 +50,43 @@ std::vector<double> direct_gaussian(const std::vector<float>& lum, int w, int h,
     const int r = static_cast<int>(std::ceil(5 * s));
     std::vector<double> k(static_cast<std::size_t>(2 * r + 1));
     double sum = 0;
-    for (int i = -r; i <= r; ++i) sum += k[static_cast<std::size_t>(i + r)] = std::exp(-(i * i) / (2 * s * s));
+    for (int i = -r; i <= r; ++i)
+        sum += k[static_cast<std::size_t>(i + r)] = std::exp(-(i * i) / (2 * s * s));
     for (double& v : k) v /= sum;
     std::vector<double> tmp(lum.size()), out(lum.size());
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             double a = 0;
             for (int i = -r; i <= r; ++i)
-                a += k[static_cast<std::size_t>(i + r)] * lum[static_cast<std::size_t>(y) * w + mirror_index(x + i, w)];
+                a += k[static_cast<std::size_t>(i + r)] *
+                     lum[static_cast<std::size_t>(y) * w + mirror_index(x + i, w)];
             tmp[static_cast<std::size_t>(y) * w + x] = a;
         }
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             double a = 0;
             for (int j = -r; j <= r; ++j)
-                a += k[static_cast<std::size_t>(j + r)] * tmp[static_cast<std::size_t>(mirror_index(y + j, h)) * w + x];
+                a += k[static_cast<std::size_t>(j + r)] *
+                     tmp[static_cast<std::size_t>(mirror_index(y + j, h)) * w + x];
             out[static_cast<std::size_t>(y) * w + x] = a;
         }
     return out;
 }
 
-std::vector<double> reference(const std::vector<float>& lum, int w, int h, const Ashikhmin02Params& p) {
+std::vector<double> reference(const std::vector<float>& lum, int w, int h,
+                              const Ashikhmin02Params& p) {
     double lmin = 1e300, lmax = 0;
     for (float l : lum) {
         if (l > 0) lmin = std::min(lmin, static_cast<double>(l));
         lmax = std::max(lmax, static_cast<double>(l));
     }
-    auto tm = [&](double l) { return std::max(0.0, (capacity(l) - capacity(lmin)) / (capacity(lmax) - capacity(lmin))); };
+    auto tm = [&](double l) {
+        return std::max(0.0, (capacity(l) - capacity(lmin)) / (capacity(lmax) - capacity(lmin)));
+    };
     std::vector<std::vector<double>> g(static_cast<std::size_t>(2 * p.max_scale + 1));
     for (int s = 1; s <= 2 * p.max_scale; ++s)
-        if (s <= p.max_scale || s % 2 == 0) g[static_cast<std::size_t>(s)] = direct_gaussian(lum, w, h, s);
+        if (s <= p.max_scale || s % 2 == 0)
+            g[static_cast<std::size_t>(s)] = direct_gaussian(lum, w, h, s);
     std::vector<double> out(lum.size());
     for (std::size_t k = 0; k < lum.size(); ++k) {
         const double l = lum[k];
@@ -89,7 +97,8 @@ std::vector<double> reference(const std::vector<float>& lum, int w, int h, const
         // the largest s with LC(s') < t for every s' <= s; G_1 when s = 1 already fails
         int chosen = p.max_scale;
         for (int s = 1; s <= p.max_scale; ++s) {
-            const double gs = g[static_cast<std::size_t>(s)][k], g2 = g[static_cast<std::size_t>(2 * s)][k];
+            const double gs = g[static_cast<std::size_t>(s)][k],
+                         g2 = g[static_cast<std::size_t>(2 * s)][k];
             if (gs > 0 && std::abs(gs - g2) / gs >= p.threshold) {
                 chosen = std::max(1, s - 1);
                 break;
@@ -123,8 +132,8 @@ TEST(Ashikhmin02, CapacityGoldenValues) {
 }
 
 TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
-    const char* files[] = {"hdr/mpi_atrium_3.hdr", "hdr/kiara_1_dawn_1k.hdr", "hdr/forest_slope_1k.hdr",
-                           "hdr/potsdamer_platz_1k.hdr"};
+    const char* files[] = {"hdr/mpi_atrium_3.hdr", "hdr/kiara_1_dawn_1k.hdr",
+                           "hdr/forest_slope_1k.hdr", "hdr/potsdamer_platz_1k.hdr"};
     for (const char* file : files) {
         const Image img = read_image(test::data_file(file)).image;
         int w = 0, h = 0;
@@ -149,11 +158,14 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
                     if (d > 1e-3 * std::max(1.0, ref[k])) ++off;
                     worst = std::max(worst, d);
                 }
-                std::printf("%s %dx%d %s%s: %zu of %zu pixels off by > 1e-3, largest %.2e\n", file, w, h,
-                            simple ? "simple" : "local ", simple ? "" : (detail == AshikhminDetail::ratio ? " eq. 2" : " eq. 4"),
+                std::printf("%s %dx%d %s%s: %zu of %zu pixels off by > 1e-3, largest %.2e\n", file,
+                            w, h, simple ? "simple" : "local ",
+                            simple ? "" : (detail == AshikhminDetail::ratio ? " eq. 2" : " eq. 4"),
                             off, ref.size(), worst);
                 EXPECT_LE(off, ref.size() / 200) << file;
-                if (simple) EXPECT_LE(worst, 1e-5) << file;
+                if (simple) {
+                    EXPECT_LE(worst, 1e-5) << file;
+                }
             }
         }
     }
@@ -162,10 +174,12 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
 TEST(Ashikhmin02, SimpleIsMonotoneAndLocalKeepsEdges) {
     // Global curve: increasing in L, 0 at the smallest and 1 at the largest luminance.
     std::vector<float> ramp(200);
-    for (int i = 0; i < 200; ++i) ramp[static_cast<std::size_t>(i)] = static_cast<float>(std::pow(10.0, -3 + 6 * i / 199.0));
+    for (int i = 0; i < 200; ++i)
+        ramp[static_cast<std::size_t>(i)] = static_cast<float>(std::pow(10.0, -3 + 6 * i / 199.0));
     std::vector<float> out = ramp;
     ashikhmin02_luminance(out, 200, 1, {.simple = true});
-    for (int i = 1; i < 200; ++i) EXPECT_GT(out[static_cast<std::size_t>(i)], out[static_cast<std::size_t>(i - 1)]);
+    for (int i = 1; i < 200; ++i)
+        EXPECT_GT(out[static_cast<std::size_t>(i)], out[static_cast<std::size_t>(i - 1)]);
     EXPECT_NEAR(out.front(), 0.0f, 1e-6);
     EXPECT_NEAR(out.back(), 1.0f, 1e-6);
     // A step of 1000:1: the adaptation stops growing at the edge, so the bright side is not
@@ -173,7 +187,8 @@ TEST(Ashikhmin02, SimpleIsMonotoneAndLocalKeepsEdges) {
     const int w = 64, h = 16;
     std::vector<float> step(static_cast<std::size_t>(w) * h);
     for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) step[static_cast<std::size_t>(y) * w + x] = x < w / 2 ? 0.1f : 100.0f;
+        for (int x = 0; x < w; ++x)
+            step[static_cast<std::size_t>(y) * w + x] = x < w / 2 ? 0.1f : 100.0f;
     const std::vector<float> la = ashikhmin02_adaptation(step, w, h, {});
     EXPECT_GT(la[static_cast<std::size_t>(8) * w + w / 2 + 1], 50.0f);
     EXPECT_LT(la[static_cast<std::size_t>(8) * w + w / 2 - 4], 0.5f);

@@ -31,7 +31,8 @@ std::vector<float> downscaled_luminance(const Image& img, int factor, int& w, in
         for (int x = 0; x < w; ++x) {
             double s = 0;
             for (int j = 0; j < factor; ++j)
-                for (int i = 0; i < factor; ++i) s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
+                for (int i = 0; i < factor; ++i)
+                    s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
             lum[static_cast<std::size_t>(y) * w + x] = static_cast<float>(s / (factor * factor));
         }
     return lum;
@@ -54,7 +55,8 @@ std::vector<double> reference_targets(const std::vector<float>& lum, bool interp
         }
     }
     const double lav = std::exp(log_sum / static_cast<double>(lum.size()));
-    const double lmin = std::log2(sorted_quantile(positive, 0.01)), lmax = std::log2(sorted_quantile(positive, 0.99));
+    const double lmin = std::log2(sorted_quantile(positive, 0.01)),
+                 lmax = std::log2(sorted_quantile(positive, 0.99));
     const double key = 0.18 * std::pow(4.0, (2 * std::log2(lav) - lmin - lmax) / (lmax - lmin));
     const double white = 1.5 * std::exp2(lmax - lmin - 5);
     const int zones = 1 + static_cast<int>(std::ceil(lmax - lmin));
@@ -65,7 +67,8 @@ std::vector<double> reference_targets(const std::vector<float>& lum, bool interp
     std::vector<std::vector<double>> members(static_cast<std::size_t>(zones));
     for (float l : lum)
         if (l > 0) members[static_cast<std::size_t>(zone_of(l))].push_back(l);
-    std::vector<double> rep(static_cast<std::size_t>(zones), NAN), g(static_cast<std::size_t>(zones), NAN);
+    std::vector<double> rep(static_cast<std::size_t>(zones), NAN),
+        g(static_cast<std::size_t>(zones), NAN);
     for (int z = 0; z < zones; ++z) {
         if (members[static_cast<std::size_t>(z)].empty()) continue;
         const double r = sorted_quantile(members[static_cast<std::size_t>(z)], 0.5);
@@ -83,27 +86,34 @@ std::vector<double> reference_targets(const std::vector<float>& lum, bool interp
         // piecewise linear through (rep_z, g_z) of the non-empty zones, constant beyond
         std::vector<std::pair<double, double>> pts;
         for (int z = 0; z < zones; ++z)
-            if (!std::isnan(rep[static_cast<std::size_t>(z)])) pts.emplace_back(rep[static_cast<std::size_t>(z)], g[static_cast<std::size_t>(z)]);
+            if (!std::isnan(rep[static_cast<std::size_t>(z)]))
+                pts.emplace_back(rep[static_cast<std::size_t>(z)], g[static_cast<std::size_t>(z)]);
         double v = pts.back().second;
         if (l <= pts.front().first) v = pts.front().second;
         for (std::size_t i = 1; i < pts.size(); ++i)
             if (l > pts[i - 1].first && l <= pts[i].first)
-                v = pts[i - 1].second + (pts[i].second - pts[i - 1].second) * (l - pts[i - 1].first) / (pts[i].first - pts[i - 1].first);
+                v = pts[i - 1].second + (pts[i].second - pts[i - 1].second) *
+                                            (l - pts[i - 1].first) /
+                                            (pts[i].first - pts[i - 1].first);
         out.push_back(v);
     }
     return out;
 }
 
 // The normal equations of eq. 1, dense: (w I + lambda L) e = w g.
-std::vector<double> reference_matrix(const std::vector<float>& lum, int w, int h, const Lischinski06Params& p) {
+std::vector<double> reference_matrix(const std::vector<float>& lum, int w, int h,
+                                     const Lischinski06Params& p) {
     double min_pos = 1e300;
     for (float l : lum)
         if (l > 0) min_pos = std::min(min_pos, static_cast<double>(l));
     const std::size_t n = lum.size();
     std::vector<double> m(n * n, 0.0);
-    auto ll = [&](std::size_t k) { return std::log2(std::max(static_cast<double>(lum[k]), min_pos)); };
+    auto ll = [&](std::size_t k) {
+        return std::log2(std::max(static_cast<double>(lum[k]), min_pos));
+    };
     auto edge = [&](std::size_t a, std::size_t b) {
-        const double c = p.lambda / (std::pow(std::abs(ll(a) - ll(b)), p.edge_exponent) + p.epsilon);
+        const double c =
+            p.lambda / (std::pow(std::abs(ll(a) - ll(b)), p.edge_exponent) + p.epsilon);
         m[a * n + a] += c;
         m[b * n + b] += c;
         m[a * n + b] -= c;
@@ -148,8 +158,10 @@ struct Sample {
 };
 
 TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
-    const Sample samples[] = {{"hdr/mpi_atrium_3.hdr", 28}, {"hdr/kiara_1_dawn_1k.hdr", 28},
-                              {"hdr/forest_slope_1k.hdr", 28}, {"hdr/studio_small_03_1k.hdr", 28}};
+    const Sample samples[] = {{"hdr/mpi_atrium_3.hdr", 28},
+                              {"hdr/kiara_1_dawn_1k.hdr", 28},
+                              {"hdr/forest_slope_1k.hdr", 28},
+                              {"hdr/studio_small_03_1k.hdr", 28}};
     for (const Sample& s : samples) {
         const Image img = read_image(test::data_file(s.file)).image;
         int w = 0, h = 0;
@@ -174,14 +186,17 @@ TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
             // to the next zone, so only most pixels agree that closely.
             std::size_t far = 0;
             for (std::size_t i = 0; i < n; ++i)
-                if (std::abs(sol.plan.target_of(std::log2(std::max(lum[i], sol.plan.floor))) - g[i]) > 2e-3) ++far;
+                if (std::abs(sol.plan.target_of(std::log2(std::max(lum[i], sol.plan.floor))) -
+                             g[i]) > 2e-3)
+                    ++far;
             EXPECT_LE(far, mode == ZoneTargets::interpolated ? 0 : n / 50) << s.file;
             // The solver's output on the dense matrix of eq. 1 with the operator's own targets
             // (the same linear system): relative residual within the tolerance, and the
             // solution within 2e-3 stops of the dense solve's.
             std::vector<double> b_own(n);
             for (std::size_t i = 0; i < n; ++i)
-                b_own[i] = p.data_weight * sol.plan.target_of(std::log2(std::max(lum[i], sol.plan.floor)));
+                b_own[i] =
+                    p.data_weight * sol.plan.target_of(std::log2(std::max(lum[i], sol.plan.floor)));
             const std::vector<double> own = cholesky_solve(m, b_own);
             double rr = 0, bb = 0, err_own = 0, err = 0;
             for (std::size_t i = 0; i < n; ++i) {
@@ -196,16 +211,20 @@ TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
             EXPECT_LE(err_own, 2e-3) << s.file;
             // Against the dense solution with the sorted statistics (the whole operator):
             // within 2e-3 stops for continuous targets (steps: see the count above).
-            if (mode == ZoneTargets::interpolated) EXPECT_LE(err, 2e-3) << s.file << " (" << w << "x" << h << ")";
+            if (mode == ZoneTargets::interpolated) {
+                EXPECT_LE(err, 2e-3) << s.file << " (" << w << "x" << h << ")";
+            }
             p.tolerance = 1e-9f;
             const Lischinski06Solve tight = lischinski06_solve(lum, w, h, p);
             double err_tight = 0;
-            for (std::size_t i = 0; i < n; ++i) err_tight = std::max(err_tight, std::abs(tight.exposure[i] - own[i]));
+            for (std::size_t i = 0; i < n; ++i)
+                err_tight = std::max(err_tight, std::abs(tight.exposure[i] - own[i]));
             EXPECT_LE(err_tight, 1e-5) << s.file;
-            std::printf("%s %dx%d %s: %d iterations, residual %.2e, max |e - e_dense| %.2e stops (same "
-                        "targets), %.2e at tolerance 1e-9; %.2e against the sorted statistics\n",
-                        s.file, w, h, mode == ZoneTargets::zones ? "zones" : "interpolated", sol.result.iterations,
-                        sol.result.relative_residual, err_own, err_tight, err);
+            std::printf(
+                "%s %dx%d %s: %d iterations, residual %.2e, max |e - e_dense| %.2e stops (same "
+                "targets), %.2e at tolerance 1e-9; %.2e against the sorted statistics\n",
+                s.file, w, h, mode == ZoneTargets::zones ? "zones" : "interpolated",
+                sol.result.iterations, sol.result.relative_residual, err_own, err_tight, err);
         }
     }
 }
@@ -250,8 +269,10 @@ TEST(Lischinski06, NoRingsAroundTheSun) {
     Lischinski06Params zones;
     zones.targets = ZoneTargets::zones;
     const double steps = ring_overshoot(zones, 256);
-    std::printf("largest rise along a ray from the sun: %.4f stops (full), %.4f (4x4 blocks), %.4f (paper's zones)\n",
-                full, blocks, steps);
+    std::printf(
+        "largest rise along a ray from the sun: %.4f stops (full), %.4f (4x4 blocks), %.4f "
+        "(paper's zones)\n",
+        full, blocks, steps);
     EXPECT_LE(full, 0.01);
     EXPECT_LE(blocks, 0.05);  // measured 0.040 (the four bilinear taps gave 0.17)
 }

@@ -33,10 +33,10 @@ namespace hdrtone::tmo {
 enum class AshikhminDetail { ratio, capacity };
 
 struct Ashikhmin02Params {
-    bool simple = false;      // global TM(L) only
+    bool simple = false;  // global TM(L) only
     AshikhminDetail detail = AshikhminDetail::ratio;
-    float threshold = 0.5f;   // local contrast threshold t (the paper's 0.5)
-    int max_scale = 10;       // largest s in pixels (the paper's 10)
+    float threshold = 0.5f;  // local contrast threshold t (the paper's 0.5)
+    int max_scale = 10;      // largest s in pixels (the paper's 10)
     ColorParams color{};
 };
 
@@ -48,7 +48,8 @@ std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width,
                                           const Ashikhmin02Params& params);
 
 // The luminance kernel: the plane from L to display luminance L_d / L_dmax, in place.
-void ashikhmin02_luminance(std::span<float> lum, int width, int height, const Ashikhmin02Params& params);
+void ashikhmin02_luminance(std::span<float> lum, int width, int height,
+                           const Ashikhmin02Params& params);
 
 Image ashikhmin02(Image image, const Ashikhmin02Params& params = {});
 

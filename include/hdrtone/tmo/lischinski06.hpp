@@ -22,17 +22,18 @@
 // back to full resolution by joint bilateral upsampling guided by log2 L (Kopf et al. 2007),
 // which keeps the exposure from bleeding across edges. Output: L_out = L 2^e, colour by
 // ratio^saturation; display-linear.
-// Targets: the paper's zones give g_p = g_zone(p), a step function of l; inside a smooth
-// gradient (the glow around the sun) every zone boundary becomes a step of the exposure that
-// the smoothness term only blurs: rings (Luminance HDR shows them). ZoneTargets::interpolated
-// (the default) interpolates g_z linearly in l between the zones' log2 R_z (constant beyond
-// the first and last), so l + g(l), the target output, stays a continuous increasing function
-// of l and a smooth gradient stays smooth; ZoneTargets::zones is the paper's step.
-// Differences from Luminance HDR on purpose: affinities on log2 luminance (the paper's; it uses
-// linear L, which leaves edges in the dark almost unweighted); the solve at full resolution up
-// to 1 Mpx and on a grid of about 1 Mpx above, upsampled edge-aware (it solves on a grid 512
-// pixels wide whatever the image and upsamples the exposure bilinearly, which bleeds it
-// across every edge by up to one coarse pixel: 8 pixels at 4096 wide).
+// Targets: the paper's zones give g_p = g_zone(p), a step function of l. ZoneTargets::
+// interpolated (the default) interpolates g_z linearly in l between the zones' log2 R_z
+// (constant beyond the first and last), so that l + g(l), the target output, is a continuous
+// increasing function of l; ZoneTargets::zones is the paper's step. (On the synthetic sun of
+// the tests the steps leave no measurable ring either, at full resolution: the smoothness term
+// absorbs them; the choice matters for smooth gradients that span several zones.)
+// Differences from Luminance HDR on purpose: affinities on log2 luminance (the paper's; it
+// uses linear L, which leaves edges in the dark almost unweighted); the solve at full
+// resolution up to 2^18 pixels and on a grid of at most that many above, upsampled
+// edge-aware (it solves on a grid 512 pixels wide whatever the image and upsamples the
+// exposure bilinearly, which bleeds it across every edge by up to one coarse pixel: 8 pixels
+// at 4096 wide). Its result shows concentric bands around the sun of kiara_1_dawn_1k.
 
 #include "hdrtone/image.hpp"
 #include "hdrtone/tmo/color_params.hpp"
@@ -42,15 +43,15 @@ namespace hdrtone::tmo {
 enum class ZoneTargets { interpolated, zones };
 
 struct Lischinski06Params {
-    float key_scale = 1.0f;        // multiplies the automatic key (Luminance HDR's "alpha")
-    float lambda = 0.4f;           // smoothness weight of eq. 1
-    float data_weight = 0.07f;     // w of eq. 1, the same at every pixel
-    float edge_exponent = 1.0f;    // alpha of the affinity, on log2 luminance
-    float epsilon = 1e-4f;         // eps of the affinity
+    float key_scale = 1.0f;      // multiplies the automatic key (Luminance HDR's "alpha")
+    float lambda = 0.4f;         // smoothness weight of eq. 1
+    float data_weight = 0.07f;   // w of eq. 1, the same at every pixel
+    float edge_exponent = 1.0f;  // alpha of the affinity, on log2 luminance
+    float epsilon = 1e-4f;       // eps of the affinity
     ZoneTargets targets = ZoneTargets::interpolated;
-    float tolerance = 1e-4f;       // relative residual of the full-resolution system
-    int max_iterations = 500;      // cap on PCG iterations
-    double solve_pixels = 1 << 18; // largest grid solved; larger images are solved on blocks
+    float tolerance = 1e-4f;        // relative residual of the full-resolution system
+    int max_iterations = 500;       // cap on PCG iterations
+    double solve_pixels = 1 << 18;  // largest grid solved; larger images are solved on blocks
     ColorParams color{};
 };
 
