@@ -72,14 +72,15 @@ double multiply(const GridSystem& a, std::span<const double> v, std::span<double
         [](double p, double q) { return p + q; });
 }
 
-double squared_norm(const GridSystem& a, std::span<const double> v) {
+// u.v over the grid.
+double dot(const GridSystem& a, std::span<const double> u, std::span<const double> v) {
     return parallel_reduce_rows(
         a.height, a.width, 0.0,
         [&](const RowChunk& c) {
             double s = 0;
             const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
             for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k)
-                s += static_cast<double>(v[k]) * v[k];
+                s += u[k] * v[k];
             return s;
         },
         [](double p, double q) { return p + q; });
@@ -256,7 +257,7 @@ PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<dou
         result.converged = true;
         return result;
     }
-    const double b_norm = std::sqrt(squared_norm(a, b));
+    const double b_norm = std::sqrt(dot(a, b, b));
     if (b_norm == 0) {  // A is definite: the solution of A x = 0 is 0
         std::fill(x.begin(), x.end(), 0.0);
         result.converged = true;
@@ -269,16 +270,7 @@ PcgResult grid_pcg(const GridSystem& a, std::span<const double> b, std::span<dou
     // z = M r into q, and r.z.
     auto precondition = [&]() {
         mg.apply(r, q);
-        return parallel_reduce_rows(
-            a.height, a.width, 0.0,
-            [&](const RowChunk& c) {
-                double s = 0;
-                const std::size_t end = static_cast<std::size_t>(c.y1) * a.width;
-                for (std::size_t k = static_cast<std::size_t>(c.y0) * a.width; k < end; ++k)
-                    s += static_cast<double>(r[k]) * q[k];
-                return s;
-            },
-            [](double u, double v) { return u + v; });
+        return dot(a, r, q);
     };
     // p = z + beta p (beta = 0: a fresh direction).
     auto update_direction = [&](double beta) {

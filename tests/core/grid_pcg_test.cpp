@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hdrtone/parallel.hpp"
+#include "support/dense_reference.hpp"
 
 namespace hdrtone {
 namespace {
@@ -61,30 +62,6 @@ std::vector<double> dense_matrix(const GridSystem& a) {
     return m;
 }
 
-std::vector<double> cholesky_solve(std::vector<double> m, std::vector<double> b) {
-    const std::size_t n = b.size();
-    for (std::size_t j = 0; j < n; ++j) {
-        double d = m[j * n + j];
-        for (std::size_t k = 0; k < j; ++k) d -= m[j * n + k] * m[j * n + k];
-        EXPECT_GT(d, 0.0) << "not positive definite at " << j;
-        m[j * n + j] = std::sqrt(d);
-        for (std::size_t i = j + 1; i < n; ++i) {
-            double s = m[i * n + j];
-            for (std::size_t k = 0; k < j; ++k) s -= m[i * n + k] * m[j * n + k];
-            m[i * n + j] = s / m[j * n + j];
-        }
-    }
-    for (std::size_t i = 0; i < n; ++i) {  // L y = b
-        for (std::size_t k = 0; k < i; ++k) b[i] -= m[i * n + k] * b[k];
-        b[i] /= m[i * n + i];
-    }
-    for (std::size_t i = n; i-- > 0;) {  // L^T x = y
-        for (std::size_t k = i + 1; k < n; ++k) b[i] -= m[k * n + i] * b[k];
-        b[i] /= m[i * n + i];
-    }
-    return b;
-}
-
 double dense_relative_residual(const std::vector<double>& m, const std::vector<double>& b,
                                const std::vector<double>& x) {
     const std::size_t n = b.size();
@@ -119,7 +96,9 @@ TEST(GridPcg, AgreesWithDenseCholesky) {
         const double tolerance = 1e-8;
         const PcgResult r = grid_pcg(a, b, x, tolerance, 2000);
         const std::vector<double> m = dense_matrix(a);
-        const std::vector<double> ref = cholesky_solve(m, b);
+        bool definite = false;
+        const std::vector<double> ref = test::cholesky_solve(m, b, &definite);
+        EXPECT_TRUE(definite) << c.w << "x" << c.h;
         EXPECT_TRUE(r.converged) << c.w << "x" << c.h;
         EXPECT_LE(r.relative_residual, tolerance);
         const double dense_res = dense_relative_residual(m, b, x);

@@ -16,26 +16,12 @@
 #include "core/gaussian.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
+#include "support/dense_reference.hpp"
 #include "support/test_support.hpp"
 #include "tmo/color_transfer.hpp"
 
 namespace hdrtone::tmo {
 namespace {
-
-std::vector<float> downscaled_luminance(const Image& img, int factor, int& w, int& h) {
-    w = img.width() / factor;
-    h = img.height() / factor;
-    std::vector<float> lum(static_cast<std::size_t>(w) * h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            double s = 0;
-            for (int j = 0; j < factor; ++j)
-                for (int i = 0; i < factor; ++i)
-                    s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
-            lum[static_cast<std::size_t>(y) * w + x] = static_cast<float>(s / (factor * factor));
-        }
-    return lum;
-}
 
 double capacity(double l) {  // eq. 3, written out again
     if (l < 0.0034) return l / 0.0014;
@@ -137,7 +123,7 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
     for (const char* file : files) {
         const Image img = read_image(test::data_file(file)).image;
         int w = 0, h = 0;
-        const std::vector<float> lum = downscaled_luminance(img, 8, w, h);
+        const std::vector<float> lum = test::downscaled_luminance(img, 8, w, h);
         for (const AshikhminDetail detail : {AshikhminDetail::ratio, AshikhminDetail::capacity}) {
             for (const bool simple : {false, true}) {
                 if (simple && detail == AshikhminDetail::capacity) continue;

@@ -16,27 +16,13 @@
 
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
+#include "support/dense_reference.hpp"
 #include "support/test_support.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/lischinski06_internal.hpp"
 
 namespace hdrtone::tmo {
 namespace {
-
-std::vector<float> downscaled_luminance(const Image& img, int factor, int& w, int& h) {
-    w = img.width() / factor;
-    h = img.height() / factor;
-    std::vector<float> lum(static_cast<std::size_t>(w) * h);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            double s = 0;
-            for (int j = 0; j < factor; ++j)
-                for (int i = 0; i < factor; ++i)
-                    s += pixel_luminance(img.at(x * factor + i, y * factor + j).data());
-            lum[static_cast<std::size_t>(y) * w + x] = static_cast<float>(s / (factor * factor));
-        }
-    return lum;
-}
 
 double sorted_quantile(std::vector<double> v, double q) {
     std::sort(v.begin(), v.end());
@@ -129,29 +115,6 @@ std::vector<double> reference_matrix(const std::vector<float>& lum, int w, int h
     return m;
 }
 
-std::vector<double> cholesky_solve(std::vector<double> m, std::vector<double> b) {
-    const std::size_t n = b.size();
-    for (std::size_t j = 0; j < n; ++j) {
-        double d = m[j * n + j];
-        for (std::size_t k = 0; k < j; ++k) d -= m[j * n + k] * m[j * n + k];
-        m[j * n + j] = std::sqrt(d);
-        for (std::size_t i = j + 1; i < n; ++i) {
-            double s = m[i * n + j];
-            for (std::size_t k = 0; k < j; ++k) s -= m[i * n + k] * m[j * n + k];
-            m[i * n + j] = s / m[j * n + j];
-        }
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-        for (std::size_t k = 0; k < i; ++k) b[i] -= m[i * n + k] * b[k];
-        b[i] /= m[i * n + i];
-    }
-    for (std::size_t i = n; i-- > 0;) {
-        for (std::size_t k = i + 1; k < n; ++k) b[i] -= m[k * n + i] * b[k];
-        b[i] /= m[i * n + i];
-    }
-    return b;
-}
-
 struct Sample {
     const char* file;
     int factor;
@@ -165,7 +128,7 @@ TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
     for (const Sample& s : samples) {
         const Image img = read_image(test::data_file(s.file)).image;
         int w = 0, h = 0;
-        const std::vector<float> lum = downscaled_luminance(img, s.factor, w, h);
+        const std::vector<float> lum = test::downscaled_luminance(img, s.factor, w, h);
         for (const ZoneTargets mode : {ZoneTargets::interpolated, ZoneTargets::zones}) {
             Lischinski06Params p;
             p.targets = mode;
@@ -173,7 +136,7 @@ TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
             const std::vector<double> m = reference_matrix(lum, w, h, p);
             std::vector<double> b(g.size());
             for (std::size_t k = 0; k < g.size(); ++k) b[k] = p.data_weight * g[k];
-            const std::vector<double> ref = cholesky_solve(m, b);
+            const std::vector<double> ref = test::cholesky_solve(m, b);
 
             const Lischinski06Solve sol = lischinski06_solve(lum, w, h, p);
             ASSERT_EQ(sol.factor, 1);
@@ -197,7 +160,7 @@ TEST(Lischinski06, MatchesDenseSolveOfThePaperEquations) {
             for (std::size_t i = 0; i < n; ++i)
                 b_own[i] =
                     p.data_weight * sol.plan.target_of(std::log2(std::max(lum[i], sol.plan.floor)));
-            const std::vector<double> own = cholesky_solve(m, b_own);
+            const std::vector<double> own = test::cholesky_solve(m, b_own);
             double rr = 0, bb = 0, err_own = 0, err = 0;
             for (std::size_t i = 0; i < n; ++i) {
                 double r = b_own[i];
