@@ -35,6 +35,10 @@ constexpr std::array equalize_params{param<&EqualizeParams::from_min>({
 })};
 constexpr std::array equalize_clamp_params{param<&EqualizeClampParams::value>(value_spec)};
 constexpr std::array gamma_params{param<&GammaParams::gamma>(gamma_spec)};
+constexpr std::array<StatSpec, 2> value_range_stats{{
+    {.name = "max", .help = "the largest finite channel value", .luminance = true},
+    {.name = "min", .help = "the smallest finite channel value", .luminance = true},
+}};
 constexpr std::array clamp_gamma_params{param<&ClampGammaParams::value>(value_spec),
                                         param<&ClampGammaParams::gamma>(gamma_spec)};
 
@@ -50,7 +54,7 @@ const OperatorSpec clamp = typed_operator<NoParams>({
     .scope = Scope::pointwise,
 }, [](Image img, const NoParams&) { return tmo::clamp(std::move(img)); });
 
-const OperatorSpec equalize = typed_operator<EqualizeParams>({
+const OperatorSpec equalize = typed_split<EqualizeParams>(typed_operator<EqualizeParams>({
     .name = "equalize",
     .summary = "linear map of [0, max] onto [0, 1] (normalisation)",
     .description = "v' = v / max, per channel, where max is the largest channel value of the image "
@@ -59,7 +63,10 @@ const OperatorSpec equalize = typed_operator<EqualizeParams>({
     .output = OutputKind::display_encoded,
     .scope = Scope::global,
     .params = equalize_params,
-}, [](Image img, const EqualizeParams& p) { return tmo::equalize(std::move(img), p); });
+    .stats = value_range_stats,
+}, [](Image img, const EqualizeParams& p) { return tmo::equalize(std::move(img), p); }),
+    [](const EqualizeParams&, int, int) { return tmo::value_range_gatherer(); },
+    [](std::span<const double> s, const EqualizeParams& p) { return tmo::equalize_mapper(s, p); });
 
 const OperatorSpec equalize_clamp = typed_operator<EqualizeClampParams>({
     .name = "equalize-clamp",
@@ -71,7 +78,7 @@ const OperatorSpec equalize_clamp = typed_operator<EqualizeClampParams>({
     .params = equalize_clamp_params,
 }, [](Image img, const EqualizeClampParams& p) { return tmo::equalize_clamp(std::move(img), p); });
 
-const OperatorSpec gamma = typed_operator<GammaParams>({
+const OperatorSpec gamma = typed_split<GammaParams>(typed_operator<GammaParams>({
     .name = "gamma",
     .summary = "equalize, then a gamma curve",
     .description = "v' = (v / max)^(1/G), per channel, where max is the largest channel value.",
@@ -79,7 +86,10 @@ const OperatorSpec gamma = typed_operator<GammaParams>({
     .output = OutputKind::display_encoded,
     .scope = Scope::global,
     .params = gamma_params,
-}, [](Image img, const GammaParams& p) { return tmo::gamma(std::move(img), p); });
+    .stats = std::span(value_range_stats).first(1),
+}, [](Image img, const GammaParams& p) { return tmo::gamma(std::move(img), p); }),
+    [](const GammaParams&, int, int) { return tmo::value_range_gatherer(); },
+    [](std::span<const double> s, const GammaParams& p) { return tmo::gamma_mapper(s, p); });
 
 const OperatorSpec clamp_gamma = typed_operator<ClampGammaParams>({
     .name = "clamp-gamma",

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "core/map.hpp"
@@ -12,6 +13,8 @@
 #include "hdrtone/stats.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -171,13 +174,47 @@ Image lottes(Image image, const LottesParams& p) {
     return with_kind(map_values(std::move(image), [&](float v) { return unit(curve(finite_non_negative(v))); }), ImageKind::display_linear);
 }
 
+namespace {
+
+// {white}: the given white, else the largest luminance of the bands (1 when there are none).
+class WhiteGatherer final : public StatsGatherer {
+public:
+    explicit WhiteGatherer(std::optional<float> white) : white_(white) {}
+    void add_rows(const Image& band) override {
+        if (white_ || band.empty()) return;
+        const float m = max_luminance(band);
+        max_ = any_ ? std::max(max_, m) : m;
+        any_ = true;
+    }
+    std::vector<double> finish() override { return {white_ ? *white_ : any_ ? max_ : 1.0f}; }
+
+private:
+    std::optional<float> white_;
+    float max_ = 0.0f;
+    bool any_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<StatsGatherer> reinhard_extended_gatherer(const ReinhardExtendedParams& params) {
+    return std::make_unique<WhiteGatherer>(params.white);
+}
+
+std::unique_ptr<RowMapper> reinhard_extended_mapper(std::span<const double> stats,
+                                                    const ReinhardExtendedParams& params) {
+    const ReinhardExtendedCurve curve(static_cast<float>(stats[0]));
+    const ColorParams color = params.color;
+    return row_mapper([=](Image& band) {
+        band = map_luminance_curve(
+            std::move(band), color, [=](float l) { return curve(l); }, [=](float l) { return curve.slope(l); });
+        map_values_in_place(band, [](float v) { return unit(v); });
+        band.set_kind(ImageKind::display_linear);
+    });
+}
+
 Image reinhard_extended(Image image, const ReinhardExtendedParams& p) {
-    const float white = p.white ? *p.white : image.empty() ? 1.0f : max_luminance(image);
-    const ReinhardExtendedCurve curve(white);
-    Image result = map_luminance_curve(
-        std::move(image), p.color, [=](float l) { return curve(l); }, [=](float l) { return curve.slope(l); });
-    map_values_in_place(result, [](float v) { return unit(v); });
-    return with_kind(std::move(result), ImageKind::display_linear);
+    return map_with_stats(std::move(image), reinhard_extended_gatherer(p),
+                          [&](std::span<const double> s) { return reinhard_extended_mapper(s, p); });
 }
 
 }  // namespace hdrtone::tmo

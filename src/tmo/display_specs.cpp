@@ -103,7 +103,10 @@ const OperatorSpec lottes = typed_operator<NoParams>({
     .scope = Scope::pointwise,
 }, [](Image img, const NoParams&) { return tmo::lottes(std::move(img)); });
 
-const OperatorSpec reinhard_extended = typed_operator<ReinhardExtendedParams>({
+constexpr std::array<StatSpec, 1> white_stats{{
+    {.name = "white", .help = "the white luminance (the largest luminance unless --white)", .luminance = true}}};
+
+const OperatorSpec reinhard_extended = typed_split<ReinhardExtendedParams>(typed_operator<ReinhardExtendedParams>({
     .name = "reinhard-extended",
     .summary = "extended Reinhard curve x (1 + x / L_w^2) / (1 + x) on luminance",
     .description = "Reinhard et al. 2002 eq. 4 as a fixed display curve on the input luminance (no key "
@@ -112,6 +115,9 @@ const OperatorSpec reinhard_extended = typed_operator<ReinhardExtendedParams>({
     .output = OutputKind::display_linear,
     .scope = Scope::global,
     .params = reinhard_extended_params,
-}, [](Image img, const ReinhardExtendedParams& p) { return tmo::reinhard_extended(std::move(img), p); });
+    .stats = white_stats,
+}, [](Image img, const ReinhardExtendedParams& p) { return tmo::reinhard_extended(std::move(img), p); }),
+    [](const ReinhardExtendedParams& p, int, int) { return tmo::reinhard_extended_gatherer(p); },
+    [](std::span<const double> s, const ReinhardExtendedParams& p) { return tmo::reinhard_extended_mapper(s, p); });
 
 }  // namespace hdrtone::specs

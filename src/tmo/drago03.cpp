@@ -11,6 +11,8 @@
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -78,10 +80,20 @@ void drago03_luminance(std::span<float> lum, int width, int height, const Drago0
     });
 }
 
+std::unique_ptr<StatsGatherer> drago03_gatherer() { return luminance_gatherer(log_delta); }
+
+std::unique_ptr<RowMapper> drago03_mapper(std::span<const double> stats, const Drago03Params& params) {
+    const DragoCurve curve(luminance_stats_from(stats), params);
+    const ColorParams color = params.color;
+    return row_mapper([=](Image& band) {
+        band = map_luminance_curve(
+            std::move(band), color, [&](float l) { return curve(l); }, [&](float l) { return curve.slope(l); });
+    });
+}
+
 Image drago03(Image image, const Drago03Params& params) {
-    const DragoCurve curve(luminance_stats(image, log_delta), params);
-    return map_luminance_curve(
-        std::move(image), params.color, [&](float l) { return curve(l); }, [&](float l) { return curve.slope(l); });
+    return map_with_stats(std::move(image), drago03_gatherer(),
+                          [&](std::span<const double> s) { return drago03_mapper(s, params); });
 }
 
 }  // namespace hdrtone::tmo

@@ -7,20 +7,24 @@
 #include <vector>
 
 #include "tmo/color_transfer.hpp"
+#include "tmo/splits.hpp"
 #include "hdrtone/parallel.hpp"
 
 namespace hdrtone::tmo {
 
 namespace {
 
-// The reduction over the n = width x height luminances lum_at(i), i in row-major order.
+// The running partial sums of a LuminanceAccumulator.
+struct Partial {
+    double log_sum = 0, sum = 0, max = 0;
+    double min_pos = std::numeric_limits<double>::infinity();
+};
+
+// Folds the row chunks of the width x height luminances lum_at(i), i in row-major order, into
+// `total` in chunk order.
 template <typename LumAt>
-LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
-    struct Partial {
-        double log_sum = 0, sum = 0, max = 0;
-        double min_pos = std::numeric_limits<double>::infinity();
-    };
-    const Partial total = parallel_reduce_rows(height, width, Partial{}, [&](const RowChunk& c) {
+Partial fold(Partial total, int width, int height, double delta, LumAt lum_at) {
+    return parallel_reduce_rows(height, width, total, [&](const RowChunk& c) {
         Partial p;
         const std::size_t end = static_cast<std::size_t>(c.y1) * width;
         for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
@@ -38,7 +42,9 @@ LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
         a.min_pos = std::min(a.min_pos, p.min_pos);
         return a;
     });
-    const double n = static_cast<double>(width) * height;
+}
+
+LuminanceStats stats_of(const Partial& total, double n) {
     LuminanceStats s;
     if (!(n > 0)) return s;
     s.log_average = std::exp(total.log_sum / n);
@@ -48,11 +54,38 @@ LuminanceStats reduce(int width, int height, double delta, LumAt lum_at) {
     return s;
 }
 
+class LuminanceGatherer final : public StatsGatherer {
+public:
+    explicit LuminanceGatherer(double delta) : delta_(delta) {}
+    void add_rows(const Image& band) override {
+        const float* v = band.values().data();
+        total_ = fold(total_, band.width(), band.height(), delta_, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+        n_ += static_cast<double>(band.width()) * band.height();
+    }
+    std::vector<double> finish() override { return luminance_stats_vector(stats_of(total_, n_)); }
+
+private:
+    double delta_;
+    Partial total_;
+    double n_ = 0;
+};
+
 }  // namespace
 
 LuminanceStats luminance_stats(std::span<const float> lum, int width, int height, double delta) {
-    return reduce(width, height, delta, [&](std::size_t i) { return lum[i]; });
+    return stats_of(fold(Partial{}, width, height, delta, [&](std::size_t i) { return lum[i]; }),
+                  static_cast<double>(width) * height);
 }
+
+std::vector<double> luminance_stats_vector(const LuminanceStats& s) {
+    return {s.log_average, s.max, s.min_positive, s.mean};
+}
+
+LuminanceStats luminance_stats_from(std::span<const double> v) {
+    return {.log_average = v[0], .max = v[1], .min_positive = v[2], .mean = v[3]};
+}
+
+std::unique_ptr<StatsGatherer> luminance_gatherer(double delta) { return std::make_unique<LuminanceGatherer>(delta); }
 
 float max_luminance(const Image& image) {
     return parallel_reduce_rows(image.height(), image.width(), 0.0f, [&](const RowChunk& c) {
@@ -66,8 +99,9 @@ float max_luminance(const Image& image) {
 }
 
 LuminanceStats luminance_stats(const Image& image, double delta) {
-    const float* v = image.values().data();
-    return reduce(image.width(), image.height(), delta, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+    LuminanceGatherer g(delta);
+    g.add_rows(image);
+    return luminance_stats_from(g.finish());
 }
 
 }  // namespace hdrtone::tmo

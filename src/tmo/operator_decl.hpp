@@ -10,6 +10,7 @@
 //
 // The function may also take a ToneMapReport& third, to return what it found besides the image.
 
+#include <memory>
 #include <type_traits>
 #include <utility>
 
@@ -35,12 +36,56 @@ Image typed_apply(Image image, const ParamValues& values, std::span<const ParamS
     }
 }
 
+template <typename P, typename Gather>
+std::unique_ptr<StatsGatherer> typed_gather(const ParamValues& values, std::span<const ParamSpec> params,
+                                            int width, int height) {
+    static_assert(std::is_empty_v<Gather>, "the gather function is a captureless lambda");
+    return Gather{}(typed_params<P>(params, values), width, height);
+}
+
+template <typename P, typename Map>
+std::unique_ptr<RowMapper> typed_mapper(std::span<const double> stats, const ParamValues& values,
+                                        std::span<const ParamSpec> params) {
+    static_assert(std::is_empty_v<Map>, "the map function is a captureless lambda");
+    return Map{}(stats, typed_params<P>(params, values));
+}
+
+template <typename F>
+class FunctionMapper final : public RowMapper {
+public:
+    explicit FunctionMapper(F f) : f_(std::move(f)) {}
+    void map_rows(Image& band) const override { f_(band); }
+
+private:
+    F f_;
+};
+
 }  // namespace decl
 
 template <typename P, typename Run>
 OperatorSpec typed_operator(OperatorSpec spec, Run) {
     spec.apply = &decl::typed_apply<P, Run>;
     return spec;
+}
+
+// A global operator's split (registry.hpp, StatsGatherer): `gather(const P&, width, height)`
+// returns its StatsGatherer (null: these parameters need the whole image), `map(stats, const
+// P&)` its RowMapper; both captureless lambdas. `spec.stats` names the numbers.
+//
+//   typed_split<tmo::Drago03Params>(typed_operator<...>(...),
+//       [](const tmo::Drago03Params&, int w, int h) { return tmo::drago03_gatherer(w, h); },
+//       [](std::span<const double> s, const tmo::Drago03Params& p) { return tmo::drago03_mapper(s, p); });
+template <typename P, typename Gather, typename Map>
+OperatorSpec typed_split(OperatorSpec spec, Gather, Map) {
+    spec.gather = &decl::typed_gather<P, Gather>;
+    spec.mapper = &decl::typed_mapper<P, Map>;
+    return spec;
+}
+
+// A RowMapper calling f(Image& band).
+template <typename F>
+std::unique_ptr<RowMapper> row_mapper(F f) {
+    return std::make_unique<decl::FunctionMapper<F>>(std::move(f));
 }
 
 }  // namespace hdrtone

@@ -64,9 +64,18 @@ constexpr std::array drago03_tunables{TunableParam{"bias", 0.5, 1.0, false}};
 constexpr std::array reinhard05_tunables{TunableParam{"brightness", -8, 8, false},
                                          TunableParam{"contrast", 0.3, 1.0, false}};
 
+constexpr std::array<StatSpec, 9> reinhard05_stats{{
+    luminance_stat_specs[0], luminance_stat_specs[1], luminance_stat_specs[2], luminance_stat_specs[3],
+    {.name = "mean_r", .help = "the mean red value", .luminance = true},
+    {.name = "mean_g", .help = "the mean green value", .luminance = true},
+    {.name = "mean_b", .help = "the mean blue value", .luminance = true},
+    {.name = "response_min", .help = "the smallest photoreceptor response (second pass)"},
+    {.name = "response_max", .help = "the largest photoreceptor response (second pass)"},
+}};
+
 }  // namespace
 
-const OperatorSpec reinhard02 = typed_operator<Reinhard02Params>({
+const OperatorSpec reinhard02 = typed_split<Reinhard02Params>(typed_operator<Reinhard02Params>({
     .name = "reinhard02",
     .summary = "photographic tone reproduction, global or with dodging and burning",
     .description =
@@ -82,9 +91,12 @@ const OperatorSpec reinhard02 = typed_operator<Reinhard02Params>({
     .params = reinhard02_params,
     .tunables = reinhard02_tunables,
     .work_bytes_per_pixel = 32,  // --local: the luminance, adaptation and three blur planes
-}, [](Image img, const Reinhard02Params& p) { return tmo::reinhard02(std::move(img), p); });
+    .stats = luminance_stat_specs,
+}, [](Image img, const Reinhard02Params& p) { return tmo::reinhard02(std::move(img), p); }),
+    [](const Reinhard02Params& p, int, int) { return tmo::reinhard02_gatherer(p); },
+    [](std::span<const double> s, const Reinhard02Params& p) { return tmo::reinhard02_mapper(s, p); });
 
-const OperatorSpec drago03 = typed_operator<Drago03Params>({
+const OperatorSpec drago03 = typed_split<Drago03Params>(typed_operator<Drago03Params>({
     .name = "drago03",
     .summary = "adaptive logarithmic mapping",
     .description =
@@ -97,9 +109,12 @@ const OperatorSpec drago03 = typed_operator<Drago03Params>({
     .scope = Scope::global,
     .params = drago03_params,
     .tunables = drago03_tunables,
-}, [](Image img, const Drago03Params& p) { return tmo::drago03(std::move(img), p); });
+    .stats = luminance_stat_specs,
+}, [](Image img, const Drago03Params& p) { return tmo::drago03(std::move(img), p); }),
+    [](const Drago03Params&, int, int) { return tmo::drago03_gatherer(); },
+    [](std::span<const double> s, const Drago03Params& p) { return tmo::drago03_mapper(s, p); });
 
-const OperatorSpec reinhard05 = typed_operator<Reinhard05Params>({
+const OperatorSpec reinhard05 = typed_split<Reinhard05Params>(typed_operator<Reinhard05Params>({
     .name = "reinhard05",
     .summary = "photoreceptor model (Reinhard & Devlin), per channel",
     .description =
@@ -112,6 +127,9 @@ const OperatorSpec reinhard05 = typed_operator<Reinhard05Params>({
     .scope = Scope::global,
     .params = reinhard05_params,
     .tunables = reinhard05_tunables,
-}, [](Image img, const Reinhard05Params& p) { return tmo::reinhard05(std::move(img), p); });
+    .stats = reinhard05_stats,
+}, [](Image img, const Reinhard05Params& p) { return tmo::reinhard05(std::move(img), p); }),
+    [](const Reinhard05Params& p, int, int) { return tmo::reinhard05_gatherer(p); },
+    [](std::span<const double> s, const Reinhard05Params& p) { return tmo::reinhard05_mapper(s, p); });
 
 }  // namespace hdrtone::specs

@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -17,6 +19,7 @@
 #include "core/map.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
+#include "hdrtone/parallel.hpp"
 #include "hdrtone/registry.hpp"
 
 namespace hdrtone {
@@ -108,7 +111,87 @@ std::uint64_t tone_map_bytes_per_pixel(const OperatorSpec& op) {
     return 3 * sizeof(float) + op.work_bytes_per_pixel;
 }
 
+int stats_band_rows(int width) { return row_chunk(0, std::numeric_limits<int>::max(), width).y1; }
+
+bool splits(const OperatorSpec& op, const ParamValues& values) {
+    const Scope scope = scope_of(op, values);
+    if (scope == Scope::pointwise) return true;
+    // A gatherer of a 1x1 image only to ask whether these parameters split: cheap.
+    return scope == Scope::global && op.gather && op.mapper && op.gather(values, op.params, 1, 1);
+}
+
+ToneMapPasses::ToneMapPasses(const OperatorSpec& op, const ParamValues& values, int width, int height)
+    : op_(op), values_(values) {
+    if (scope_of(op, values) != Scope::pointwise) {
+        if (op.gather && op.mapper) gatherer_ = op.gather(values_, op.params, width, height);
+        if (!gatherer_) throw std::logic_error(std::string(op.name) + " does not split with these parameters");
+    }
+    done_ = !gatherer_;
+    first_pass_ = true;
+}
+
+ToneMapPasses::~ToneMapPasses() = default;
+
+void ToneMapPasses::prepare(Image& band) {
+    bool dirty = report_.non_finite || report_.negative;
+    if (first_pass_) {
+        const ToneMapReport found = count_invalid(band);
+        report_.non_finite += found.non_finite;
+        report_.negative += found.negative;
+        dirty = found.non_finite || found.negative;
+    }
+    const double ev = values_.number("exposure");
+    if (ev != 0.0 || dirty) {
+        // NaN, infinities and negative values become 0; exposure never overflows to infinity.
+        const float scale = static_cast<float>(std::exp2(ev));
+        constexpr float largest = std::numeric_limits<float>::max();
+        map_values_in_place(band, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
+    }
+}
+
+void ToneMapPasses::gather(const Image& band) {
+    if (gatherer_) gatherer_->add_rows(band);
+}
+
+bool ToneMapPasses::end_pass() {
+    if (!gatherer_) return false;  // pointwise: the map pass counts the invalid values
+    first_pass_ = false;
+    if (gatherer_->next_pass()) return true;
+    stats_ = gatherer_->finish();
+    done_ = true;
+    return false;
+}
+
+std::vector<double>& ToneMapPasses::stats() { return stats_; }
+
+void ToneMapPasses::map(Image& band) {
+    if (!done_) throw std::logic_error("ToneMapPasses::map before the last statistics pass");
+    if (gatherer_) {
+        if (!mapper_) mapper_ = op_.mapper(stats_, values_, op_.params);
+        mapper_->map_rows(band);
+    } else {
+        band = op_.apply(std::move(band), values_, op_.params, report_);
+    }
+    if (op_.output == OutputKind::display_encoded) {
+        // The operators are written for finite inputs; keep their rare overflows out of files.
+        map_values_in_place(band, [](float v) { return std::isfinite(v) ? v : 0.0f; });
+        band.set_kind(ImageKind::display_encoded);
+        return;
+    }
+    band = to_display(std::move(band), parse_encoding(values_.text("encode")));
+}
+
 Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, ToneMapReport* report) {
+    if (splits(op, values)) {
+        // The passes streaming runs, over one band: the same values by construction.
+        ToneMapPasses passes(op, values, image.width(), image.height());
+        passes.prepare(image);
+        passes.gather(image);
+        while (passes.end_pass()) passes.gather(image);
+        passes.map(image);
+        if (report) *report = passes.report();
+        return image;
+    }
     const double ev = values.number("exposure");
     ToneMapReport local;
     ToneMapReport& found = report ? *report : local;

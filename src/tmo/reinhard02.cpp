@@ -15,6 +15,8 @@
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -130,21 +132,39 @@ void reinhard02_luminance(std::span<float> lum, int width, int height, const Rei
     });
 }
 
+std::unique_ptr<StatsGatherer> reinhard02_gatherer(const Reinhard02Params& params) {
+    if (params.local || params.auto_key) return nullptr;
+    return luminance_gatherer(log_delta);
+}
+
+std::unique_ptr<RowMapper> reinhard02_mapper(std::span<const double> stats, const Reinhard02Params& params) {
+    const Scaling sc = scaling(luminance_stats_from(stats), params.key, params);
+    const ReinhardExtendedCurve curve(sc.white);
+    const ColorParams color = params.color;
+    return row_mapper([=](Image& band) {
+        band = map_luminance_curve(
+            std::move(band), color, [=](float l) { return curve(l * sc.scale); },
+            [=](float l) { return curve.slope(l * sc.scale); });
+    });
+}
+
 Image reinhard02(Image image, const Reinhard02Params& params) {
     if (params.local || image.empty()) {
         return map_luminance(std::move(image), params.color, [&](std::span<float> lum, int w, int h, std::vector<float>* c) {
             reinhard02_luminance(lum, w, h, params, c);
         });
     }
-    // The global operator in one pass, without a luminance plane (one only for --auto-key's
-    // percentiles); the same arithmetic as reinhard02_luminance.
+    // The global operator as statistics and a map, without a luminance plane (one only for
+    // --auto-key's percentiles); the same arithmetic as reinhard02_luminance.
+    if (!params.auto_key) {
+        return map_with_stats(std::move(image), reinhard02_gatherer(params),
+                              [&](std::span<const double> s) { return reinhard02_mapper(s, params); });
+    }
     const LuminanceStats stats = luminance_stats(image, log_delta);
-    const float key = params.auto_key ? reinhard02_estimate_key(luminance_plane(image), stats.log_average) : params.key;
-    const Scaling sc = scaling(stats, key, params);
-    const ReinhardExtendedCurve curve(sc.white);
-    return map_luminance_curve(
-        std::move(image), params.color, [=](float l) { return curve(l * sc.scale); },
-        [=](float l) { return curve.slope(l * sc.scale); });
+    Reinhard02Params with_key = params;
+    with_key.key = reinhard02_estimate_key(luminance_plane(image), stats.log_average);
+    reinhard02_mapper(luminance_stats_vector(stats), with_key)->map_rows(image);
+    return image;
 }
 
 }  // namespace hdrtone::tmo

@@ -9,6 +9,7 @@
 #include "core/param_decl.hpp"
 #include "hdrtone/tmo/color_params.hpp"
 #include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::specs {
 
@@ -36,5 +37,13 @@ constexpr ParamSpec color_param() {
         .choices = color_mode_names,
     });
 }
+
+// The statistics of luminance_gatherer (tmo/luminance_stats.hpp), in its order.
+inline constexpr std::array<StatSpec, 4> luminance_stat_specs{{
+    {.name = "log_average", .help = "log-average luminance exp(mean(ln(delta + L)))", .luminance = true},
+    {.name = "max", .help = "the largest luminance", .luminance = true},
+    {.name = "min_positive", .help = "the smallest positive luminance", .luminance = true},
+    {.name = "mean", .help = "the mean luminance", .luminance = true},
+}};
 
 }  // namespace hdrtone::specs

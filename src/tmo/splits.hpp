@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The global operators split into statistics and a pointwise map (registry.hpp, StatsGatherer):
+// one gatherer and one mapper factory per operator, defined next to the operator, which the
+// registry entries and the operators' own functions (tmo::drago03, ...) both use.
+
+#include <memory>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "hdrtone/registry.hpp"
+#include "hdrtone/tmo/basic.hpp"
+#include "hdrtone/tmo/display_curves.hpp"
+#include "hdrtone/tmo/drago03.hpp"
+#include "hdrtone/tmo/reinhard02.hpp"
+#include "hdrtone/tmo/reinhard05.hpp"
+
+namespace hdrtone::tmo {
+
+// Runs a split on an image in memory: every pass of the gatherer over the image, then the map.
+template <typename MakeMapper>
+Image map_with_stats(Image image, std::unique_ptr<StatsGatherer> gatherer, MakeMapper make_mapper) {
+    gatherer->add_rows(image);
+    while (gatherer->next_pass()) gatherer->add_rows(image);
+    make_mapper(gatherer->finish())->map_rows(image);
+    return image;
+}
+
+// basic.cpp: the largest and the smallest finite channel value (equalize, gamma).
+std::unique_ptr<StatsGatherer> value_range_gatherer();
+std::unique_ptr<RowMapper> equalize_mapper(std::span<const double> stats, const EqualizeParams& params);
+std::unique_ptr<RowMapper> gamma_mapper(std::span<const double> stats, const GammaParams& params);
+
+// luminance_stats.cpp: LuminanceStats as {log_average, max, min_positive, mean}.
+std::unique_ptr<StatsGatherer> luminance_gatherer(double delta);
+
+// reinhard02.cpp: the luminance statistics; null with --auto-key (exact percentiles) or --local.
+std::unique_ptr<StatsGatherer> reinhard02_gatherer(const Reinhard02Params& params);
+std::unique_ptr<RowMapper> reinhard02_mapper(std::span<const double> stats, const Reinhard02Params& params);
+
+// drago03.cpp
+std::unique_ptr<StatsGatherer> drago03_gatherer();
+std::unique_ptr<RowMapper> drago03_mapper(std::span<const double> stats, const Drago03Params& params);
+
+// reinhard05.cpp: luminance statistics and channel means, then (a second pass) the range of
+// the responses.
+std::unique_ptr<StatsGatherer> reinhard05_gatherer(const Reinhard05Params& params);
+std::unique_ptr<RowMapper> reinhard05_mapper(std::span<const double> stats, const Reinhard05Params& params);
+
+// display_curves.cpp: reinhard-extended's white (the largest luminance unless given).
+std::unique_ptr<StatsGatherer> reinhard_extended_gatherer(const ReinhardExtendedParams& params);
+std::unique_ptr<RowMapper> reinhard_extended_mapper(std::span<const double> stats,
+                                                    const ReinhardExtendedParams& params);
+
+}  // namespace hdrtone::tmo
