@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # In-memory microbenchmarks (configure with -DHDRTONE_BUILD_BENCH=ON); bench/run.sh runs them.
-foreach(name io_bench tmo_bench fast_math_bench gaussian_bench)
+foreach(name io_bench tmo_bench fast_math_bench gaussian_bench sequence_flicker)
     add_executable(hdrtone_${name} micro/${name}.cpp)
     target_link_libraries(hdrtone_${name} PRIVATE hdrtone::hdrtone)
     target_compile_options(hdrtone_${name} PRIVATE -Wall -Wextra)

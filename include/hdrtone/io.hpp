@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -120,6 +121,11 @@ public:
 };
 
 struct ParamSpec;
+namespace io {
+class RowReader;
+class RowWriter;
+struct RowWriterSetup;
+}  // namespace io
 
 // One entry of the format table. Every capability but the name and the sniffer is optional: a
 // read-only format has no write, a write-only one no read.
@@ -144,6 +150,12 @@ struct Format {
     std::span<const ParamSpec> read_params;
     std::span<const ParamSpec> write_params;
     bool ldr = false;  // stores display values only (8/16-bit codes): PNG, BMP
+    // Streaming (src/io/row_io.hpp): a reader of a file in bands of rows (nullptr when this file
+    // cannot be), a writer of rows (nullptr when it cannot write to the sink), and whether the
+    // writer needs the largest value of the image before the first row (HDR PPM's #MAX=).
+    std::unique_ptr<io::RowReader> (*row_reader)(const std::filesystem::path& path, const ReadOptions& options) = nullptr;
+    std::unique_ptr<io::RowWriter> (*row_writer)(const io::RowWriterSetup& setup) = nullptr;
+    bool (*row_writer_needs_max)(const WriteOptions& options) = nullptr;
 
     bool can_read() const { return read != nullptr; }
     bool can_write() const { return write != nullptr; }

@@ -247,7 +247,7 @@ public:
     // Invalid values to 0 (counted during the first pass) and exposure, in place.
     void prepare(Image& band);
     void gather(const Image& band);
-    // True when another statistics pass is needed.
+    // After every read of all rows: true when another statistics pass is needed.
     bool end_pass();
     // After the last pass: the operator's statistics (OperatorSpec::stats order; empty for
     // pointwise operators), which a caller may replace (sequence smoothing) before map().
@@ -264,6 +264,7 @@ private:
     std::vector<double> stats_;
     ToneMapReport report_;
     bool first_pass_ = true;
+    bool prepared_ = false;
     bool done_ = false;
 };
 

@@ -10,6 +10,7 @@
 #include <limits>
 #include <new>
 #include <random>
+#include <stdexcept>
 #include <system_error>
 #include <utility>
 
@@ -23,6 +24,7 @@
 #include "io/encode.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone {
 
@@ -102,7 +104,7 @@ bool names_a_descriptor(std::filesystem::path target) {
 // temporary file. A target that exists and is not a regular file (a FIFO, a character device
 // such as /dev/null), and /dev/stdout whatever it has open, is written through: no temporary
 // file, no rename, appending (O_APPEND) so that a redirection with >> keeps what it holds.
-class AtomicFileSink final : public ByteSink {
+class AtomicFileSink final : public io::OutputSink {
 public:
     explicit AtomicFileSink(const std::filesystem::path& target) : name_(target.string()), target_(target) {
         std::error_code ec;
@@ -154,7 +156,15 @@ public:
             throw Error(name_, "cannot write the output file: " + errno_text(errno));
         }
     }
-    void commit() {
+    bool seekable() const override { return !direct_; }
+    void write_at(std::uint64_t offset, std::span<const unsigned char> b) override {
+        if (direct_) throw std::logic_error("write_at on an output written through");
+        if (::fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0)
+            throw Error(name_, "cannot seek in the output file: " + errno_text(errno));
+        write(b);
+        if (::fseeko(file_, 0, SEEK_END) != 0) throw Error(name_, "cannot seek in the output file: " + errno_text(errno));
+    }
+    void commit() override {
         int failed = std::fflush(file_) != 0 || std::ferror(file_);
         int e = errno;
         failed |= std::fclose(file_) != 0;
@@ -236,6 +246,10 @@ WriteReport write_finite(const Format& format, const Image& image, const WriteOp
 }
 
 }  // namespace
+
+std::unique_ptr<io::OutputSink> io::open_output(const std::filesystem::path& target) {
+    return std::make_unique<AtomicFileSink>(target);
+}
 
 void remove_temporary_files() noexcept {
     for (int i = 0; i < temp_slots; ++i)

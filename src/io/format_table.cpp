@@ -11,6 +11,7 @@
 #include "hdrtone/error.hpp"
 #include "io/exr.hpp"
 #include "io/formats.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone {
 
@@ -92,12 +93,14 @@ const std::array<Format, 6> table{{
     {.name = "ppm",
      .description = "netpbm P1-P6; HDR as the assignment's P3 with #MAX= (c = 2^30), LDR with c = 255",
      .extensions = netpbm_extensions, .sniff = io::sniff_netpbm, .read = io::read_netpbm,
-     .write = io::write_netpbm, .read_file = io::read_netpbm_file, .write_params = netpbm_params},
+     .write = io::write_netpbm, .read_file = io::read_netpbm_file, .write_params = netpbm_params,
+     .row_writer = io::netpbm_row_writer, .row_writer_needs_max = io::netpbm_needs_max},
     {.name = "rgbe", .description = "Radiance RGBE (HDR); writes new-style RLE, -Y N +X M",
-     .extensions = rgbe_extensions, .sniff = io::sniff_rgbe, .read = io::read_rgbe, .write = io::write_rgbe},
+     .extensions = rgbe_extensions, .sniff = io::sniff_rgbe, .read = io::read_rgbe, .write = io::write_rgbe,
+     .row_reader = io::rgbe_row_reader, .row_writer = io::rgbe_row_writer},
     {.name = "pfm", .description = "Portable Float Map (HDR, bit-exact floats); writes little-endian RGB",
      .extensions = pfm_extensions, .sniff = io::sniff_pfm, .read = io::read_pfm, .write = io::write_pfm,
-     .read_file = io::read_pfm_file},
+     .read_file = io::read_pfm_file, .row_reader = io::pfm_row_reader, .row_writer = io::pfm_row_writer},
     {.name = "bmp", .description = "Windows BMP (LDR); writes 24-bit uncompressed",
      .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp,
      .ldr = true},
@@ -105,6 +108,8 @@ const std::array<Format, 6> table{{
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
      .write_params = png_params, .ldr = true},
+    // TODO(issue 16): .row_writer = make_png_row_writer (src/io/png_rows.hpp, being written by the
+    // DEFLATE engineer) once it is in main; until then PNG outputs take the in-memory path.
     {.name = "exr",
      .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
                     "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",

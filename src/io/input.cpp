@@ -31,7 +31,7 @@ void Input::fail_text(std::size_t offset, const std::string& message) const {
 }
 
 void Input::fail_binary(std::size_t offset, const std::string& message) const {
-    throw Error(path_, FilePosition{std::min(offset, bytes_.size()), 0}, message);
+    throw Error(path_, FilePosition{base_ + std::min(offset, bytes_.size()), 0}, message);
 }
 
 void Input::check_size(std::uint64_t width, std::uint64_t height, std::size_t offset,

@@ -16,9 +16,11 @@ namespace hdrtone::io {
 
 class Input {
 public:
+    // `base`: the file offset of bytes[0], for readers that hold a window of the file (row
+    // readers); binary errors name base + offset (text errors are for headers, read from 0).
     Input(std::span<const unsigned char> bytes, const std::string& path,
-          const ReadOptions& options)
-        : bytes_(bytes), path_(path), options_(options) {}
+          const ReadOptions& options, std::uint64_t base = 0)
+        : bytes_(bytes), path_(path), options_(options), base_(base) {}
 
     std::span<const unsigned char> bytes() const { return bytes_; }
     std::size_t size() const { return bytes_.size(); }
@@ -40,6 +42,7 @@ private:
     std::span<const unsigned char> bytes_;
     const std::string& path_;
     const ReadOptions& options_;
+    std::uint64_t base_ = 0;
 };
 
 // `text` quoted for an error message: at most 24 characters, control bytes escaped.

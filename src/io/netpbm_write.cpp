@@ -13,6 +13,7 @@
 #include "io/decimal.hpp"
 #include "io/encode.hpp"
 #include "io/formats.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -72,64 +73,103 @@ std::string shortest(float v) {
     return std::string(buf, end);
 }
 
-}  // namespace
+// The rows of a P3 or P6 file; the HDR header's MAX comes from the setup (the largest finite
+// value of the whole image, known before the first row).
+class NetpbmRowWriter final : public RowWriter {
+public:
+    explicit NetpbmRowWriter(const RowWriterSetup& setup) : options_(*setup.options), out_(*setup.out) {
+        const bool binary = options_.netpbm.binary;
+        const char* magic = binary ? "P6\n" : "P3\n";
+        const std::string size = std::to_string(setup.width) + " " + std::to_string(setup.height) + "\n";
+        values_ = 3 * static_cast<std::uint64_t>(setup.width) * static_cast<std::uint64_t>(setup.height);
+        if (options_.range == Range::ldr) {
+            write_text(out_, magic + size + "255\n");
+            return;
+        }
+        c_ = options_.netpbm.resolution;
+        if (c_ == 0) c_ = binary ? 65535 : default_p3_resolution;
+        if (c_ > std::uint64_t(std::numeric_limits<std::int64_t>::max()))
+            throw UsageError("PPM colour resolution must be at most 2^63 - 1");
+        if (binary && c_ > 65535)
+            throw UsageError("binary PPM (P6) colour resolution must be at most 65535, got " + std::to_string(c_));
+        // MAX is the largest finite value, as a float written to read back exactly.
+        float m = static_cast<float>(setup.max_value);
+        if (!(m > 0.0f)) m = 1.0f;
+        to_code_ = static_cast<double>(c_) / static_cast<double>(m);
+        write_text(out_, magic + std::string("#MAX=") + shortest(m) + "\n" + size + std::to_string(c_) + "\n");
+    }
 
-WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out) {
-    const bool binary = options.netpbm.binary;
-    const char* magic = binary ? "P6\n" : "P3\n";
-    const std::string size = std::to_string(image.width()) + " " + std::to_string(image.height()) + "\n";
-
-    if (options.range == Range::ldr) {
-        WriteReport report = ldr_report(image, "PPM");
-        write_text(out, magic + size + "255\n");
-        auto code = [](float v) { return quantise(v, 255); };
-        write_rows(image, out, [&](int y0, int y1, ChunkText& t) {
+    void write_rows(const Image& image) override {
+        const bool binary = options_.netpbm.binary;
+        if (options_.range == Range::ldr) {
+            clipped_ += count_out_of_unit_range(image);
+            auto code = [](float v) { return quantise(v, 255); };
+            io::write_rows(image, out_, [&](int y0, int y1, ChunkText& t) {
+                if (binary) {
+                    format_binary_rows(image, y0, y1, t, false, code);
+                } else {
+                    format_plain_rows(image, y0, y1, t, code);
+                }
+            });
+            return;
+        }
+        clipped_ += count_values(image, [](float v) { return !(v >= 0.0f) || !std::isfinite(v); });
+        const double to_code = to_code_;
+        const std::uint64_t c = c_;
+        const double c_double = static_cast<double>(c);
+        auto code = [&](float v) -> std::uint64_t {
+            if (!(v > 0.0f)) return 0;
+            double x = static_cast<double>(v) * to_code;
+            if (!(x < c_double)) return c;
+            // x < c <= 2^63 - 1, so x + 0.5 < 2^63: the signed conversion, one instruction where
+            // the unsigned one is a branchy sequence on x86-64, gives the same integer.
+            return static_cast<std::uint64_t>(static_cast<std::int64_t>(x + 0.5));
+        };
+        io::write_rows(image, out_, [&](int y0, int y1, ChunkText& t) {
             if (binary) {
-                format_binary_rows(image, y0, y1, t, false, code);
+                format_binary_rows(image, y0, y1, t, c > 255, code);
             } else {
                 format_plain_rows(image, y0, y1, t, code);
             }
         });
+    }
+
+    WriteReport finish() override {
+        WriteReport report;
+        if (clipped_ == 0) return report;
+        report.clipped = clipped_;
+        if (options_.range == Range::ldr) {
+            report.warnings.push_back(std::to_string(clipped_) + " of " + std::to_string(values_) +
+                                      " values were outside [0, 1] and were clipped for the LDR PPM output");
+        } else {
+            report.warnings.push_back(std::to_string(clipped_) +
+                                      " negative or non-finite values were written as 0 (or MAX for +inf)");
+        }
         return report;
     }
 
-    std::uint64_t c = options.netpbm.resolution;
-    if (c == 0) c = binary ? 65535 : default_p3_resolution;
-    if (c > std::uint64_t(std::numeric_limits<std::int64_t>::max()))
-        throw UsageError("PPM colour resolution must be at most 2^63 - 1");
-    if (binary && c > 65535)
-        throw UsageError("binary PPM (P6) colour resolution must be at most 65535, got " + std::to_string(c));
+private:
+    const WriteOptions& options_;
+    ByteSink& out_;
+    std::uint64_t c_ = 0;
+    double to_code_ = 0;
+    std::uint64_t values_ = 0;
+    std::uint64_t clipped_ = 0;
+};
 
-    // MAX is the largest finite value, as a float written to read back exactly.
-    float m = max_value(image);
-    WriteReport report;
-    if (!(m > 0.0f)) m = 1.0f;
-    const double to_code = static_cast<double>(c) / static_cast<double>(m);
-    const double c_double = static_cast<double>(c);
-    const std::uint64_t clipped =
-        count_values(image, [](float v) { return !(v >= 0.0f) || !std::isfinite(v); });
-    if (clipped > 0) {
-        report.clipped = clipped;
-        report.warnings.push_back(std::to_string(clipped) +
-                                  " negative or non-finite values were written as 0 (or MAX for +inf)");
-    }
-    auto code = [&](float v) -> std::uint64_t {
-        if (!(v > 0.0f)) return 0;
-        double x = static_cast<double>(v) * to_code;
-        if (!(x < c_double)) return c;
-        // x < c <= 2^63 - 1, so x + 0.5 < 2^63: the signed conversion, one instruction where the
-        // unsigned one is a branchy sequence on x86-64, gives the same integer.
-        return static_cast<std::uint64_t>(static_cast<std::int64_t>(x + 0.5));
-    };
-    write_text(out, magic + std::string("#MAX=") + shortest(m) + "\n" + size + std::to_string(c) + "\n");
-    write_rows(image, out, [&](int y0, int y1, ChunkText& t) {
-        if (binary) {
-            format_binary_rows(image, y0, y1, t, c > 255, code);
-        } else {
-            format_plain_rows(image, y0, y1, t, code);
-        }
-    });
-    return report;
+}  // namespace
+
+bool netpbm_needs_max(const WriteOptions& options) { return options.range == Range::hdr; }
+
+std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup) {
+    return std::make_unique<NetpbmRowWriter>(setup);
+}
+
+WriteReport write_netpbm(const Image& image, const WriteOptions& options, ByteSink& out) {
+    const RowWriterSetup setup{.width = image.width(), .height = image.height(), .options = &options, .out = &out,
+                               .max_value = options.range == Range::hdr ? max_value(image) : 0.0};
+    NetpbmRowWriter writer(setup);
+    return write_through_rows(image, writer);
 }
 
 }  // namespace hdrtone::io

@@ -22,6 +22,7 @@
 #include "io/bytes.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -278,6 +279,130 @@ WriteReport write_pfm(const Image& image, const WriteOptions&, ByteSink& out) {
         out.write({reinterpret_cast<const unsigned char*>(row.data()), row.size()});
     }
     return {};
+}
+
+}  // namespace hdrtone::io
+
+namespace hdrtone::io {
+
+namespace {
+
+// Rows from the file, bottom row first on disk: each band is read with one seek and one read
+// of its rows (consecutive on disk, in reverse order).
+class PfmRowReader final : public RowReader {
+public:
+    PfmRowReader(std::FILE* file, const PfmHeader& header, const std::string& path)
+        : file_(file, &std::fclose), h_(header), path_(path) {
+        LoadedImage described;
+        describe(h_, described);
+        info_ = std::move(described.info);
+    }
+    int width() const override { return static_cast<int>(h_.width); }
+    int height() const override { return static_cast<int>(h_.height); }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+    int read_rows(Image& band, int max_rows) override {
+        const int w = width(), h = height();
+        const int rows = std::min(max_rows, h - next_);
+        if (rows <= 0) return 0;
+        if (band.width() != w || band.height() != rows) band = Image(w, rows, Image::Uninitialized{});
+        // Image rows next_ .. next_ + rows - 1 are stored rows h - next_ - rows .. h - 1 - next_.
+        const std::uint64_t first_stored = static_cast<std::uint64_t>(h - next_ - rows);
+        const std::uint64_t bytes = static_cast<std::uint64_t>(rows) * h_.row_bytes;
+        block_.resize(bytes);
+        if (::fseeko(file_.get(), static_cast<off_t>(h_.raster + first_stored * h_.row_bytes), SEEK_SET) != 0 ||
+            std::fread(block_.data(), 1, bytes, file_.get()) != bytes)
+            throw Error(path_, "cannot read rows " + std::to_string(next_) + " to " + std::to_string(next_ + rows - 1) +
+                                   " (the file changed while it was read?)");
+        const bool little = h_.scale < 0;
+        const std::uint64_t channels = h_.grey ? 1 : 3;
+        parallel_for_rows(rows, w, [&](const RowChunk& c) {
+            for (int y = c.y0; y < c.y1; ++y) {
+                const unsigned char* src = block_.data() + static_cast<std::uint64_t>(rows - 1 - y) * h_.row_bytes;
+                float* dst = band.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    for (std::uint64_t k = 0; k < channels; ++k) {
+                        const unsigned char* b = src + 4 * (x * channels + k);
+                        const float v = std::bit_cast<float>(little ? load_le32(b) : load_be32(b));
+                        if (h_.grey) {
+                            dst[3 * x] = dst[3 * x + 1] = dst[3 * x + 2] = v;
+                        } else {
+                            dst[3 * x + k] = v;
+                        }
+                    }
+                }
+            }
+        });
+        next_ += rows;
+        return rows;
+    }
+
+private:
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+    PfmHeader h_;
+    std::string path_;
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+    std::vector<unsigned char> block_;
+    int next_ = 0;
+};
+
+// Rows written where they belong in the file (bottom row first): the header and the raster's
+// size are known from the setup, so each row's offset is.
+class PfmRowWriter final : public RowWriter {
+public:
+    PfmRowWriter(const RowWriterSetup& setup, OutputSink& out) : setup_(setup), out_(out) {
+        const std::string header = "PF\n" + std::to_string(setup.width) + " " + std::to_string(setup.height) + "\n-1\n";
+        out_.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
+        raster_ = header.size();
+    }
+    void write_rows(const Image& rows) override {
+        const std::uint64_t row_bytes = 12 * static_cast<std::uint64_t>(setup_.width);
+        for (int i = 0; i < rows.height(); ++i, ++next_) {
+            const std::uint64_t offset = raster_ + static_cast<std::uint64_t>(setup_.height - 1 - next_) * row_bytes;
+            text_.clear();
+            for (float v : rows.row(i)) append_le32(text_, std::bit_cast<std::uint32_t>(v));
+            out_.write_at(offset, {reinterpret_cast<const unsigned char*>(text_.data()), text_.size()});
+        }
+    }
+    WriteReport finish() override { return {}; }
+
+private:
+    RowWriterSetup setup_;
+    OutputSink& out_;
+    std::uint64_t raster_ = 0;
+    int next_ = 0;
+    std::string text_;
+};
+
+}  // namespace
+
+std::unique_ptr<RowReader> pfm_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    if (ec) return nullptr;
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return nullptr;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(f, &std::fclose);
+    std::array<unsigned char, 512> head;
+    const std::size_t got = std::fread(head.data(), 1, head.size(), f);
+    PfmHeader hd;
+    try {
+        // Within `head` only; anything but a well-formed PFM of exactly its size is read whole
+        // (read_pfm words the errors and warnings).
+        hd = parse_header(Input(std::span<const unsigned char>(head.data(), got), path.string(), options));
+    } catch (const Error&) {
+        return nullptr;
+    }
+    if (hd.raster + hd.needed != file_size) return nullptr;
+    return std::make_unique<PfmRowReader>(file.release(), hd, path.string());
+}
+
+std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup) {
+    auto* out = dynamic_cast<OutputSink*>(setup.out);
+    if (!out || !out->seekable()) return nullptr;
+    return std::make_unique<PfmRowWriter>(setup, *out);
 }
 
 }  // namespace hdrtone::io

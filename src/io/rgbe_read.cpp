@@ -17,12 +17,17 @@
 #include <string>
 #include <vector>
 
+#include <cstdio>
+#include <memory>
+#include <optional>
+
 #include "core/primaries.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
 #include "io/rgbe.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -350,6 +355,48 @@ bool sniff_rgbe(std::span<const unsigned char> head) {
     return false;
 }
 
+bool needs_primaries(const Header& h, const ReadOptions& options) {
+    return h.has_primaries && !h.xyze && !options.keep_primaries && !is_rec709(h.primaries, 1e-3);
+}
+
+void describe(const Header& h, const std::array<std::uint64_t, 3>& encodings, FileInfo& info) {
+    info.format = "rgbe";
+    auto& f = info.fields;
+    f.emplace_back("FORMAT", h.format);
+    f.emplace_back("EXPOSURE", h.has_exposure ? number_text(h.exposure) + " (divided out)"
+                                              : std::string("absent (1)"));
+    if (h.has_colorcorr) {
+        f.emplace_back("COLORCORR", number_text(h.colorcorr[0]) + " " + number_text(h.colorcorr[1]) +
+                                        " " + number_text(h.colorcorr[2]) + " (divided out)");
+    }
+    f.emplace_back("orientation", orientation_text(h));
+    std::string enc;
+    constexpr std::array<const char*, 3> names{"new-style RLE", "flat", "old-style RLE"};
+    for (int k = 0; k < 3; ++k) {
+        if (encodings[k] == 0) continue;
+        if (!enc.empty()) enc += ", ";
+        enc += std::string(names[k]) + " (" + std::to_string(encodings[k]) + " scanlines)";
+    }
+    f.emplace_back("scanline encoding", enc);
+    for (const auto& kv : h.others) f.push_back(kv);
+}
+
+// One decoded scanline (RGBE or XYZE bytes) as linear Rec. 709 values, before primaries.
+void decode_scanline(const Header& h, const unsigned char* buf, std::uint64_t length, float* dst) {
+    std::array<double, 3> scale;
+    for (int c = 0; c < 3; ++c) scale[c] = 1.0 / (h.exposure * h.colorcorr[c]);
+    for (std::uint64_t i = 0; i < length; ++i) {
+        const unsigned char* px = &buf[4 * i];
+        double v[3];
+        for (int c = 0; c < 3; ++c) v[c] = rgbe::decode_channel(px[c], px[3]) * scale[c];
+        if (h.xyze) {
+            const double x = v[0], y = v[1], z = v[2];
+            for (int c = 0; c < 3; ++c) v[c] = xyz_to_rgb[c][0] * x + xyz_to_rgb[c][1] * y + xyz_to_rgb[c][2] * z;
+        }
+        for (int c = 0; c < 3; ++c) dst[3 * i + c] = static_cast<float>(v[c]);
+    }
+}
+
 LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& path,
                       const ReadOptions& options) {
     Input in(bytes, path, options);
@@ -385,55 +432,143 @@ LoadedImage read_rgbe(std::span<const unsigned char> bytes, const std::string& p
 
     result.image = Image(static_cast<int>(h.width), static_cast<int>(h.height), Image::Uninitialized{});
     Image& img = result.image;
-    std::array<double, 3> scale;
-    for (int c = 0; c < 3; ++c) scale[c] = 1.0 / (h.exposure * h.colorcorr[c]);
     const int w = img.width(), ht = img.height();
+    const bool standard = h.y_major && h.y_decreasing && !h.x_decreasing;  // scanline s is row s
     parallel_for_rows(static_cast<int>(count), static_cast<int>(length), [&](const RowChunk& chunk) {
         std::vector<unsigned char> buf(4 * length);
+        std::vector<float> line(standard ? 0 : 3 * length);
         for (int s = chunk.y0; s < chunk.y1; ++s) {
             std::size_t p = starts[s];
             read_scanline(in, p, length, s, buf.data());
+            decode_scanline(h, buf.data(), length, standard ? img.row(s).data() : line.data());
+            if (standard) continue;
             for (std::uint64_t i = 0; i < length; ++i) {
-                const unsigned char* px = &buf[4 * i];
-                double v[3];
-                for (int c = 0; c < 3; ++c) v[c] = rgbe::decode_channel(px[c], px[3]) * scale[c];
-                if (h.xyze) {
-                    const double x = v[0], y = v[1], z = v[2];
-                    for (int c = 0; c < 3; ++c)
-                        v[c] = xyz_to_rgb[c][0] * x + xyz_to_rgb[c][1] * y + xyz_to_rgb[c][2] * z;
-                }
                 const int a = static_cast<int>(i);
                 const int xi = h.y_major ? (h.x_decreasing ? w - 1 - a : a) : (h.x_decreasing ? w - 1 - s : s);
                 const int yi = h.y_major ? (h.y_decreasing ? s : ht - 1 - s) : (h.y_decreasing ? a : ht - 1 - a);
                 auto dst = img.at(xi, yi);
-                for (int c = 0; c < 3; ++c) dst[c] = static_cast<float>(v[c]);
+                for (int c = 0; c < 3; ++c) dst[c] = line[3 * i + c];
             }
         }
     });
 
-    if (h.has_primaries && !h.xyze && !options.keep_primaries && !is_rec709(h.primaries, 1e-3))
-        apply_matrix(img, *to_rec709(h.primaries));
+    if (needs_primaries(h, options)) apply_matrix(img, *to_rec709(h.primaries));
 
-    result.info.format = "rgbe";
-    auto& f = result.info.fields;
-    f.emplace_back("FORMAT", h.format);
-    f.emplace_back("EXPOSURE", h.has_exposure ? number_text(h.exposure) + " (divided out)"
-                                              : std::string("absent (1)"));
-    if (h.has_colorcorr) {
-        f.emplace_back("COLORCORR", number_text(h.colorcorr[0]) + " " + number_text(h.colorcorr[1]) +
-                                        " " + number_text(h.colorcorr[2]) + " (divided out)");
-    }
-    f.emplace_back("orientation", orientation_text(h));
-    std::string enc;
-    constexpr std::array<const char*, 3> names{"new-style RLE", "flat", "old-style RLE"};
-    for (int k = 0; k < 3; ++k) {
-        if (encodings[k] == 0) continue;
-        if (!enc.empty()) enc += ", ";
-        enc += std::string(names[k]) + " (" + std::to_string(encodings[k]) + " scanlines)";
-    }
-    f.emplace_back("scanline encoding", enc);
-    for (auto& kv : h.others) f.push_back(std::move(kv));
+    describe(h, encodings, result.info);
     return result;
+}
+
+namespace {
+
+// Scanlines decoded one after the other from a window of the file that always holds the longest
+// scanline possible (or the rest of the file), so every check of read_scanline applies as it
+// does to the whole file, with errors at their file offsets. Standard orientation only.
+class RgbeRowReader final : public RowReader {
+public:
+    RgbeRowReader(std::FILE* file, Header header, std::uint64_t file_size, const std::string& path,
+                  const ReadOptions& options)
+        : file_(file, &std::fclose), h_(std::move(header)), file_size_(file_size), path_(path), options_(options) {
+        base_ = h_.data;
+        // A new-style scanline stores at most 2 bytes per pixel and channel (literals of 1).
+        window_ = 8 * h_.width + 64;
+        if (needs_primaries(h_, options_)) matrix_ = *to_rec709(h_.primaries);
+        describe(h_, encodings_, info_);
+    }
+    int width() const override { return static_cast<int>(h_.width); }
+    int height() const override { return static_cast<int>(h_.height); }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+    int read_rows(Image& band, int max_rows) override {
+        const int w = width();
+        const int rows = std::min<int>(max_rows, height() - next_);
+        if (rows <= 0) return 0;
+        if (band.width() != w || band.height() != rows) band = Image(w, rows, Image::Uninitialized{});
+        if (codes_.size() < 4 * h_.width * static_cast<std::uint64_t>(rows)) codes_.resize(4 * h_.width * rows);
+        for (int r = 0; r < rows; ++r) {
+            fill();
+            const Input in(std::span<const unsigned char>(buf_.data() + start_, buf_.size() - start_), path_, options_,
+                           base_);
+            std::size_t pos = 0;
+            ++encodings_[static_cast<int>(read_scanline(in, pos, h_.width, next_ + r, codes_.data() + 4 * h_.width * r))];
+            start_ += pos;
+            base_ += pos;
+        }
+        parallel_for_rows(rows, w, [&](const RowChunk& c) {
+            for (int y = c.y0; y < c.y1; ++y) decode_scanline(h_, codes_.data() + 4 * h_.width * y, h_.width, band.row(y).data());
+        });
+        if (matrix_) apply_matrix(band, *matrix_);
+        next_ += rows;
+        if (next_ == height()) finish();
+        return rows;
+    }
+
+private:
+    // Keeps at least window_ bytes from the current scanline in buf_ (fewer at the file's end).
+    void fill() {
+        if (buf_.size() - start_ >= window_ || eof_) return;
+        buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(start_));
+        start_ = 0;
+        const std::size_t want = std::max<std::size_t>(window_ * 2, 1 << 20);
+        const std::size_t have = buf_.size();
+        buf_.resize(have + want);
+        const std::size_t got = std::fread(buf_.data() + have, 1, want, file_.get());
+        buf_.resize(have + got);
+        if (got < want) eof_ = true;
+        if (std::ferror(file_.get())) throw Error(path_, "cannot read the file");
+    }
+    void finish() {
+        std::uint64_t rest = buf_.size() - start_;
+        if (!eof_) rest = file_size_ - base_;
+        if (rest > 0)
+            warnings_.push_back(quote_name(path_) + ": " + std::to_string(rest) + " bytes after the last scanline ignored");
+        info_ = {};
+        describe(h_, encodings_, info_);
+    }
+
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+    Header h_;
+    std::uint64_t file_size_;
+    std::string path_;
+    ReadOptions options_;
+    std::optional<Matrix3> matrix_;
+    std::vector<unsigned char> buf_, codes_;
+    std::size_t start_ = 0, window_ = 0;
+    std::uint64_t base_ = 0;  // file offset of buf_[start_]
+    bool eof_ = false;
+    int next_ = 0;
+    std::array<std::uint64_t, 3> encodings_{};
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+};
+
+}  // namespace
+
+std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    if (ec) return nullptr;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!file) return nullptr;
+    // The header within its first 64 KiB; anything else (a longer header, an error in it, a
+    // file too short for its size, another orientation) is read whole by read_rgbe.
+    std::vector<unsigned char> head(65536);
+    head.resize(std::fread(head.data(), 1, head.size(), file.get()));
+    Header h;
+    try {
+        const std::string name = path.string();
+        Input in(head, name, options);
+        std::vector<std::string> warnings;
+        parse_variables(in, h, warnings);
+        if (!warnings.empty()) return nullptr;
+        parse_resolution(in, h);
+    } catch (const Error&) {
+        return nullptr;
+    }
+    if (!(h.y_major && h.y_decreasing && !h.x_decreasing)) return nullptr;
+    if (h.height > (file_size - std::min<std::uint64_t>(h.data, file_size)) / min_scanline_bytes(h.width)) return nullptr;
+    if (::fseeko(file.get(), static_cast<off_t>(h.data), SEEK_SET) != 0) return nullptr;
+    return std::make_unique<RgbeRowReader>(file.release(), std::move(h), file_size, path.string(), options);
 }
 
 }  // namespace hdrtone::io

@@ -8,6 +8,7 @@
 #include "io/encode.hpp"
 #include "io/formats.hpp"
 #include "io/rgbe.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -44,42 +45,66 @@ void append_rle_channel(const unsigned char* bytes, std::size_t length, ChunkTex
     }
 }
 
+class RgbeRowWriter final : public RowWriter {
+public:
+    RgbeRowWriter(int width, int height, ByteSink& out) : width_(width), out_(out) {
+        const std::string header = "#?RADIANCE\n# Made with hdrtone\nFORMAT=32-bit_rle_rgbe\n\n-Y " +
+                                   std::to_string(height) + " +X " + std::to_string(width) + "\n";
+        out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
+    }
+
+    void write_rows(const Image& image) override {
+        const int w = width_, h = image.height();
+        const bool rle = static_cast<std::uint64_t>(w) >= rgbe::min_rle_length &&
+                         static_cast<std::uint64_t>(w) <= rgbe::max_rle_length;
+        std::vector<std::uint64_t> changed_per_row(h, 0);
+        io::write_rows(image, out_, [&](int y0, int y1, ChunkText& text) {
+            std::vector<unsigned char> pixels(4 * static_cast<std::size_t>(w));
+            for (int y = y0; y < y1; ++y) {
+                const float* row = image.row(y).data();
+                std::uint64_t changed = 0;
+                for (int x = 0; x < w; ++x) changed += rgbe::encode_pixel(row + 3 * x, &pixels[4 * x]);
+                changed_per_row[y] = changed;
+                if (!rle) {
+                    text.insert(text.end(), pixels.begin(), pixels.end());
+                    continue;
+                }
+                text.push_back('\2');
+                text.push_back('\2');
+                text.push_back(static_cast<char>(w >> 8));
+                text.push_back(static_cast<char>(w & 0xff));
+                for (int c = 0; c < 4; ++c) append_rle_channel(pixels.data() + c, w, text);
+            }
+        });
+        for (auto n : changed_per_row) clipped_ += n;
+    }
+
+    WriteReport finish() override {
+        WriteReport report;
+        report.clipped = clipped_;
+        if (report.clipped > 0) {
+            report.warnings.push_back(std::to_string(report.clipped) +
+                                      " pixels had negative, non-finite or too large values, which RGBE "
+                                      "cannot hold; written as 0 (or the largest RGBE value)");
+        }
+        return report;
+    }
+
+private:
+    int width_;
+    ByteSink& out_;
+    std::uint64_t clipped_ = 0;
+};
+
 }  // namespace
 
+std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup) {
+    return std::make_unique<RgbeRowWriter>(setup.width, setup.height, *setup.out);
+}
+
 WriteReport write_rgbe(const Image& image, const WriteOptions&, ByteSink& out) {
-    const int w = image.width(), h = image.height();
-    const std::string header = "#?RADIANCE\n# Made with hdrtone\nFORMAT=32-bit_rle_rgbe\n\n-Y " +
-                               std::to_string(h) + " +X " + std::to_string(w) + "\n";
-    out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
-    const bool rle = static_cast<std::uint64_t>(w) >= rgbe::min_rle_length &&
-                     static_cast<std::uint64_t>(w) <= rgbe::max_rle_length;
-    std::vector<std::uint64_t> changed_per_row(h, 0);
-    write_rows(image, out, [&](int y0, int y1, ChunkText& text) {
-        std::vector<unsigned char> pixels(4 * static_cast<std::size_t>(w));
-        for (int y = y0; y < y1; ++y) {
-            const float* row = image.row(y).data();
-            std::uint64_t changed = 0;
-            for (int x = 0; x < w; ++x) changed += rgbe::encode_pixel(row + 3 * x, &pixels[4 * x]);
-            changed_per_row[y] = changed;
-            if (!rle) {
-                text.insert(text.end(), pixels.begin(), pixels.end());
-                continue;
-            }
-            text.push_back('\2');
-            text.push_back('\2');
-            text.push_back(static_cast<char>(w >> 8));
-            text.push_back(static_cast<char>(w & 0xff));
-            for (int c = 0; c < 4; ++c) append_rle_channel(pixels.data() + c, w, text);
-        }
-    });
-    WriteReport report;
-    for (auto n : changed_per_row) report.clipped += n;
-    if (report.clipped > 0) {
-        report.warnings.push_back(std::to_string(report.clipped) +
-                                  " pixels had negative, non-finite or too large values, which RGBE "
-                                  "cannot hold; written as 0 (or the largest RGBE value)");
-    }
-    return report;
+    RgbeRowWriter writer(image.width(), image.height(), out);
+    return write_through_rows(image, writer);
 }
 
 }  // namespace hdrtone::io

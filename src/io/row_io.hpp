@@ -12,7 +12,11 @@
 //   WriteReport report = writer->finish();
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "hdrtone/image.hpp"
 #include "hdrtone/io.hpp"
@@ -57,5 +61,39 @@ public:
     virtual const FileInfo& info() const = 0;
     virtual const std::vector<std::string>& warnings() const = 0;
 };
+
+// The atomic output file of write_image (files.cpp) as a sink that row writers of bottom-up
+// formats (PFM, BMP) can also write at an offset of.
+class OutputSink : public ByteSink {
+public:
+    // False when the target is written through (a FIFO, /dev/stdout): no write_at.
+    virtual bool seekable() const = 0;
+    // Writes `bytes` at `offset` from the start of the file (past the end: the gap is zeros),
+    // then goes on appending at the end of what was written.
+    virtual void write_at(std::uint64_t offset, std::span<const unsigned char> bytes) = 0;
+    // Renames the temporary file over the target; destroyed without it, nothing is left.
+    virtual void commit() = 0;
+};
+std::unique_ptr<OutputSink> open_output(const std::filesystem::path& target);
+
+// The row reader of a regular file whose format (sniffed from its first bytes) reads in rows;
+// nullptr when it cannot be streamed (no row reader, an orientation or variant the row reader
+// does not take, a header it cannot parse: read_image then gives the file's errors).
+std::unique_ptr<RowReader> open_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+
+// pfm.cpp, rgbe_read.cpp, rgbe_write.cpp, netpbm_write.cpp: the formats' row readers and
+// writers, for the format table. A writer factory returns nullptr when it cannot write to
+// setup.out (PFM and BMP need a seekable OutputSink).
+std::unique_ptr<RowReader> pfm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup);
+std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
+std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
+// Whether netpbm_row_writer needs RowWriterSetup::max_value (the HDR PPM's #MAX=).
+bool netpbm_needs_max(const WriteOptions& options);
+
+// Writes a whole image through a row writer, in bands of rows: the whole-image writers of the
+// streaming formats, so both paths give the same bytes by construction.
+WriteReport write_through_rows(const Image& image, RowWriter& writer);
 
 }  // namespace hdrtone::io

@@ -86,7 +86,7 @@ const OperatorSpec gamma = typed_split<GammaParams>(typed_operator<GammaParams>(
     .output = OutputKind::display_encoded,
     .scope = Scope::global,
     .params = gamma_params,
-    .stats = std::span(value_range_stats).first(1),
+    .stats = value_range_stats,  // min unused
 }, [](Image img, const GammaParams& p) { return tmo::gamma(std::move(img), p); }),
     [](const GammaParams&, int, int) { return tmo::value_range_gatherer(); },
     [](std::span<const double> s, const GammaParams& p) { return tmo::gamma_mapper(s, p); });

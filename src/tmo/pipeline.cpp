@@ -133,6 +133,7 @@ ToneMapPasses::ToneMapPasses(const OperatorSpec& op, const ParamValues& values, 
 ToneMapPasses::~ToneMapPasses() = default;
 
 void ToneMapPasses::prepare(Image& band) {
+    prepared_ = true;
     bool dirty = report_.non_finite || report_.negative;
     if (first_pass_) {
         const ToneMapReport found = count_invalid(band);
@@ -154,8 +155,10 @@ void ToneMapPasses::gather(const Image& band) {
 }
 
 bool ToneMapPasses::end_pass() {
-    if (!gatherer_) return false;  // pointwise: the map pass counts the invalid values
-    first_pass_ = false;
+    // The invalid values are counted during the first read of the rows, whatever it was for
+    // (pointwise operators have no statistics pass: their map pass counts).
+    if (prepared_) first_pass_ = false;
+    if (done_) return false;
     if (gatherer_->next_pass()) return true;
     stats_ = gatherer_->finish();
     done_ = true;

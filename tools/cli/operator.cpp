@@ -11,6 +11,7 @@
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/help.hpp"
+#include "cli/stream.hpp"
 
 namespace hdrtone::cli {
 
@@ -79,6 +80,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
             const std::string outputs[] = {positional[1], plot};
             check_outputs(std::span(&positional[0], 1), outputs, values.flag("force"));
         }
+        if (plot.empty() && stream_operator(op, values, positional[0], positional[1], program)) return 0;
         const std::uint64_t memory = tone_map_bytes_per_pixel(op) + convert_bytes_per_pixel;
         LoadedImage in = load(positional[0], read_options(values, memory), program);
         if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
@@ -90,10 +92,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
             throw Error(positional[0], "out of memory while tone mapping with " + std::string(op.name) +
                                            " (see --max-memory)");
         }
-        if (found.non_finite + found.negative > 0) {
-            warn(program, quote_name(positional[0]) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
-                              std::to_string(found.negative) + " negative input values were treated as 0");
-        }
+        warn_invalid_inputs(program, positional[0], found);
         if (op.has_curve && values.flag("print-curve")) std::cerr << found.curve_table << std::flush;
         save(positional[1], result, out_options, values, positional[0], program);
         if (!plot.empty() && found.curve_plot)

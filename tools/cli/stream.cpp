@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+#include "cli/stream.hpp"
+
+#include "cli/common.hpp"
+#include "hdrtone/error.hpp"
+#include "hdrtone/stream.hpp"
+
+namespace hdrtone::cli {
+
+void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found) {
+    if (found.non_finite + found.negative == 0) return;
+    warn(program, quote_name(in) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
+                      std::to_string(found.negative) + " negative input values were treated as 0");
+}
+
+bool stream_operator(const OperatorSpec& op, const ParamValues& values, const std::string& in,
+                     const std::string& out, std::string_view program) {
+    if (in == "-" || out == "-") return false;  // standard input is read into memory as before
+    if (!op.tunables.empty() && values.flag("auto")) return false;  // tunes on the whole image
+    if (op.has_curve && (!values.text("plot-curve").empty() || values.flag("print-curve"))) return false;
+    if (!splits(op, values)) return false;
+    const WriteOptions write = write_options(values, values.flag("hdr-output") ? Range::hdr : Range::ldr);
+    const ReadOptions read = read_options(values, 0);
+    std::optional<StreamResult> done;
+    try {
+        done = tone_map_file(op, values, in, out, read, write);
+    } catch (const std::bad_alloc&) {
+        throw Error(in, "out of memory while streaming with " + std::string(op.name) + " (see --max-memory)");
+    }
+    if (!done) return false;
+    for (const std::string& w : done->read_warnings) warn(program, w);
+    warn_invalid_inputs(program, in, done->report);
+    for (const std::string& w : done->write.warnings) warn(program, w);
+    return true;
+}
+
+}  // namespace hdrtone::cli

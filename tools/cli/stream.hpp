@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The streamed path of `hdrtone <operator>` (hdrtone/stream.hpp), tried before the in-memory one.
+
+#include <string>
+#include <string_view>
+
+#include "hdrtone/registry.hpp"
+
+namespace hdrtone::cli {
+
+// Tone-maps IN to OUT in bands of rows when the job allows it (files, not - ; no --auto, no
+// --plot-curve; an operator that splits with these values; formats with row readers and
+// writers), printing its warnings; false when it does not, with nothing read or written.
+bool stream_operator(const OperatorSpec& op, const ParamValues& values, const std::string& in,
+                     const std::string& out, std::string_view program);
+
+// The warning about NaN, infinite and negative inputs, shared with the in-memory path.
+void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found);
+
+}  // namespace hdrtone::cli
