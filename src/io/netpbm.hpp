@@ -55,6 +55,8 @@ bool read_plain_file(const std::filesystem::path& path, const Header& h, std::ui
                      float* out, std::uint64_t samples, double scale, int channels_per_sample);
 
 void check_binary_raster(const Input& in, const Header& h);
-void read_binary(const Input& in, const Header& h, Image& img, double scale);
+// Rows [first_row, first_row + img.height()) of the raster; `in` holds them from h.raster on
+// (a row reader's window: h.raster 0 and Input's base at their file offset).
+void read_binary(const Input& in, const Header& h, Image& img, double scale, int first_row = 0);
 
 }  // namespace hdrtone::io::netpbm

@@ -44,7 +44,7 @@ void check_binary_raster(const Input& in, const Header& h) {
     }
 }
 
-void read_binary(const Input& in, const Header& h, Image& img, double scale) {
+void read_binary(const Input& in, const Header& h, Image& img, double scale, int first_row) {
     const bool bitmap = h.kind == '4';
     const int samples_per_pixel = h.kind == '6' ? 3 : 1;
     const std::uint64_t bytes_per_sample = h.maxval > 255 ? 2 : 1;
@@ -67,7 +67,7 @@ void read_binary(const Input& in, const Header& h, Image& img, double scale) {
                     if (s > h.maxval) {
                         in.fail_binary(h.raster + row_bytes * y + i * bytes_per_sample,
                                        "sample " + std::to_string(s) + " for pixel (" +
-                                           std::to_string(x) + ", " + std::to_string(y) +
+                                           std::to_string(x) + ", " + std::to_string(first_row + y) +
                                            ") is above the colour resolution " +
                                            std::to_string(h.maxval));
                     }

@@ -9,8 +9,10 @@
 #include <optional>
 #include <vector>
 
+#include "hdrtone/error.hpp"
 #include "io/formats.hpp"
 #include "io/netpbm.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -97,6 +99,80 @@ std::optional<LoadedImage> read_netpbm_file(const std::filesystem::path& path, c
         return std::nullopt;
     describe(h, result);
     return result;
+}
+
+namespace {
+
+// The assignment's binary HDR PPM (P6 with #MAX=) and binary greymaps with #MAX= (P5), a band of
+// rows per read: the rows are consecutive, of a fixed size.
+class BinaryRowReader final : public RowReader {
+public:
+    BinaryRowReader(std::FILE* file, const Header& h, const std::string& path, const ReadOptions& options)
+        : file_(file, &std::fclose), h_(h), path_(path), options_(options) {
+        LoadedImage described;
+        describe(h_, described);
+        info_ = std::move(described.info);
+        row_bytes_ = h_.width * (h_.kind == '6' ? 3 : 1) * (h_.maxval > 255 ? 2 : 1);
+        scale_ = h_.max.value_or(1.0) / static_cast<double>(h_.maxval);
+    }
+    int width() const override { return static_cast<int>(h_.width); }
+    int height() const override { return static_cast<int>(h_.height); }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+    int read_rows(Image& band, int max_rows) override {
+        const int rows = std::min<int>(max_rows, height() - next_);
+        if (rows <= 0) return 0;
+        if (band.width() != width() || band.height() != rows) band = Image(width(), rows, Image::Uninitialized{});
+        const std::uint64_t bytes = row_bytes_ * static_cast<std::uint64_t>(rows);
+        block_.resize(bytes);
+        if (std::fread(block_.data(), 1, bytes, file_.get()) != bytes)
+            throw Error(path_, "cannot read rows " + std::to_string(next_) + " to " + std::to_string(next_ + rows - 1) +
+                                   " (the file changed while it was read?)");
+        Header window = h_;
+        window.raster = 0;
+        read_binary(Input(block_, path_, options_, h_.raster + row_bytes_ * static_cast<std::uint64_t>(next_)), window,
+                    band, scale_, next_);
+        next_ += rows;
+        return rows;
+    }
+
+private:
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file_;
+    Header h_;
+    std::string path_;
+    ReadOptions options_;
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+    std::vector<unsigned char> block_;
+    std::uint64_t row_bytes_ = 0;
+    double scale_ = 1;
+    int next_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
+    std::error_code ec;
+    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
+    if (ec) return nullptr;
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
+    if (!file) return nullptr;
+    std::vector<unsigned char> head(std::size_t{64} << 10);
+    head.resize(std::fread(head.data(), 1, head.size(), file.get()));
+    Header h;
+    try {
+        h = parse_header(Input(head, path.string(), options));
+    } catch (const Error&) {
+        return nullptr;
+    }
+    // HDR binary files only: LDR ones (no #MAX=) take read_image, which decodes their input
+    // encoding; plain (P2, P3) rasters have no fixed row size.
+    if ((h.kind != '5' && h.kind != '6') || !h.max || h.raster > head.size()) return nullptr;
+    const std::uint64_t needed = h.width * (h.kind == '6' ? 3 : 1) * (h.maxval > 255 ? 2 : 1) * h.height;
+    if (file_size < h.raster || file_size - h.raster < needed) return nullptr;  // read_netpbm words it
+    if (::fseeko(file.get(), static_cast<off_t>(h.raster), SEEK_SET) != 0) return nullptr;
+    return std::make_unique<BinaryRowReader>(file.release(), h, path.string(), options);
 }
 
 }  // namespace hdrtone::io

@@ -89,6 +89,8 @@ std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
+// netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) only.
+std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 // Whether netpbm_row_writer needs RowWriterSetup::max_value (the HDR PPM's #MAX=).
 bool netpbm_needs_max(const WriteOptions& options);
 

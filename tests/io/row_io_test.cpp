@@ -61,6 +61,32 @@ TEST(RowReaders, RealFilesReadAsReadImageReadsThem) {
     }
 }
 
+TEST(RowReaders, BinaryHdrPpm) {
+    test::TempDir dir;
+    const Image scene = read_image(test::data_file("pfm/rstats.pfm")).image;
+    for (std::uint64_t c : {255u, 65535u}) {
+        WriteOptions options;
+        options.netpbm.binary = true;
+        options.netpbm.resolution = c;
+        write_image(dir / "a.ppm", scene, options);
+        const Image whole = read_image(dir / "a.ppm").image;
+        for (int band_rows : {1, 13}) expect_same_bits(whole, read_in_rows(dir / "a.ppm", band_rows), "P6 #MAX=");
+    }
+    // A sample above the colour resolution: the same error, naming the same pixel and byte.
+    WriteOptions options;
+    options.netpbm.binary = true;
+    options.netpbm.resolution = 200;
+    write_image(dir / "b.ppm", scene, options);
+    std::string bytes = test::read_bytes(dir / "b.ppm");
+    bytes[bytes.size() - 3 * 7] = static_cast<char>(250);
+    test::write_bytes(dir / "c.ppm", bytes);
+    std::string whole, rows;
+    try { read_image(dir / "c.ppm"); } catch (const Error& e) { whole = e.what(); }
+    try { read_in_rows(dir / "c.ppm", 5); } catch (const Error& e) { rows = e.what(); }
+    EXPECT_NE(whole.find("above the colour resolution"), std::string::npos) << whole;
+    EXPECT_EQ(whole, rows);
+}
+
 TEST(RowReaders, FilesTheyLeaveToReadImage) {
     test::TempDir dir;
     // A PFM with bytes after the raster (a warning): read whole, which words it.
@@ -70,7 +96,9 @@ TEST(RowReaders, FilesTheyLeaveToReadImage) {
     test::write_bytes(dir / "extra.pfm", bytes + "xx");
     EXPECT_FALSE(io::open_row_reader(dir / "extra.pfm", {}));
     write_image(dir / "a.ppm", img);
-    EXPECT_FALSE(io::open_row_reader(dir / "a.ppm", {}));  // no netpbm row reader yet
+    EXPECT_FALSE(io::open_row_reader(dir / "a.ppm", {}));  // plain P3: no fixed row size
+    write_image(dir / "ldr.ppm", img, {.range = Range::ldr, .netpbm = {.binary = true}});
+    EXPECT_FALSE(io::open_row_reader(dir / "ldr.ppm", {}));  // LDR: read_image decodes it
 }
 
 TEST(RowReaders, ATruncatedFileFailsAsReadImageFails) {
