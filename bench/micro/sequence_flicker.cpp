@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/registry.hpp"
 #include "hdrtone/sequence.hpp"
