@@ -36,7 +36,7 @@ for op in clamp-gamma reinhard02; do
             # 4k: the in-memory path (a pipe as input: read whole, as before); 16k: streamed.
             if [ $size = 4k ]; then
                 read -r wall rss < <(measure bash -c "\"$bin\" $op - \"$work/out.$out\" --format $out ${extra[*]} < \"$in\"")
-                path="in memory"
+                path="in memory (stdin)"
             else
                 read -r wall rss < <(measure "$bin" $op "$in" "$work/out.$out" "${extra[@]}")
                 path="streamed"
