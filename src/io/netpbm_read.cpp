@@ -153,13 +153,11 @@ private:
 }  // namespace
 
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
-    std::error_code ec;
-    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-    if (ec) return nullptr;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!file) return nullptr;
-    std::vector<unsigned char> head(std::size_t{64} << 10);
-    head.resize(std::fread(head.data(), 1, head.size(), file.get()));
+    std::optional<RowFile> f = open_row_file(path, std::size_t{64} << 10);
+    if (!f) return nullptr;
+    const std::vector<unsigned char>& head = f->head;
+    const std::uint64_t file_size = f->size;
+    FilePtr& file = f->file;
     Header h;
     try {
         h = parse_header(Input(head, path.string(), options));

@@ -379,24 +379,18 @@ private:
 }  // namespace
 
 std::unique_ptr<RowReader> pfm_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
-    std::error_code ec;
-    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-    if (ec) return nullptr;
-    std::FILE* f = std::fopen(path.c_str(), "rb");
+    std::optional<RowFile> f = open_row_file(path, 512);
     if (!f) return nullptr;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(f, &std::fclose);
-    std::array<unsigned char, 512> head;
-    const std::size_t got = std::fread(head.data(), 1, head.size(), f);
     PfmHeader hd;
     try {
-        // Within `head` only; anything but a well-formed PFM of exactly its size is read whole
-        // (read_pfm words the errors and warnings).
-        hd = parse_header(Input(std::span<const unsigned char>(head.data(), got), path.string(), options));
+        // Within the head only; anything but a well-formed PFM of exactly its size is read
+        // whole (read_pfm words the errors and warnings).
+        hd = parse_header(Input(f->head, path.string(), options));
     } catch (const Error&) {
         return nullptr;
     }
-    if (hd.raster + hd.needed != file_size) return nullptr;
-    return std::make_unique<PfmRowReader>(file.release(), hd, path.string());
+    if (hd.raster + hd.needed != f->size) return nullptr;
+    return std::make_unique<PfmRowReader>(f->file.release(), hd, path.string());
 }
 
 std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup) {

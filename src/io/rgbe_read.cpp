@@ -545,15 +545,13 @@ private:
 }  // namespace
 
 std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
-    std::error_code ec;
-    const std::uint64_t file_size = std::filesystem::file_size(path, ec);
-    if (ec) return nullptr;
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
-    if (!file) return nullptr;
     // The header within its first 64 KiB; anything else (a longer header, an error in it, a
     // file too short for its size, another orientation) is read whole by read_rgbe.
-    std::vector<unsigned char> head(65536);
-    head.resize(std::fread(head.data(), 1, head.size(), file.get()));
+    std::optional<RowFile> f = open_row_file(path, 65536);
+    if (!f) return nullptr;
+    const std::vector<unsigned char>& head = f->head;
+    const std::uint64_t file_size = f->size;
+    FilePtr& file = f->file;
     Header h;
     try {
         const std::string name = path.string();

@@ -23,6 +23,18 @@ std::unique_ptr<RowReader> open_row_reader(const std::filesystem::path& path, co
     return nullptr;
 }
 
+std::optional<RowFile> open_row_file(const std::filesystem::path& path, std::size_t head_bytes) {
+    RowFile f;
+    std::error_code ec;
+    f.size = std::filesystem::file_size(path, ec);
+    if (ec) return std::nullopt;
+    f.file.reset(std::fopen(path.c_str(), "rb"));
+    if (!f.file) return std::nullopt;
+    f.head.resize(head_bytes);
+    f.head.resize(std::fread(f.head.data(), 1, f.head.size(), f.file.get()));
+    return f;
+}
+
 WriteReport write_through_rows(const Image& image, RowWriter& writer) {
     // The whole image is one band: no copy.
     if (!image.empty()) writer.write_rows(image);

@@ -12,8 +12,10 @@
 //   WriteReport report = writer->finish();
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -75,6 +77,16 @@ public:
     virtual void commit() = 0;
 };
 std::unique_ptr<OutputSink> open_output(const std::filesystem::path& target);
+
+using FilePtr = std::unique_ptr<std::FILE, int (*)(std::FILE*)>;
+// A file opened for a row reader: its size and its first `head_bytes` bytes (fewer when it is
+// shorter), the stream left after them; nullopt when it cannot be opened.
+struct RowFile {
+    FilePtr file{nullptr, &std::fclose};
+    std::uint64_t size = 0;
+    std::vector<unsigned char> head;
+};
+std::optional<RowFile> open_row_file(const std::filesystem::path& path, std::size_t head_bytes);
 
 // The row reader of a regular file whose format (sniffed from its first bytes) reads in rows;
 // nullptr when it cannot be streamed (no row reader, an orientation or variant the row reader

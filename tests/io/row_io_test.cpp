@@ -35,6 +35,15 @@ Image read_in_rows(const std::filesystem::path& path, int band_rows) {
     return out;
 }
 
+// read_image and the row reader fail on `path` with the same message, which contains `what`.
+void expect_same_error(const std::filesystem::path& path, const std::string& what) {
+    std::string whole, rows;
+    try { read_image(path); } catch (const Error& e) { whole = e.what(); }
+    try { read_in_rows(path, 5); } catch (const Error& e) { rows = e.what(); }
+    EXPECT_NE(whole.find(what), std::string::npos) << whole;
+    EXPECT_EQ(whole, rows);
+}
+
 void expect_same_bits(const Image& a, const Image& b, const std::string& what) {
     ASSERT_EQ(a.width(), b.width()) << what;
     ASSERT_EQ(a.height(), b.height()) << what;
@@ -80,11 +89,7 @@ TEST(RowReaders, BinaryHdrPpm) {
     std::string bytes = test::read_bytes(dir / "b.ppm");
     bytes[bytes.size() - 3 * 7] = static_cast<char>(250);
     test::write_bytes(dir / "c.ppm", bytes);
-    std::string whole, rows;
-    try { read_image(dir / "c.ppm"); } catch (const Error& e) { whole = e.what(); }
-    try { read_in_rows(dir / "c.ppm", 5); } catch (const Error& e) { rows = e.what(); }
-    EXPECT_NE(whole.find("above the colour resolution"), std::string::npos) << whole;
-    EXPECT_EQ(whole, rows);
+    expect_same_error(dir / "c.ppm", "above the colour resolution");
 }
 
 TEST(RowReaders, FilesTheyLeaveToReadImage) {
@@ -106,11 +111,7 @@ TEST(RowReaders, ATruncatedFileFailsAsReadImageFails) {
     write_image(dir / "a.hdr", make_sample_scene(64, 40));
     const std::string bytes = test::read_bytes(dir / "a.hdr");
     test::write_bytes(dir / "short.hdr", bytes.substr(0, bytes.size() / 3));
-    std::string whole, rows;
-    try { read_image(dir / "short.hdr"); } catch (const Error& e) { whole = e.what(); }
-    try { read_in_rows(dir / "short.hdr", 8); } catch (const Error& e) { rows = e.what(); }
-    EXPECT_NE(whole.find("truncated scanline"), std::string::npos) << whole;
-    EXPECT_EQ(whole, rows);
+    expect_same_error(dir / "short.hdr", "truncated scanline");
 }
 
 TEST(RowReaders, ABrokenScanlineFailsAtItsFileOffset) {
@@ -123,11 +124,7 @@ TEST(RowReaders, ABrokenScanlineFailsAtItsFileOffset) {
     ASSERT_NE(at, std::string::npos);
     bytes[at + 3] = 0x41;
     test::write_bytes(dir / "bad.hdr", bytes);
-    std::string whole, rows;
-    try { read_image(dir / "bad.hdr"); } catch (const Error& e) { whole = e.what(); }
-    try { read_in_rows(dir / "bad.hdr", 8); } catch (const Error& e) { rows = e.what(); }
-    EXPECT_FALSE(whole.empty());
-    EXPECT_EQ(whole, rows);
+    expect_same_error(dir / "bad.hdr", "scanline 39 says it has 65 pixels");
 }
 
 // A whole-image write against a write through the row writer in bands of 5 rows.
