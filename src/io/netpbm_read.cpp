@@ -155,22 +155,19 @@ private:
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
     std::optional<RowFile> f = open_row_file(path, std::size_t{64} << 10);
     if (!f) return nullptr;
-    const std::vector<unsigned char>& head = f->head;
-    const std::uint64_t file_size = f->size;
-    FilePtr& file = f->file;
     Header h;
     try {
-        h = parse_header(Input(head, path.string(), options));
+        h = parse_header(Input(f->head, path.string(), options));
     } catch (const Error&) {
         return nullptr;
     }
     // HDR binary files only: LDR ones (no #MAX=) take read_image, which decodes their input
     // encoding; plain (P2, P3) rasters have no fixed row size.
-    if ((h.kind != '5' && h.kind != '6') || !h.max || h.raster > head.size()) return nullptr;
+    if ((h.kind != '5' && h.kind != '6') || !h.max || h.raster > f->head.size()) return nullptr;
     const std::uint64_t needed = h.width * (h.kind == '6' ? 3 : 1) * (h.maxval > 255 ? 2 : 1) * h.height;
-    if (file_size < h.raster || file_size - h.raster < needed) return nullptr;  // read_netpbm words it
-    if (::fseeko(file.get(), static_cast<off_t>(h.raster), SEEK_SET) != 0) return nullptr;
-    return std::make_unique<BinaryRowReader>(file.release(), h, path.string(), options);
+    if (f->size < h.raster || f->size - h.raster < needed) return nullptr;  // read_netpbm words it
+    if (::fseeko(f->file.get(), static_cast<off_t>(h.raster), SEEK_SET) != 0) return nullptr;
+    return std::make_unique<BinaryRowReader>(f->file.release(), h, path.string(), options);
 }
 
 }  // namespace hdrtone::io

@@ -549,13 +549,10 @@ std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, co
     // file too short for its size, another orientation) is read whole by read_rgbe.
     std::optional<RowFile> f = open_row_file(path, 65536);
     if (!f) return nullptr;
-    const std::vector<unsigned char>& head = f->head;
-    const std::uint64_t file_size = f->size;
-    FilePtr& file = f->file;
     Header h;
     try {
         const std::string name = path.string();
-        Input in(head, name, options);
+        Input in(f->head, name, options);
         std::vector<std::string> warnings;
         parse_variables(in, h, warnings);
         if (!warnings.empty()) return nullptr;
@@ -564,9 +561,9 @@ std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, co
         return nullptr;
     }
     if (!(h.y_major && h.y_decreasing && !h.x_decreasing)) return nullptr;
-    if (h.height > (file_size - std::min<std::uint64_t>(h.data, file_size)) / min_scanline_bytes(h.width)) return nullptr;
-    if (::fseeko(file.get(), static_cast<off_t>(h.data), SEEK_SET) != 0) return nullptr;
-    return std::make_unique<RgbeRowReader>(file.release(), std::move(h), file_size, path.string(), options);
+    if (h.height > (f->size - std::min<std::uint64_t>(h.data, f->size)) / min_scanline_bytes(h.width)) return nullptr;
+    if (::fseeko(f->file.get(), static_cast<off_t>(h.data), SEEK_SET) != 0) return nullptr;
+    return std::make_unique<RgbeRowReader>(f->file.release(), std::move(h), f->size, path.string(), options);
 }
 
 }  // namespace hdrtone::io
