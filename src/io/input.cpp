@@ -33,7 +33,7 @@ void Input::fail_text(std::size_t offset, const std::string& message) const {
 }
 
 void Input::fail_binary(std::size_t offset, const std::string& message) const {
-    throw Error(path_, FilePosition{std::min(offset, bytes_.size()), 0}, message);
+    throw Error(path_, FilePosition{base_ + std::min(offset, bytes_.size()), 0}, message);
 }
 
 void Input::check_size(std::uint64_t width, std::uint64_t height, std::size_t offset,
@@ -76,19 +76,25 @@ std::string quote(std::string_view text) {
     return out + "\"";
 }
 
-std::uint64_t clamp_overflow(LoadedImage& result, const std::string& path, std::string_view why) {
+std::uint64_t clamp_infinities(std::span<float> values) {
     std::uint64_t overflowed = 0;
-    for (float& v : result.image.values()) {
+    for (float& v : values) {
         if (std::isinf(v) && v > 0) {
             v = std::numeric_limits<float>::max();
             ++overflowed;
         }
     }
-    if (overflowed > 0) {
-        result.warnings.push_back(quote_name(path) + ": " + std::to_string(overflowed) + " value" +
-                                  (overflowed == 1 ? " was" : "s were") +
-                                  " beyond the largest float (3.4e38) and clamped to it (" + std::string(why) + ")");
-    }
+    return overflowed;
+}
+
+std::string overflow_warning(const std::string& path, std::uint64_t count, std::string_view why) {
+    return quote_name(path) + ": " + std::to_string(count) + " value" + (count == 1 ? " was" : "s were") +
+           " beyond the largest float (3.4e38) and clamped to it (" + std::string(why) + ")";
+}
+
+std::uint64_t clamp_overflow(LoadedImage& result, const std::string& path, std::string_view why) {
+    const std::uint64_t overflowed = clamp_infinities(result.image.values());
+    if (overflowed > 0) result.warnings.push_back(overflow_warning(path, overflowed, why));
     return overflowed;
 }
 

@@ -16,9 +16,11 @@ namespace hdrtone::io {
 
 class Input {
 public:
+    // `base`: the file offset of bytes[0], for readers that hold a window of the file (row
+    // readers); binary errors name base + offset (text errors are for headers, read from 0).
     Input(std::span<const unsigned char> bytes, const std::string& path,
-          const ReadOptions& options)
-        : bytes_(bytes), path_(path), options_(options) {}
+          const ReadOptions& options, std::uint64_t base = 0)
+        : bytes_(bytes), path_(path), options_(options), base_(base) {}
 
     std::span<const unsigned char> bytes() const { return bytes_; }
     std::size_t size() const { return bytes_.size(); }
@@ -40,6 +42,7 @@ private:
     std::span<const unsigned char> bytes_;
     const std::string& path_;
     const ReadOptions& options_;
+    std::uint64_t base_ = 0;
 };
 
 // Readers that scale integer samples (HDR PPM by #MAX / c, RGBE by 1 / EXPOSURE) in double can
@@ -48,6 +51,9 @@ private:
 // would otherwise see as invalid, that is 0, black) and, when there are any, a warning naming
 // the file, the count and `why` is added. Returns the count.
 std::uint64_t clamp_overflow(LoadedImage& result, const std::string& path, std::string_view why);
+// Its two halves, for row readers: the replacement (returns the count) and the warning.
+std::uint64_t clamp_infinities(std::span<float> values);
+std::string overflow_warning(const std::string& path, std::uint64_t count, std::string_view why);
 
 // `text` quoted for an error message: at most 24 characters, control bytes escaped.
 std::string quote(std::string_view text);

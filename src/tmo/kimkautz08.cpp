@@ -13,7 +13,7 @@
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
-#include "tmo/fattal02_internal.hpp"
+#include "core/select.hpp"
 
 namespace hdrtone::tmo {
 

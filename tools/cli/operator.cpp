@@ -13,6 +13,7 @@
 #include "cli/common.hpp"
 #include "cli/help.hpp"
 #include "cli/preset.hpp"
+#include "cli/stream.hpp"
 
 namespace hdrtone::cli {
 
@@ -69,6 +70,10 @@ std::uint64_t tone_map_file(const OperatorSpec& op, std::string_view program, co
                             const std::string& out_path, ParamValues values, const ReadOptions& read,
                             const WriteOptions& out_options, const std::string& plot) {
     const WriteOptions plot_options{.range = Range::ldr};
+    if (plot.empty()) {
+        if (const auto streamed = stream_operator(op, values, in_path, out_path, read, out_options, program))
+            return *streamed;
+    }
     LoadedImage in = load(in_path, read, program);
     const std::uint64_t pixels = in.image.pixel_count();
     if (!op.tunables.empty() && values.flag("auto")) values = auto_tune(op, in.image, values, program);
@@ -80,10 +85,7 @@ std::uint64_t tone_map_file(const OperatorSpec& op, std::string_view program, co
         throw Error(in_path, "out of memory while tone mapping with " + std::string(op.name) +
                                  " (see --max-memory)");
     }
-    if (found.non_finite + found.negative > 0) {
-        warn(program, quote_name(in_path) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
-                          std::to_string(found.negative) + " negative input values were treated as 0");
-    }
+    warn_invalid_inputs(program, in_path, found);
     if (op.has_curve && values.flag("print-curve") && !found.curve_table.empty()) {
         std::string_view table = found.curve_table;
         if (table.back() == '\n') table.remove_suffix(1);
