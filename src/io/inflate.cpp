@@ -3,11 +3,17 @@
 // block types, stored lengths, code length sets (over-subscribed or incomplete), symbols,
 // distances, the output size and the Adler-32. The output buffer has exactly the expected size
 // and nothing is ever written past it.
+//
+// Speed comes from a table decoder (one look-up of the next 10 bits gives a literal, a length
+// with its base and extra bits, or a subtable for longer codes) and from a fast loop that runs
+// while at least 8 input bytes and a longest match plus 8 bytes of output room remain: there a
+// refill is one unaligned load, and matches are copied in 8-byte words. Near either end a
+// checked loop takes over, with the same errors.
 
 #include <algorithm>
 #include <array>
-#include <cstdint>
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <string>
 
@@ -22,6 +28,16 @@ namespace {
 
 using namespace deflate;
 
+inline std::uint64_t load_le64(const unsigned char* p) {
+    std::uint64_t word = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+        std::memcpy(&word, p, 8);
+    } else {
+        for (int k = 7; k >= 0; --k) word = word << 8 | p[k];
+    }
+    return word;
+}
+
 // Bits are packed starting with the least significant bit of each byte (RFC 1951 section
 // 3.1.1). The buffer holds at least 56 bits after refill(); past the end of the input it is
 // padded with zeros, and overrun() tells when any padding was actually consumed.
@@ -30,20 +46,18 @@ class BitReader {
     BitReader(std::span<const unsigned char> in, std::size_t start)
         : data_(in.data()), size_(in.size()), next_(start) {}
 
+    // True while a refill can load a whole word of real input.
+    bool fast() const { return next_ + 8 <= size_; }
+    // Only when fast(): bits above count_ already hold the same upcoming bytes, so OR-ing them
+    // again is harmless; only whole bytes are counted as loaded.
+    void refill_fast() {
+        buffer_ |= load_le64(data_ + next_) << count_;
+        next_ += static_cast<std::size_t>((63 - count_) >> 3);
+        count_ |= 56;
+    }
     void refill() {
-        if (next_ + 8 <= size_) {
-            std::uint64_t word = 0;
-            if constexpr (std::endian::native == std::endian::little) {
-                std::memcpy(&word, data_ + next_, 8);  // one load instead of eight
-            } else {
-                for (int k = 7; k >= 0; --k) word = word << 8 | data_[next_ + k];
-            }
-            // Bits above count_ already hold the same upcoming bytes, so OR-ing them again is
-            // harmless; only whole bytes are counted as loaded.
-            buffer_ |= word << count_;
-            const int bytes = (63 - count_) >> 3;
-            next_ += bytes;
-            count_ += 8 * bytes;
+        if (fast()) {
+            refill_fast();
             return;
         }
         while (count_ <= 56) {
@@ -53,6 +67,7 @@ class BitReader {
             count_ += 8;
         }
     }
+    std::uint64_t buffer() const { return buffer_; }
     std::uint32_t peek(int n) const {
         return static_cast<std::uint32_t>(buffer_ & ((std::uint64_t{1} << n) - 1));
     }
@@ -93,76 +108,133 @@ class BitReader {
     int count_ = 0;
 };
 
+// One table entry: value << 16 | kind << 12 | extra << 4 | length, where `length` is the
+// number of code bits this entry accounts for (for a subtable pointer: the main table's bits),
+// `extra` the extra bits that follow (or a subtable's index bits) and `value` a literal, a
+// length or distance base, or a subtable's first index.
+// `unused`: a symbol the format reserves (literal/length 286-287, distance 30-31), value = it.
+enum Kind : std::uint32_t { invalid = 0, literal = 1, length = 2, end = 3, subtable = 4, unused = 5 };
+constexpr std::uint32_t entry(std::uint32_t value, Kind kind, std::uint32_t extra,
+                              std::uint32_t length) {
+    return value << 16 | std::uint32_t{kind} << 12 | extra << 4 | length;
+}
+constexpr std::uint32_t entry_length(std::uint32_t e) { return e & 15; }
+constexpr std::uint32_t entry_extra(std::uint32_t e) { return (e >> 4) & 31; }
+constexpr Kind entry_kind(std::uint32_t e) { return static_cast<Kind>((e >> 12) & 15); }
+constexpr std::uint32_t entry_value(std::uint32_t e) { return e >> 16; }
+
+// What each symbol of an alphabet decodes to.
+using SymbolMeaning = std::uint32_t (*)(std::size_t symbol);
+std::uint32_t literal_length_meaning(std::size_t s) {
+    if (s < 256) return entry(static_cast<std::uint32_t>(s), literal, 0, 0);
+    if (s == end_of_block) return entry(0, end, 0, 0);
+    if (s > 285) return entry(static_cast<std::uint32_t>(s), unused, 0, 0);
+    return entry(length_base[s - 257], length, length_extra[s - 257], 0);
+}
+std::uint32_t distance_meaning(std::size_t s) {
+    if (s >= distance_symbols) return entry(static_cast<std::uint32_t>(s), unused, 0, 0);
+    return entry(distance_base[s], length, distance_extra[s], 0);
+}
+
 // A canonical Huffman code (RFC 1951 section 3.2.2) decoded by a table of the first
-// `fast_bits` bits, with a walk over the code lengths for the rare longer codes.
+// `main_bits` bits, whose entries for longer codes point to subtables of the remaining bits.
+template <int main_bits>
 class Huffman {
   public:
-    static constexpr int fast_bits = 10;
-
     // Builds the code of `lengths`; returns an error text, or "" when the lengths are usable.
     // `allow_sparse`: an empty code, or one code of length one, is accepted (RFC 1951 allows
-    // one distance code of one bit; zlib accepts the same for literal/length codes).
-    std::string build(std::span<const std::uint8_t> lengths, bool allow_sparse) {
-        count_.fill(0);
-        fast_.fill(0);
-        for (std::uint8_t l : lengths) ++count_[l];
-        count_[0] = 0;
+    // one distance code of one bit; zlib accepts the same for literal/length codes). Bit
+    // patterns that are no code decode to an invalid entry.
+    std::string build(std::span<const std::uint8_t> lengths, bool allow_sparse,
+                      SymbolMeaning meaning) {
+        std::array<std::uint16_t, max_bits + 1> count{};
+        for (std::uint8_t l : lengths) ++count[l];
+        count[0] = 0;
         int used = 0;
         std::int32_t left = 1;  // codes still free at the current length
         for (int len = 1; len <= max_bits; ++len) {
-            left = 2 * left - count_[len];
-            used += count_[len];
+            left = 2 * left - count[len];
+            used += count[len];
             if (left < 0) return "over-subscribed (more codes than the lengths allow)";
         }
-        if (left > 0 && !(allow_sparse && used <= 1 && count_[1] == used))
+        if (left > 0 && !(allow_sparse && used <= 1 && count[1] == used))
             return "incomplete (the lengths leave codes unused)";
-        // Symbols ordered by code length, then by value: their canonical codes are consecutive.
-        std::array<std::uint16_t, max_bits + 2> offset{};
-        for (int len = 1; len <= max_bits; ++len) offset[len + 1] = offset[len] + count_[len];
         std::array<std::uint16_t, literal_length_symbols> codes{};
         canonical_codes(lengths, std::span(codes).first(lengths.size()));
+        constexpr std::uint32_t main_size = 1u << main_bits, main_mask = main_size - 1;
+        std::fill(table_.begin(), table_.begin() + main_size, entry(0, invalid, 0, 0));
+        // The longest code behind each main-table prefix sets the size of its subtable.
+        std::array<std::uint8_t, main_size> longest{};
+        for (std::size_t s = 0; s < lengths.size(); ++s)
+            if (lengths[s] > main_bits)
+                longest[codes[s] & main_mask] =
+                    std::max(longest[codes[s] & main_mask], lengths[s]);
+        std::uint32_t next = main_size;
+        for (std::uint32_t p = 0; p < main_size; ++p) {
+            if (longest[p] == 0) continue;
+            const std::uint32_t bits = longest[p] - main_bits;
+            // A complete code needs at most 1332 entries for 286 symbols (zlib's "enough").
+            if (next + (1u << bits) > table_.size()) return "too deep for the decoding table";
+            table_[p] = entry(next, subtable, bits, main_bits);
+            std::fill(table_.begin() + next, table_.begin() + next + (1u << bits),
+                      entry(0, invalid, 0, 0));
+            next += 1u << bits;
+        }
         for (std::size_t s = 0; s < lengths.size(); ++s) {
-            const int len = lengths[s];
+            const std::uint32_t len = lengths[s];
             if (len == 0) continue;
-            symbols_[offset[len]++] = static_cast<std::uint16_t>(s);
-            if (len > fast_bits) continue;
-            // The table is indexed by the next bits as they arrive, i.e. by the bit-reversed
-            // code; every entry whose low `len` bits match gets the symbol.
-            for (std::uint32_t i = codes[s]; i < (1u << fast_bits); i += 1u << len)
-                fast_[i] = static_cast<std::uint16_t>(s << 4 | static_cast<std::uint32_t>(len));
+            const std::uint32_t code = codes[s];  // bit-reversed: indexed by bits as they arrive
+            if (len <= main_bits) {
+                const std::uint32_t e = meaning(s) | len;
+                for (std::uint32_t i = code; i < main_size; i += 1u << len) table_[i] = e;
+                continue;
+            }
+            const std::uint32_t head = table_[code & main_mask];
+            const std::uint32_t base = entry_value(head), sub_bits = entry_extra(head);
+            const std::uint32_t rest = len - main_bits, e = meaning(s) | rest;
+            for (std::uint32_t i = code >> main_bits; i < (1u << sub_bits); i += 1u << rest)
+                table_[base + i] = e;
         }
         return "";
     }
 
-    // The next symbol, or -1 for a bit pattern that is no code. Needs max_bits buffered bits.
-    int decode(BitReader& in) const {
-        const std::uint16_t e = fast_[in.peek(fast_bits)];
-        if (e != 0) {
-            in.consume(e & 15);
-            return e >> 4;
+    // The entry of the next code in `bits` (at least max_bits valid bits), after consuming its
+    // code bits from `in`; entry_kind() is invalid for a bit pattern that is no code.
+    std::uint32_t decode(BitReader& in) const {
+        std::uint32_t e = table_[in.buffer() & ((1u << main_bits) - 1)];
+        if (entry_kind(e) == subtable) {
+            in.consume(main_bits);
+            e = table_[entry_value(e) + (in.buffer() & ((1u << entry_extra(e)) - 1))];
         }
-        // Walk the lengths: codes of length `len` are [first, first + count) (section 3.2.2).
-        const std::uint32_t bits = in.peek(max_bits);
-        std::int32_t code = 0, first = 0, index = 0;
-        for (int len = 1; len <= max_bits; ++len) {
-            code |= static_cast<std::int32_t>((bits >> (len - 1)) & 1);
-            const std::int32_t n = count_[len];
-            if (code - first < n) {
-                in.consume(len);
-                return symbols_[static_cast<std::size_t>(index + code - first)];
-            }
-            index += n;
-            first = (first + n) << 1;
-            code <<= 1;
-        }
-        return -1;
+        in.consume(static_cast<int>(entry_length(e)));
+        return e;
     }
 
   private:
-    std::array<std::uint16_t, 1 << fast_bits> fast_{};  // symbol << 4 | length; 0: look further
-    std::array<std::uint16_t, max_bits + 1> count_{};
-    std::array<std::uint16_t, literal_length_symbols> symbols_{};
+    std::array<std::uint32_t, (1u << main_bits) + 2048> table_{};
 };
+
+using LiteralCode = Huffman<10>;
+using DistanceCode = Huffman<8>;
+
+// The fixed codes of section 3.2.6, built once.
+struct FixedCodes {
+    LiteralCode literal;
+    DistanceCode distance;
+    FixedCodes() {
+        std::array<std::uint8_t, literal_length_symbols> lit{};
+        for (int s = 0; s < literal_length_symbols; ++s)
+            lit[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
+        std::array<std::uint8_t, 32> dist{};
+        dist.fill(fixed_distance_length);
+        literal.build(lit, false, literal_length_meaning);
+        distance.build(dist, false, distance_meaning);
+    }
+};
+const FixedCodes& fixed_codes() {
+    static const FixedCodes codes;
+    return codes;
+}
 
 class Inflater {
   public:
@@ -179,11 +251,10 @@ class Inflater {
             if (type == 0) {
                 stored_block();
             } else if (type == 1) {
-                fixed_codes();
-                codes_block();
+                codes_block(fixed_codes().literal, fixed_codes().distance);
             } else if (type == 2) {
                 dynamic_codes();
-                codes_block();
+                codes_block(literal_, distance_);
             } else {
                 fail(block_start_,
                      "block type 3 is reserved (expected 0 stored, 1 fixed or 2 dynamic)");
@@ -252,16 +323,6 @@ class Inflater {
              "data inflates to more than the expected " + std::to_string(expected_) + " bytes");
     }
 
-    void fixed_codes() {
-        std::array<std::uint8_t, literal_length_symbols> lit{};
-        for (int s = 0; s < literal_length_symbols; ++s)
-            lit[s] = static_cast<std::uint8_t>(fixed_literal_length(s));
-        std::array<std::uint8_t, 32> dist{};
-        dist.fill(fixed_distance_length);
-        literal_.build(lit, false);
-        distance_.build(dist, false);
-    }
-
     // Section 3.2.7: HLIT, HDIST, HCLEN, the code length code, then the run-length coded
     // lengths of both codes.
     void dynamic_codes() {
@@ -280,8 +341,12 @@ class Inflater {
         for (int i = 0; i < hclen; ++i)
             cl_lengths[code_length_order[i]] = static_cast<std::uint8_t>(in_.bits(3));
         check_truncated();
-        Huffman cl;
-        if (std::string e = cl.build(cl_lengths, false); !e.empty())
+        DistanceCode cl;  // 7-bit codes: the main table alone decodes them
+        if (std::string e = cl.build(cl_lengths, false,
+                                     [](std::size_t s) {
+                                         return entry(static_cast<std::uint32_t>(s), literal, 0, 0);
+                                     });
+            !e.empty())
             fail(block_start_, "code length code is " + e);
 
         std::array<std::uint8_t, 286 + 30> lengths{};
@@ -289,8 +354,9 @@ class Inflater {
         for (int i = 0; i < total;) {
             in_.refill();
             const std::size_t at = in_.byte_position();
-            const int sym = cl.decode(in_);
-            if (sym < 0) fail(at, "invalid code in the code lengths");
+            const std::uint32_t e = cl.decode(in_);
+            if (entry_kind(e) == invalid) fail(at, "invalid code in the code lengths");
+            const std::uint32_t sym = entry_value(e);
             if (sym < 16) {
                 lengths[i++] = static_cast<std::uint8_t>(sym);
                 continue;
@@ -315,56 +381,103 @@ class Inflater {
         check_truncated();
         if (lengths[end_of_block] == 0)
             fail(block_start_, "dynamic block has no end-of-block code");
-        if (std::string e = literal_.build(std::span(lengths).first(hlit), true); !e.empty())
+        if (std::string e = literal_.build(std::span(lengths).first(hlit), true,
+                                           literal_length_meaning);
+            !e.empty())
             fail(block_start_, "literal/length code is " + e);
-        if (std::string e = distance_.build(std::span(lengths).subspan(hlit, hdist), true);
+        if (std::string e = distance_.build(std::span(lengths).subspan(hlit, hdist), true,
+                                            distance_meaning);
             !e.empty())
             fail(block_start_, "distance code is " + e);
     }
 
+    // Copies a match of `length` bytes from `dist` back; the caller has checked both.
+    static void copy_match(unsigned char* d, std::size_t dist, std::size_t length, bool slack) {
+        const unsigned char* s = d - dist;
+        if (slack && dist >= 8) {
+            // Eight bytes at a time: with dist >= 8 no word overlaps the one being written; the
+            // caller guarantees 8 bytes of room after the match for the last word's overshoot.
+            for (std::size_t k = 0; k < length; k += 8) std::memcpy(d + k, s + k, 8);
+        } else if (dist == 1) {
+            std::memset(d, *s, length);
+        } else {
+            for (std::size_t k = 0; k < length; ++k) d[k] = s[k];
+        }
+    }
+
+    [[noreturn]] void bad_literal(std::size_t at, std::uint32_t e) const {
+        if (entry_kind(e) == unused)
+            fail(at, "invalid length symbol " + std::to_string(entry_value(e)));
+        fail(at, "invalid literal/length code");
+    }
+    [[noreturn]] void bad_distance_code(std::size_t at, std::uint32_t e) const {
+        if (entry_kind(e) == unused)
+            fail(at, "invalid distance symbol " + std::to_string(entry_value(e)));
+        fail(at, "invalid distance code");
+    }
+    [[noreturn]] void bad_distance(std::size_t at, std::size_t dist) const {
+        fail(at, "distance " + std::to_string(dist) +
+                     " reaches back before the start of the data (" + std::to_string(written_) +
+                     " bytes written)");
+    }
+
     // Section 3.2.5: literals, and <length, backward distance> pairs, up to end-of-block.
-    void codes_block() {
+    void codes_block(const LiteralCode& literal_code, const DistanceCode& distance_code) {
         unsigned char* out = out_.data();
-        for (;;) {
-            in_.refill();  // 56 bits: enough for a length code, its extra bits, a distance and its
-                           // extra bits
-            const std::size_t at = in_.byte_position();
-            const int sym = literal_.decode(in_);
-            if (sym < 256) {
-                if (sym < 0) fail(at, "invalid literal/length code");
-                check_truncated();
-                if (written_ == expected_) overflow(at);
-                out[written_++] = static_cast<unsigned char>(sym);
+        // The fast loop: 8 input bytes for each refill, and room for the longest match plus a
+        // word, so neither end needs a check per symbol. 56 buffered bits hold a length code
+        // (15), its extra bits (5), a distance code (15) and its extra bits (13).
+        constexpr std::size_t out_margin = max_match + 8;
+        while (in_.fast() && expected_ - written_ >= out_margin) {
+            in_.refill_fast();
+            const std::uint64_t at_bits = in_.bit_position();
+            std::uint32_t e = literal_code.decode(in_);
+            const Kind kind = entry_kind(e);
+            if (kind == literal) {
+                out[written_++] = static_cast<unsigned char>(entry_value(e));
                 continue;
             }
-            if (sym == end_of_block) {
+            const std::size_t at = static_cast<std::size_t>(at_bits / 8);
+            if (kind != length) {
+                if (kind == end) return;
+                bad_literal(at, e);
+            }
+            const std::size_t len = entry_value(e) + in_.peek(static_cast<int>(entry_extra(e)));
+            in_.consume(static_cast<int>(entry_extra(e)));
+            e = distance_code.decode(in_);
+            if (entry_kind(e) != length) bad_distance_code(at, e);
+            const std::size_t dist = entry_value(e) + in_.peek(static_cast<int>(entry_extra(e)));
+            in_.consume(static_cast<int>(entry_extra(e)));
+            if (dist > written_) bad_distance(at, dist);
+            copy_match(out + written_, dist, len, true);
+            written_ += len;
+        }
+        // The checked loop near the ends of the input or the output.
+        for (;;) {
+            in_.refill();
+            const std::size_t at = in_.byte_position();
+            std::uint32_t e = literal_code.decode(in_);
+            const Kind kind = entry_kind(e);
+            if (kind == literal) {
+                check_truncated();
+                if (written_ == expected_) overflow(at);
+                out[written_++] = static_cast<unsigned char>(entry_value(e));
+                continue;
+            }
+            if (kind == end) {
                 check_truncated();
                 return;
             }
-            if (sym > 285) fail(at, "invalid length symbol " + std::to_string(sym));
-            const int li = sym - 257;
-            const std::size_t length = length_base[li] + in_.bits(length_extra[li]);
-            const int dsym = distance_.decode(in_);
-            if (dsym < 0) fail(at, "invalid distance code");
-            if (dsym >= distance_symbols)
-                fail(at, "invalid distance symbol " + std::to_string(dsym));
-            const std::size_t dist = distance_base[dsym] + in_.bits(distance_extra[dsym]);
+            if (kind != length) bad_literal(at, e);
+            const std::size_t len = entry_value(e) + in_.bits(static_cast<int>(entry_extra(e)));
+            e = distance_code.decode(in_);
+            if (entry_kind(e) != length) bad_distance_code(at, e);
+            const std::size_t dist = entry_value(e) + in_.bits(static_cast<int>(entry_extra(e)));
             check_truncated();
-            if (dist > written_) {
-                fail(at, "distance " + std::to_string(dist) +
-                             " reaches back before the start of the data (" +
-                             std::to_string(written_) + " bytes written)");
-            }
-            if (length > expected_ - written_) overflow(at);
-            unsigned char* d = out + written_;
-            const unsigned char* s = d - dist;
-            if (dist >= 8 && length + 8 <= expected_ - written_) {
-                // Eight bytes at a time: with dist >= 8 no piece overlaps the one being written.
-                for (std::size_t k = 0; k < length; k += 8) std::memcpy(d + k, s + k, 8);
-            } else {
-                for (std::size_t k = 0; k < length; ++k) d[k] = s[k];
-            }
-            written_ += length;
+            if (dist > written_) bad_distance(at, dist);
+            if (len > expected_ - written_) overflow(at);
+            copy_match(out + written_, dist, len, len + 8 <= expected_ - written_);
+            written_ += len;
         }
     }
 
@@ -373,7 +486,8 @@ class Inflater {
     std::size_t expected_;
     std::size_t written_ = 0;
     std::size_t block_start_ = 0;
-    Huffman literal_, distance_;
+    LiteralCode literal_;
+    DistanceCode distance_;
 };
 
 }  // namespace
