@@ -82,4 +82,15 @@ std::uint32_t adler32(std::span<const unsigned char> data, std::uint32_t adler) 
     return s2 << 16 | s1;
 }
 
+std::uint32_t adler32_combine(std::uint32_t first, std::uint32_t second, std::uint64_t second_size) {
+    // Summing B after A starts s1 at s1(A) instead of 1, which adds s1(A) - 1 to each of B's
+    // n running sums: s1 = s1(A) + s1(B) - 1, s2 = s2(A) + s2(B) + n (s1(A) - 1), mod 65521.
+    const std::uint64_t n = second_size % adler_base;
+    const std::uint64_t a1 = first & 0xffff, a2 = first >> 16;
+    const std::uint64_t b1 = second & 0xffff, b2 = second >> 16;
+    const std::uint64_t s1 = (a1 + b1 + adler_base - 1) % adler_base;
+    const std::uint64_t s2 = (a2 + b2 + n * ((a1 + adler_base - 1) % adler_base)) % adler_base;
+    return static_cast<std::uint32_t>(s2 << 16 | s1);
+}
+
 }  // namespace hdrtone::io

@@ -17,4 +17,8 @@ std::uint32_t crc32(std::span<const unsigned char> data, std::uint32_t crc = 0);
 // `adler` is the value for the bytes before `data` (1 to start).
 std::uint32_t adler32(std::span<const unsigned char> data, std::uint32_t adler = 1);
 
+// The Adler-32 of A followed by B from adler32(A), adler32(B) and B's length, so that pieces
+// can be summed in parallel.
+std::uint32_t adler32_combine(std::uint32_t first, std::uint32_t second, std::uint64_t second_size);
+
 }  // namespace hdrtone::io

@@ -4,7 +4,7 @@
 // fixed-code and a dynamic-code block. The whole input is in memory, so the window is the
 // input itself and positions index it directly.
 
-#include "io/deflate.hpp"
+#include "io/deflate_piece.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,7 +13,6 @@
 #include <cstring>
 #include <vector>
 
-#include "io/checksum.hpp"
 #include "io/deflate_tables.hpp"
 #include "io/huffman_build.hpp"
 
@@ -50,9 +49,6 @@ constexpr std::uint32_t window_mask = window_size - 1;
 constexpr std::uint32_t too_far = 4096;
 // Symbols per block: enough to amortise a dynamic header, few enough to adapt to the data.
 constexpr std::size_t block_symbols = 16384;
-// Positions are 32-bit; inputs longer than this are compressed as independent segments whose
-// matches do not cross segment boundaries.
-constexpr std::size_t segment_bytes = std::size_t{1} << 30;
 
 // One LZ77 symbol: a literal (dist == 0, value = the byte) or a match (value = its length).
 struct Symbol {
@@ -92,36 +88,51 @@ inline int distance_code(std::uint32_t d) {
     return d <= 256 ? distance_codes[d - 1] : distance_codes[256 + ((d - 1) >> 7)];
 }
 
-// LSB-first bit packing (section 3.1.1) into a byte vector.
+// LSB-first bit packing (section 3.1.1) into a byte vector through a 64-bit buffer: put() adds
+// bits, flush() stores the whole bytes with one 8-byte write. Up to 56 bits may be put between
+// flushes; reserve() makes room for the bytes of a block before it is written.
 class BitWriter {
   public:
-    explicit BitWriter(std::vector<unsigned char>& out) : out_(out) {}
+    explicit BitWriter(std::vector<unsigned char>& out) : out_(out), pos_(out.size()) {}
+    ~BitWriter() { out_.resize(pos_); }
+    void reserve(std::size_t bytes) {
+        if (out_.size() < pos_ + bytes + 8) out_.resize(std::max(2 * out_.size(), pos_ + bytes + 8));
+    }
     void put(std::uint32_t bits, int n) {
         buffer_ |= std::uint64_t{bits} << count_;
         count_ += n;
-        if (count_ >= 32) {
-            const unsigned char b[4] = {static_cast<unsigned char>(buffer_),
-                                        static_cast<unsigned char>(buffer_ >> 8),
-                                        static_cast<unsigned char>(buffer_ >> 16),
-                                        static_cast<unsigned char>(buffer_ >> 24)};
-            out_.insert(out_.end(), b, b + 4);
-            buffer_ >>= 32;
-            count_ -= 32;
-        }
+    }
+    void flush() {
+        std::uint64_t word = buffer_;
+        if constexpr (std::endian::native == std::endian::big) word = byteswap(word);
+        std::memcpy(out_.data() + pos_, &word, 8);
+        pos_ += static_cast<std::size_t>(count_ >> 3);
+        buffer_ >>= count_ & ~7;
+        count_ &= 7;
     }
     // Pads with zero bits to a byte boundary and empties the buffer.
     void align() {
-        for (; count_ > 0; count_ -= 8) {
-            out_.push_back(static_cast<unsigned char>(buffer_));
-            buffer_ >>= 8;
-        }
+        reserve(0);
+        flush();
+        if (count_ > 0) ++pos_;
         count_ = 0;
         buffer_ = 0;
     }
-    void bytes(const unsigned char* p, std::size_t n) { out_.insert(out_.end(), p, p + n); }
+    // Raw bytes; only after align().
+    void bytes(const unsigned char* p, std::size_t n) {
+        reserve(n);
+        if (n > 0) std::memcpy(out_.data() + pos_, p, n);
+        pos_ += n;
+    }
 
   private:
+    static std::uint64_t byteswap(std::uint64_t v) {
+        std::uint64_t r = 0;
+        for (int k = 0; k < 8; ++k) r = r << 8 | ((v >> (8 * k)) & 0xff);
+        return r;
+    }
     std::vector<unsigned char>& out_;
+    std::size_t pos_;
     std::uint64_t buffer_ = 0;
     int count_ = 0;
 };
@@ -186,9 +197,11 @@ class BlockWriter {
         if (stored_bits <= fixed_bits && stored_bits <= dynamic_bits) {
             stored(raw, final);
         } else if (fixed_bits <= dynamic_bits) {
+            out_.reserve(static_cast<std::size_t>(fixed_bits / 8) + 16);
             out_.put(final ? 3 : 2, 3);  // BFINAL, BTYPE = 01 (LSB first)
             symbols_with(symbols, fixed_literal_, fixed_distance_);
         } else {
+            out_.reserve(static_cast<std::size_t>(dynamic_bits / 8) + 16);
             out_.put(final ? 5 : 4, 3);  // BTYPE = 10
             write_header(header);
             symbols_with(symbols, lit, dist);
@@ -196,6 +209,7 @@ class BlockWriter {
     }
 
     void stored(std::span<const unsigned char> raw, bool final) {
+        out_.reserve(0);
         std::size_t pos = 0;
         do {
             const std::size_t n = std::min<std::size_t>(65535, raw.size() - pos);
@@ -269,11 +283,16 @@ class BlockWriter {
         out_.put(static_cast<std::uint32_t>(h.hlit - 257), 5);
         out_.put(static_cast<std::uint32_t>(h.hdist - 1), 5);
         out_.put(static_cast<std::uint32_t>(h.hclen - 4), 4);
-        for (int i = 0; i < h.hclen; ++i) out_.put(h.cl.lengths[code_length_order[i]], 3);
+        out_.flush();
+        for (int i = 0; i < h.hclen; ++i) {
+            out_.put(h.cl.lengths[code_length_order[i]], 3);
+            out_.flush();
+        }
         for (std::size_t i = 0; i < h.symbols.size(); ++i) {
             const int s = h.symbols[i];
             out_.put(h.cl.bits[s], h.cl.lengths[s]);
             if (s >= 16) out_.put(h.extra[i], s == 16 ? 2 : s == 17 ? 3 : 7);
+            out_.flush();
         }
     }
 
@@ -281,21 +300,30 @@ class BlockWriter {
         for (const Symbol& s : symbols) {
             if (s.dist == 0) {
                 out_.put(lit.bits[s.value], lit.lengths[s.value]);
+                out_.flush();
                 continue;
             }
             const int lc = length_codes[s.value];
             out_.put(lit.bits[257 + lc], lit.lengths[257 + lc]);
-            if (length_extra[lc] != 0) out_.put(s.value - length_base[lc], length_extra[lc]);
+            out_.put(s.value - length_base[lc], length_extra[lc]);
             const int dc = distance_code(s.dist);
             out_.put(dist.bits[dc], dist.lengths[dc]);
-            if (distance_extra[dc] != 0) out_.put(s.dist - distance_base[dc], distance_extra[dc]);
+            out_.put(s.dist - distance_base[dc], distance_extra[dc]);
+            out_.flush();  // at most 7 + 15 + 5 + 15 + 13 bits
         }
         out_.put(lit.bits[end_of_block], lit.lengths[end_of_block]);
+        out_.flush();
     }
 
     BitWriter& out_;
     Code fixed_literal_, fixed_distance_;
 };
+
+inline std::uint32_t load32(const unsigned char* p) {
+    std::uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
 
 // The number of equal bytes at a and b, up to `max`, eight at a time.
 inline int match_length(const unsigned char* a, const unsigned char* b, int max) {
@@ -315,18 +343,28 @@ inline int match_length(const unsigned char* a, const unsigned char* b, int max)
     return n;
 }
 
-// LZ77 over one segment; hands full symbol buffers to the block writer.
+// LZ77 over one piece; hands full symbol buffers to the block writer. Positions index the
+// window (dictionary, then the piece); the dictionary's positions are hashed but not coded.
+// Candidates come from a hash of the next four bytes (fewer false candidates than zlib's three;
+// matches of three bytes are then only found where four match), checked on four bytes at the
+// current best length before they are measured.
 class Matcher {
   public:
-    Matcher(std::span<const unsigned char> data, const LevelConfig& config, BlockWriter& blocks,
-            bool final)
-        : data_(data),
+    Matcher(std::span<const unsigned char> window, std::size_t dictionary,
+            const LevelConfig& config, BlockWriter& blocks, bool final)
+        : data_(window),
+          start_(static_cast<std::uint32_t>(dictionary)),
           config_(config),
           blocks_(blocks),
           final_(final),
           head_(1u << hash_bits, 0),
-          prev_(window_size, 0) {
+          prev_(window_size, 0),
+          block_start_(dictionary),
+          covered_(dictionary) {
         symbols_.reserve(block_symbols);
+        const std::uint32_t from = start_ > window_size ? start_ - window_size : 0;
+        for (std::uint32_t p = from; p < start_; ++p)
+            if (can_hash(p)) insert(p);
     }
 
     void run() {
@@ -338,10 +376,9 @@ class Matcher {
     }
 
   private:
+    static constexpr int hash_bytes = 4;
     std::uint32_t hash(std::uint32_t pos) const {
-        const unsigned char* p = data_.data() + pos;
-        const std::uint32_t v = std::uint32_t{p[0]} << 16 | std::uint32_t{p[1]} << 8 | p[2];
-        return (v * 0x9e3779b1u) >> (32 - hash_bits);
+        return (load32(data_.data() + pos) * 0x9e3779b1u) >> (32 - hash_bits);
     }
     // Adds pos to its chain and returns the previous head (position + 1; 0 for none).
     std::uint32_t insert(std::uint32_t pos) {
@@ -351,7 +388,9 @@ class Matcher {
         h = pos + 1;
         return old;
     }
-    bool can_hash(std::uint32_t pos) const { return std::size_t{pos} + min_match <= data_.size(); }
+    bool can_hash(std::uint32_t pos) const {
+        return std::size_t{pos} + hash_bytes <= data_.size();
+    }
 
     // The longest match at pos longer than `best`, following the chain from `candidate`;
     // returns its length (0 when none is longer) and sets dist.
@@ -360,17 +399,23 @@ class Matcher {
         if (best >= max) return 0;
         int chain = best >= config_.good ? config_.chain >> 2 : config_.chain;
         const unsigned char* s = data_.data() + pos;
+        const std::uint32_t first = load32(s);
+        // The four bytes ending at the current best length (best >= 3, pos + 4 <= size).
+        int tail = best - 3;
+        std::uint32_t at_tail = load32(s + tail);
         int found = 0;
         while (candidate != 0 && chain-- > 0) {
             const std::uint32_t c = candidate - 1;
             if (pos - c > window_size) break;
             const unsigned char* m = data_.data() + c;
-            if (m[best] == s[best] && m[0] == s[0] && m[1] == s[1]) {
+            if (load32(m + tail) == at_tail && load32(m) == first) {
                 const int len = match_length(s, m, max);
                 if (len > best) {
                     best = found = len;
                     dist = pos - c;
                     if (len >= config_.nice || len >= max) break;
+                    tail = std::min(best - 3, max - 4);
+                    at_tail = load32(s + tail);
                 }
             }
             const std::uint32_t next = prev_[c & window_mask];
@@ -400,12 +445,12 @@ class Matcher {
 
     void greedy() {
         const std::uint32_t end = static_cast<std::uint32_t>(data_.size());
-        for (std::uint32_t pos = 0; pos < end;) {
+        for (std::uint32_t pos = start_; pos < end;) {
             std::uint32_t dist = 0;
             int len = 0;
             if (can_hash(pos)) {
                 const std::uint32_t candidate = insert(pos);
-                if (candidate != 0) len = longest(pos, candidate, min_match - 1, dist);
+                if (candidate != 0) len = longest(pos, candidate, min_match, dist);
             }
             if (len < min_match) {
                 literal(pos++);
@@ -427,13 +472,13 @@ class Matcher {
         int prev_len = 0;
         std::uint32_t prev_dist = 0;
         bool pending = false;  // the byte at pos - 1 is not yet emitted
-        for (std::uint32_t pos = 0; pos < end;) {
+        for (std::uint32_t pos = start_; pos < end;) {
             int len = 0;
             std::uint32_t dist = 0;
             if (can_hash(pos)) {
                 const std::uint32_t candidate = insert(pos);
                 if (candidate != 0 && prev_len < config_.lazy)
-                    len = longest(pos, candidate, std::max(prev_len, min_match - 1), dist);
+                    len = longest(pos, candidate, std::max(prev_len, min_match), dist);
             }
             if (prev_len >= min_match && len <= prev_len) {
                 match(prev_len, prev_dist);
@@ -455,49 +500,33 @@ class Matcher {
     }
 
     std::span<const unsigned char> data_;
+    std::uint32_t start_;
     const LevelConfig& config_;
     BlockWriter& blocks_;
     bool final_;
     std::vector<std::uint32_t> head_, prev_;
     std::vector<Symbol> symbols_;
-    std::size_t block_start_ = 0, covered_ = 0;
+    std::size_t block_start_, covered_;
 };
 
 }  // namespace
 
-std::vector<unsigned char> zlib_compress(std::span<const unsigned char> data, int level) {
-    level = std::clamp(level, 0, 9);
-    std::vector<unsigned char> out;
-    out.reserve(data.size() / 2 + 64);
-    // RFC 1950 section 2.2: CM = 8, CINFO = 7 (32 KiB window), FLEVEL from the level, and
-    // FCHECK making CMF * 256 + FLG a multiple of 31.
-    const unsigned cmf = 0x78;
-    const unsigned flevel = level <= 1 ? 0 : level <= 5 ? 1 : level == 6 ? 2 : 3;
-    unsigned flg = flevel << 6;
-    flg += 31 - (cmf * 256 + flg) % 31;
-    out.push_back(static_cast<unsigned char>(cmf));
-    out.push_back(static_cast<unsigned char>(flg));
+namespace deflate {
 
+void deflate_piece(std::span<const unsigned char> window, std::size_t dictionary, int level,
+                   bool final, std::vector<unsigned char>& out) {
+    level = std::clamp(level, 0, 9);
     BitWriter bits(out);
     BlockWriter blocks(bits);
     if (level == 0) {
-        blocks.stored(data, true);
-    } else {
-        std::size_t pos = 0;
-        do {
-            const std::size_t n = std::min(segment_bytes, data.size() - pos);
-            Matcher(data.subspan(pos, n), level_configs[level], blocks, pos + n == data.size())
-                .run();
-            pos += n;
-        } while (pos < data.size());
+        blocks.stored(window.subspan(dictionary), final);
+        return;  // stored blocks end on a byte boundary
     }
+    Matcher(window, dictionary, level_configs[level], blocks, final).run();
+    if (!final) blocks.stored({}, false);  // sync flush: an empty stored block
     bits.align();
-    const std::uint32_t a = adler32(data);
-    const unsigned char trailer[4] = {
-        static_cast<unsigned char>(a >> 24), static_cast<unsigned char>(a >> 16),
-        static_cast<unsigned char>(a >> 8), static_cast<unsigned char>(a)};
-    out.insert(out.end(), trailer, trailer + 4);
-    return out;
 }
+
+}  // namespace deflate
 
 }  // namespace hdrtone::io

@@ -116,9 +116,11 @@ TEST(Deflate, RoundTripsAMillionBytes) {
 TEST(Deflate, CompressesRedundantDataAndBarelyGrowsRandomData) {
     EXPECT_LT(zlib_compress(Bytes(1000000, 0)).size(), 2000u);
     EXPECT_LT(zlib_compress(text_bytes(100000)).size(), 30000u);
-    // Random bytes go into stored blocks: 5 bytes per block of 16384 symbols, plus the wrapper.
+    // Random bytes go into stored blocks: 5 bytes per block of 16384 symbols (in each piece),
+    // 5 per empty stored block between pieces, plus the wrapper.
+    const std::size_t pieces = (1000000 + zlib_piece_bytes - 1) / zlib_piece_bytes;
     EXPECT_LE(zlib_compress(random_bytes(1000000, 6)).size(),
-              1000000u + 5 * (1000000 / 16384 + 1) + 6);
+              1000000u + 5 * pieces * (zlib_piece_bytes / 16384 + 1) + 5 * (pieces - 1) + 6);
 }
 
 TEST(Deflate, DecodesPythonZlibStreams) {
