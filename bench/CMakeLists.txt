@@ -18,3 +18,8 @@ target_compile_definitions(hdrtone_tmqi_bench PRIVATE HDRTONE_BENCH_DATA="${HDRT
 add_executable(hdrtone_exr_to_pfm micro/exr_to_pfm.cpp)
 target_link_libraries(hdrtone_exr_to_pfm PRIVATE hdrtone::hdrtone)
 target_include_directories(hdrtone_exr_to_pfm PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# DEFLATE / INFLATE speed in memory (src/io/deflate.hpp is internal), for bench/deflate_speed.sh.
+add_executable(hdrtone_deflate_bench micro/deflate_bench.cpp)
+target_link_libraries(hdrtone_deflate_bench PRIVATE hdrtone::hdrtone)
+target_include_directories(hdrtone_deflate_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_options(hdrtone_deflate_bench PRIVATE -Wall -Wextra)

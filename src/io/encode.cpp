@@ -17,11 +17,15 @@ std::uint64_t count_out_of_unit_range(const Image& image) {
 }
 
 WriteReport ldr_report(const Image& image, std::string_view format) {
+    return ldr_report(count_out_of_unit_range(image), image.value_count(), format);
+}
+
+WriteReport ldr_report(std::uint64_t clipped, std::uint64_t values, std::string_view format) {
     WriteReport report;
-    report.clipped = count_out_of_unit_range(image);
+    report.clipped = clipped;
     if (report.clipped > 0) {
         report.warnings.push_back(std::to_string(report.clipped) + " of " +
-                                  std::to_string(image.value_count()) +
+                                  std::to_string(values) +
                                   " values were outside [0, 1] and were clipped for the LDR " +
                                   std::string(format) + " output");
     }

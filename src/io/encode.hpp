@@ -39,6 +39,8 @@ std::uint64_t count_values(const Image& image, Pred pred) {
 std::uint64_t count_out_of_unit_range(const Image& image);
 // The report of an LDR write: the count and one warning when it is not zero.
 WriteReport ldr_report(const Image& image, std::string_view format);
+// The same from a count of clipped values among `values` (for writers that see rows in bands).
+WriteReport ldr_report(std::uint64_t clipped, std::uint64_t values, std::string_view format);
 
 // The bytes of a chunk of rows being written. Unlike std::string, growing it leaves the new
 // bytes uninitialised: a writer can make room for the worst case, fill what it needs and shrink

@@ -3,10 +3,12 @@
 // 5, 11.2). Values are display values: round(clamp(v, 0, 1) * (2^bits - 1)); when those codes
 // allow it exactly, they are stored as greyscale or as a palette instead. Each row gets the filter
 // whose output has the smallest sum of absolute values as signed bytes (the heuristic of PNG
-// spec section 12.8), then the rows go through one zlib stream.
+// spec section 12.8), then the rows go through one zlib stream. The work is done a band of rows
+// at a time by the row writer of png_rows.hpp; write_png feeds it the whole image.
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -19,6 +21,7 @@
 #include "io/encode.hpp"
 #include "io/formats.hpp"
 #include "io/png.hpp"
+#include "io/png_rows.hpp"
 
 namespace hdrtone::io {
 
@@ -60,25 +63,6 @@ void quantise_row(const Image& image, int y, int bits, unsigned char* row) {
     }
 }
 
-// How the quantised pixels are stored. Grey and palette layouts are chosen only when they hold
-// exactly the same codes, so they cost nothing in precision and often halve the file (as
-// libpng-based writers such as ImageMagick do by default).
-struct Layout {
-    int colour = png::rgb;
-    int depth = 8;
-    std::vector<std::uint32_t> palette;  // 0xRRGGBB, sorted, for colour type 3
-    int grey_step = 1;                   // 8-bit code = grey sample * grey_step, for depths below 8
-
-    std::size_t bits_per_pixel() const {
-        return static_cast<std::size_t>(png::samples_per_pixel(colour) * depth);
-    }
-    std::size_t row_bytes(int width) const {
-        return (static_cast<std::size_t>(width) * bits_per_pixel() + 7) / 8;
-    }
-    // Section 12.8: filters rarely help palette images and images of fewer than 8 bits.
-    bool adaptive_filter() const { return colour != png::palette && depth >= 8; }
-};
-
 // The smallest of 1, 2, 4, 8 bits that holds every value of `levels`: true when each is
 // a multiple of 255 / (2^d - 1).
 int grey_depth(const std::array<bool, 256>& levels) {
@@ -91,54 +75,74 @@ int grey_depth(const std::array<bool, 256>& levels) {
     return 8;
 }
 
-Layout choose_layout(std::span<const unsigned char> codes, int bits) {
-    Layout layout;
-    layout.depth = bits;
-    const std::size_t samples = codes.size() / static_cast<std::size_t>(bits / 8);
-    bool grey = true;
-    if (bits == 16) {
-        for (std::size_t i = 0; i < codes.size() && grey; i += 6)
-            grey = codes[i] == codes[i + 2] && codes[i] == codes[i + 4] &&
-                   codes[i + 1] == codes[i + 3] && codes[i + 1] == codes[i + 5];
-        if (grey) layout.colour = png::grey;
+// Grey and palette layouts are chosen only when they hold exactly the same codes, so they cost
+// nothing in precision and often halve the file. Rows of codes are added until the layout can
+// only be RGB.
+class LayoutChooser {
+  public:
+    explicit LayoutChooser(int bits) : bits_(bits) {
+        if (bits == 8) seen_.assign(std::size_t{1} << 18, 0);
+    }
+    // Returns false once RGB is certain (later rows change nothing).
+    bool add(std::span<const unsigned char> codes) {
+        if (bits_ == 16) {
+            for (std::size_t i = 0; i < codes.size() && grey_; i += 6)
+                grey_ = codes[i] == codes[i + 2] && codes[i] == codes[i + 4] &&
+                        codes[i + 1] == codes[i + 3] && codes[i + 1] == codes[i + 5];
+            return grey_;
+        }
+        // Distinct colours, in a bit set of all 2^24, until there are more than a palette holds.
+        for (std::size_t i = 0; i < codes.size(); i += 3) {
+            const std::uint32_t c =
+                std::uint32_t{codes[i]} << 16 | std::uint32_t{codes[i + 1]} << 8 | codes[i + 2];
+            grey_ = grey_ && codes[i] == codes[i + 1] && codes[i] == codes[i + 2];
+            levels_[codes[i]] = true;
+            std::uint64_t& word = seen_[c >> 6];
+            const std::uint64_t bit = std::uint64_t{1} << (c & 63);
+            if (word & bit) continue;
+            word |= bit;
+            colours_.push_back(c);
+            if (colours_.size() > 256 && !grey_) return false;
+        }
+        return true;
+    }
+
+    PngLayout layout() {
+        PngLayout layout;
+        layout.depth = bits_;
+        if (bits_ == 16) {
+            if (grey_) layout.colour = png::grey;
+            return layout;
+        }
+        if (colours_.size() > 256 && !grey_) return layout;
+        int palette_depth = 8;
+        for (int d : {4, 2, 1})
+            if (colours_.size() <= (std::size_t{1} << d)) palette_depth = d;
+        if (grey_) {
+            layout.colour = png::grey;
+            layout.depth = grey_depth(levels_);
+            layout.grey_step = 255 / ((1 << layout.depth) - 1);
+            if (layout.depth <= palette_depth || colours_.size() > 256) return layout;
+        }
+        layout.colour = png::palette;
+        layout.depth = palette_depth;
+        layout.grey_step = 1;
+        std::sort(colours_.begin(), colours_.end());
+        layout.palette = std::move(colours_);
         return layout;
     }
-    // Distinct colours, counted in a bit set of all 2^24 until there are more than a palette holds.
-    std::vector<std::uint64_t> seen(std::size_t{1} << 18, 0);
-    std::array<bool, 256> levels{};
-    std::vector<std::uint32_t> colours;
-    for (std::size_t i = 0; i < samples; i += 3) {
-        const std::uint32_t c =
-            std::uint32_t{codes[i]} << 16 | std::uint32_t{codes[i + 1]} << 8 | codes[i + 2];
-        grey = grey && codes[i] == codes[i + 1] && codes[i] == codes[i + 2];
-        levels[codes[i]] = true;
-        std::uint64_t& word = seen[c >> 6];
-        const std::uint64_t bit = std::uint64_t{1} << (c & 63);
-        if (word & bit) continue;
-        word |= bit;
-        colours.push_back(c);
-        if (colours.size() > 256 && !grey) return layout;
-    }
-    int palette_depth = 8;
-    for (int d : {4, 2, 1})
-        if (colours.size() <= (std::size_t{1} << d)) palette_depth = d;
-    if (grey) {
-        layout.colour = png::grey;
-        layout.depth = grey_depth(levels);
-        layout.grey_step = 255 / ((1 << layout.depth) - 1);
-        if (layout.depth <= palette_depth || colours.size() > 256) return layout;
-    }
-    layout.colour = png::palette;
-    layout.depth = palette_depth;
-    layout.grey_step = 1;
-    std::sort(colours.begin(), colours.end());
-    layout.palette = std::move(colours);
-    return layout;
-}
+
+  private:
+    int bits_;
+    bool grey_ = true;
+    std::vector<std::uint64_t> seen_;
+    std::array<bool, 256> levels_{};
+    std::vector<std::uint32_t> colours_;
+};
 
 // Row y of the image in the chosen layout (section 7.2: samples packed most significant bits
 // first below 8 bits).
-void pack_row(const Layout& layout, const unsigned char* codes, int width, unsigned char* row) {
+void pack_row(const PngLayout& layout, const unsigned char* codes, int width, unsigned char* row) {
     const std::size_t w = static_cast<std::size_t>(width);
     if (layout.colour == png::rgb) {
         std::copy(codes, codes + 3 * w * static_cast<std::size_t>(layout.depth / 8), row);
@@ -195,73 +199,170 @@ void filter_row(std::span<const unsigned char> row, std::span<const unsigned cha
     std::copy(scratch[best].begin(), scratch[best].end(), out + 1);
 }
 
+void check_bits(int bits) {
+    if (bits != 8 && bits != 16)
+        throw UsageError("PNG bit depth must be 8 or 16, got " + std::to_string(bits));
+}
+
+class PngRowWriter final : public RowWriter {
+  public:
+    PngRowWriter(const RowWriterSetup& setup, PngLayout layout)
+        : width_(setup.width),
+          height_(setup.height),
+          bits_(setup.options->png.bits),
+          layout_(std::move(layout)),
+          out_(*setup.out),
+          zlib_([this](std::span<const unsigned char> z) { compressed(z); }, compression_level),
+          above_(layout_.row_bytes(setup.width), 0) {
+        check_bits(bits_);
+        if (width_ <= 0 || height_ <= 0) throw UsageError("cannot write an empty image as PNG");
+        out_.write(png::signature);
+        // Section 11.2.2: width, height, bit depth, colour type, compression 0, filter 0,
+        // interlace 0.
+        std::vector<unsigned char> ihdr;
+        put_be32(ihdr, static_cast<std::uint32_t>(width_));
+        put_be32(ihdr, static_cast<std::uint32_t>(height_));
+        ihdr.insert(ihdr.end(), {static_cast<unsigned char>(layout_.depth),
+                                 static_cast<unsigned char>(layout_.colour), 0, 0, 0});
+        write_chunk(out_, "IHDR", ihdr);
+        if (layout_.colour == png::palette) {
+            std::vector<unsigned char> plte;
+            for (std::uint32_t c : layout_.palette)
+                plte.insert(plte.end(), {static_cast<unsigned char>(c >> 16),
+                                         static_cast<unsigned char>(c >> 8),
+                                         static_cast<unsigned char>(c)});
+            write_chunk(out_, "PLTE", plte);
+        }
+    }
+
+    void write_rows(const Image& rows) override { write_band(rows, 0, rows.height()); }
+
+    // Rows y0 .. y1 - 1 of `image` are the next rows of the PNG.
+    void write_band(const Image& image, int y0, int y1) {
+        const int n = y1 - y0;
+        if (n <= 0) return;
+        if (image.width() != width_ || n > height_ - rows_done_)
+            throw UsageError("PNG row writer: got " + std::to_string(n) + " rows of width " +
+                             std::to_string(image.width()) + " after " +
+                             std::to_string(rows_done_) + " of " + std::to_string(height_) +
+                             " rows of width " + std::to_string(width_));
+        const std::size_t row_bytes = layout_.row_bytes(width_);
+        const std::size_t code_row =
+            static_cast<std::size_t>(3 * bits_ / 8) * static_cast<std::size_t>(width_);
+        const std::size_t bpp = std::max<std::size_t>(1, layout_.bits_per_pixel() / 8);
+        filtered_.resize(static_cast<std::size_t>(n) * (row_bytes + 1));
+        // Rows are filtered against the unfiltered row above, so chunks of rows are independent;
+        // each counts its clipped values, summed in chunk order.
+        clipped_ += parallel_reduce_rows(n, width_, std::uint64_t{0}, [&](const RowChunk& c) {
+            std::vector<unsigned char> codes(code_row), row(row_bytes), above(row_bytes);
+            std::array<std::vector<unsigned char>, 5> scratch;
+            std::uint64_t clipped = 0;
+            if (c.y0 > 0) {
+                quantise_row(image, y0 + c.y0 - 1, bits_, codes.data());
+                pack_row(layout_, codes.data(), width_, above.data());
+            } else {
+                above = above_;
+            }
+            for (int y = c.y0; y < c.y1; ++y) {
+                for (float v : image.row(y0 + y)) clipped += !(v >= 0.0f && v <= 1.0f);
+                unsigned char* out = filtered_.data() + static_cast<std::size_t>(y) * (row_bytes + 1);
+                quantise_row(image, y0 + y, bits_, codes.data());
+                pack_row(layout_, codes.data(), width_, row.data());
+                if (layout_.adaptive_filter()) {
+                    filter_row(row, above, bpp, scratch, out);
+                } else {
+                    out[0] = png::none;
+                    std::copy(row.begin(), row.end(), out + 1);
+                }
+                std::swap(row, above);
+            }
+            return clipped;
+        }, [](std::uint64_t a, std::uint64_t b) { return a + b; });
+        std::vector<unsigned char> codes(code_row);
+        quantise_row(image, y1 - 1, bits_, codes.data());
+        pack_row(layout_, codes.data(), width_, above_.data());
+        rows_done_ += n;
+        zlib_.write(filtered_);
+    }
+
+    WriteReport finish() override {
+        if (rows_done_ != height_)
+            throw UsageError("PNG row writer: finished after " + std::to_string(rows_done_) +
+                             " of " + std::to_string(height_) + " rows");
+        zlib_.finish();
+        if (!idat_.empty()) write_chunk(out_, "IDAT", idat_);
+        write_chunk(out_, "IEND", {});
+        return ldr_report(clipped_,
+                          3 * static_cast<std::uint64_t>(width_) * static_cast<std::uint64_t>(height_),
+                          "PNG");
+    }
+
+  private:
+    // Compressed bytes become IDAT chunks of idat_bytes as they arrive.
+    void compressed(std::span<const unsigned char> z) {
+        while (!z.empty()) {
+            const std::size_t n = std::min(idat_bytes - idat_.size(), z.size());
+            idat_.insert(idat_.end(), z.begin(), z.begin() + static_cast<std::ptrdiff_t>(n));
+            z = z.subspan(n);
+            if (idat_.size() == idat_bytes) {
+                write_chunk(out_, "IDAT", idat_);
+                idat_.clear();
+            }
+        }
+    }
+
+    int width_, height_, bits_;
+    PngLayout layout_;
+    ByteSink& out_;
+    ZlibWriter zlib_;
+    std::vector<unsigned char> above_;     // the last row written, packed (zeros before the first)
+    std::vector<unsigned char> filtered_;  // the band's filter bytes and filtered rows
+    std::vector<unsigned char> idat_;      // compressed bytes of the next IDAT chunk
+    int rows_done_ = 0;
+    std::uint64_t clipped_ = 0;
+};
+
+// Rows per band of the whole-image write: about 4 MiB of filtered bytes.
+int band_rows(const PngLayout& layout, int width) {
+    return static_cast<int>(std::max<std::size_t>(1, (std::size_t{4} << 20) / (layout.row_bytes(width) + 1)));
+}
+
 }  // namespace
 
-WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink& out) {
-    if (options.png.bits != 8 && options.png.bits != 16)
-        throw UsageError("PNG bit depth must be 8 or 16, got " + std::to_string(options.png.bits));
-    if (image.empty()) throw UsageError("cannot write an empty image as PNG");
-    // PNG holds display values only: HDR input is clamped too, and the report says how much.
-    WriteReport report = ldr_report(image, "PNG");
-
-    const int width = image.width(), height = image.height();
-    const std::size_t code_row =
-        static_cast<std::size_t>(3 * options.png.bits / 8) * static_cast<std::size_t>(width);
-    std::vector<unsigned char> codes(code_row * static_cast<std::size_t>(height));
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y)
-            quantise_row(image, y, options.png.bits,
-                         codes.data() + code_row * static_cast<std::size_t>(y));
-    });
-    const Layout layout = choose_layout(codes, options.png.bits);
-
-    const std::size_t row_bytes = layout.row_bytes(width);
-    const std::size_t bpp =
-        std::max<std::size_t>(1, layout.bits_per_pixel() / 8);  // filter distance, bytes
-    std::vector<unsigned char> filtered(static_cast<std::size_t>(height) * (row_bytes + 1));
-    // Rows are filtered against the unfiltered row above, so chunks of rows are independent.
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        std::vector<unsigned char> row(row_bytes), above(row_bytes, 0);
-        std::array<std::vector<unsigned char>, 5> scratch;
-        if (c.y0 > 0)
-            pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(c.y0 - 1), width,
-                     above.data());
-        for (int y = c.y0; y < c.y1; ++y) {
-            unsigned char* out = filtered.data() + static_cast<std::size_t>(y) * (row_bytes + 1);
-            pack_row(layout, codes.data() + code_row * static_cast<std::size_t>(y), width,
-                     row.data());
-            if (layout.adaptive_filter()) {
-                filter_row(row, above, bpp, scratch, out);
-            } else {
-                out[0] = png::none;
-                std::copy(row.begin(), row.end(), out + 1);
-            }
-            std::swap(row, above);
-        }
-    });
-    codes = {};
-    const std::vector<unsigned char> z = zlib_compress(filtered, compression_level);
-
-    out.write(png::signature);
-    // Section 11.2.2: width, height, bit depth, colour type, compression 0, filter 0, interlace 0.
-    std::vector<unsigned char> ihdr;
-    put_be32(ihdr, static_cast<std::uint32_t>(width));
-    put_be32(ihdr, static_cast<std::uint32_t>(height));
-    ihdr.insert(ihdr.end(), {static_cast<unsigned char>(layout.depth),
-                             static_cast<unsigned char>(layout.colour), 0, 0, 0});
-    write_chunk(out, "IHDR", ihdr);
-    if (layout.colour == png::palette) {
-        std::vector<unsigned char> plte;
-        for (std::uint32_t c : layout.palette)
-            plte.insert(plte.end(),
-                        {static_cast<unsigned char>(c >> 16), static_cast<unsigned char>(c >> 8),
-                         static_cast<unsigned char>(c)});
-        write_chunk(out, "PLTE", plte);
+PngLayout choose_png_layout(const Image& image, int bits) {
+    check_bits(bits);
+    LayoutChooser chooser(bits);
+    std::vector<unsigned char> codes(static_cast<std::size_t>(3 * bits / 8) *
+                                     static_cast<std::size_t>(image.width()));
+    for (int y = 0; y < image.height(); ++y) {
+        quantise_row(image, y, bits, codes.data());
+        if (!chooser.add(codes)) break;
     }
-    for (std::size_t pos = 0; pos < z.size(); pos += idat_bytes)
-        write_chunk(out, "IDAT", std::span(z).subspan(pos, std::min(idat_bytes, z.size() - pos)));
-    write_chunk(out, "IEND", {});
-    return report;
+    return chooser.layout();
+}
+
+std::unique_ptr<RowWriter> make_png_row_writer(const RowWriterSetup& setup, PngLayout layout) {
+    return std::make_unique<PngRowWriter>(setup, std::move(layout));
+}
+
+std::unique_ptr<RowWriter> make_png_row_writer(const RowWriterSetup& setup) {
+    check_bits(setup.options->png.bits);
+    PngLayout layout;
+    layout.depth = setup.options->png.bits;
+    return make_png_row_writer(setup, std::move(layout));
+}
+
+WriteReport write_png(const Image& image, const WriteOptions& options, ByteSink& out) {
+    check_bits(options.png.bits);
+    if (image.empty()) throw UsageError("cannot write an empty image as PNG");
+    PngLayout layout = choose_png_layout(image, options.png.bits);
+    const int rows = band_rows(layout, image.width());
+    PngRowWriter writer({.width = image.width(), .height = image.height(), .options = &options,
+                         .out = &out},
+                        std::move(layout));
+    for (int y = 0; y < image.height(); y += rows)
+        writer.write_band(image, y, std::min(image.height(), y + rows));
+    return writer.finish();
 }
 
 }  // namespace hdrtone::io
