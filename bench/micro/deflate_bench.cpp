@@ -2,8 +2,8 @@
 // hdrtone_deflate_bench FILE [RUNS]: zlib_compress at levels 1 and 6 (with every thread and
 // with one) and zlib_decompress of the file's bytes, in memory; the median of RUNS (default 5)
 // of each. bench/deflate_speed.sh runs it next to Python's zlib on the same files.
-// Prints: level threads ratio compress_MB/s(wall) compress_MB/s(cpu) decompress_MB/s(wall)
-// and the compressed size. MB/s are of uncompressed bytes.
+// Prints per level and thread count the compressed size and the MB/s (of uncompressed bytes,
+// wall and CPU) of compression and decompression.
 
 #include <cstdio>
 #include <cstdlib>
@@ -37,16 +37,21 @@ int main(int argc, char** argv) {
             std::vector<unsigned char> z;
             const auto c = hdrtone::bench::median_timing(
                 runs, [&] { z = hdrtone::io::zlib_compress(data, level); });
+            // Into a reused buffer, and into a new one (as Python's zlib.decompress returns).
             const auto d = hdrtone::bench::median_timing(
                 runs, [&] { hdrtone::io::zlib_decompress_into(z, out); });
+            const auto dn = hdrtone::bench::median_timing(
+                runs, [&] { (void)hdrtone::io::zlib_decompress(z, data.size()); });
             if (out != data) {
                 std::fprintf(stderr, "round trip failed at level %d\n", level);
                 return 1;
             }
             std::printf("hdrtone level %d threads %d: size %zu (%.2f%%), compress %.1f MB/s wall "
-                        "%.1f MB/s cpu, decompress %.1f MB/s wall %.1f MB/s cpu\n",
+                        "%.1f MB/s cpu, decompress %.1f MB/s wall %.1f MB/s cpu, into a new buffer "
+                        "%.1f MB/s wall %.1f MB/s cpu\n",
                         level, threads, z.size(), 100.0 * static_cast<double>(z.size()) / static_cast<double>(data.size()),
-                        mb / c.wall, mb / c.cpu, mb / d.wall, mb / d.cpu);
+                        mb / c.wall, mb / c.cpu, mb / d.wall, mb / d.cpu, mb / dn.wall,
+                        mb / dn.cpu);
         }
     }
     return 0;

@@ -7,6 +7,7 @@
 // deflate the result into one zlib stream.
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 
 #include "io/deflate.hpp"
@@ -24,25 +25,34 @@ std::span<unsigned char> scratch(std::size_t size) {
     return {buffer.data(), size};
 }
 
-// Undoes the predictor in place, then interleaves the two halves into `out`.
-void unpredict_and_interleave(std::span<unsigned char> t, std::span<unsigned char> out) {
+// Undoes the predictor and interleaves the two halves into `out` in one pass. The predictor runs
+// over all of `t`, the low half first; the value where the high half starts is the sum of the
+// low half's deltas (a reduction the compiler vectorises), so both halves are then undone as two
+// independent chains, each output pair written at once.
+void unpredict_and_interleave(std::span<const unsigned char> t, std::span<unsigned char> out) {
     const std::size_t n = t.size();
-    unsigned char* p = t.data();
-    unsigned char prev = n ? p[0] : 0;
-    for (std::size_t i = 1; i < n; ++i) {
-        prev = static_cast<unsigned char>(prev + p[i] - 128);
-        p[i] = prev;
-    }
-    const std::size_t half = (n + 1) / 2;
-    const unsigned char* lo = p;
-    const unsigned char* hi = p + half;
+    if (n == 0) return;
+    const unsigned char* p = t.data();
+    const std::size_t half = (n + 1) / 2, pairs = n / 2;
     unsigned char* o = out.data();
-    const std::size_t pairs = n / 2;
-    for (std::size_t i = 0; i < pairs; ++i) {
-        o[2 * i] = lo[i];
-        o[2 * i + 1] = hi[i];
+    unsigned char lo = p[0];
+    if (pairs == 0) {
+        o[0] = lo;
+        return;
     }
-    if (n & 1) o[n - 1] = lo[pairs];
+    std::uint64_t sum = 0;  // deltas of the low half after its first byte, then the high half's first
+    for (std::size_t i = 1; i <= half; ++i) sum += p[i];
+    unsigned char hi = static_cast<unsigned char>(p[0] + sum - 128 * static_cast<std::uint64_t>(half));
+    const unsigned char* h = p + half;
+    o[0] = lo;
+    o[1] = hi;
+    for (std::size_t i = 1; i < pairs; ++i) {
+        lo = static_cast<unsigned char>(lo + p[i] - 128);
+        hi = static_cast<unsigned char>(hi + h[i] - 128);
+        o[2 * i] = lo;
+        o[2 * i + 1] = hi;
+    }
+    if (n & 1) o[n - 1] = static_cast<unsigned char>(lo + p[pairs] - 128);
 }
 
 // Splits `raw` into even and odd bytes and applies the predictor.
