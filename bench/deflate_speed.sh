@@ -71,7 +71,7 @@ def best(f):
 for level in (1, 6):
     z = zlib.compress(d, level)
     cw, cc = best(lambda: zlib.compress(d, level))
-    dw, dc = best(lambda: zlib.decompress(z))
+    dw, dc = best(lambda: zlib.decompress(z, 15, len(d)))  # output buffer of the known size
     print(f"zlib    level {level} threads 1: size {len(z)} ({100 * len(z) / len(d):.2f}%), compress "
           f"{mb / cw:.1f} MB/s wall {mb / cc:.1f} MB/s cpu, decompress into a new buffer "
           f"{mb / dw:.1f} MB/s wall {mb / dc:.1f} MB/s cpu")
