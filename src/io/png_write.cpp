@@ -235,6 +235,10 @@ class PngRowWriter final : public RowWriter {
         }
     }
 
+    // The ZlibWriter's sink points at this object.
+    PngRowWriter(const PngRowWriter&) = delete;
+    PngRowWriter& operator=(const PngRowWriter&) = delete;
+
     void write_rows(const Image& rows) override { write_band(rows, 0, rows.height()); }
 
     // Rows y0 .. y1 - 1 of `image` are the next rows of the PNG.
