@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// DEFLATE compressor (RFC 1951) in a zlib wrapper (RFC 1950): LZ77 over a 32 KiB window with
-// hash chains, greedy or lazy matching by level, and per block the smallest of a stored, a
-// fixed-code and a dynamic-code block. The whole input is in memory, so the window is the
-// input itself and positions index it directly.
+// DEFLATE compressor (RFC 1951) for one piece of a zlib stream (deflate_stream.cpp makes the
+// stream): LZ77 over a 32 KiB window with hash chains, greedy or lazy matching by level, and per
+// block the smallest of a stored, a fixed-code and a dynamic-code block. The piece and the 32 KiB
+// before it are in memory, so positions index that window directly.
 
 #include "io/deflate_piece.hpp"
 
