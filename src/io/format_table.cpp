@@ -11,6 +11,7 @@
 #include "hdrtone/error.hpp"
 #include "io/exr.hpp"
 #include "io/formats.hpp"
+#include "io/png_rows.hpp"
 #include "io/row_io.hpp"
 
 namespace hdrtone {
@@ -23,6 +24,12 @@ constexpr std::array<std::string_view, 1> pfm_extensions{".pfm"};
 constexpr std::array<std::string_view, 1> bmp_extensions{".bmp"};
 constexpr std::array<std::string_view, 1> png_extensions{".png"};
 constexpr std::array<std::string_view, 1> exr_extensions{".exr"};
+
+// Streamed PNG outputs are RGB: the layout is written before the first row, so the grey or
+// palette forms write_png picks after seeing every code are not open to them (same pixels).
+std::unique_ptr<io::RowWriter> png_rgb_row_writer(const io::RowWriterSetup& setup) {
+    return io::make_png_row_writer(setup);
+}
 
 // "" when `text` is a colour resolution in [1, 2^63 - 1] (beyond what a double holds exactly,
 // so it is parsed from the text), else what was expected.
@@ -108,9 +115,7 @@ const std::array<Format, 6> table{{
     {.name = "png",
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
-     .write_params = png_params, .ldr = true},
-    // TODO(issue 16): .row_writer = make_png_row_writer (src/io/png_rows.hpp, being written by the
-    // DEFLATE engineer) once it is in main; until then PNG outputs take the in-memory path.
+     .write_params = png_params, .ldr = true, .row_writer = png_rgb_row_writer},
     {.name = "exr",
      .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
                     "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",

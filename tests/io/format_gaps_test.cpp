@@ -46,7 +46,7 @@ TEST(RadianceSniff, AcceptsHeaderLinesBeforeTheMagicLine) {
 }
 
 TEST(RadianceSniff, RefusesWhatIsNotRadiance) {
-    for (const std::string head : {std::string("P3\n1 1\n255\n0 0 0\n"), std::string("PF\n1 1\n-1\n"),
+    for (const std::string& head : {std::string("P3\n1 1\n255\n0 0 0\n"), std::string("PF\n1 1\n-1\n"),
                                    std::string("VIEW= -vp 0 0 0\n\n#?RADIANCE\n"),  // blank line first: not a header
                                    std::string("hello world\n#?RADIANCE\n"), std::string("FORMAT=32-bit_rle_rg"),
                                    std::string("A=1\nB=2\n") + std::string(60, 'x'), std::string("\x89PNG\r\n\x1a\n", 8),

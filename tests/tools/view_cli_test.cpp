@@ -86,9 +86,10 @@ TEST(ViewCli, EveryPointwiseOrGlobalOperatorIsLiveOrBakedOnlyWithAReason) {
             << op->name << " is " << scope_name(op->scope)
             << " but has no shader and is not listed as baked-only (tools/cli/view.cpp)";
         // Each parameter of a live operator is in the table with its range.
-        if (is_live)
+        if (is_live) {
             for (const ParamSpec& p : op->params)
                 EXPECT_NE(config.find("{\"name\":\"" + std::string(p.name) + "\""), std::string::npos) << p.name;
+        }
     }
     EXPECT_GE(live, 10);
 }
