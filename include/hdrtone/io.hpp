@@ -183,6 +183,10 @@ std::optional<LdrCodes> read_8bit_codes(const std::filesystem::path& path, const
 LoadedImage read_image(const std::filesystem::path& path, const ReadOptions& options = {});
 WriteReport write_image(const std::filesystem::path& path, const Image& image,
                         const WriteOptions& options = {});
+// Any bytes (a preset, a page) to a file through the same atomic writer as write_image:
+// temporary file and rename, links followed, FIFOs and devices written through. Errors as
+// write_image's.
+void write_file(const std::filesystem::path& path, std::span<const unsigned char> bytes);
 // Unlinks the temporary files of the writes in progress. Async-signal-safe: for a tool's
 // SIGINT/SIGTERM/SIGHUP handler (the library installs no handler itself).
 void remove_temporary_files() noexcept;

@@ -359,6 +359,12 @@ std::vector<unsigned char> encode_image(const Image& image, const Format& format
     return bytes;
 }
 
+void write_file(const std::filesystem::path& path, std::span<const unsigned char> bytes) {
+    AtomicFileSink sink(path);
+    sink.write(bytes);
+    sink.commit();
+}
+
 WriteReport write_image(const std::filesystem::path& path, const Image& image,
                         const WriteOptions& options) {
     const Format* format = options.format.empty() ? &format_for_path(path) : find_format(options.format);

@@ -32,6 +32,10 @@ Image SequenceToneMapper::next(Image frame, ToneMapReport* report) {
     } else {
         for (std::size_t i = 0; i < stats.size(); ++i) {
             const double prev = smoothed_[i], x = stats[i];
+            if (x == prev || alpha_ >= 1.0) {  // exactly: a still scene maps as one frame alone
+                smoothed_[i] = x;
+                continue;
+            }
             const bool logs = i < op_.stats.size() && op_.stats[i].luminance && prev > 0.0 && x > 0.0;
             smoothed_[i] = logs ? std::exp(std::log(prev) + alpha_ * (std::log(x) - std::log(prev)))
                                 : prev + alpha_ * (x - prev);

@@ -125,7 +125,7 @@ TEST(PresetCli, TheSavedPresetIsCheckedLikeEveryOutput) {
     r = run_tool("hdrtone",
                  {"clamp", in, (tmp / "o.png").string(), "--save-preset", tmp.path().string()});
     EXPECT_EQ(r.status, 1);
-    EXPECT_NE(r.err.find("it is a directory"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("Is a directory"), std::string::npos) << r.err;
     for (const auto& e : std::filesystem::directory_iterator(tmp.path()))
         EXPECT_FALSE(e.path().filename().string().starts_with(".hdrtone-")) << e.path();
 }

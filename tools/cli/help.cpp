@@ -9,6 +9,7 @@
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "cli/preset.hpp"
+#include "cli/sequence.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/version.hpp"
@@ -62,10 +63,15 @@ std::string operator_help(const OperatorSpec& op, std::string_view program) {
     out << "\nfile options:\n" << options_help(input_options()) << options_help(output_options())
         << options_help(operator_output_options(op));
     out << "\nbatch and preset options:\n" << options_help(batch_options()) << options_help(preset_options());
+    if (op.scope != Scope::local) out << options_help(sequence_options());
     out << "\nIN is read by content (any supported format, - for stdin); OUT's extension picks the\n"
            "format (- for stdout, with --format). Output is LDR: values clamped to [0, 1], unless\n"
            "--hdr-output keeps them (with --encode linear: the operator's own values).\n";
     out << batch_help() << "The batch form writes PNG unless --format says otherwise; --plot-curve is for one file.\n";
+    if (op.scope != Scope::local)
+        out << "With --sequence the inputs are the frames of an animation, tone-mapped in order with the\n"
+               "image statistics smoothed by a leaky integrator (--fps, --adapt-seconds), so the\n"
+               "picture does not jump when a light switches on.\n";
     if (!op.tunables.empty()) {
         out << "\n--auto searches";
         for (std::size_t i = 0; i < op.tunables.size(); ++i) {

@@ -13,6 +13,7 @@
 #include "cli/common.hpp"
 #include "cli/help.hpp"
 #include "cli/preset.hpp"
+#include "cli/sequence.hpp"
 #include "cli/stream.hpp"
 
 namespace hdrtone::cli {
@@ -53,12 +54,14 @@ std::vector<OptionGroup> operator_option_groups(const OperatorSpec& op, ParamVal
             {"", pipeline_params(op), &values},
             {"", input_options(), &values},
             {"", output_options(), &values},
-            {"", operator_output_options(op), &values}};
+            {"", operator_output_options(op), &values},
+            {"", sequence_options(), &values}};
 }
 
 ParamValues operator_defaults(const OperatorSpec& op) {
     ParamValues values = default_values(op);
-    for (auto specs : {input_options(), output_options(), operator_output_options(op)}) values.merge(default_values(specs));
+    for (auto specs : {input_options(), output_options(), operator_output_options(op), sequence_options()})
+        values.merge(default_values(specs));
     return values;
 }
 
@@ -121,6 +124,9 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
             if (!plot.empty()) throw UsageError("--plot-curve writes one file; it cannot be used with --out-dir");
             const std::string format = values.choice("format").empty() ? "png" : values.choice("format");
             const ReadOptions read = read_options(values, memory);
+            if (values.flag("sequence"))
+                return run_sequence(op, program, positional, values, extra, read, out_options,
+                                    format_extension(format), preset);
             return run_batch_command(program, positional, extra, format_extension(format), values.flag("force"),
                                      read.max_memory, preset,
                                      [&](const BatchJob& job, std::uint64_t memory_limit) {
@@ -130,6 +136,7 @@ int run_operator(const OperatorSpec& op, std::string_view program, std::span<cha
                                                               out_options, plot);
                                      });
         }
+        if (values.flag("sequence")) throw UsageError("--sequence needs --out-dir DIR (the frames are the inputs)");
         expect_positional(program, positional, 2, "IN OUT [options]   (see --help)");
         check_output(positional[1], out_options, values, positional[0]);
         std::vector<std::string> inputs{positional[0]}, outputs{positional[1]};

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "cli/preset.hpp"
 
-#include <signal.h>
-#include <unistd.h>
 
 #include <array>
 #include <cerrno>
@@ -11,7 +9,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <random>
 
 #include "cli/batch.hpp"
 #include "cli/common.hpp"
@@ -168,40 +165,7 @@ std::string preset_text(std::string_view heading, std::span<const OptionGroup> s
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (fs::is_directory(path, ec)) throw Error(path, "cannot write: it is a directory");
-    const fs::path target = fs::absolute(path, ec);
-    if (ec) throw Error(path, "cannot write: " + ec.message());
-    // Blocked while the temporary file exists: the cleanup handlers know only the image writer's.
-    sigset_t block, old;
-    sigemptyset(&block);
-    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&block, s);
-    ::pthread_sigmask(SIG_BLOCK, &block, &old);
-    std::string failure;
-    fs::path temp;
-    std::FILE* f = nullptr;
-    std::random_device rd;
-    for (int attempt = 0; attempt < 16 && !f; ++attempt) {
-        char name[32];
-        std::snprintf(name, sizeof name, ".hdrtone-%08x.tmp", rd());
-        temp = target.parent_path() / name;
-        f = std::fopen(temp.c_str(), "wbx");
-        if (!f && errno != EEXIST) break;
-    }
-    if (!f) {
-        failure = "cannot create a file in its folder: " + std::string(std::strerror(errno));
-    } else {
-        const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-        const int write_errno = errno;
-        if (std::fclose(f) != 0 || !written)
-            failure = "cannot write: " + std::string(std::strerror(written ? errno : write_errno));
-        else if (std::rename(temp.c_str(), target.c_str()) != 0)
-            failure = "cannot write: " + std::string(std::strerror(errno));
-        if (!failure.empty()) ::unlink(temp.c_str());
-    }
-    ::pthread_sigmask(SIG_SETMASK, &old, nullptr);
-    if (!failure.empty()) throw Error(path, failure);
+    write_file(path, std::span(reinterpret_cast<const unsigned char*>(text.data()), text.size()));
 }
 
 }  // namespace hdrtone::cli

@@ -37,8 +37,7 @@ void apply_preset(const std::string& path, std::span<OptionGroup> settings);
 // Every setting that differs from its default, one "name = value" a line, after `heading`
 // (written as # comments).
 std::string preset_text(std::string_view heading, std::span<const OptionGroup> settings);
-// Writes `text` to `path` atomically (a temporary file in the same folder, renamed), with the
-// cleanup signals blocked meanwhile so that an interrupt leaves no temporary file.
+// Writes `text` to `path` through the image writer's atomic writer (hdrtone::write_file).
 void write_text_file(const std::string& path, const std::string& text);
 
 }  // namespace hdrtone::cli

@@ -27,6 +27,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "cli/preset.hpp"
 #include "cli/help.hpp"
 #include "cli/view_assets.hpp"
 #include "hdrtone/color.hpp"
@@ -66,6 +67,11 @@ constexpr std::array baked_only{
     BakedOnly{"mantiuk08",
               "its tone curve comes from a quadratic programme over the image's contrast histogram "
               "and a display model, solved on the CPU (not a closed formula)"},
+    BakedOnly{"mai11", "its tone curve is built from the image's histogram of log luminance on the CPU"},
+    BakedOnly{"vanhateren06", "its cone response is a quintic solved per luminance on the CPU (a table)"},
+    BakedOnly{"kimkautz08", "not ported to GLSL yet"},
+    BakedOnly{"ferwerda96", "not ported to GLSL yet"},
+    BakedOnly{"pattanaik00", "not ported to GLSL yet"},
 };
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
@@ -300,31 +306,6 @@ void replace_all(std::string& s, std::string_view from, std::string_view to) {
         s.replace(at, from.size(), to);
 }
 
-// Writes `text` to a temporary file in OUT's folder and renames it over OUT when complete.
-void write_atomically(const std::string& path, const std::string& text) {
-    const std::filesystem::path target(path);
-    std::random_device rd;
-    char name[32];
-    std::snprintf(name, sizeof name, ".hdrtone-%08x.tmp", static_cast<unsigned>(rd()));
-    const std::filesystem::path tmp = target.parent_path() / name;
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f.write(text.data(), static_cast<std::streamsize>(text.size()));
-        f.close();
-        if (!f) {
-            std::error_code ec;
-            std::filesystem::remove(tmp, ec);
-            throw Error(path, "cannot write the page");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw Error(path, "cannot write the page (" + ec.message() + ")");
-    }
-}
-
 }  // namespace
 
 int run_view(std::span<char* const> args) {
@@ -401,7 +382,7 @@ int run_view(std::span<char* const> args) {
         replace_all(page, "{{CONFIG}}", config);
         replace_all(page, "{{SCRIPT}}", view_assets::script);
         replace_all(page, "{{DATA}}", data);
-        write_atomically(out_path, page);
+        write_text_file(out_path, page);
         return 0;
     });
 }
