@@ -164,6 +164,9 @@ TEST(SheetCli, PanelsAreTheOperatorsOnTheDownscaledInputLabelledWithTheirScore) 
 // others are drawn. Under `ulimit -v 200000` (KiB) with one thread, mantiuk06 cannot tone-map a
 // 2048x1024 panel (it needs ~270 MB in all) while clamp can.
 TEST(SheetCli, AnOperatorOutOfMemoryGetsAGreyPanel) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "ulimit -v does not work with AddressSanitizer's shadow memory";
+#else
     TempDir dir;
     const std::string in = (dir / "big.pfm").string(), out = (dir / "sheet.png").string(),
                       err = (dir / "err.txt").string();
@@ -188,6 +191,7 @@ TEST(SheetCli, AnOperatorOutOfMemoryGetsAGreyPanel) {
     EXPECT_EQ(grey[1], (1024 / 7 + 1) * (2048 / 7 + 1)) << "mantiuk06's panel is not all grey";
     expect_label(sheet, l, 1, 0, "mantiuk06");
     expect_label(sheet, l, 1, 1, "failed");
+#endif
 }
 
 TEST(SheetCli, ErrorsNameWhatWasWrongAndWriteNothing) {
