@@ -43,8 +43,10 @@ public:
         if (!(trolands > 0.0f)) return 0.0f;
         const double t = (fast_log2(trolands) - lo_) * inv_step_;
         if (!(t > 0.0)) return t > -1e-3 ? values_.front() : static_cast<float>(vanhateren06_response(trolands));
+        // Also infinite or far beyond the table (a value near the largest float times the scale):
+        // compared before the conversion, which would be undefined.
+        if (!(t < static_cast<double>(values_.size() - 1))) return values_.back();
         const std::size_t i = static_cast<std::size_t>(t);
-        if (i + 1 >= values_.size()) return values_.back();
         const float f = static_cast<float>(t - static_cast<double>(i));
         return values_[i] + (values_[i + 1] - values_[i]) * f;
     }

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
@@ -85,6 +86,20 @@ TEST(VanHateren06, RangeAndThreads) {
     // the default calibration (179 cd/m^2 per unit) is the same as a 179 times larger pupil
     EXPECT_TRUE(vanhateren06(img) == vanhateren06(img, {.pupil_area = 1790.0f, .luminance_scale = 1.0f}));
     EXPECT_FALSE(vanhateren06(img) == vanhateren06(img, {.luminance_scale = 1.0f}));
+}
+
+// The largest float times --luminance-scale is infinite in trolands: the response table saturates
+// (found by the cli fuzzer; the conversion of an out-of-range table index was undefined).
+TEST(VanHateren06, ExtremeValuesSaturate) {
+    Image img(3, 1);
+    for (float& v : img.values()) v = std::numeric_limits<float>::max();
+    img.row(0)[0] = img.row(0)[1] = img.row(0)[2] = 1e-30f;
+    const Image out = vanhateren06(img, {.luminance_scale = 1e9f});
+    for (float v : out.values()) {
+        EXPECT_TRUE(std::isfinite(v)) << v;
+        EXPECT_GE(v, 0.0f);
+        EXPECT_LE(v, 1.0f);
+    }
 }
 
 }  // namespace
