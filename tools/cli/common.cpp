@@ -292,6 +292,12 @@ void warn(std::string_view program, std::string_view message) {
     diagnostic(std::string(program) + ": warning: " + std::string(message));
 }
 
+void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found) {
+    if (found.non_finite + found.negative == 0) return;
+    warn(program, quote_name(in) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
+                      std::to_string(found.negative) + " negative input values were treated as 0");
+}
+
 int guarded(std::string_view program, const std::function<int()>& body) {
     try {
         return body();

@@ -61,6 +61,9 @@ void save(const std::string& path, const Image& image, const WriteOptions& optio
           const ParamValues& values, const std::string& input_path, std::string_view program);
 
 void warn(std::string_view program, std::string_view message);
+// The warning about the NaN, infinite and negative input values tone_map treated as 0 (none: no
+// warning), for the in-memory, streamed and sequence paths.
+void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found);
 // Diagnostics (warn(), --print-curve's table): one or more lines, without the last newline.
 // They go to stderr, or to the sink while one is set (a batch's progress line, which keeps
 // them from garbling it); set_diagnostic_sink(nullptr) restores stderr.

@@ -7,12 +7,6 @@
 
 namespace hdrtone::cli {
 
-void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found) {
-    if (found.non_finite + found.negative == 0) return;
-    warn(program, quote_name(in) + ": " + std::to_string(found.non_finite) + " NaN or infinite and " +
-                      std::to_string(found.negative) + " negative input values were treated as 0");
-}
-
 std::optional<std::uint64_t> stream_operator(const OperatorSpec& op, const ParamValues& values,
                                              const std::string& in, const std::string& out,
                                              const ReadOptions& read, const WriteOptions& write,

@@ -21,7 +21,4 @@ std::optional<std::uint64_t> stream_operator(const OperatorSpec& op, const Param
                                              const ReadOptions& read, const WriteOptions& write,
                                              std::string_view program);
 
-// The warning about NaN, infinite and negative inputs, shared with the in-memory path.
-void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found);
-
 }  // namespace hdrtone::cli
