@@ -20,6 +20,13 @@ namespace {
 
 constexpr double rod_saturation = 100.0;                 // sigma of k, cd/m^2 (Walraven-Valeton)
 constexpr std::array<double, 3> rod_tint{1.05, 0.97, 1.27};  // the rod signal's RGB
+// The default L_wa: 5 x the log-average luminance, exp(mean ln(L + 1e-4)) - 1e-4, the
+// adaptation level Pattanaik et al. 2000 (a co-author's successor model, pattanaik00.cpp)
+// derive from an image. The log-average is the usual estimate of the level the eye adapts to
+// (Ward 1994, whose contrast-matching scale factor this model extends); HDR Toolbox's max / 2
+// puts one highlight in charge of the whole image (a sun or a lamp: the rest is near black).
+constexpr double adaptation_factor = 5.0;
+constexpr double log_delta = 1e-4;
 
 }  // namespace
 
@@ -41,7 +48,9 @@ Image ferwerda96(Image image, const Ferwerda96Params& params) {
     if (const float s = params.luminance_scale; s != 1.0f) map_values_in_place(image, [s](float v) { return v * s; });
     const double l_dmax = params.display_max;
     const double l_da = params.display_adaptation ? *params.display_adaptation : l_dmax / 2;
-    const double l_wa = params.world_adaptation ? *params.world_adaptation : max_luminance(image) / 2.0;
+    const double l_wa = params.world_adaptation
+                            ? *params.world_adaptation
+                            : adaptation_factor * (luminance_stats(image, log_delta).log_average - log_delta);
     if (!(l_wa > 0)) {  // a black image (the default L_wa of a black image is 0)
         map_values_in_place(image, [](float) { return 0.0f; });
         return with_kind(std::move(image), ImageKind::display_linear);

@@ -63,7 +63,7 @@ constexpr std::array ferwerda96_params{
                                                   .min = 0, .max = 1e5, .min_exclusive = true}),
     param<&Ferwerda96Params::world_adaptation>({.name = "world-adaptation",
                                                 .help = "the scene's adaptation luminance L_wa (cd/m^2, after --luminance-scale)",
-                                                .unit = "cd/m^2", .auto_default = "half the largest luminance",
+                                                .unit = "cd/m^2", .auto_default = "5 x the log-average luminance",
                                                 .min = 0, .max = 1e9, .min_exclusive = true}),
     param<&Ferwerda96Params::luminance_scale>(luminance_scale_spec),
 };

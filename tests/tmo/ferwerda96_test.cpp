@@ -46,10 +46,11 @@ TEST(Ferwerda96, MatchesStraightforwardImplementation) {
     for (float scale : {100.0f, 0.1f, 1e-4f}) {
         Image img = base;
         for (float& v : img.values()) v *= scale;
-        double l_max = 0;
+        double log_sum = 0;  // the default L_wa: 5 x the log-average, delta 1e-4
         for (int y = 0; y < img.height(); ++y)
-            for (int x = 0; x < img.width(); ++x) l_max = std::max(l_max, y709(img.at(x, y)));
-        const double l_dmax = 100, l_da = 50, l_wa = l_max / 2;
+            for (int x = 0; x < img.width(); ++x) log_sum += std::log(y709(img.at(x, y)) + 1e-4);
+        const double log_avg = std::exp(log_sum / (double(img.width()) * img.height())) - 1e-4;
+        const double l_dmax = 100, l_da = 50, l_wa = 5 * log_avg;
         const double mc = tvi_p(l_da) / tvi_p(l_wa), mr = tvi_s(l_da) / tvi_s(l_wa);
         const double k = std::max(0.0, (100 - l_wa / 4) / (100 + l_wa));
         const double v[3] = {1.05, 0.97, 1.27};
@@ -68,6 +69,25 @@ TEST(Ferwerda96, MatchesStraightforwardImplementation) {
         // With the paper's defaults the picture is an exposure of the scene, not black.
         EXPECT_GT(mean / (3.0 * img.width() * img.height()), 1e-3) << scale;
     }
+}
+
+// An interior lit by a lamp: a 20 cd/m^2 room with texture and a 4x4 lamp of 2e5 cd/m^2. The
+// default adaptation follows the room (5 x its log-average), so the room is a visible exposure;
+// with max / 2 (the former default, HDR Toolbox's) the lamp sets it and the room is black.
+TEST(Ferwerda96, IndoorSceneIsNotDarkWithTheDefaultAdaptation) {
+    Image img(64, 64);
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const float v = (x < 4 && y < 4) ? 2e5f : 20.0f * (1.0f + 0.5f * std::sin(0.3f * x + 0.2f * y));
+            img.at(x, y)[0] = img.at(x, y)[1] = img.at(x, y)[2] = v;
+        }
+    const Image out = ferwerda96(img, {.luminance_scale = 1.0f});
+    const Image by_max = ferwerda96(img, {.world_adaptation = 1e5f, .luminance_scale = 1.0f});
+    const float room = out.at(40, 40)[1], room_by_max = by_max.at(40, 40)[1];
+    EXPECT_GT(room, 0.05f);      // a visible grey, well below white
+    EXPECT_LT(room, 0.6f);
+    EXPECT_LT(room_by_max, 0.005f);  // what max / 2 gives: near black
+    EXPECT_EQ(out.at(0, 0)[1], 1.0f);  // the lamp clips
 }
 
 TEST(Ferwerda96, ExplicitAdaptationAndRodTint) {

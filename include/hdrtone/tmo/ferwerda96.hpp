@@ -19,7 +19,7 @@ namespace hdrtone::tmo {
 struct Ferwerda96Params {
     float display_max = 100.0f;                 // L_dmax, cd/m^2
     std::optional<float> display_adaptation;    // L_da, cd/m^2; nullopt: L_dmax / 2
-    std::optional<float> world_adaptation;      // L_wa, cd/m^2; nullopt: max luminance / 2
+    std::optional<float> world_adaptation;      // L_wa, cd/m^2; nullopt: 5 x the log-average luminance
     // cd/m^2 per input unit. 179 is Radiance's luminous efficacy (lm/W): an RGBE file holds
     // radiance in W/(sr m^2), and 179 times it is luminance in cd/m^2. Use 1 for input in cd/m^2.
     float luminance_scale = 179.0f;
