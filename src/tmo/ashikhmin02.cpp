@@ -29,7 +29,19 @@ T capacity(T l) {
     return T(32.0693) + std::log(l / T(7.2444)) / T(0.0556);
 }
 
+// The threshold-versus-intensity function of section 3, cd/m^2: the piecewise-linear fit of
+// which C is the integral (C' = 1 / TVI; the pieces meet within 1e-3 of each other).
+template <typename T>
+T tvi(T l) {
+    if (l < T(0.0034)) return T(0.0014);
+    if (l < T(1)) return T(0.4027) * l;
+    if (l < T(7.2444)) return T(0.4027);
+    return T(0.0556) * l;
+}
+
 }  // namespace
+
+double ashikhmin02_tvi(double l) { return tvi(l); }
 
 double ashikhmin02_capacity(double l) { return capacity(l); }
 
@@ -85,9 +97,13 @@ void ashikhmin02_luminance(std::span<float> lum, int width, int height,
         }
         const float tma = tm(la);
         if (eq4) {
-            // In cd/m^2: TM(L_a) = dmax tma; the result divided by dmax again.
-            const float ca = capacity(la);
-            const float gain = ca > 0.0f ? capacity(dmax * tma) / ca : 0.0f;
+            // Eq. 4: the detail L - L_a keeps its size in threshold steps, (L - L_a) / TVI(L_a)
+            // in the world and the same count of TVI(TM(L_a)) on the display. In cd/m^2:
+            // TM(L_a) = dmax tma; the result divided by dmax again. Where both levels are in
+            // the Weber range (TVI proportional to L) this is eq. 2. Luminance HDR scales the
+            // detail by C(TM(L_a)) / C(L_a), capacities instead of thresholds: about 2-10x less
+            // detail (flat) on photopic scenes.
+            const float gain = tvi(dmax * tma) / tvi(la);
             lum[k] = std::max(0.0f, tma + gain * (l - la) / dmax);
         } else {
             lum[k] = l * tma / la;

@@ -28,7 +28,7 @@ constexpr std::array ashikhmin02_params{
     param<&Ashikhmin02Params::detail>(
         {.name = "detail",
          .help = "how detail comes back: ratio (eq. 2, L TM(La) / La) or capacity "
-                 "(eq. 4, TM(La) + C(TM(La)) / C(La) (L - La))",
+                 "(eq. 4, TM(La) + TVI(TM(La)) / TVI(La) (L - La): detail kept in threshold steps)",
          .choices = ashikhmin_detail_names}),
     param<&Ashikhmin02Params::threshold>(
         {.name = "threshold",

@@ -30,6 +30,13 @@ double capacity(double l) {  // eq. 3, written out again
     return 32.0693 + std::log(l / 7.2444) / 0.0556;
 }
 
+double tvi(double l) {  // 1 / C'(l), from the derivative of each piece of eq. 3
+    if (l < 0.0034) return 0.0014;
+    if (l < 1) return 0.4027 * l;
+    if (l < 7.2444) return 0.4027;
+    return 0.0556 * l;
+}
+
 // The Gaussian of standard deviation s by direct summation (mirrored borders, kernel to 5 s),
 // along x then along y (the 2-D Gaussian is separable, so this is the same sum).
 std::vector<double> direct_gaussian(const std::vector<float>& lum, int w, int h, double s) {
@@ -97,7 +104,7 @@ std::vector<double> reference(const std::vector<float>& lum, int w, int h,
             out[k] = l * tm(la) / la;  // eq. 2
         } else {
             const double td = 500 * tm(la);  // eq. 4 in cd/m^2, then / L_dmax
-            out[k] = std::max(0.0, (td + capacity(td) / capacity(la) * (l - la)) / 500);
+            out[k] = std::max(0.0, (td + tvi(td) / tvi(la) * (l - la)) / 500);
         }
     }
     return out;
@@ -115,6 +122,39 @@ TEST(Ashikhmin02, CapacityGoldenValues) {
     // nearly continuous at the knees (the paper's rounded constants)
     EXPECT_NEAR(ashikhmin02_capacity(0.99999999), ashikhmin02_capacity(1.0), 1e-3);
     EXPECT_NEAR(ashikhmin02_capacity(7.2443999), ashikhmin02_capacity(7.2444), 1e-3);
+}
+
+TEST(Ashikhmin02, TviIsTheSlopeOfTheCapacity) {
+    for (const double l : {0.001, 0.01, 0.5, 3.0, 50.0, 1e4}) {
+        const double h = l * 1e-6;
+        const double slope = (ashikhmin02_capacity(l + h) - ashikhmin02_capacity(l - h)) / (2 * h);
+        EXPECT_NEAR(ashikhmin02_tvi(l) * slope, 1.0, 1e-6) << l;
+    }
+    EXPECT_DOUBLE_EQ(ashikhmin02_tvi(100.0), 5.56);
+    EXPECT_DOUBLE_EQ(ashikhmin02_tvi(0.5), 0.20135);
+}
+
+// Eq. 4 keeps detail in threshold steps; where the world and the display levels both follow
+// Weber's law (TVI = 0.0556 L above 7.2444 cd/m^2) that is the same as eq. 2's ratio. A scene
+// at 50-5000 cd/m^2 maps its adaptation levels to 7.2444+ cd/m^2 on the 500 cd/m^2 display.
+TEST(Ashikhmin02, CapacityDetailIsRatioDetailInTheWeberRange) {
+    const int w = 48, h = 32;
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const float v = (x < w / 2 ? 50.0f : 5000.0f) * (1.0f + 0.2f * ((x + y) % 2));
+            img.at(x, y)[0] = img.at(x, y)[1] = img.at(x, y)[2] = v;
+        }
+    std::vector<float> ratio = luminance_plane(img), steps = ratio;
+    ashikhmin02_luminance(ratio, w, h, {});
+    ashikhmin02_luminance(steps, w, h, {.detail = AshikhminDetail::capacity});
+    double worst = 0, detail = 0;
+    for (std::size_t k = 0; k < ratio.size(); ++k) {
+        worst = std::max(worst, double(std::abs(ratio[k] - steps[k])));
+        if (k > 0) detail = std::max(detail, double(std::abs(steps[k] - steps[k - 1])));
+    }
+    EXPECT_LT(worst, 1e-5);
+    EXPECT_GT(detail, 0.01);  // the checkerboard is still there
 }
 
 TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {

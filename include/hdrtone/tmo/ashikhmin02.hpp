@@ -16,8 +16,10 @@
 // largest s in 1 .. max_scale with LC(s') < threshold for every s' <= s (G_1 when even s = 1
 // fails: the smallest neighbourhood).
 // Detail (section 5): eq. 2, L_d = L TM(L_a) / L_a (DetailMode::ratio, the default), or eq. 4,
-// L_d = TM(L_a) + C(TM(L_a)) / C(L_a) (L - L_a) (DetailMode::capacity, detail in units of
-// visible steps). `simple`: no local adaptation, L_d = TM(L).
+// L_d = TM(L_a) + TVI(TM(L_a)) / TVI(L_a) (L - L_a) (DetailMode::capacity: the detail keeps
+// its size in visible steps; TVI = 1 / C', the piecewise-linear threshold curve:
+// 0.0014, 0.4027 L, 0.4027, 0.0556 L on the four ranges of C). `simple`: no local
+// adaptation, L_d = TM(L).
 // Output: L_d / L_dmax, display-linear (detail above the display maximum clips when encoded,
 // as on the paper's display; Luminance HDR instead divides by the largest L_d, so one bright
 // pixel darkens its whole result). Colour by ratio^saturation.
@@ -40,8 +42,9 @@ struct Ashikhmin02Params {
     ColorParams color{};
 };
 
-// C(L) of eq. 3.
+// C(L) of eq. 3, and the threshold curve TVI(L) = 1 / C'(L) it integrates.
 double ashikhmin02_capacity(double l);
+double ashikhmin02_tvi(double l);
 
 // The adaptation luminance L_a of every pixel of a luminance plane.
 std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width, int height,
