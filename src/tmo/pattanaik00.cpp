@@ -174,6 +174,14 @@ Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik0
     return apply_model(std::move(image), params, state);
 }
 
+Image pattanaik00_frame(Image image, const Pattanaik00Params& params,
+                        std::optional<Pattanaik00State>& state, double dt) {
+    to_luminance_units(image, params.luminance_scale);
+    const Pattanaik00State goal = pattanaik00_state(image, params);
+    state = state ? pattanaik00_step(*state, goal.cone, goal.rod, dt) : goal;
+    return apply_model(std::move(image), params, *state);
+}
+
 namespace {
 
 Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik00State& state) {

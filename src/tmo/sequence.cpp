@@ -1,12 +1,25 @@
 // SPDX-License-Identifier: MIT
 #include "hdrtone/sequence.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
+#include "core/map.hpp"
+#include "core/param_decl.hpp"
+#include "hdrtone/display.hpp"
 #include "hdrtone/error.hpp"
 
 namespace hdrtone {
+
+namespace {
+
+// Operators whose own model is time-dependent: the sequence drives that model instead of
+// smoothing statistics. One today, named here (the registry has no field for it).
+bool has_temporal_model(const OperatorSpec& op) { return op.name == "pattanaik00"; }
+
+}  // namespace
 
 SequenceToneMapper::SequenceToneMapper(const OperatorSpec& op, ParamValues values, SequenceParams params)
     : op_(op), values_(std::move(values)) {
@@ -14,13 +27,16 @@ SequenceToneMapper::SequenceToneMapper(const OperatorSpec& op, ParamValues value
         throw UsageError("--fps expects a number > 0, got " + std::to_string(params.fps));
     if (!(params.adapt_seconds >= 0.0) || !std::isfinite(params.adapt_seconds))
         throw UsageError("--adapt-seconds expects a number >= 0, got " + std::to_string(params.adapt_seconds));
-    if (!splits(op_, values_))
+    frame_seconds_ = 1.0 / params.fps;
+    adapts_ = has_temporal_model(op_);
+    if (!adapts_ && !splits(op_, values_))
         throw UsageError(std::string(op_.name) + " cannot tone-map a sequence with these parameters: it needs "
                          "the whole image, not statistics and a pointwise map");
     alpha_ = params.adapt_seconds > 0.0 ? 1.0 - std::exp(-1.0 / (params.fps * params.adapt_seconds)) : 1.0;
 }
 
 Image SequenceToneMapper::next(Image frame, ToneMapReport* report) {
+    if (adapts_) return next_adapting(std::move(frame), report);
     ToneMapPasses passes(op_, values_, frame.width(), frame.height());
     passes.prepare(frame);
     passes.gather(frame);
@@ -46,6 +62,26 @@ Image SequenceToneMapper::next(Image frame, ToneMapReport* report) {
     passes.map(frame);
     if (report) *report = passes.report();
     return frame;
+}
+
+// tone_map's pipeline (invalid values to 0, counted; exposure; the operator; the encoding)
+// around pattanaik00_frame, which carries the adaptation state from frame to frame.
+Image SequenceToneMapper::next_adapting(Image frame, ToneMapReport* report) {
+    ToneMapReport found;
+    for (float v : frame.values()) {
+        found.non_finite += !std::isfinite(v);
+        found.negative += std::isfinite(v) && v < 0.0f;
+    }
+    const double ev = values_.number("exposure");
+    if (ev != 0.0 || found.non_finite || found.negative) {
+        const float scale = static_cast<float>(std::exp2(ev));
+        constexpr float largest = std::numeric_limits<float>::max();
+        map_values_in_place(frame, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
+    }
+    const auto params = typed_params<tmo::Pattanaik00Params>(op_.params, values_);
+    Image result = tmo::pattanaik00_frame(std::move(frame), params, adaptation_, frame_seconds_);
+    if (report) *report = found;
+    return to_display(std::move(result), parse_encoding(values_.text("encode")));
 }
 
 }  // namespace hdrtone

@@ -85,6 +85,38 @@ TEST(SequenceCli, ALightSwitchingOnIsFollowedSmoothly) {
     EXPECT_LT(std::abs(b[count - 1] - a[count - 1]), 0.25 * jump);
 }
 
+// pattanaik00 runs its own time-dependent model (cone adaptation t0 = 80 ms): the first frame is
+// the static result byte for byte; after the switch the lower part darkens over a few frames
+// (at 25 fps one frame moves the cone level 1 - exp(-0.04 / 0.08) = 39 % of the way), not at
+// once, and the adaptation gets close to the static result of the bright frame.
+TEST(SequenceCli, Pattanaik00AdaptsOverTime) {
+    TempDir dir;
+    const int count = 12, switch_at = 3;
+    const auto frames = write_frames(dir, count, switch_at);
+    auto args = with({"pattanaik00"}, frames);
+    const RunResult plain = run_tool("hdrtone", with(args, {"--out-dir", (dir / "plain").string()}));
+    ASSERT_EQ(plain.status, 0) << plain.err;
+    const RunResult seq =
+        run_tool("hdrtone", with(args, {"--out-dir", (dir / "seq").string(), "--sequence", "--fps", "25"}));
+    ASSERT_EQ(seq.status, 0) << seq.err;
+    EXPECT_EQ(read_bytes(dir / "plain" / "frame00.png"), read_bytes(dir / "seq" / "frame00.png"));
+    const auto a = means(dir / "plain", count), b = means(dir / "seq", count);
+    for (int f = 0; f < switch_at; ++f) EXPECT_DOUBLE_EQ(a[f], b[f]) << f;  // a still scene: steady state
+    const double jump = a[switch_at - 1] - a[switch_at];
+    EXPECT_GT(jump, 5.0) << "frame by frame, the lower part should darken at the switch";
+    // The first bright frame is seen with the eye still adapted to the dark: brighter than the
+    // static result, then it converges monotonically.
+    EXPECT_GT(b[switch_at] - a[switch_at], 0.3 * jump);
+    for (int f = switch_at + 1; f < count; ++f) EXPECT_LE(b[f], b[f - 1] + 0.01) << f;
+    EXPECT_LT(std::abs(b[count - 1] - a[count - 1]), 0.05 * jump);
+    // Faster frames, smaller steps: at 100 fps the first bright frame is closer to the dark one.
+    const RunResult fast =
+        run_tool("hdrtone", with(args, {"--out-dir", (dir / "fast").string(), "--sequence", "--fps", "100"}));
+    ASSERT_EQ(fast.status, 0) << fast.err;
+    const auto c = means(dir / "fast", count);
+    EXPECT_GT(c[switch_at], b[switch_at] + 0.1 * jump);
+}
+
 TEST(SequenceCli, NoSmoothingAndIdenticalFramesGiveTheFrameByFrameBytes) {
     TempDir dir;
     const auto frames = write_frames(dir, 5, 2);

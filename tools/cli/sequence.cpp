@@ -18,7 +18,8 @@ constexpr std::array<ParamSpec, 3> sequence_specs{{
     {.name = "sequence",
      .type = ParamType::flag,
      .help = "batch: the inputs are frames of an animation in this order; the statistics the operator "
-             "uses (log-average, white, key, percentiles) follow them smoothly over time"},
+             "uses (log-average, white, key, percentiles) follow them smoothly over time; pattanaik00 runs its "
+             "own time-dependent adaptation (the paper's time constants, not --adapt-seconds)"},
     {.name = "fps",
      .type = ParamType::real,
      .help = "--sequence: frames per second",
@@ -29,7 +30,7 @@ constexpr std::array<ParamSpec, 3> sequence_specs{{
     {.name = "adapt-seconds",
      .type = ParamType::real,
      .help = "--sequence: time constant of the adaptation (a step in the statistics is followed over "
-             "about this long; 0: frame by frame)",
+             "about this long; 0: frame by frame); not used by pattanaik00",
      .unit = "s",
      .default_value = 0.5,
      .min = 0,

@@ -49,6 +49,13 @@ Pattanaik00State pattanaik00_state(const Image& image, const Pattanaik00Params& 
 Pattanaik00State pattanaik00_step(const Pattanaik00State& state, double goal_cone, double goal_rod,
                                   double dt);
 
+// One frame of a sequence (paper, section 4): the frame's own static state
+// (pattanaik00_state) is the goal, and `state` moves towards it over dt seconds
+// (pattanaik00_step) before the frame is mapped with it. An empty `state` (the first frame)
+// starts adapted to the goal, so the first frame is the static result. Updates `state`.
+Image pattanaik00_frame(Image image, const Pattanaik00Params& params,
+                        std::optional<Pattanaik00State>& state, double dt);
+
 // Half-saturation luminances of cones and rods adapted to `a` cd/m^2 (Hunt's model).
 double pattanaik00_sigma_cone(double a);
 double pattanaik00_sigma_rod(double a);
