@@ -64,16 +64,20 @@ std::vector<std::string> with(std::vector<std::string> args, const std::vector<s
     return args;
 }
 
+// `hdrtone OP FRAME... --out-dir DIR/NAME MORE...`; true when it exits with 0.
+bool run_into(const TempDir& dir, const std::string& name, const std::vector<std::string>& op_and_frames,
+              const std::vector<std::string>& more) {
+    const RunResult r = run_tool("hdrtone", with(with(op_and_frames, {"--out-dir", (dir / name).string()}), more));
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0;
+}
+
 TEST(SequenceCli, ALightSwitchingOnIsFollowedSmoothly) {
     TempDir dir;
     const int count = 12, switch_at = 3;
-    const auto frames = write_frames(dir, count, switch_at);
-    auto args = with({"reinhard02"}, frames);
-    const RunResult plain = run_tool("hdrtone", with(args, {"--out-dir", (dir / "plain").string()}));
-    ASSERT_EQ(plain.status, 0) << plain.err;
-    const RunResult seq = run_tool("hdrtone", with(args, {"--out-dir", (dir / "seq").string(), "--sequence",
-                                                          "--fps", "25", "--adapt-seconds", "0.2"}));
-    ASSERT_EQ(seq.status, 0) << seq.err;
+    const auto args = with({"reinhard02"}, write_frames(dir, count, switch_at));
+    ASSERT_TRUE(run_into(dir, "plain", args, {}));
+    ASSERT_TRUE(run_into(dir, "seq", args, {"--sequence", "--fps", "25", "--adapt-seconds", "0.2"}));
     const auto a = means(dir / "plain", count), b = means(dir / "seq", count);
     const double jump = a[switch_at - 1] - a[switch_at];
     EXPECT_GT(jump, 5.0) << "frame by frame, the lower part should darken at the switch";
@@ -92,13 +96,9 @@ TEST(SequenceCli, ALightSwitchingOnIsFollowedSmoothly) {
 TEST(SequenceCli, Pattanaik00AdaptsOverTime) {
     TempDir dir;
     const int count = 12, switch_at = 3;
-    const auto frames = write_frames(dir, count, switch_at);
-    auto args = with({"pattanaik00"}, frames);
-    const RunResult plain = run_tool("hdrtone", with(args, {"--out-dir", (dir / "plain").string()}));
-    ASSERT_EQ(plain.status, 0) << plain.err;
-    const RunResult seq =
-        run_tool("hdrtone", with(args, {"--out-dir", (dir / "seq").string(), "--sequence", "--fps", "25"}));
-    ASSERT_EQ(seq.status, 0) << seq.err;
+    const auto args = with({"pattanaik00"}, write_frames(dir, count, switch_at));
+    ASSERT_TRUE(run_into(dir, "plain", args, {}));
+    ASSERT_TRUE(run_into(dir, "seq", args, {"--sequence", "--fps", "25"}));
     EXPECT_EQ(read_bytes(dir / "plain" / "frame00.png"), read_bytes(dir / "seq" / "frame00.png"));
     const auto a = means(dir / "plain", count), b = means(dir / "seq", count);
     for (int f = 0; f < switch_at; ++f) EXPECT_DOUBLE_EQ(a[f], b[f]) << f;  // a still scene: steady state
@@ -110,9 +110,7 @@ TEST(SequenceCli, Pattanaik00AdaptsOverTime) {
     for (int f = switch_at + 1; f < count; ++f) EXPECT_LE(b[f], b[f - 1] + 0.01) << f;
     EXPECT_LT(std::abs(b[count - 1] - a[count - 1]), 0.05 * jump);
     // Faster frames, smaller steps: at 100 fps the first bright frame is closer to the dark one.
-    const RunResult fast =
-        run_tool("hdrtone", with(args, {"--out-dir", (dir / "fast").string(), "--sequence", "--fps", "100"}));
-    ASSERT_EQ(fast.status, 0) << fast.err;
+    ASSERT_TRUE(run_into(dir, "fast", args, {"--sequence", "--fps", "100"}));
     const auto c = means(dir / "fast", count);
     EXPECT_GT(c[switch_at], b[switch_at] + 0.1 * jump);
 }
