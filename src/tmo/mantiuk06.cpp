@@ -77,9 +77,10 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     const float floor_l = static_cast<float>(stats.max * min_relative_luminance);
     const m06::Layout layout = m06::make_layout(width, height);
     report.levels = static_cast<int>(layout.levels.size());
-    std::vector<float> gx(layout.total), gy(layout.total);
+    // The log-luminance pyramid's storage is reused for the x weights (fresh memory costs page
+    // faults).
+    std::vector<float> gx(layout.total), gy(layout.total), pyr(layout.total);
     {
-        std::vector<float> pyr(layout.total);
         for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = std::log10(std::max(lum[k], floor_l)); });
         m06::build_pyramid(pyr, layout);
         for (const m06::LevelSize& s : layout.levels)
@@ -102,49 +103,54 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
             for (std::size_t i = i0; i < i1; ++i) f(v[i]);
         });
     };
-    each(gx, to_r);
-    each(gy, to_r);
-    if (p.contrast_equalization) {
-        equalize(gx, gy, layout, p.factor);
-    } else {
-        const float f = p.factor;
-        each(gx, [&](float& r) { r *= f; });
-        each(gy, [&](float& r) { r *= f; });
+    // Contrast mapping is pointwise: one pass, fused with the weights below. Equalisation needs
+    // the histogram of all responses first.
+    const float f = p.factor;
+    const bool equalizing = p.contrast_equalization;
+    if (equalizing) {
+        each(gx, to_r);
+        each(gy, to_r);
+        equalize(gx, gy, layout, f);
+        each(gx, to_g);
+        each(gy, to_g);
     }
-    each(gx, to_g);
-    each(gy, to_g);
-    std::vector<float> wx(layout.total), wy(layout.total);
-    parallel_for(static_cast<int>((layout.total + 65535) / 65536), [&](int c) {
-        const std::size_t i0 = static_cast<std::size_t>(c) * 65536, i1 = std::min(layout.total, i0 + 65536);
-        for (std::size_t i = i0; i < i1; ++i) {
-            wx[i] = weight(gx[i]);
-            wy[i] = weight(gy[i]);
-        }
-    });
+    const auto target = [&](float& g) {
+        if (equalizing) return;
+        to_r(g);
+        g *= f;
+        to_g(g);
+    };
     // Each level's misfit counts per unit of image area (a level-k gradient stands for the
     // level-0 pixels of its cell), so every pyramid level weighs about equally in the total, as
     // in the reference implementations' sum of up-sampled divergences. Without it the coarse
     // levels would weigh 4^-k and the result would be nearly a single-level Poisson solve.
+    std::vector<float> wx = std::move(pyr), wy(layout.total);
     for (const m06::LevelSize& s : layout.levels)
-        for (int y = 0; y < s.height; ++y)
-            for (int x = 0; x < s.width; ++x) {
-                const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
-                const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] * s.rows[static_cast<std::size_t>(y)]);
-                wx[i] *= area;
-                wy[i] *= area;
-            }
-    const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy));
+        parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
+            for (int y = ch.y0; y < ch.y1; ++y)
+                for (int x = 0; x < s.width; ++x) {
+                    const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
+                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] * s.rows[static_cast<std::size_t>(y)]);
+                    target(gx[i]);
+                    target(gy[i]);
+                    wx[i] = weight(gx[i]) * area;
+                    wy[i] = weight(gy[i]) * area;
+                }
+        });
+    m06::Workspace ws;
+    const m06::System sys =
+        m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy), &ws.ap);
     // Start from the multiple of the input log luminance that best solves the system (the
     // minimiser of the energy along that direction): the targets are compressed contrasts.
     {
-        std::vector<float> al(lum.size()), scratch;
-        m06::apply(sys, lum, al, scratch);
-        const double lal = m06::dot(lum, al, width, height);
+        std::vector<float>& al = ws.ap;
+        al.resize(lum.size());
+        const double lal = m06::apply(sys, lum, al, ws.scratch);
         const double alpha = lal > 0 ? m06::dot(lum, sys.b, width, height) / lal : 0.0;
         const float a = static_cast<float>(alpha);
         for_each_pixel(width, height, [&](std::size_t k) { lum[k] *= a; });
     }
-    const m06::SolveReport solved = m06::solve(sys, lum, p.tolerance, p.max_iterations);
+    const m06::SolveReport solved = m06::solve(sys, lum, p.tolerance, p.max_iterations, ws);
     report.iterations = solved.iterations;
     report.relative_residual = solved.relative_residual;
     report.converged = solved.converged;

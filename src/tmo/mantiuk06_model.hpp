@@ -41,6 +41,11 @@ void downsample(std::span<const float> fine, const LevelSize& f, std::span<float
 // times its own level-0 area over the cell's).
 void add_downsample_transpose(std::span<const float> coarse, const LevelSize& c, std::span<float> fine,
                               const LevelSize& f);
+// The pieces of add_downsample_transpose, for loops that fuse it with other work on a fine
+// row: each fine column's share f.cols[x] / c.cols[x's cell], and one fine row y.
+std::vector<float> column_shares(const LevelSize& f, const LevelSize& c);
+void add_downsample_transpose_row(std::span<const float> coarse, const LevelSize& c, const LevelSize& f,
+                                  std::span<const float> shares, int y, float* frow);
 // Fills levels 1.. of the arena from level 0.
 void build_pyramid(std::span<float> arena, const Layout& layout);
 
@@ -72,21 +77,29 @@ struct System {
     std::vector<float> coarse_scale;
 };
 // Builds the system from target gradients (arena layout) and their weights.
-// The target gradients are consumed (their storage is reused).
+// The target gradients are consumed (their storage is reused); `spare`, if given, receives
+// storage of at least one arena that the system does not keep, for the caller to reuse.
 System make_system(const Layout& layout, std::vector<float> gx, std::vector<float> gy, std::vector<float> wx,
-                   std::vector<float> wy);
-// out = A x (x and out: level-0 planes). `scratch` is resized to the arena.
-void apply(const System& sys, std::span<const float> x, std::span<float> out, std::vector<float>& scratch);
+                   std::vector<float> wy, std::vector<float>* spare = nullptr);
+// out = A x (x and out: level-0 planes); returns x . out (deterministic, as dot()). `scratch`
+// is resized to the arena.
+double apply(const System& sys, std::span<const float> x, std::span<float> out, std::vector<float>& scratch);
 
 struct SolveReport {
     int iterations = 0;
     double relative_residual = 0;  // ||b - A x|| / ||b|| at the end
     bool converged = false;
 };
-// z = M^-1 r for the multilevel preconditioner (level 0: Jacobi).
-void precondition(const System& sys, std::span<const float> r, std::span<float> z, std::vector<float>& scratch);
+// z = M^-1 r for the multilevel preconditioner (level 0: Jacobi); returns r . z.
+double precondition(const System& sys, std::span<const float> r, std::span<float> z, std::vector<float>& scratch);
+// The solver's planes, which a caller may fill with storage it has (fresh memory costs page
+// faults); their contents do not matter.
+struct Workspace {
+    std::vector<float> r, z, p, ap, scratch, pre_scratch;
+};
 // Preconditioned conjugate gradients from the given x until the true residual
 // ||b - A x|| <= tol ||b|| (restarting when the recursive residual drifted), or max_iterations.
+SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations, Workspace& ws);
 SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations);
 
 // Deterministic dot product of two level-0 planes of a width x height image (chunk partials

@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 #include "tmo/color_transfer.hpp"
@@ -235,6 +236,49 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
         EXPECT_LT(rel, 1.2 * tol);
         EXPECT_LT(max_d, tol == 1e-3f ? 0.05 : 0.002);
     }
+}
+
+// The multilevel preconditioner's coarse scales are A_P^2 / (1_P^T A 1_P), 1_P the indicator of
+// cell P's level-0 pixels (mantiuk06_model.hpp); here 1_P^T A 1_P comes from the operator itself.
+// Also: apply() and precondition() return x . Ax and r . M^-1 r.
+TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
+    std::vector<float> x0;
+    const m06::System sys = real_system(24, x0);
+    const m06::Layout& L = sys.layout;
+    const int w = L.levels[0].width, h = L.levels[0].height;
+    const std::size_t n0 = L.levels[0].size();
+    ASSERT_GE(L.levels.size(), 4u);
+    std::vector<float> ind(n0), out(n0), scratch;
+    for (std::size_t k = 1; k < L.levels.size(); ++k) {
+        const m06::LevelSize& s = L.levels[k];
+        // Corners, edges and an interior cell (odd sizes: the last cells hold the leftovers).
+        for (const auto& [cx, cy] : {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}, std::pair{s.width / 2, 0},
+                                     std::pair{0, s.height / 2}, std::pair{s.width / 2, s.height / 2}}) {
+            // The cell's level-0 rectangle: the cell's index range mapped down level by level.
+            int x0c = cx, x1c = cx + 1, y0c = cy, y1c = cy + 1;
+            for (std::size_t l = k; l > 0; --l) {
+                x0c = m06::cell_first(x0c);
+                x1c = m06::cell_last(x1c - 1, L.levels[l].width, L.levels[l - 1].width);
+                y0c = m06::cell_first(y0c);
+                y1c = m06::cell_last(y1c - 1, L.levels[l].height, L.levels[l - 1].height);
+            }
+            std::fill(ind.begin(), ind.end(), 0.0f);
+            for (int y = y0c; y < y1c; ++y)
+                for (int x = x0c; x < x1c; ++x) ind[static_cast<std::size_t>(y) * w + x] = 1.0f;
+            const double area = double(x1c - x0c) * (y1c - y0c);
+            ASSERT_EQ(area, double(s.cols[cx]) * s.rows[cy]);
+            const double energy = m06::apply(sys, ind, out, scratch);
+            double direct = 0;
+            for (std::size_t i = 0; i < n0; ++i) direct += double(ind[i]) * out[i];
+            EXPECT_NEAR(energy, direct, 1e-5 * std::abs(direct));
+            const float scale = sys.coarse_scale[s.offset - n0 + static_cast<std::size_t>(cy) * s.width + cx];
+            EXPECT_NEAR(scale, area * area / energy, 2e-3 * area * area / energy) << "level " << k << " cell " << cx << "," << cy;
+        }
+    }
+    std::vector<float> z(n0);
+    const double rz = m06::precondition(sys, x0, z, scratch);
+    EXPECT_NEAR(rz, m06::dot(x0, z, w, h), 1e-9 * std::abs(rz));
+    EXPECT_GT(rz, 0);
 }
 
 TEST(Mantiuk06, PropertiesAndThreads) {
