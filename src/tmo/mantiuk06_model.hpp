@@ -72,10 +72,17 @@ struct System {
     std::vector<float> wx, wy;  // per-level weights, arena layout
     std::vector<float> b;       // level-0 plane
     std::vector<float> inv_diag;  // 1 / diag(A), level-0 plane
-    // Multilevel (additive, BPX-like) preconditioner M^-1 = sum_k P_k diag(P_k^T A P_k)^-1 P_k^T,
-    // P_k the piecewise-constant prolongation from level k: A_P^2 / d_k(P) per cell of levels >= 1.
+    // Multilevel (additive, BPX-like) preconditioner
+    // M^-1 = D^-1 + coarse_damping sum_{k>=1} P_k diag(P_k^T A P_k)^-1 P_k^T, P_k the
+    // piecewise-constant prolongation from level k: coarse_damping A_P^2 / d_k(P) per cell of
+    // levels >= 1.
     std::vector<float> coarse_scale;
 };
+// The levels' corrections overlap (each coarse level corrects again what the coarser ones
+// did), so their plain sum overshoots the smooth components. Damped to 0.3, CG needs 19
+// instead of 25 iterations on the 8 MP atrium, 24 instead of 27 and 23 instead of 26 on 1k
+// forest_slope and kiara_1_dawn (tolerance 1e-3); 0.2-0.5 are all about as good.
+inline constexpr float coarse_damping = 0.3f;
 // Builds the system from target gradients (arena layout) and their weights.
 // The target gradients are consumed (their storage is reused); `spare`, if given, receives
 // storage of at least one arena that the system does not keep, for the caller to reuse.

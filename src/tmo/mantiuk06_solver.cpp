@@ -244,7 +244,7 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
             const double ratio = ap / area(q, qx, qy);
             sum += ratio * ratio * incident[q.offset + static_cast<std::size_t>(qy) * q.width + qx];
         }
-        sys.coarse_scale[i - n0] = sum > 0 ? static_cast<float>(ap * ap / sum) : 0.0f;
+        sys.coarse_scale[i - n0] = sum > 0 ? static_cast<float>(coarse_damping * ap * ap / sum) : 0.0f;
     });
     if (spare) *spare = std::move(incident);
     return sys;

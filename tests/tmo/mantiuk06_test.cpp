@@ -238,7 +238,7 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
     }
 }
 
-// The multilevel preconditioner's coarse scales are A_P^2 / (1_P^T A 1_P), 1_P the indicator of
+// The multilevel preconditioner's coarse scales are w A_P^2 / (1_P^T A 1_P) (w the damping), 1_P the indicator of
 // cell P's level-0 pixels (mantiuk06_model.hpp); here 1_P^T A 1_P comes from the operator itself.
 // Also: apply() and precondition() return x . Ax and r . M^-1 r.
 TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
@@ -272,7 +272,8 @@ TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
             for (std::size_t i = 0; i < n0; ++i) direct += double(ind[i]) * out[i];
             EXPECT_NEAR(energy, direct, 1e-5 * std::abs(direct));
             const float scale = sys.coarse_scale[s.offset - n0 + static_cast<std::size_t>(cy) * s.width + cx];
-            EXPECT_NEAR(scale, area * area / energy, 2e-3 * area * area / energy) << "level " << k << " cell " << cx << "," << cy;
+            const double expected = m06::coarse_damping * area * area / energy;
+            EXPECT_NEAR(scale, expected, 2e-3 * expected) << "level " << k << " cell " << cx << "," << cy;
         }
     }
     std::vector<float> z(n0);
