@@ -33,7 +33,7 @@ inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.00
 // Contrast equalisation (section 6.2): responses are replaced by their rank, i.e. the
 // cumulative histogram of |R| over all levels (both directions, the existing gradients only),
 // times factor T_ref. Deterministic: one histogram, filled in order.
-void equalize(std::vector<float>& rx, std::vector<float>& ry, const m06::Layout& layout, float factor) {
+void equalize(m06::Plane& rx, m06::Plane& ry, const m06::Layout& layout, float factor) {
     float r_max = 0;
     for (float r : rx) r_max = std::max(r_max, std::abs(r));
     for (float r : ry) r_max = std::max(r_max, std::abs(r));
@@ -79,7 +79,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     report.levels = static_cast<int>(layout.levels.size());
     // The log-luminance pyramid's storage is reused for the x weights (fresh memory costs page
     // faults).
-    std::vector<float> gx(layout.total), gy(layout.total), pyr(layout.total);
+    m06::Plane gx(layout.total), gy(layout.total), pyr(layout.total);
     {
         for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = std::log10(std::max(lum[k], floor_l)); });
         m06::build_pyramid(pyr, layout);
@@ -97,7 +97,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     const double d = p.detail;
     const auto to_r = [&](float& g) { g = static_cast<float>(m06::transducer(d * g)); };
     const auto to_g = [&](float& r) { r = static_cast<float>(m06::inverse_transducer(r) / d); };
-    const auto each = [&](std::vector<float>& v, auto f) {
+    const auto each = [&](m06::Plane& v, auto f) {
         parallel_for(static_cast<int>((v.size() + 65535) / 65536), [&](int c) {
             const std::size_t i0 = static_cast<std::size_t>(c) * 65536, i1 = std::min(v.size(), i0 + 65536);
             for (std::size_t i = i0; i < i1; ++i) f(v[i]);
@@ -124,7 +124,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // level-0 pixels of its cell), so every pyramid level weighs about equally in the total, as
     // in the reference implementations' sum of up-sampled divergences. Without it the coarse
     // levels would weigh 4^-k and the result would be nearly a single-level Poisson solve.
-    std::vector<float> wx = std::move(pyr), wy(layout.total);
+    m06::Plane wx = std::move(pyr), wy(layout.total);
     for (const m06::LevelSize& s : layout.levels)
         parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
             for (int y = ch.y0; y < ch.y1; ++y)
@@ -143,7 +143,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // Start from the multiple of the input log luminance that best solves the system (the
     // minimiser of the energy along that direction): the targets are compressed contrasts.
     {
-        std::vector<float>& al = ws.ap;
+        m06::Plane& al = ws.ap;
         al.resize(lum.size());
         const double lal = m06::apply(sys, lum, al, ws.scratch);
         const double alpha = lal > 0 ? m06::dot(lum, sys.b, width, height) / lal : 0.0;

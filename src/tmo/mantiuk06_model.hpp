@@ -9,7 +9,14 @@
 #include <span>
 #include <vector>
 
+#include "hdrtone/image.hpp"
+
 namespace hdrtone::tmo::m06 {
+
+// The operator's planes: floats left uninitialised by resize (every one is written before it
+// is read), so their pages are first touched by the parallel loops that fill them instead of
+// a serial zero fill.
+using Plane = std::vector<float, detail::DefaultInitAllocator<float>>;
 
 // ---- Pyramid -----------------------------------------------------------------------------
 // Level 0 is the full plane; level k+1 has floor(w/2) x floor(h/2) pixels, each the mean of a
@@ -69,14 +76,14 @@ double transducer_reference_max();
 // A = sum_k D_k^T grad^T W_k grad D_k, b = sum_k D_k^T grad^T W_k G_k.
 struct System {
     Layout layout;
-    std::vector<float> wx, wy;  // per-level weights, arena layout
-    std::vector<float> b;       // level-0 plane
-    std::vector<float> inv_diag;  // 1 / diag(A), level-0 plane
+    Plane wx, wy;  // per-level weights, arena layout
+    Plane b;       // level-0 plane
+    Plane inv_diag;  // 1 / diag(A), level-0 plane
     // Multilevel (additive, BPX-like) preconditioner
     // M^-1 = D^-1 + coarse_damping sum_{k>=1} P_k diag(P_k^T A P_k)^-1 P_k^T, P_k the
     // piecewise-constant prolongation from level k: coarse_damping A_P^2 / d_k(P) per cell of
     // levels >= 1.
-    std::vector<float> coarse_scale;
+    Plane coarse_scale;
 };
 // The levels' corrections overlap (each coarse level corrects again what the coarser ones
 // did), so their plain sum overshoots the smooth components. Damped to 0.3, CG needs 19
@@ -86,11 +93,10 @@ inline constexpr float coarse_damping = 0.3f;
 // Builds the system from target gradients (arena layout) and their weights.
 // The target gradients are consumed (their storage is reused); `spare`, if given, receives
 // storage of at least one arena that the system does not keep, for the caller to reuse.
-System make_system(const Layout& layout, std::vector<float> gx, std::vector<float> gy, std::vector<float> wx,
-                   std::vector<float> wy, std::vector<float>* spare = nullptr);
+System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy, Plane* spare = nullptr);
 // out = A x (x and out: level-0 planes); returns x . out (deterministic, as dot()). `scratch`
 // is resized to the arena.
-double apply(const System& sys, std::span<const float> x, std::span<float> out, std::vector<float>& scratch);
+double apply(const System& sys, std::span<const float> x, std::span<float> out, Plane& scratch);
 
 struct SolveReport {
     int iterations = 0;
@@ -98,11 +104,11 @@ struct SolveReport {
     bool converged = false;
 };
 // z = M^-1 r for the multilevel preconditioner (level 0: Jacobi); returns r . z.
-double precondition(const System& sys, std::span<const float> r, std::span<float> z, std::vector<float>& scratch);
+double precondition(const System& sys, std::span<const float> r, std::span<float> z, Plane& scratch);
 // The solver's planes, which a caller may fill with storage it has (fresh memory costs page
 // faults); their contents do not matter.
 struct Workspace {
-    std::vector<float> r, z, p, ap, scratch, pre_scratch;
+    Plane r, z, p, ap, scratch, pre_scratch;
 };
 // Preconditioned conjugate gradients from the given x until the true residual
 // ||b - A x|| <= tol ||b|| (restarting when the recursive residual drifted), or max_iterations.

@@ -143,8 +143,7 @@ double dot(std::span<const float> a, std::span<const float> b, int width, int he
     });
 }
 
-System make_system(const Layout& layout, std::vector<float> gx, std::vector<float> gy, std::vector<float> wx,
-                   std::vector<float> wy, std::vector<float>* spare) {
+System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy, Plane* spare) {
     System sys{layout, std::move(wx), std::move(wy), {}, {}};
     // Gradients that do not exist (last column of gx, last row of gy) carry no weight.
     for (const LevelSize& s : layout.levels)
@@ -155,12 +154,12 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
         }
     // b = sum_k D_k^T grad^T W_k G_k. The planes px, py reuse the targets' storage (fresh memory
     // costs page faults), and afterwards hold diag(A)'s pyramid and the incident weights.
-    std::vector<float> px = std::move(gx), py = std::move(gy);
+    Plane px = std::move(gx), py = std::move(gy);
     for_each_level_value(layout, 0, [&](const LevelSize&, std::size_t i, int, int) {
         px[i] *= sys.wx[i];
         py[i] *= sys.wy[i];
     });
-    std::vector<float> arena(layout.total);
+    Plane arena(layout.total);
     for (const LevelSize& s : layout.levels)
         divergence_adjoint(std::span<const float>(px).subspan(s.offset, s.size()),
                            std::span<const float>(py).subspan(s.offset, s.size()), s,
@@ -184,7 +183,7 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
         for_each_pixel(l0.width, l0.height, [&](std::size_t i) { sys.b[i] -= mean; });
     }
     // S_k(P): the sum of the weights of the level-k edges at cell P.
-    std::vector<float>& incident = py;
+    Plane& incident = py;
     for_each_level_value(layout, 0, [&](const LevelSize& s, std::size_t i, int x, int y) {
         double sum = sys.wx[i] + sys.wy[i];
         if (x > 0) sum += sys.wx[i - 1];
@@ -196,7 +195,7 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
     };
     // diag(A)_i = sum_k S_k(P) / area(P)^2, P the level-k cell of pixel i. D^T divides by the
     // area once per fold, so S_k / area goes in.
-    std::vector<float>& diag = px;
+    Plane& diag = px;
     for_each_level_value(layout, 0, [&](const LevelSize& s, std::size_t i, int x, int y) {
         diag[i] = static_cast<float>(incident[i] / area(s, x, y));
     });
@@ -213,7 +212,7 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
     const std::size_t levels = layout.levels.size();
     const auto width_of = [&](std::size_t l) { return layout.levels[l].width; };
     const auto height_of = [&](std::size_t l) { return layout.levels[l].height; };
-    sys.coarse_scale.assign(layout.total - n0, 0.0f);
+    sys.coarse_scale.resize(layout.total - n0);
     for_each_level_value(layout, 1, [&](const LevelSize& s, std::size_t i, int x, int y) {
         const std::size_t k = static_cast<std::size_t>(&s - layout.levels.data());
         double sum = 0;
@@ -250,7 +249,7 @@ System make_system(const Layout& layout, std::vector<float> gx, std::vector<floa
     return sys;
 }
 
-double apply(const System& sys, std::span<const float> x, std::span<float> out, std::vector<float>& scratch) {
+double apply(const System& sys, std::span<const float> x, std::span<float> out, Plane& scratch) {
     const Layout& L = sys.layout;
     const LevelSize& l0 = L.levels[0];
     const std::size_t n0 = l0.size();
@@ -285,7 +284,7 @@ double apply(const System& sys, std::span<const float> x, std::span<float> out, 
     });
 }
 
-double precondition(const System& sys, std::span<const float> r, std::span<float> z, std::vector<float>& scratch) {
+double precondition(const System& sys, std::span<const float> r, std::span<float> z, Plane& scratch) {
     const Layout& L = sys.layout;
     const LevelSize& l0 = L.levels[0];
     const std::size_t n0 = l0.size();
@@ -322,8 +321,8 @@ SolveReport solve(const System& sys, std::span<float> x, double tol, int max_ite
     const LevelSize& l0 = sys.layout.levels[0];
     const int w = l0.width, h = l0.height;
     const std::size_t n = l0.size();
-    for (std::vector<float>* v : {&ws.r, &ws.z, &ws.p, &ws.ap}) v->resize(n);
-    std::vector<float>&r = ws.r, &z = ws.z, &p = ws.p, &ap = ws.ap, &scratch = ws.scratch, &pre_scratch = ws.pre_scratch;
+    for (Plane* v : {&ws.r, &ws.z, &ws.p, &ws.ap}) v->resize(n);
+    Plane&r = ws.r, &z = ws.z, &p = ws.p, &ap = ws.ap, &scratch = ws.scratch, &pre_scratch = ws.pre_scratch;
     const std::span<const float> b(sys.b);
     const double b_norm = std::sqrt(dot(b, b, w, h));
     SolveReport rep;

@@ -146,7 +146,7 @@ m06::System real_system(int factor, std::vector<float>& x0) {
     float mx = 0;
     for (float v : lum) mx = std::max(mx, v);
     const m06::Layout layout = m06::make_layout(w, h);
-    std::vector<float> pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total), wy(layout.total);
+    m06::Plane pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total), wy(layout.total);
     for (std::size_t i = 0; i < lum.size(); ++i) pyr[i] = std::log10(std::max(lum[i], 1e-7f * mx));
     m06::build_pyramid(pyr, layout);
     for (const auto& s : layout.levels)
@@ -178,7 +178,8 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
     // The operator against the reference.
     {
         std::vector<double> xd(x0.begin(), x0.end());
-        std::vector<float> out(x0.size()), scratch;
+        std::vector<float> out(x0.size());
+        m06::Plane scratch;
         m06::apply(sys, x0, out, scratch);
         const std::vector<double> r = ref.apply(xd);
         double err = 0;
@@ -248,7 +249,8 @@ TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
     const int w = L.levels[0].width, h = L.levels[0].height;
     const std::size_t n0 = L.levels[0].size();
     ASSERT_GE(L.levels.size(), 4u);
-    std::vector<float> ind(n0), out(n0), scratch;
+    std::vector<float> ind(n0), out(n0);
+    m06::Plane scratch;
     for (std::size_t k = 1; k < L.levels.size(); ++k) {
         const m06::LevelSize& s = L.levels[k];
         // Corners, edges and an interior cell (odd sizes: the last cells hold the leftovers).
