@@ -295,7 +295,11 @@ double precondition(const System& sys, std::span<const float> r, std::span<float
         const std::span<const float> fine = k == 1 ? r : std::span<const float>(level(k - 1));
         downsample(fine, L.levels[k - 1], level(k), L.levels[k]);
     }
-    for (std::size_t i = 0; i < coarse; ++i) scratch[i] *= sys.coarse_scale[i];
+    constexpr std::size_t block = 65536;
+    parallel_for(static_cast<int>((coarse + block - 1) / block), [&](int c) {
+        const std::size_t i1 = std::min(coarse, (static_cast<std::size_t>(c) + 1) * block);
+        for (std::size_t i = static_cast<std::size_t>(c) * block; i < i1; ++i) scratch[i] *= sys.coarse_scale[i];
+    });
     for (std::size_t k = L.levels.size() - 1; k >= 2; --k)
         add_downsample_transpose(level(k), L.levels[k], level(k - 1), L.levels[k - 1]);
     // Level 0 in one pass: Jacobi, level 1 folded in, and r . z.
