@@ -130,7 +130,8 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
             for (int y = ch.y0; y < ch.y1; ++y)
                 for (int x = 0; x < s.width; ++x) {
                     const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
-                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] * s.rows[static_cast<std::size_t>(y)]);
+                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] *
+                                                          s.rows[static_cast<std::size_t>(y)]);
                     target(gx[i]);
                     target(gy[i]);
                     wx[i] = weight(gx[i]) * area;
@@ -138,8 +139,8 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
                 }
         });
     m06::Workspace ws;
-    const m06::System sys =
-        m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx), std::move(wy), &ws.ap);
+    const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx),
+                                             std::move(wy), &ws.ap);
     // Start from the multiple of the input log luminance that best solves the system (the
     // minimiser of the energy along that direction): the targets are compressed contrasts.
     {

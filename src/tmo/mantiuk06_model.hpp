@@ -51,8 +51,9 @@ void add_downsample_transpose(std::span<const float> coarse, const LevelSize& c,
 // The pieces of add_downsample_transpose, for loops that fuse it with other work on a fine
 // row: each fine column's share f.cols[x] / c.cols[x's cell], and one fine row y.
 std::vector<float> column_shares(const LevelSize& f, const LevelSize& c);
-void add_downsample_transpose_row(std::span<const float> coarse, const LevelSize& c, const LevelSize& f,
-                                  std::span<const float> shares, int y, float* frow);
+void add_downsample_transpose_row(std::span<const float> coarse, const LevelSize& c,
+                                  const LevelSize& f, std::span<const float> shares, int y,
+                                  float* frow);
 // Fills levels 1.. of the arena from level 0.
 void build_pyramid(std::span<float> arena, const Layout& layout);
 
@@ -76,8 +77,8 @@ double transducer_reference_max();
 // A = sum_k D_k^T grad^T W_k grad D_k, b = sum_k D_k^T grad^T W_k G_k.
 struct System {
     Layout layout;
-    Plane wx, wy;  // per-level weights, arena layout
-    Plane b;       // level-0 plane
+    Plane wx, wy;    // per-level weights, arena layout
+    Plane b;         // level-0 plane
     Plane inv_diag;  // 1 / diag(A), level-0 plane
     // Multilevel (additive, BPX-like) preconditioner
     // M^-1 = D^-1 + coarse_damping sum_{k>=1} P_k diag(P_k^T A P_k)^-1 P_k^T, P_k the
@@ -93,7 +94,8 @@ inline constexpr float coarse_damping = 0.3f;
 // Builds the system from target gradients (arena layout) and their weights.
 // The target gradients are consumed (their storage is reused); `spare`, if given, receives
 // storage of at least one arena that the system does not keep, for the caller to reuse.
-System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy, Plane* spare = nullptr);
+System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy,
+                   Plane* spare = nullptr);
 // out = A x (x and out: level-0 planes); returns x . out (deterministic, as dot()). `scratch`
 // is resized to the arena.
 double apply(const System& sys, std::span<const float> x, std::span<float> out, Plane& scratch);
@@ -104,7 +106,8 @@ struct SolveReport {
     bool converged = false;
 };
 // z = M^-1 r for the multilevel preconditioner (level 0: Jacobi); returns r . z.
-double precondition(const System& sys, std::span<const float> r, std::span<float> z, Plane& scratch);
+double precondition(const System& sys, std::span<const float> r, std::span<float> z,
+                    Plane& scratch);
 // The solver's planes, which a caller may fill with storage it has (fresh memory costs page
 // faults); their contents do not matter.
 struct Workspace {
@@ -112,7 +115,8 @@ struct Workspace {
 };
 // Preconditioned conjugate gradients from the given x until the true residual
 // ||b - A x|| <= tol ||b|| (restarting when the recursive residual drifted), or max_iterations.
-SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations, Workspace& ws);
+SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations,
+                  Workspace& ws);
 SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations);
 
 // Deterministic dot product of two level-0 planes of a width x height image (chunk partials

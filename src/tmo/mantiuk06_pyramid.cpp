@@ -69,7 +69,8 @@ void downsample(std::span<const float> fine, const LevelSize& f, std::span<float
             const int* cc = c.cols.data();
             const float* a = acc.data();
             for (int x = 0; x < last; ++x)
-                out[x] = (static_cast<float>(fc[2 * x]) * a[2 * x] + static_cast<float>(fc[2 * x + 1]) * a[2 * x + 1]) /
+                out[x] = (static_cast<float>(fc[2 * x]) * a[2 * x] +
+                          static_cast<float>(fc[2 * x + 1]) * a[2 * x + 1]) /
                          (static_cast<float>(cc[x]) * cell_rows);
             float s = 0;
             for (int i = cell_first(last); i < f.width; ++i) s += static_cast<float>(fc[i]) * a[i];
@@ -81,13 +82,15 @@ void downsample(std::span<const float> fine, const LevelSize& f, std::span<float
 std::vector<float> column_shares(const LevelSize& f, const LevelSize& c) {
     std::vector<float> rx(static_cast<std::size_t>(f.width));
     for (int x = 0; x < f.width; ++x)
-        rx[static_cast<std::size_t>(x)] = static_cast<float>(f.cols[static_cast<std::size_t>(x)]) /
-                                          static_cast<float>(c.cols[static_cast<std::size_t>(std::min(x / 2, c.width - 1))]);
+        rx[static_cast<std::size_t>(x)] =
+            static_cast<float>(f.cols[static_cast<std::size_t>(x)]) /
+            static_cast<float>(c.cols[static_cast<std::size_t>(std::min(x / 2, c.width - 1))]);
     return rx;
 }
 
-void add_downsample_transpose_row(std::span<const float> coarse, const LevelSize& c, const LevelSize& f,
-                                  std::span<const float> shares, int y, float* frow) {
+void add_downsample_transpose_row(std::span<const float> coarse, const LevelSize& c,
+                                  const LevelSize& f, std::span<const float> shares, int y,
+                                  float* frow) {
     const int cy = std::min(y / 2, c.height - 1);
     const float ry = static_cast<float>(f.rows[static_cast<std::size_t>(y)]) /
                      static_cast<float>(c.rows[static_cast<std::size_t>(cy)]);
@@ -106,7 +109,8 @@ void add_downsample_transpose(std::span<const float> coarse, const LevelSize& c,
     const std::vector<float> shares = column_shares(f, c);
     parallel_for_rows(f.height, f.width, [&](const RowChunk& ch) {
         for (int y = ch.y0; y < ch.y1; ++y)
-            add_downsample_transpose_row(coarse, c, f, shares, y, fine.data() + static_cast<std::size_t>(y) * f.width);
+            add_downsample_transpose_row(coarse, c, f, shares, y,
+                                         fine.data() + static_cast<std::size_t>(y) * f.width);
     });
 }
 

@@ -19,8 +19,8 @@ namespace {
 // Row y of grad^T W grad v on one level (weights are 0 on the missing last column / row). The
 // terms are added in the order left, right, up, down, one row-long loop each, so the interior
 // has no branches.
-void weighted_laplacian_row(std::span<const float> v, std::span<const float> wx, std::span<const float> wy,
-                            const LevelSize& s, int y, float* o) {
+void weighted_laplacian_row(std::span<const float> v, std::span<const float> wx,
+                            std::span<const float> wy, const LevelSize& s, int y, float* o) {
     const int w = s.width, h = s.height;
     const std::size_t r = static_cast<std::size_t>(y) * w;
     const float* vr = v.data() + r;
@@ -29,7 +29,8 @@ void weighted_laplacian_row(std::span<const float> v, std::span<const float> wx,
         o[0] = 0;
     } else {
         o[0] = -(wxr[0] * (vr[1] - vr[0]));
-        for (int x = 1; x + 1 < w; ++x) o[x] = wxr[x - 1] * (vr[x] - vr[x - 1]) - wxr[x] * (vr[x + 1] - vr[x]);
+        for (int x = 1; x + 1 < w; ++x)
+            o[x] = wxr[x - 1] * (vr[x] - vr[x - 1]) - wxr[x] * (vr[x + 1] - vr[x]);
         o[w - 1] = wxr[w - 2] * (vr[w - 1] - vr[w - 2]);
     }
     if (y > 0) {
@@ -48,7 +49,8 @@ void weighted_laplacian(std::span<const float> v, std::span<const float> wx, std
                         const LevelSize& s, std::span<float> out) {
     parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
         for (int y = ch.y0; y < ch.y1; ++y)
-            weighted_laplacian_row(v, wx, wy, s, y, out.data() + static_cast<std::size_t>(y) * s.width);
+            weighted_laplacian_row(v, wx, wy, s, y,
+                                   out.data() + static_cast<std::size_t>(y) * s.width);
     });
 }
 
@@ -104,7 +106,8 @@ double span_dot(const float* a, const float* b, std::size_t n) {
 template <typename F>
 double chunk_sum(int width, int height, F f) {
     std::vector<double> part(static_cast<std::size_t>(row_chunk_count(height, width)), 0.0);
-    parallel_for_rows(height, width, [&](const RowChunk& c) { part[static_cast<std::size_t>(c.index)] = f(c); });
+    parallel_for_rows(height, width,
+                      [&](const RowChunk& c) { part[static_cast<std::size_t>(c.index)] = f(c); });
     double s = 0;
     for (double p : part) s += p;
     return s;
@@ -117,7 +120,8 @@ void for_each_level_value(const Layout& layout, std::size_t first_level, F f) {
         const LevelSize& s = layout.levels[k];
         parallel_for_rows(s.height, s.width, [&](const RowChunk& c) {
             for (int y = c.y0; y < c.y1; ++y)
-                for (int x = 0; x < s.width; ++x) f(s, s.offset + static_cast<std::size_t>(y) * s.width + x, x, y);
+                for (int x = 0; x < s.width; ++x)
+                    f(s, s.offset + static_cast<std::size_t>(y) * s.width + x, x, y);
         });
     }
 }
@@ -139,7 +143,8 @@ std::pair<int, int> descendants(int i, std::size_t k, std::size_t m, Size size) 
 double dot(std::span<const float> a, std::span<const float> b, int width, int height) {
     return chunk_sum(width, height, [&](const RowChunk& c) {
         const std::size_t i0 = static_cast<std::size_t>(c.y0) * width;
-        return span_dot(a.data() + i0, b.data() + i0, static_cast<std::size_t>(c.y1 - c.y0) * width);
+        return span_dot(a.data() + i0, b.data() + i0,
+                        static_cast<std::size_t>(c.y1 - c.y0) * width);
     });
 }
 
@@ -172,14 +177,16 @@ System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy,
     // b is orthogonal to A's null space (the constants) but for float rounding; remove that part,
     // which CG cannot reduce.
     {
-        const float mean = static_cast<float>(chunk_sum(l0.width, l0.height, [&](const RowChunk& c) {
-                                                  double sum = 0;
-                                                  for (std::size_t i = static_cast<std::size_t>(c.y0) * l0.width;
-                                                       i < static_cast<std::size_t>(c.y1) * l0.width; ++i)
-                                                      sum += sys.b[i];
-                                                  return sum;
-                                              }) /
-                                              static_cast<double>(n0));
+        const float mean = static_cast<float>(
+            chunk_sum(l0.width, l0.height,
+                      [&](const RowChunk& c) {
+                          double sum = 0;
+                          for (std::size_t i = static_cast<std::size_t>(c.y0) * l0.width;
+                               i < static_cast<std::size_t>(c.y1) * l0.width; ++i)
+                              sum += sys.b[i];
+                          return sum;
+                      }) /
+            static_cast<double>(n0));
         for_each_pixel(l0.width, l0.height, [&](std::size_t i) { sys.b[i] -= mean; });
     }
     // S_k(P): the sum of the weights of the level-k edges at cell P.
@@ -200,7 +207,8 @@ System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy,
         diag[i] = static_cast<float>(incident[i] / area(s, x, y));
     });
     fold_down(diag, layout);
-    for_each_pixel(l0.width, l0.height, [&](std::size_t i) { diag[i] = diag[i] > 0 ? 1.0f / diag[i] : 0.0f; });
+    for_each_pixel(l0.width, l0.height,
+                   [&](std::size_t i) { diag[i] = diag[i] > 0 ? 1.0f / diag[i] : 0.0f; });
     diag.resize(n0);
     sys.inv_diag = std::move(diag);
 
@@ -243,7 +251,8 @@ System make_system(const Layout& layout, Plane gx, Plane gy, Plane wx, Plane wy,
             const double ratio = ap / area(q, qx, qy);
             sum += ratio * ratio * incident[q.offset + static_cast<std::size_t>(qy) * q.width + qx];
         }
-        sys.coarse_scale[i - n0] = sum > 0 ? static_cast<float>(coarse_damping * ap * ap / sum) : 0.0f;
+        sys.coarse_scale[i - n0] =
+            sum > 0 ? static_cast<float>(coarse_damping * ap * ap / sum) : 0.0f;
     });
     if (spare) *spare = std::move(incident);
     return sys;
@@ -267,24 +276,29 @@ double apply(const System& sys, std::span<const float> x, std::span<float> out, 
     const std::span<const float> wx(sys.wx), wy(sys.wy);
     for (std::size_t k = 1; k < L.levels.size(); ++k) {
         const LevelSize& s = L.levels[k];
-        weighted_laplacian(level(pyr, k), wx.subspan(s.offset, s.size()), wy.subspan(s.offset, s.size()), s, level(q, k));
+        weighted_laplacian(level(pyr, k), wx.subspan(s.offset, s.size()),
+                           wy.subspan(s.offset, s.size()), s, level(q, k));
     }
     for (std::size_t k = L.levels.size() - 1; k >= 2; --k)
         add_downsample_transpose(level(q, k), L.levels[k], level(q, k - 1), L.levels[k - 1]);
     // Level 0 in one pass: its own term, level 1's folded in, and x . out.
-    const std::vector<float> shares = L.levels.size() > 1 ? column_shares(l0, L.levels[1]) : std::vector<float>{};
+    const std::vector<float> shares =
+        L.levels.size() > 1 ? column_shares(l0, L.levels[1]) : std::vector<float>{};
     return chunk_sum(l0.width, l0.height, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             float* o = out.data() + static_cast<std::size_t>(y) * l0.width;
             weighted_laplacian_row(x, wx, wy, l0, y, o);
-            if (L.levels.size() > 1) add_downsample_transpose_row(level(q, 1), L.levels[1], l0, shares, y, o);
+            if (L.levels.size() > 1)
+                add_downsample_transpose_row(level(q, 1), L.levels[1], l0, shares, y, o);
         }
         const std::size_t i0 = static_cast<std::size_t>(c.y0) * l0.width;
-        return span_dot(x.data() + i0, out.data() + i0, static_cast<std::size_t>(c.y1 - c.y0) * l0.width);
+        return span_dot(x.data() + i0, out.data() + i0,
+                        static_cast<std::size_t>(c.y1 - c.y0) * l0.width);
     });
 }
 
-double precondition(const System& sys, std::span<const float> r, std::span<float> z, Plane& scratch) {
+double precondition(const System& sys, std::span<const float> r, std::span<float> z,
+                    Plane& scratch) {
     const Layout& L = sys.layout;
     const LevelSize& l0 = L.levels[0];
     const std::size_t n0 = l0.size();
@@ -298,21 +312,25 @@ double precondition(const System& sys, std::span<const float> r, std::span<float
     constexpr std::size_t block = 65536;
     parallel_for(static_cast<int>((coarse + block - 1) / block), [&](int c) {
         const std::size_t i1 = std::min(coarse, (static_cast<std::size_t>(c) + 1) * block);
-        for (std::size_t i = static_cast<std::size_t>(c) * block; i < i1; ++i) scratch[i] *= sys.coarse_scale[i];
+        for (std::size_t i = static_cast<std::size_t>(c) * block; i < i1; ++i)
+            scratch[i] *= sys.coarse_scale[i];
     });
     for (std::size_t k = L.levels.size() - 1; k >= 2; --k)
         add_downsample_transpose(level(k), L.levels[k], level(k - 1), L.levels[k - 1]);
     // Level 0 in one pass: Jacobi, level 1 folded in, and r . z.
-    const std::vector<float> shares = L.levels.size() > 1 ? column_shares(l0, L.levels[1]) : std::vector<float>{};
+    const std::vector<float> shares =
+        L.levels.size() > 1 ? column_shares(l0, L.levels[1]) : std::vector<float>{};
     return chunk_sum(l0.width, l0.height, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const std::size_t i0 = static_cast<std::size_t>(y) * l0.width;
             float* zr = z.data() + i0;
             for (int x = 0; x < l0.width; ++x) zr[x] = r[i0 + x] * sys.inv_diag[i0 + x];
-            if (L.levels.size() > 1) add_downsample_transpose_row(level(1), L.levels[1], l0, shares, y, zr);
+            if (L.levels.size() > 1)
+                add_downsample_transpose_row(level(1), L.levels[1], l0, shares, y, zr);
         }
         const std::size_t i0 = static_cast<std::size_t>(c.y0) * l0.width;
-        return span_dot(r.data() + i0, z.data() + i0, static_cast<std::size_t>(c.y1 - c.y0) * l0.width);
+        return span_dot(r.data() + i0, z.data() + i0,
+                        static_cast<std::size_t>(c.y1 - c.y0) * l0.width);
     });
 }
 
@@ -321,12 +339,14 @@ SolveReport solve(const System& sys, std::span<float> x, double tol, int max_ite
     return solve(sys, x, tol, max_iterations, ws);
 }
 
-SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations, Workspace& ws) {
+SolveReport solve(const System& sys, std::span<float> x, double tol, int max_iterations,
+                  Workspace& ws) {
     const LevelSize& l0 = sys.layout.levels[0];
     const int w = l0.width, h = l0.height;
     const std::size_t n = l0.size();
     for (Plane* v : {&ws.r, &ws.z, &ws.p, &ws.ap}) v->resize(n);
-    Plane&r = ws.r, &z = ws.z, &p = ws.p, &ap = ws.ap, &scratch = ws.scratch, &pre_scratch = ws.pre_scratch;
+    Plane &r = ws.r, &z = ws.z, &p = ws.p, &ap = ws.ap, &scratch = ws.scratch,
+          &pre_scratch = ws.pre_scratch;
     const std::span<const float> b(sys.b);
     const double b_norm = std::sqrt(dot(b, b, w, h));
     SolveReport rep;
@@ -342,7 +362,8 @@ SolveReport solve(const System& sys, std::span<float> x, double tol, int max_ite
     // f(i) over a chunk, then the chunk's part of r . r: one pass over the planes.
     const auto rows_then_rr = [&](auto f) {
         return chunk_sum(w, h, [&](const RowChunk& c) {
-            const std::size_t i0 = static_cast<std::size_t>(c.y0) * w, i1 = static_cast<std::size_t>(c.y1) * w;
+            const std::size_t i0 = static_cast<std::size_t>(c.y0) * w,
+                              i1 = static_cast<std::size_t>(c.y1) * w;
             for (std::size_t i = i0; i < i1; ++i) f(i);
             return span_dot(r.data() + i0, r.data() + i0, i1 - i0);
         });

@@ -16,10 +16,10 @@
 #include <utility>
 #include <vector>
 
-#include "tmo/color_transfer.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "support/test_support.hpp"
+#include "tmo/color_transfer.hpp"
 #include "tmo/mantiuk06_model.hpp"
 
 namespace hdrtone::tmo {
@@ -146,7 +146,8 @@ m06::System real_system(int factor, std::vector<float>& x0) {
     float mx = 0;
     for (float v : lum) mx = std::max(mx, v);
     const m06::Layout layout = m06::make_layout(w, h);
-    m06::Plane pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total), wy(layout.total);
+    m06::Plane pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total),
+        wy(layout.total);
     for (std::size_t i = 0; i < lum.size(); ++i) pyr[i] = std::log10(std::max(lum[i], 1e-7f * mx));
     m06::build_pyramid(pyr, layout);
     for (const auto& s : layout.levels)
@@ -239,9 +240,9 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
     }
 }
 
-// The multilevel preconditioner's coarse scales are w A_P^2 / (1_P^T A 1_P) (w the damping), 1_P the indicator of
-// cell P's level-0 pixels (mantiuk06_model.hpp); here 1_P^T A 1_P comes from the operator itself.
-// Also: apply() and precondition() return x . Ax and r . M^-1 r.
+// The multilevel preconditioner's coarse scales are w A_P^2 / (1_P^T A 1_P) (w the damping), 1_P
+// the indicator of cell P's level-0 pixels (mantiuk06_model.hpp); here 1_P^T A 1_P comes from the
+// operator itself. Also: apply() and precondition() return x . Ax and r . M^-1 r.
 TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
     std::vector<float> x0;
     const m06::System sys = real_system(24, x0);
@@ -254,8 +255,9 @@ TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
     for (std::size_t k = 1; k < L.levels.size(); ++k) {
         const m06::LevelSize& s = L.levels[k];
         // Corners, edges and an interior cell (odd sizes: the last cells hold the leftovers).
-        for (const auto& [cx, cy] : {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}, std::pair{s.width / 2, 0},
-                                     std::pair{0, s.height / 2}, std::pair{s.width / 2, s.height / 2}}) {
+        for (const auto& [cx, cy] :
+             {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}, std::pair{s.width / 2, 0},
+              std::pair{0, s.height / 2}, std::pair{s.width / 2, s.height / 2}}) {
             // The cell's level-0 rectangle: the cell's index range mapped down level by level.
             int x0c = cx, x1c = cx + 1, y0c = cy, y1c = cy + 1;
             for (std::size_t l = k; l > 0; --l) {
@@ -273,9 +275,11 @@ TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
             double direct = 0;
             for (std::size_t i = 0; i < n0; ++i) direct += double(ind[i]) * out[i];
             EXPECT_NEAR(energy, direct, 1e-5 * std::abs(direct));
-            const float scale = sys.coarse_scale[s.offset - n0 + static_cast<std::size_t>(cy) * s.width + cx];
+            const float scale =
+                sys.coarse_scale[s.offset - n0 + static_cast<std::size_t>(cy) * s.width + cx];
             const double expected = m06::coarse_damping * area * area / energy;
-            EXPECT_NEAR(scale, expected, 2e-3 * expected) << "level " << k << " cell " << cx << "," << cy;
+            EXPECT_NEAR(scale, expected, 2e-3 * expected)
+                << "level " << k << " cell " << cx << "," << cy;
         }
     }
     std::vector<float> z(n0);
