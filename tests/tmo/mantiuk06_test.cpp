@@ -13,12 +13,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
-#include "tmo/color_transfer.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "support/test_support.hpp"
+#include "tmo/color_transfer.hpp"
 #include "tmo/mantiuk06_model.hpp"
 
 namespace hdrtone::tmo {
@@ -145,7 +146,8 @@ m06::System real_system(int factor, std::vector<float>& x0) {
     float mx = 0;
     for (float v : lum) mx = std::max(mx, v);
     const m06::Layout layout = m06::make_layout(w, h);
-    std::vector<float> pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total), wy(layout.total);
+    m06::Plane pyr(layout.total), gx(layout.total), gy(layout.total), wx(layout.total),
+        wy(layout.total);
     for (std::size_t i = 0; i < lum.size(); ++i) pyr[i] = std::log10(std::max(lum[i], 1e-7f * mx));
     m06::build_pyramid(pyr, layout);
     for (const auto& s : layout.levels)
@@ -177,7 +179,8 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
     // The operator against the reference.
     {
         std::vector<double> xd(x0.begin(), x0.end());
-        std::vector<float> out(x0.size()), scratch;
+        std::vector<float> out(x0.size());
+        m06::Plane scratch;
         m06::apply(sys, x0, out, scratch);
         const std::vector<double> r = ref.apply(xd);
         double err = 0;
@@ -235,6 +238,54 @@ TEST(Mantiuk06, SolverMatchesUnpreconditionedCgAndSolvesTheNormalEquations) {
         EXPECT_LT(rel, 1.2 * tol);
         EXPECT_LT(max_d, tol == 1e-3f ? 0.05 : 0.002);
     }
+}
+
+// The multilevel preconditioner's coarse scales are w A_P^2 / (1_P^T A 1_P) (w the damping), 1_P
+// the indicator of cell P's level-0 pixels (mantiuk06_model.hpp); here 1_P^T A 1_P comes from the
+// operator itself. Also: apply() and precondition() return x . Ax and r . M^-1 r.
+TEST(Mantiuk06, CoarseScalesAreTheCellEnergiesAndTheFusedDotsAreTheDots) {
+    std::vector<float> x0;
+    const m06::System sys = real_system(24, x0);
+    const m06::Layout& L = sys.layout;
+    const int w = L.levels[0].width, h = L.levels[0].height;
+    const std::size_t n0 = L.levels[0].size();
+    ASSERT_GE(L.levels.size(), 4u);
+    std::vector<float> ind(n0), out(n0);
+    m06::Plane scratch;
+    for (std::size_t k = 1; k < L.levels.size(); ++k) {
+        const m06::LevelSize& s = L.levels[k];
+        // Corners, edges and an interior cell (odd sizes: the last cells hold the leftovers).
+        for (const auto& [cx, cy] :
+             {std::pair{0, 0}, std::pair{s.width - 1, s.height - 1}, std::pair{s.width / 2, 0},
+              std::pair{0, s.height / 2}, std::pair{s.width / 2, s.height / 2}}) {
+            // The cell's level-0 rectangle: the cell's index range mapped down level by level.
+            int x0c = cx, x1c = cx + 1, y0c = cy, y1c = cy + 1;
+            for (std::size_t l = k; l > 0; --l) {
+                x0c = m06::cell_first(x0c);
+                x1c = m06::cell_last(x1c - 1, L.levels[l].width, L.levels[l - 1].width);
+                y0c = m06::cell_first(y0c);
+                y1c = m06::cell_last(y1c - 1, L.levels[l].height, L.levels[l - 1].height);
+            }
+            std::fill(ind.begin(), ind.end(), 0.0f);
+            for (int y = y0c; y < y1c; ++y)
+                for (int x = x0c; x < x1c; ++x) ind[static_cast<std::size_t>(y) * w + x] = 1.0f;
+            const double area = double(x1c - x0c) * (y1c - y0c);
+            ASSERT_EQ(area, double(s.cols[cx]) * s.rows[cy]);
+            const double energy = m06::apply(sys, ind, out, scratch);
+            double direct = 0;
+            for (std::size_t i = 0; i < n0; ++i) direct += double(ind[i]) * out[i];
+            EXPECT_NEAR(energy, direct, 1e-5 * std::abs(direct));
+            const float scale =
+                sys.coarse_scale[s.offset - n0 + static_cast<std::size_t>(cy) * s.width + cx];
+            const double expected = m06::coarse_damping * area * area / energy;
+            EXPECT_NEAR(scale, expected, 2e-3 * expected)
+                << "level " << k << " cell " << cx << "," << cy;
+        }
+    }
+    std::vector<float> z(n0);
+    const double rz = m06::precondition(sys, x0, z, scratch);
+    EXPECT_NEAR(rz, m06::dot(x0, z, w, h), 1e-9 * std::abs(rz));
+    EXPECT_GT(rz, 0);
 }
 
 TEST(Mantiuk06, PropertiesAndThreads) {
