@@ -5,8 +5,11 @@
 #include "hdrtone/tmo/mantiuk06.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
@@ -24,43 +27,62 @@ constexpr double low_quantile = 0.001, high_quantile = 0.999;
 // The display white: the 99.5th percentile maps to 1 (the 99.9th left real scenes 0.03-0.10
 // TMQI below the same result scaled by its 99.5th; bench/results/2026-12-18_display_scale.md).
 constexpr double white_quantile = 0.995;
-constexpr int equalization_bins = 4096;
 
 // Section 5.1 weights: the inverse discrimination threshold at the target contrast.
 inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(g)), 0.537756f)); }
 
 
-// Contrast equalisation (section 6.2): responses are replaced by their rank, i.e. the
-// cumulative histogram of |R| over all levels (both directions, the existing gradients only),
-// times factor T_ref. Deterministic: one histogram, filled in order.
+// Contrast equalisation (section 6.2): each pixel's response vector (R_x, R_y) keeps its
+// direction and gets the magnitude T_ref * factor * cdf(|R|), the cumulative distribution of the
+// magnitudes over all levels, i.e. the contrasts' rank (histogram equalisation of contrast).
+// The ranks come from a histogram on the magnitudes' float bit patterns, which are monotone in
+// the value: with 11 mantissa bits kept, a bin spans 0.05 % of its value at every scale, so the
+// ranks are those of a sort within that (linear bins over [0, max] put almost every contrast
+// of a real image into the first bin and make the mapping nearly linear). Deterministic: the
+// counts are integers.
 void equalize(m06::Plane& rx, m06::Plane& ry, const m06::Layout& layout, float factor) {
-    float r_max = 0;
-    for (float r : rx) r_max = std::max(r_max, std::abs(r));
-    for (float r : ry) r_max = std::max(r_max, std::abs(r));
-    if (!(r_max > 0)) return;
-    std::vector<double> hist(equalization_bins + 1, 0.0);
-    const double scale = equalization_bins / static_cast<double>(r_max);
-    const auto bin = [&](float r) { return std::min(static_cast<double>(equalization_bins) - 1e-9, std::abs(r) * scale); };
+    constexpr int drop_bits = 12;
+    constexpr std::size_t bins = std::size_t{1} << (31 - drop_bits);
+    const auto magnitude = [&](const m06::LevelSize& s, int x, int y, std::size_t i) {
+        const float a = x + 1 < s.width ? rx[i] : 0.0f, b = y + 1 < s.height ? ry[i] : 0.0f;
+        return std::sqrt(a * a + b * b);
+    };
+    const auto key = [](float m) { return std::bit_cast<std::uint32_t>(m); };  // m >= 0
+    std::vector<std::uint32_t> hist(bins + 1, 0);
     double count = 0;
     for (const m06::LevelSize& s : layout.levels)
         for (int y = 0; y < s.height; ++y)
             for (int x = 0; x < s.width; ++x) {
                 const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
-                if (x + 1 < s.width) { hist[static_cast<std::size_t>(bin(rx[i]))] += 1; count += 1; }
-                if (y + 1 < s.height) { hist[static_cast<std::size_t>(bin(ry[i]))] += 1; count += 1; }
+                ++hist[key(magnitude(s, x, y, i)) >> drop_bits];
+                count += 1;
             }
-    // cdf[j] = fraction of values in bins < j; values inside a bin interpolate linearly.
-    std::vector<double> cdf(equalization_bins + 1, 0.0);
-    for (int j = 0; j < equalization_bins; ++j) cdf[static_cast<std::size_t>(j) + 1] = cdf[static_cast<std::size_t>(j)] + hist[static_cast<std::size_t>(j)] / count;
+    if (!(count > 0)) return;
+    // below[j]: the fraction of magnitudes in bins < j; inside a bin, linear in the bit pattern.
+    std::vector<double> below(bins + 1, 0.0);
+    double run = 0;
+    for (std::size_t j = 0; j < bins; ++j) {
+        below[j] = run / count;
+        run += hist[j];
+    }
+    below[bins] = run / count;
     const double top = factor * m06::transducer_reference_max();
-    const auto map = [&](float r) {
-        const double b = bin(r);
-        const std::size_t j = static_cast<std::size_t>(b);
-        const double c = cdf[j] + (b - static_cast<double>(j)) * (cdf[j + 1] - cdf[j]);
-        return static_cast<float>(r < 0 ? -top * c : top * c);
-    };
-    for (float& r : rx) r = map(r);
-    for (float& r : ry) r = map(r);
+    for (const m06::LevelSize& s : layout.levels)
+        parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
+            for (int y = ch.y0; y < ch.y1; ++y)
+                for (int x = 0; x < s.width; ++x) {
+                    const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
+                    const float m = magnitude(s, x, y, i);
+                    if (!(m > 0)) continue;
+                    const std::uint32_t k = key(m);
+                    const std::size_t j = k >> drop_bits;
+                    const double within = static_cast<double>(k & ((1u << drop_bits) - 1)) / (1u << drop_bits);
+                    const double c = below[j] + within * (below[j + 1] - below[j]);
+                    const float scale = static_cast<float>(top * c / m);
+                    rx[i] *= scale;
+                    ry[i] *= scale;
+                }
+        });
 }
 
 }  // namespace
