@@ -10,16 +10,21 @@ target_compile_options(hdrtone_cli PRIVATE -Wall -Wextra -Wno-missing-field-init
 # half-float and luminance-statistics code (src/).
 file(GLOB HDRTONE_VIEW_SHADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/view/shaders/*.glsl")
 list(SORT HDRTONE_VIEW_SHADERS)
+# The page's scripts, in the order they are joined (later files use what earlier ones declare).
+set(HDRTONE_VIEW_SCRIPTS data operators state render controls probe main)
+list(TRANSFORM HDRTONE_VIEW_SCRIPTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/view/js/")
+list(TRANSFORM HDRTONE_VIEW_SCRIPTS APPEND ".js")
+string(REPLACE ";" "|" HDRTONE_VIEW_SCRIPT_ARG "${HDRTONE_VIEW_SCRIPTS}")
 string(REPLACE ";" "|" HDRTONE_VIEW_SHADER_ARG "${HDRTONE_VIEW_SHADERS}")  # one argument
 set(HDRTONE_VIEW_ASSETS "${CMAKE_CURRENT_BINARY_DIR}/generated/cli/view_assets.hpp")
 add_custom_command(OUTPUT "${HDRTONE_VIEW_ASSETS}"
     COMMAND ${CMAKE_COMMAND} -DOUT=${HDRTONE_VIEW_ASSETS}
         -DPAGE=${CMAKE_CURRENT_SOURCE_DIR}/view/page.html
-        -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/view/view.js
+        "-DSCRIPTS=${HDRTONE_VIEW_SCRIPT_ARG}"
         "-DSHADERS=${HDRTONE_VIEW_SHADER_ARG}"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake
     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/view/embed.cmake ${CMAKE_CURRENT_SOURCE_DIR}/view/page.html
-        ${CMAKE_CURRENT_SOURCE_DIR}/view/view.js ${HDRTONE_VIEW_SHADERS}
+        ${HDRTONE_VIEW_SCRIPTS} ${HDRTONE_VIEW_SHADERS}
     COMMENT "Embedding the viewer page and shaders" VERBATIM)
 target_sources(hdrtone_cli PRIVATE "${HDRTONE_VIEW_ASSETS}")
 target_include_directories(hdrtone_cli PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated" "${PROJECT_SOURCE_DIR}/src")

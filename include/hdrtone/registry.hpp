@@ -53,6 +53,9 @@ struct ParamSpec {
     // a check returning an empty string for a valid value, otherwise what was expected.
     std::string_view text_syntax;
     std::string (*check_text)(std::string_view text) = nullptr;
+    // Only meaningful with the operator's local_switch on (reinhard02's --phi needs --local):
+    // views that run only the global operator (hdrtone view's page) do not offer it.
+    bool local_only = false;
     // Set by param<&Struct::member>() (src/core/param_decl.hpp): writes this parameter's value
     // into the struct it is bound to; `owner` identifies that struct's type. Null for
     // parameters the pipeline or the command line read themselves.

@@ -68,7 +68,8 @@ const other = {
     'clamp-gamma': 'value=8&gamma=2.6', 'reinhard02': 'key=0.36&white=inf&ev=1.5', 'drago03': 'bias=0.7&color=mantiuk09',
     'reinhard05': 'brightness=2&chromatic=0.5&light=0.7', 'aces': 'ev=1&encode=gamma:2.2', 'aces-hill': 'ev=-1&encode=linear',
     'hable': 'white=6', 'agx': 'look=punchy', 'pbr-neutral': 'ev=2', 'lottes': 'ev=-2&encode=gamma:1.8',
-    'reinhard-extended': 'white=3&saturation=0.6',
+    'reinhard-extended': 'white=3&saturation=0.6', 'ferwerda96': 'display-max=300&ev=1',
+    'pattanaik00': 'rod=0.1&ev=1', 'kimkautz08': 'c1=2&c2=0.8&ev=-1',
 };
 function cliArgs(fragment) {
     const out = [];
@@ -168,6 +169,16 @@ try {
             const back = await page.evaluate(() => { window.hdrtoneView.render(); return location.hash; });
             const a = new URLSearchParams(state.slice(1)), b = new URLSearchParams(back.slice(1));
             check([...a].every(([k, v]) => b.get(k) === v), 'fragment round trip: ' + back);
+            // reinhard02's parameters of --local only (phi, epsilon, scales: ParamSpec::local_only)
+            // are neither controls nor in the fragment; its global ones are.
+            await page.evaluate(() => { location.hash = '#op=reinhard02&ui=1'; return new Promise((r) => setTimeout(r, 0)); });
+            const controls = await page.evaluate(() => {
+                window.hdrtoneView.render();
+                return {text: document.getElementById('params').textContent, hash: location.hash};
+            });
+            check(controls.text.includes('key') && controls.text.includes('white') &&
+                  !['phi', 'epsilon', 'scales'].some((n) => controls.text.includes(n) || controls.hash.includes(n + '=')),
+                  'reinhard02 shows no --local-only parameter: ' + controls.text + ' ' + controls.hash);
             const reload = await open(browser, 'file://' + html + back, W, H);
             const again = await reload.page.evaluate(() => location.hash);
             check(again === back, 'the fragment reproduces the view after a reload: ' + again);

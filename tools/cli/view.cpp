@@ -34,6 +34,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/stats.hpp"
+#include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "io/deflate.hpp"
 #include "io/encode.hpp"
@@ -69,19 +70,20 @@ constexpr std::array baked_only{
               "and a display model, solved on the CPU (not a closed formula)"},
     BakedOnly{"mai11", "its tone curve is built from the image's histogram of log luminance on the CPU"},
     BakedOnly{"vanhateren06", "its cone response is a quintic solved per luminance on the CPU (a table)"},
-    BakedOnly{"kimkautz08", "not ported to GLSL yet"},
-    BakedOnly{"ferwerda96", "not ported to GLSL yet"},
-    BakedOnly{"pattanaik00", "not ported to GLSL yet"},
 };
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
-// log-average, as their sources define them (src/tmo/<operator>.cpp).
+// log-average, as their sources define them (src/tmo/<operator>.cpp), and the factor the
+// operator multiplies its input by first (pattanaik00's default --luminance-scale, cd/m^2 per
+// unit): the statistics are of the input times it.
 struct LogDelta {
     std::string_view op;
     double delta;
+    float scale = 1.0f;
 };
 constexpr std::array log_deltas{LogDelta{"reinhard02", 1e-5}, LogDelta{"drago03", 1e-4},
-                                LogDelta{"reinhard05", 2.3e-5}};
+                                LogDelta{"reinhard05", 2.3e-5},
+                                LogDelta{"pattanaik00", 1e-4, tmo::Pattanaik00Params{}.luminance_scale}};
 
 // The shortest text that reads back as v (null for infinities and NaN, which JSON lacks).
 std::string number(double v) {
@@ -140,6 +142,7 @@ std::string param_json(const ParamSpec& p) {
                     ",\"min_exclusive\":" + (p.min_exclusive ? "true" : "false") +
                     ",\"max_exclusive\":" + (p.max_exclusive ? "true" : "false") +
                     ",\"allow_infinity\":" + (p.allow_infinity ? "true" : "false") +
+                    ",\"local_only\":" + (p.local_only ? "true" : "false") +
                     ",\"default_choice\":" + json_string(p.default_choice) +
                     ",\"range\":" + json_string(describe_range(p)) + ",\"choices\":[";
     for (std::size_t i = 0; i < p.choices.size(); ++i) s += (i ? "," : "") + json_string(p.choices[i]);
@@ -187,6 +190,12 @@ double percentile(std::vector<float>& positive, double q) {
     return positive[k];
 }
 
+// `image` times `k`, in float as the operators scale their input (v * k).
+Image scaled(Image image, float k) {
+    for (float& v : image.values()) v *= k;
+    return image;
+}
+
 // The statistics of `image` (already cleaned: finite values >= 0) at EV 0.
 std::string stats_json(const Image& image) {
     std::string s = "{\"max_value\":" + number(max_value(image)) + ",\"min_value\":" + number(min_value(image)) +
@@ -218,8 +227,12 @@ std::string stats_json(const Image& image) {
     s += "]}";
     s += ",\"log\":{";
     for (std::size_t i = 0; i < log_deltas.size(); ++i) {
-        const tmo::LuminanceStats st = tmo::luminance_stats(image, log_deltas[i].delta);
+        const float k = log_deltas[i].scale;
+        const double delta = log_deltas[i].delta;
+        const tmo::LuminanceStats st = k == 1.0f ? tmo::luminance_stats(image, delta)
+                                                 : tmo::luminance_stats(scaled(image, k), delta);
         s += (i ? "," : "") + json_string(log_deltas[i].op) + ":{\"delta\":" + number(log_deltas[i].delta) +
+             ",\"scale\":" + param_number(k) +
              ",\"log_average\":" + number(st.log_average) + ",\"max\":" + number(st.max) +
              ",\"min_positive\":" + number(st.min_positive) + ",\"mean\":" + number(st.mean) + "}";
         if (log_deltas[i].op == "reinhard02")
