@@ -115,9 +115,9 @@ TEST(ViewCli, BakesRequestedOperatorsAndCompareImages) {
     ASSERT_EQ(run_tool("hdrtone", {"view", in, out, "--bake", "durand02,mantiuk08", "--compare", in}).status, 0);
     const std::string page = read_bytes(out);
     EXPECT_NE(config_of(page).find("\"baked\":[\"durand02\",\"mantiuk08\"]"), std::string::npos);
-    EXPECT_NE(page.find("id=\"hdrtone-baked-1\""), std::string::npos);
-    EXPECT_NE(page.find("id=\"hdrtone-data-1\""), std::string::npos);
-    EXPECT_EQ(page.find("id=\"hdrtone-baked-2\""), std::string::npos);
+    EXPECT_NE(page.find("class=\"hdrtone-baked-1\""), std::string::npos);
+    EXPECT_NE(page.find("class=\"hdrtone-data-1\""), std::string::npos);
+    EXPECT_EQ(page.find("class=\"hdrtone-baked-2\""), std::string::npos);
 }
 
 TEST(ViewCli, Errors) {

@@ -4,7 +4,8 @@
 // tools/view/shaders), with the operators' parameters, defaults and ranges written into the
 // page from the registry. The page makes no network request: its script, style and shaders
 // are inline, and the pixels are half floats, byte-shuffled, zlib-compressed (src/io/deflate)
-// and base64-encoded, inflated in the page by DecompressionStream('deflate').
+// and base64-encoded in chunks after the script, inflated by DecompressionStream('deflate') as
+// the parser reaches them.
 //
 // The statistics the operators need (log-averages with each operator's own offset, maxima,
 // means, percentiles) are computed here with the library's functions at EV 0 and written as
@@ -242,17 +243,26 @@ std::string stats_json(const Image& image) {
     return s + "}}";
 }
 
-// Half floats (the largest finite half for anything above it), high bytes of every sample
-// first and low bytes after: the high bytes (sign, exponent, top of the mantissa) repeat a lot
-// and deflate far better on their own.
+// Rows per band of the embedded data: a multiple of 4, so that the page un-shuffles whole
+// 32-bit words (tools/view/js/data.js).
+constexpr int band_rows = 64;
+
+// Half floats (the largest finite half for anything above it), band of rows after band of
+// rows, and in each band the high bytes of every sample first and the low bytes after: the high
+// bytes (sign, exponent, top of the mantissa) repeat a lot and deflate far better on their own,
+// and the page turns each band into half floats and uploads it as soon as it is inflated.
 std::vector<unsigned char> shuffled_halves(const Image& image) {
-    const std::size_t n = 3 * image.pixel_count();
-    std::vector<unsigned char> out(2 * n);
+    std::vector<unsigned char> out(6 * image.pixel_count());
     const float* v = image.values().data();
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint16_t h = io::float_to_half(std::min(v[i], 65504.0f));
-        out[i] = static_cast<unsigned char>(h >> 8);
-        out[n + i] = static_cast<unsigned char>(h & 0xff);
+    const std::size_t row = 3 * static_cast<std::size_t>(image.width());
+    for (int y0 = 0; y0 < image.height(); y0 += band_rows) {
+        const std::size_t first = y0 * row, n = std::min(band_rows, image.height() - y0) * row;
+        unsigned char* band = out.data() + 2 * first;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint16_t h = io::float_to_half(std::min(v[first + i], 65504.0f));
+            band[i] = static_cast<unsigned char>(h >> 8);
+            band[n + i] = static_cast<unsigned char>(h & 0xff);
+        }
     }
     return out;
 }
@@ -314,6 +324,21 @@ std::vector<const OperatorSpec*> bake_list(std::string_view text) {
     return ops;
 }
 
+// The base64 text of one zlib stream in chunks, each followed by a call that hands it to the
+// page's inflater (tools/view/js/data.js, hdrtoneFeed): the page decodes and inflates a chunk
+// while the parser reads the next. Chunks are whole groups of 4 characters (3 bytes).
+std::string data_scripts(const std::string& stream, std::string_view base64_text) {
+    constexpr std::size_t chunk = std::size_t{1} << 19;
+    std::string out;
+    for (std::size_t at = 0; at < base64_text.size() || at == 0; at += chunk) {
+        const bool last = at + chunk >= base64_text.size();
+        out += "<script type=\"application/octet-stream\" class=\"" + stream + "\">";
+        out += base64_text.substr(at, chunk);
+        out += "</script><script>hdrtoneFeed(\"" + stream + "\"," + (last ? "true" : "false") + ")</script>\n";
+    }
+    return out;
+}
+
 void replace_all(std::string& s, std::string_view from, std::string_view to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
         s.replace(at, from.size(), to);
@@ -369,19 +394,15 @@ int run_view(std::span<char* const> args) {
         config += "},\"images\":[";
         for (std::size_t i = 0; i < images.size(); ++i)
             config += (i ? "," : "") + std::string("{\"name\":") + json_string(images[i].name) +
-                      ",\"stats\":" + images[i].stats + "}";
+                      ",\"band_rows\":" + std::to_string(band_rows) + ",\"stats\":" + images[i].stats + "}";
         config += "],\"baked\":[";
         std::string data;
+        for (std::size_t i = 0; i < images.size(); ++i) data += data_scripts("hdrtone-data-" + std::to_string(i), images[i].data);
         for (std::size_t i = 0; i < bake.size(); ++i) {
             config += (i ? "," : "") + json_string(bake[i]->name);
-            data += "<script type=\"application/octet-stream\" id=\"hdrtone-baked-" + std::to_string(i) + "\">" +
-                    baked(*bake[i], image) + "</script>\n";
+            data += data_scripts("hdrtone-baked-" + std::to_string(i), baked(*bake[i], image));
         }
         config += "]}";
-
-        for (std::size_t i = 0; i < images.size(); ++i)
-            data += "<script type=\"application/octet-stream\" id=\"hdrtone-data-" + std::to_string(i) +
-                    "\">" + images[i].data + "</script>\n";
 
         std::string page(view_assets::page);
         std::string html_title;

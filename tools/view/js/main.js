@@ -2,21 +2,30 @@
 // Start: decode, upload, build the controls, draw the first frame.
 // ---- start ---------------------------------------------------------------------------------
 const start = performance.now();
+// This script comes before the data in the page: the current operator's program compiles while
+// the parser reads the data.
+applyFragment();
+startProgram(isBaked(state.op) ? 'baked' : state.op);
+// Images are decoded and uploaded band by band as the parser hands their chunks over.
+const decoding = config.images.map((_, i) => decodeImage(i));
 const ready = (async () => {
-    const marks = {};
+    if (document.readyState === 'loading') await new Promise((r) => document.addEventListener('DOMContentLoaded', r, {once: true}));
+    mark('parsed_ms');
     for (let i = 0; i < config.images.length; ++i) {
-        const halves = await decodeImage(i);
-        if (!i) marks.decoded_ms = performance.now();
-        images.push({stats: config.images[i].stats, halves, tiles: uploadTiles(halves)});
+        images.push({stats: config.images[i].stats, ...await decoding[i]});
+        mark('decoded_ms');
     }
-    marks.uploaded_ms = performance.now();
     images[0].baked = {};
-    for (const [i, name] of config.baked.entries())
-        images[0].baked[name] = uploadTiles(await inflate('hdrtone-baked-' + i), gl.RGB8, gl.UNSIGNED_BYTE);
+    for (const [i, name] of config.baked.entries()) {
+        const tiles = allocateTiles(gl.RGB8);
+        uploadRows(tiles, await inflate('hdrtone-baked-' + i), 0, H, gl.UNSIGNED_BYTE);
+        images[0].baked[name] = tiles;
+    }
     applyFragment();
     initControls();
     buildControls();
     initInput();
+    mark('controls_ms');
     render();
     gl.finish();
     // Milliseconds from navigation (the time origin) and from this script's start to the first

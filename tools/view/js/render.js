@@ -10,21 +10,33 @@ const maxTexture = Math.min(gl.getParameter(gl.MAX_TEXTURE_SIZE),
                             Number(new URLSearchParams(location.search).get('max-texture')) || Infinity);
 const vertexSource = '#version 300 es\nin vec2 a;\nvoid main() { gl_Position = vec4(a, 0.0, 1.0); }\n';
 const programs = {};
-function compile(type, source) {
-    const sh = gl.createShader(type);
-    gl.shaderSource(sh, source);
-    gl.compileShader(sh);
-    if (!gl.getShaderParameter(sh, gl.COMPILE_STATUS)) throw new Error(gl.getShaderInfoLog(sh));
-    return sh;
+// Programs are compiled and linked as soon as they are asked for and checked at their first
+// use (program()): the GPU process compiles while the page goes on (the first one while the
+// parser reads the data).
+const linking = {};
+function startProgram(name) {
+    if (programs[name] || linking[name]) return;
+    const pr = gl.createProgram();
+    const shaders = [[gl.VERTEX_SHADER, vertexSource],
+                     [gl.FRAGMENT_SHADER, config.shaders.common + '\n#line 1 1\n' + config.shaders[name]]].map(([type, source]) => {
+        const sh = gl.createShader(type);
+        gl.shaderSource(sh, source);
+        gl.compileShader(sh);
+        gl.attachShader(pr, sh);
+        return sh;
+    });
+    gl.bindAttribLocation(pr, 0, 'a');
+    gl.linkProgram(pr);
+    gl.flush();
+    linking[name] = {pr, shaders};
 }
 function program(name) {
     if (programs[name]) return programs[name];
-    const pr = gl.createProgram();
-    gl.attachShader(pr, compile(gl.VERTEX_SHADER, vertexSource));
-    gl.attachShader(pr, compile(gl.FRAGMENT_SHADER, config.shaders.common + '\n#line 1 1\n' + config.shaders[name]));
-    gl.bindAttribLocation(pr, 0, 'a');
-    gl.linkProgram(pr);
-    if (!gl.getProgramParameter(pr, gl.LINK_STATUS)) throw new Error(name + ': ' + gl.getProgramInfoLog(pr));
+    startProgram(name);
+    const {pr, shaders} = linking[name];
+    delete linking[name];
+    if (!gl.getProgramParameter(pr, gl.LINK_STATUS))
+        throw new Error(name + ': ' + (shaders.map((sh) => gl.getShaderInfoLog(sh)).join('') || gl.getProgramInfoLog(pr)));
     const uniforms = {};
     const count = gl.getProgramParameter(pr, gl.ACTIVE_UNIFORMS);
     for (let i = 0; i < count; ++i) {
@@ -40,9 +52,8 @@ gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
 
 // Images wider or taller than the texture limit are split into tiles of at most that size,
 // each drawn with its own origin.
-function uploadTiles(pixels, internal = gl.RGB16F, type = gl.HALF_FLOAT) {
+function allocateTiles(internal) {
     const tiles = [];
-    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     for (let y0 = 0; y0 < H; y0 += maxTexture) {
         for (let x0 = 0; x0 < W; x0 += maxTexture) {
             const w = Math.min(maxTexture, W - x0), h = Math.min(maxTexture, H - y0);
@@ -52,17 +63,28 @@ function uploadTiles(pixels, internal = gl.RGB16F, type = gl.HALF_FLOAT) {
             gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
             gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
             gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
-            gl.pixelStorei(gl.UNPACK_ROW_LENGTH, W);
-            gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, x0);
-            gl.pixelStorei(gl.UNPACK_SKIP_ROWS, y0);
-            gl.texImage2D(gl.TEXTURE_2D, 0, internal, w, h, 0, gl.RGB, type, pixels);
+            gl.texStorage2D(gl.TEXTURE_2D, 1, internal, w, h);
             tiles.push({tex, x0, y0, w, h});
         }
+    }
+    return tiles;
+}
+// Rows [y0, y0 + rows) of `pixels` (RGB, the whole image's width) into the tiles they fall in.
+function uploadRows(tiles, pixels, y0, rows, type) {
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    gl.pixelStorei(gl.UNPACK_ROW_LENGTH, W);
+    for (const t of tiles) {
+        const top = Math.max(y0, t.y0), bottom = Math.min(y0 + rows, t.y0 + t.h);
+        if (top >= bottom) continue;
+        gl.bindTexture(gl.TEXTURE_2D, t.tex);
+        gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, t.x0);
+        gl.pixelStorei(gl.UNPACK_SKIP_ROWS, top);
+        gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, top - t.y0, t.w, bottom - top, gl.RGB, type, pixels);
     }
     gl.pixelStorei(gl.UNPACK_ROW_LENGTH, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_ROWS, 0);
-    return tiles;
+    gl.flush();
 }
 
 function setUniform(u, v) {
