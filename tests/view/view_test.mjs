@@ -69,7 +69,7 @@ const other = {
     'reinhard05': 'brightness=2&chromatic=0.5&light=0.7', 'aces': 'ev=1&encode=gamma:2.2', 'aces-hill': 'ev=-1&encode=linear',
     'hable': 'white=6', 'agx': 'look=punchy', 'pbr-neutral': 'ev=2', 'lottes': 'ev=-2&encode=gamma:1.8',
     'reinhard-extended': 'white=3&saturation=0.6', 'ferwerda96': 'display-max=300&ev=1',
-    'pattanaik00': 'rod=0.1&ev=1', 'kimkautz08': 'c1=2&c2=0.8&ev=-1',
+    'pattanaik00': 'rod=0.1&ev=1', 'kimkautz08': 'c1=2&c2=0.8&ev=-1', 'mai11': 'ev=-1.5',
 };
 function cliArgs(fragment) {
     const out = [];

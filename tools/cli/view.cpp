@@ -35,6 +35,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/stats.hpp"
+#include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "io/deflate.hpp"
@@ -69,7 +70,6 @@ constexpr std::array baked_only{
     BakedOnly{"mantiuk08",
               "its tone curve comes from a quadratic programme over the image's contrast histogram "
               "and a display model, solved on the CPU (not a closed formula)"},
-    BakedOnly{"mai11", "its tone curve is built from the image's histogram of log luminance on the CPU"},
     BakedOnly{"vanhateren06", "its cone response is a quintic solved per luminance on the CPU (a table)"},
 };
 
@@ -225,6 +225,14 @@ std::string stats_json(const Image& image) {
     }
     s += ",\"histogram\":{\"lo\":" + number(lo) + ",\"hi\":" + number(hi) + ",\"bins\":[";
     for (int i = 0; i < bins; ++i) s += (i ? "," : "") + std::to_string(counts[i]);
+    s += "]}";
+    // mai11's curve (its nodes, from the operator's own histogram and curve functions) and the
+    // bins, from which the page rebuilds it at other exposures.
+    const tmo::Mai11Curve curve = tmo::mai11_curve(tmo::mai11_histogram(image));
+    s += ",\"mai11\":{\"log_min\":" + number(tmo::Mai11Curve::log_min) + ",\"delta\":" +
+         number(tmo::Mai11Curve::delta) + ",\"bins\":" + std::to_string(tmo::Mai11Curve::bins) +
+         ",\"floor\":" + param_number(tmo::Mai11Curve::floor_value) + ",\"nodes\":[";
+    for (std::size_t i = 0; i < curve.nodes.size(); ++i) s += (i ? "," : "") + param_number(curve.nodes[i]);
     s += "]}";
     s += ",\"log\":{";
     for (std::size_t i = 0; i < log_deltas.size(); ++i) {

@@ -52,6 +52,7 @@ const derive = {
     'ferwerda96': (p, img, s) => ferwerda96Uniforms(p, img, s),
     'pattanaik00': (p, img, s) => pattanaik00Uniforms(p, img, s),
     'kimkautz08': (p, img, s) => kimkautz08Uniforms(p, img, s),
+    'mai11': (p, img, s) => mai11Uniforms(img, s),
     'lottes': () => {
         const a = f32(1.6), ad = a * f32(0.977), hdr = f32(8), mi = f32(0.18), mo = f32(0.267);
         const mia = mi ** a, miad = mi ** ad, ha = hdr ** a, had = hdr ** ad;
@@ -205,6 +206,35 @@ function kimkautz08Uniforms(p, img, s) {
         const index = (f) => Math.min(n - 1, Math.floor(f * n));
         const lo = kthSmallest(l, index(0.01)), hi = kthSmallest(l, index(0.99));
         img.cache[key] = {u_mu: mu, u_k1: k1, u_inv_two_var: invTwoVar, u_lo: lo, u_hi: hi};
+    }
+    return img.cache[key];
+}
+
+// mai11 (src/tmo/mai11.cpp): the curve's nodes as hdrtone embeds them for EV 0; at other
+// exposures the histogram of log10 luminance (floored) and the curve of eq. 17 (mai11_curve:
+// the rise over bin k is p_k^(1/3) / sum_j p_j^(1/3)) are rebuilt here.
+function mai11Uniforms(img, s) {
+    const m = img.stats.mai11;
+    const key = 'mai11:' + s;
+    img.cache = img.cache || {};
+    if (!img.cache[key]) {
+        let nodes = m.nodes;
+        if (s !== 1) {
+            const v = floats(img), n = W * H, counts = new Float64Array(m.bins);
+            for (let i = 0; i < n; ++i) {
+                const l = lum(f32(v[3 * i] * s), f32(v[3 * i + 1] * s), f32(v[3 * i + 2] * s));
+                const t = (f32(Math.log10(Math.max(l, m.floor))) - m.log_min) / m.delta;
+                if (t >= 0 && t < m.bins) ++counts[Math.floor(t)];
+            }
+            const total = counts.reduce((a, c) => a + c, 0);
+            const rise = Array.from(counts, (c) => Math.cbrt(total > 0 ? c / total : 1 / m.bins));
+            const sum = rise.reduce((a, r) => a + r, 0);
+            nodes = [0];
+            let acc = 0;
+            for (const r of rise) nodes.push(f32(Math.min(acc += r / sum, 1)));
+            nodes[m.bins] = 1;
+        }
+        img.cache[key] = {'u_nodes[0]': new Float32Array(nodes), u_log_min: m.log_min, u_delta: m.delta, u_floor: m.floor};
     }
     return img.cache[key];
 }
