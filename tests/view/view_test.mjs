@@ -70,6 +70,7 @@ const other = {
     'hable': 'white=6', 'agx': 'look=punchy', 'pbr-neutral': 'ev=2', 'lottes': 'ev=-2&encode=gamma:1.8',
     'reinhard-extended': 'white=3&saturation=0.6', 'ferwerda96': 'display-max=300&ev=1',
     'pattanaik00': 'rod=0.1&ev=1', 'kimkautz08': 'c1=2&c2=0.8&ev=-1', 'mai11': 'ev=-1.5',
+    'vanhateren06': 'pupil-area=50&color=mantiuk09',
 };
 function cliArgs(fragment) {
     const out = [];

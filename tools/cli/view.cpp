@@ -38,6 +38,7 @@
 #include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
+#include "hdrtone/tmo/vanhateren06.hpp"
 #include "io/deflate.hpp"
 #include "io/encode.hpp"
 #include "io/half.hpp"
@@ -70,7 +71,6 @@ constexpr std::array baked_only{
     BakedOnly{"mantiuk08",
               "its tone curve comes from a quadratic programme over the image's contrast histogram "
               "and a display model, solved on the CPU (not a closed formula)"},
-    BakedOnly{"vanhateren06", "its cone response is a quintic solved per luminance on the CPU (a table)"},
 };
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
@@ -395,7 +395,12 @@ int run_view(std::span<char* const> args) {
         if (title.empty()) title = images[0].name;
         std::string config = "{\"title\":" + json_string(title) + ",\"width\":" + std::to_string(image.width()) +
                              ",\"height\":" + std::to_string(image.height()) + ",\"operators\":" +
-                             operators_json() + ",\"shaders\":{";
+                             operators_json() +
+                             // The constants of the model that the shaders take from the library.
+                             ",\"constants\":{\"vanhateren06\":{\"u_a_c\":" + number(tmo::vanhateren06_a_c) +
+                             ",\"u_c_beta\":" + number(tmo::vanhateren06_c_beta) + ",\"u_k_beta\":" +
+                             number(tmo::vanhateren06_k_beta) + ",\"u_x_max\":" +
+                             number(tmo::vanhateren06_outer_segment(0.0)) + "}},\"shaders\":{";
         for (std::size_t i = 0; i < view_assets::shaders.size(); ++i)
             config += (i ? "," : "") + json_string(view_assets::shaders[i].name) + ":" +
                       json_string(view_assets::shaders[i].source);

@@ -53,6 +53,7 @@ const derive = {
     'pattanaik00': (p, img, s) => pattanaik00Uniforms(p, img, s),
     'kimkautz08': (p, img, s) => kimkautz08Uniforms(p, img, s),
     'mai11': (p, img, s) => mai11Uniforms(img, s),
+    'vanhateren06': () => config.constants.vanhateren06,
     'lottes': () => {
         const a = f32(1.6), ad = a * f32(0.977), hdr = f32(8), mi = f32(0.18), mo = f32(0.267);
         const mia = mi ** a, miad = mi ** ad, ha = hdr ** a, had = hdr ** ad;
