@@ -35,6 +35,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/stats.hpp"
+#include "hdrtone/tmo/ferwerda96.hpp"
 #include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
@@ -75,8 +76,8 @@ constexpr std::array baked_only{
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
 // log-average, as their sources define them (src/tmo/<operator>.cpp), and the factor the
-// operator multiplies its input by first (pattanaik00's default --luminance-scale, cd/m^2 per
-// unit): the statistics are of the input times it.
+// operator multiplies its input by first (pattanaik00's and ferwerda96's default
+// --luminance-scale, cd/m^2 per unit): the statistics are of the input times it.
 struct LogDelta {
     std::string_view op;
     double delta;
@@ -84,7 +85,8 @@ struct LogDelta {
 };
 constexpr std::array log_deltas{LogDelta{"reinhard02", 1e-5}, LogDelta{"drago03", 1e-4},
                                 LogDelta{"reinhard05", 2.3e-5},
-                                LogDelta{"pattanaik00", 1e-4, tmo::Pattanaik00Params{}.luminance_scale}};
+                                LogDelta{"pattanaik00", 1e-4, tmo::Pattanaik00Params{}.luminance_scale},
+                                LogDelta{"ferwerda96", 1e-4, tmo::Ferwerda96Params{}.luminance_scale}};
 
 // The shortest text that reads back as v (null for infinities and NaN, which JSON lacks).
 std::string number(double v) {

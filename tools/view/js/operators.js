@@ -119,8 +119,11 @@ function logTviScotopic(l) {
 function ferwerda96Uniforms(p, img, s) {
     const scale = f32(p['luminance-scale']), lDmax = f32(p['display-max']);
     const lDa = p['display-adaptation'] !== null ? f32(p['display-adaptation']) : lDmax / 2;
-    // The largest luminance scales exactly with the exposure and the luminance scale.
-    const lWa = p['world-adaptation'] !== null ? f32(p['world-adaptation']) : f32(f32(img.stats.max_luminance * s) * scale) / 2;
+    let lWa = p['world-adaptation'] !== null ? f32(p['world-adaptation']) : 0;
+    if (p['world-adaptation'] === null) {  // 5 x the log-average luminance, as pattanaik00's
+        const st = logStats(img, 'ferwerda96', s, scale);
+        lWa = 5 * (st.log_average - st.delta);
+    }
     if (!(lWa > 0)) return {u_black: 1};
     const mC = 10 ** (logTviPhotopic(lDa) - logTviPhotopic(lWa)), mR = 10 ** (logTviScotopic(lDa) - logTviScotopic(lWa));
     const k = Math.max(0, (100 - lWa / 4) / (100 + lWa));  // the rods' share, sigma = 100 cd/m^2
