@@ -4,7 +4,8 @@
 // tools/view/shaders), with the operators' parameters, defaults and ranges written into the
 // page from the registry. The page makes no network request: its script, style and shaders
 // are inline, and the pixels are half floats, byte-shuffled, zlib-compressed (src/io/deflate)
-// and base64-encoded, inflated in the page by DecompressionStream('deflate').
+// and base64-encoded in chunks after the script, inflated by DecompressionStream('deflate') as
+// the parser reaches them.
 //
 // The statistics the operators need (log-averages with each operator's own offset, maxima,
 // means, percentiles) are computed here with the library's functions at EV 0 and written as
@@ -34,7 +35,11 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/stats.hpp"
+#include "hdrtone/tmo/ferwerda96.hpp"
+#include "hdrtone/tmo/mai11.hpp"
+#include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
+#include "hdrtone/tmo/vanhateren06.hpp"
 #include "io/deflate.hpp"
 #include "io/encode.hpp"
 #include "io/half.hpp"
@@ -67,21 +72,21 @@ constexpr std::array baked_only{
     BakedOnly{"mantiuk08",
               "its tone curve comes from a quadratic programme over the image's contrast histogram "
               "and a display model, solved on the CPU (not a closed formula)"},
-    BakedOnly{"mai11", "its tone curve is built from the image's histogram of log luminance on the CPU"},
-    BakedOnly{"vanhateren06", "its cone response is a quintic solved per luminance on the CPU (a table)"},
-    BakedOnly{"kimkautz08", "not ported to GLSL yet"},
-    BakedOnly{"ferwerda96", "not ported to GLSL yet"},
-    BakedOnly{"pattanaik00", "not ported to GLSL yet"},
 };
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
-// log-average, as their sources define them (src/tmo/<operator>.cpp).
+// log-average, as their sources define them (src/tmo/<operator>.cpp), and the factor the
+// operator multiplies its input by first (pattanaik00's and ferwerda96's default
+// --luminance-scale, cd/m^2 per unit): the statistics are of the input times it.
 struct LogDelta {
     std::string_view op;
     double delta;
+    float scale = 1.0f;
 };
 constexpr std::array log_deltas{LogDelta{"reinhard02", 1e-5}, LogDelta{"drago03", 1e-4},
-                                LogDelta{"reinhard05", 2.3e-5}};
+                                LogDelta{"reinhard05", 2.3e-5},
+                                LogDelta{"pattanaik00", 1e-4, tmo::Pattanaik00Params{}.luminance_scale},
+                                LogDelta{"ferwerda96", 1e-4, tmo::Ferwerda96Params{}.luminance_scale}};
 
 // The shortest text that reads back as v (null for infinities and NaN, which JSON lacks).
 std::string number(double v) {
@@ -140,6 +145,7 @@ std::string param_json(const ParamSpec& p) {
                     ",\"min_exclusive\":" + (p.min_exclusive ? "true" : "false") +
                     ",\"max_exclusive\":" + (p.max_exclusive ? "true" : "false") +
                     ",\"allow_infinity\":" + (p.allow_infinity ? "true" : "false") +
+                    ",\"local_only\":" + (p.local_only ? "true" : "false") +
                     ",\"default_choice\":" + json_string(p.default_choice) +
                     ",\"range\":" + json_string(describe_range(p)) + ",\"choices\":[";
     for (std::size_t i = 0; i < p.choices.size(); ++i) s += (i ? "," : "") + json_string(p.choices[i]);
@@ -187,6 +193,12 @@ double percentile(std::vector<float>& positive, double q) {
     return positive[k];
 }
 
+// `image` times `k`, in float as the operators scale their input (v * k).
+Image scaled(Image image, float k) {
+    for (float& v : image.values()) v *= k;
+    return image;
+}
+
 // The statistics of `image` (already cleaned: finite values >= 0) at EV 0.
 std::string stats_json(const Image& image) {
     std::string s = "{\"max_value\":" + number(max_value(image)) + ",\"min_value\":" + number(min_value(image)) +
@@ -216,10 +228,22 @@ std::string stats_json(const Image& image) {
     s += ",\"histogram\":{\"lo\":" + number(lo) + ",\"hi\":" + number(hi) + ",\"bins\":[";
     for (int i = 0; i < bins; ++i) s += (i ? "," : "") + std::to_string(counts[i]);
     s += "]}";
+    // mai11's curve (its nodes, from the operator's own histogram and curve functions) and the
+    // bins, from which the page rebuilds it at other exposures.
+    const tmo::Mai11Curve curve = tmo::mai11_curve(tmo::mai11_histogram(image));
+    s += ",\"mai11\":{\"log_min\":" + number(tmo::Mai11Curve::log_min) + ",\"delta\":" +
+         number(tmo::Mai11Curve::delta) + ",\"bins\":" + std::to_string(tmo::Mai11Curve::bins) +
+         ",\"floor\":" + param_number(tmo::Mai11Curve::floor_value) + ",\"nodes\":[";
+    for (std::size_t i = 0; i < curve.nodes.size(); ++i) s += (i ? "," : "") + param_number(curve.nodes[i]);
+    s += "]}";
     s += ",\"log\":{";
     for (std::size_t i = 0; i < log_deltas.size(); ++i) {
-        const tmo::LuminanceStats st = tmo::luminance_stats(image, log_deltas[i].delta);
+        const float k = log_deltas[i].scale;
+        const double delta = log_deltas[i].delta;
+        const tmo::LuminanceStats st = k == 1.0f ? tmo::luminance_stats(image, delta)
+                                                 : tmo::luminance_stats(scaled(image, k), delta);
         s += (i ? "," : "") + json_string(log_deltas[i].op) + ":{\"delta\":" + number(log_deltas[i].delta) +
+             ",\"scale\":" + param_number(k) +
              ",\"log_average\":" + number(st.log_average) + ",\"max\":" + number(st.max) +
              ",\"min_positive\":" + number(st.min_positive) + ",\"mean\":" + number(st.mean) + "}";
         if (log_deltas[i].op == "reinhard02")
@@ -229,17 +253,26 @@ std::string stats_json(const Image& image) {
     return s + "}}";
 }
 
-// Half floats (the largest finite half for anything above it), high bytes of every sample
-// first and low bytes after: the high bytes (sign, exponent, top of the mantissa) repeat a lot
-// and deflate far better on their own.
+// Rows per band of the embedded data: a multiple of 4, so that the page un-shuffles whole
+// 32-bit words (tools/view/js/data.js).
+constexpr int band_rows = 64;
+
+// Half floats (the largest finite half for anything above it), band of rows after band of
+// rows, and in each band the high bytes of every sample first and the low bytes after: the high
+// bytes (sign, exponent, top of the mantissa) repeat a lot and deflate far better on their own,
+// and the page turns each band into half floats and uploads it as soon as it is inflated.
 std::vector<unsigned char> shuffled_halves(const Image& image) {
-    const std::size_t n = 3 * image.pixel_count();
-    std::vector<unsigned char> out(2 * n);
+    std::vector<unsigned char> out(6 * image.pixel_count());
     const float* v = image.values().data();
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint16_t h = io::float_to_half(std::min(v[i], 65504.0f));
-        out[i] = static_cast<unsigned char>(h >> 8);
-        out[n + i] = static_cast<unsigned char>(h & 0xff);
+    const std::size_t row = 3 * static_cast<std::size_t>(image.width());
+    for (int y0 = 0; y0 < image.height(); y0 += band_rows) {
+        const std::size_t first = y0 * row, n = std::min(band_rows, image.height() - y0) * row;
+        unsigned char* band = out.data() + 2 * first;
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint16_t h = io::float_to_half(std::min(v[first + i], 65504.0f));
+            band[i] = static_cast<unsigned char>(h >> 8);
+            band[n + i] = static_cast<unsigned char>(h & 0xff);
+        }
     }
     return out;
 }
@@ -301,6 +334,21 @@ std::vector<const OperatorSpec*> bake_list(std::string_view text) {
     return ops;
 }
 
+// The base64 text of one zlib stream in chunks, each followed by a call that hands it to the
+// page's inflater (tools/view/js/data.js, hdrtoneFeed): the page decodes and inflates a chunk
+// while the parser reads the next. Chunks are whole groups of 4 characters (3 bytes).
+std::string data_scripts(const std::string& stream, std::string_view base64_text) {
+    constexpr std::size_t chunk = std::size_t{1} << 19;
+    std::string out;
+    for (std::size_t at = 0; at < base64_text.size() || at == 0; at += chunk) {
+        const bool last = at + chunk >= base64_text.size();
+        out += "<script type=\"application/octet-stream\" class=\"" + stream + "\">";
+        out += base64_text.substr(at, chunk);
+        out += "</script><script>hdrtoneFeed(\"" + stream + "\"," + (last ? "true" : "false") + ")</script>\n";
+    }
+    return out;
+}
+
 void replace_all(std::string& s, std::string_view from, std::string_view to) {
     for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
         s.replace(at, from.size(), to);
@@ -349,26 +397,27 @@ int run_view(std::span<char* const> args) {
         if (title.empty()) title = images[0].name;
         std::string config = "{\"title\":" + json_string(title) + ",\"width\":" + std::to_string(image.width()) +
                              ",\"height\":" + std::to_string(image.height()) + ",\"operators\":" +
-                             operators_json() + ",\"shaders\":{";
+                             operators_json() +
+                             // The constants of the model that the shaders take from the library.
+                             ",\"constants\":{\"vanhateren06\":{\"u_a_c\":" + number(tmo::vanhateren06_a_c) +
+                             ",\"u_c_beta\":" + number(tmo::vanhateren06_c_beta) + ",\"u_k_beta\":" +
+                             number(tmo::vanhateren06_k_beta) + ",\"u_x_max\":" +
+                             number(tmo::vanhateren06_outer_segment(0.0)) + "}},\"shaders\":{";
         for (std::size_t i = 0; i < view_assets::shaders.size(); ++i)
             config += (i ? "," : "") + json_string(view_assets::shaders[i].name) + ":" +
                       json_string(view_assets::shaders[i].source);
         config += "},\"images\":[";
         for (std::size_t i = 0; i < images.size(); ++i)
             config += (i ? "," : "") + std::string("{\"name\":") + json_string(images[i].name) +
-                      ",\"stats\":" + images[i].stats + "}";
+                      ",\"band_rows\":" + std::to_string(band_rows) + ",\"stats\":" + images[i].stats + "}";
         config += "],\"baked\":[";
         std::string data;
+        for (std::size_t i = 0; i < images.size(); ++i) data += data_scripts("hdrtone-data-" + std::to_string(i), images[i].data);
         for (std::size_t i = 0; i < bake.size(); ++i) {
             config += (i ? "," : "") + json_string(bake[i]->name);
-            data += "<script type=\"application/octet-stream\" id=\"hdrtone-baked-" + std::to_string(i) + "\">" +
-                    baked(*bake[i], image) + "</script>\n";
+            data += data_scripts("hdrtone-baked-" + std::to_string(i), baked(*bake[i], image));
         }
         config += "]}";
-
-        for (std::size_t i = 0; i < images.size(); ++i)
-            data += "<script type=\"application/octet-stream\" id=\"hdrtone-data-" + std::to_string(i) +
-                    "\">" + images[i].data + "</script>\n";
 
         std::string page(view_assets::page);
         std::string html_title;
