@@ -11,20 +11,17 @@
 #include <cstring>
 #include <optional>
 
+#include "core/primaries.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/bytes.hpp"
-#include "io/exr.hpp"
+#include "io/exr_plan.hpp"
 #include "io/exr_yc.hpp"
 #include "io/half.hpp"
 
-namespace hdrtone::io {
+namespace hdrtone::io::exr {
 
 namespace {
-
-using namespace exr;
-
-enum Role : int { role_r = 0, role_g = 1, role_b = 2, role_y = 3, role_ry = 4, role_by = 5, role_none = -1 };
 
 std::string channel_list(const PartHeader& p) {
     std::string s;
@@ -135,14 +132,6 @@ std::optional<std::uint64_t> tile_chunk_count(const PartHeader& p, std::uint64_t
 }
 
 // One chunk after its header was checked.
-struct Chunk {
-    std::size_t at = 0;    // offset of the chunk in the file
-    std::size_t data = 0;  // offset of its compressed data
-    std::size_t size = 0;
-    BlockShape shape;
-    std::size_t raw_size = 0;
-};
-
 std::size_t raw_size(std::span<const Channel> channels, const BlockShape& s) {
     std::size_t total = 0;
     for (const auto& c : channels) {
@@ -171,10 +160,11 @@ inline void convert(const unsigned char* src, std::size_t n, PixelType t, float*
 
 }  // namespace
 
-LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& path, const ReadOptions& options) {
-    Input in(bytes, path, options);
-    const FileHeader header = parse_header(in);
-    const std::size_t part_index = choose_part(in, header);
+ReadPlan plan_read(const Input& in, std::uint64_t file_size, const FileBytes& bytes) {
+    ReadPlan plan;
+    plan.header = parse_header(in);
+    const FileHeader& header = plan.header;
+    const std::size_t part_index = plan.part_index = choose_part(in, header);
     const PartHeader& part = header.parts[part_index];
     const std::size_t at = part.header_at;
 
@@ -184,7 +174,7 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
     const auto compression = static_cast<Compression>(part.compression);
 
     // The layer and the role of each channel.
-    std::string layer = options.exr.layer;
+    std::string layer = in.options().exr.layer;
     if (layer.empty()) {
         layer = default_layer(part).value_or("");
     } else if (!layer_has_image(part, layer)) {
@@ -227,13 +217,13 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
     // Blocks of level 0.
     const int lines = part.tiled ? 0 : lines_per_block(compression);
     std::uint64_t nx = 1, ny = 0, level0 = 0, total_chunks = 0;
-    const std::uint64_t table_limit = (in.size() - std::min(in.size(), header.offset_tables_at)) / 8;
+    const std::uint64_t table_limit = (file_size - std::min(file_size, header.offset_tables_at)) / 8;
     if (part.tiled) {
         nx = (static_cast<std::uint64_t>(width) + part.tiling.x_size - 1) / part.tiling.x_size;
         ny = (static_cast<std::uint64_t>(height) + part.tiling.y_size - 1) / part.tiling.y_size;
         level0 = nx * ny;
         const auto all = tile_chunk_count(part, table_limit);
-        if (!all) in.fail_binary(at, "the tile count of the part does not fit the file: its offset table would be larger than the " + std::to_string(in.size()) + " bytes of the file");
+        if (!all) in.fail_binary(at, "the tile count of the part does not fit the file: its offset table would be larger than the " + std::to_string(file_size) + " bytes of the file");
         total_chunks = *all;
     } else {
         level0 = total_chunks = (static_cast<std::uint64_t>(height) + lines - 1) / lines;
@@ -243,8 +233,8 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
                                " chunks of the part's data window and blocks");
     std::uint64_t table_at = header.offset_tables_at;
     for (std::size_t i = 0; i < part_index; ++i) table_at += 8 * static_cast<std::uint64_t>(header.parts[i].chunk_count);
-    if (table_at > in.size() || (in.size() - table_at) / 8 < total_chunks)
-        in.fail_binary(std::min<std::uint64_t>(table_at, in.size()),
+    if (table_at > file_size || (file_size - table_at) / 8 < total_chunks)
+        in.fail_binary(std::min<std::uint64_t>(table_at, file_size),
                        "the offset table of " + std::to_string(total_chunks) + " chunks does not fit in the file");
     std::uint64_t tables_end = header.offset_tables_at;
     for (const auto& p : header.parts) tables_end += 8 * static_cast<std::uint64_t>(p.chunk_count);
@@ -253,17 +243,17 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
     // Check every chunk header.
     const std::size_t prefix = header.multipart ? 4 : 0;
     const std::size_t chunk_header = prefix + (part.tiled ? 20 : 8);
-    std::vector<Chunk> chunks(level0);
-    std::uint64_t total_raw = 0;
+    std::vector<Chunk>& chunks = plan.chunks;
+    chunks.resize(level0);
     for (std::uint64_t i = 0; i < level0; ++i) {
-        const std::size_t entry = table_at + 8 * i;
-        const std::uint64_t offset = load_le64(in.data() + entry);
-        if (offset < tables_end || offset > in.size() || in.size() - offset < chunk_header)
+        const std::uint64_t entry = table_at + 8 * i;
+        const std::uint64_t offset = load_le64(bytes(entry, 8));
+        if (offset < tables_end || offset > file_size || file_size - offset < chunk_header)
             in.fail_binary(entry, "offset table entry " + std::to_string(i) + " points to byte " + std::to_string(offset) +
-                                      ", outside the chunks of the file (" + std::to_string(tables_end) + " to " + std::to_string(in.size()) + ")");
+                                      ", outside the chunks of the file (" + std::to_string(tables_end) + " to " + std::to_string(file_size) + ")");
         Chunk& c = chunks[i];
         c.at = offset;
-        const unsigned char* p = in.data() + offset;
+        const unsigned char* p = bytes(offset, chunk_header);
         if (header.multipart && load_le32(p) != part_index)
             in.fail_binary(offset, "chunk " + std::to_string(i) + " belongs to part " + std::to_string(static_cast<std::int32_t>(load_le32(p))) +
                                        ", expected part " + std::to_string(part_index));
@@ -292,12 +282,11 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
         }
         const auto size = static_cast<std::int32_t>(load_le32(p + chunk_header - prefix - 4));
         c.data = offset + chunk_header;
-        if (size < 0 || static_cast<std::uint64_t>(size) > in.size() - c.data)
+        if (size < 0 || static_cast<std::uint64_t>(size) > file_size - c.data)
             in.fail_binary(offset, "chunk " + std::to_string(i) + " claims " + std::to_string(size) + " bytes of data, " +
-                                       std::to_string(in.size() - c.data) + " are left in the file");
+                                       std::to_string(file_size - c.data) + " are left in the file");
         c.size = static_cast<std::size_t>(size);
         c.raw_size = raw_size(part.channels, c.shape);
-        total_raw += c.raw_size;
         if (c.size > c.raw_size || (compression == Compression::none && c.size != c.raw_size))
             in.fail_binary(offset, "chunk " + std::to_string(i) + " has " + std::to_string(c.size) + " bytes of data, its block holds " +
                                        std::to_string(c.raw_size) + " bytes uncompressed");
@@ -308,26 +297,25 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
             in.fail_binary(offset, "chunk " + std::to_string(i) + " has " + std::to_string(c.size) + " bytes of " + compression_name(part.compression) +
                                        " data, too few for its " + std::to_string(c.raw_size) + " bytes uncompressed");
     }
-    (void)total_raw;
-
-    // Decode.
-    LoadedImage result;
+    plan.compression = compression;
+    plan.layer = layer;
+    plan.roles = roles;
+    plan.has_rgb = has_rgb;
+    plan.yc = yc;
+    plan.width = width;
+    plan.height = height;
     // Zero-filled only when some value is not written by the blocks (a missing R, G or B, or
     // chroma): the fill costs as much as a fast decode.
     bool full[3] = {false, false, false};
     for (std::size_t k = 0; k < part.channels.size(); ++k) {
         const Channel& ch = part.channels[k];
+        if (roles[k] != role_none && (ch.x_sampling != 1 || ch.y_sampling != 1)) plan.subsampled = true;
         if (ch.x_sampling != 1 || ch.y_sampling != 1) continue;
         if (roles[k] >= role_r && roles[k] <= role_b) full[roles[k]] = true;
         if (roles[k] == role_y && !has_rgb && !yc) full[0] = full[1] = full[2] = true;  // G, copied to R and B
     }
-    const bool every_value = full[0] && full[1] && full[2];
-    result.image = every_value ? Image(width, height, Image::Uninitialized{}) : Image(width, height);
-    Image& img = result.image;
-    float* base = img.values().data();
-    const std::size_t row_floats = 3 * static_cast<std::size_t>(width);
-    std::vector<std::optional<std::string>> errors(level0);
-    bool rgb_half = !yc;  // exactly one R, one G and one B, HALF, full resolution
+    plan.every_value = full[0] && full[1] && full[2];
+    bool rgb_half = !yc;
     int rgb_count[3] = {0, 0, 0};
     for (std::size_t k = 0; k < part.channels.size(); ++k) {
         if (roles[k] < role_r || roles[k] > role_b) continue;
@@ -335,106 +323,152 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
         const Channel& ch = part.channels[k];
         rgb_half = rgb_half && ch.type == PixelType::half && ch.x_sampling == 1 && ch.y_sampling == 1;
     }
-    rgb_half = rgb_half && rgb_count[0] == 1 && rgb_count[1] == 1 && rgb_count[2] == 1;
-    parallel_for(static_cast<int>(level0), [&](int i) {
-        const Chunk& c = chunks[static_cast<std::size_t>(i)];
-        thread_local std::vector<unsigned char> buffer;
-        std::span<const unsigned char> raw;
-        const std::span<const unsigned char> packed(in.data() + c.data, c.size);
-        if (c.size == c.raw_size) {
-            raw = packed;  // stored uncompressed (also when compressing did not help)
-        } else {
+    plan.rgb_half = rgb_half && rgb_count[0] == 1 && rgb_count[1] == 1 && rgb_count[2] == 1;
+    return plan;
+}
+
+std::optional<std::string> decode_chunk(const ReadPlan& plan, const Chunk& c, std::span<const unsigned char> packed,
+                                        float* rows, int y_origin) {
+    const PartHeader& part = plan.part();
+    const Box& dw = part.data_window;
+    thread_local std::vector<unsigned char> buffer;
+    std::span<const unsigned char> raw;
+    if (c.size == c.raw_size) {
+        raw = packed;  // stored uncompressed (also when compressing did not help)
+    } else {
+        try {
             if (buffer.size() < c.raw_size) buffer.resize(c.raw_size);
-            try {
-                decompress_block(compression, packed, std::span(buffer.data(), c.raw_size), part.channels, c.shape);
-            } catch (const CodecError& e) {
-                errors[static_cast<std::size_t>(i)] = e.what();
-                return;
-            } catch (const std::bad_alloc&) {
-                errors[static_cast<std::size_t>(i)] = "out of memory";
-                return;
-            }
-            raw = std::span(buffer.data(), c.raw_size);
+            decompress_block(plan.compression, packed, std::span(buffer.data(), c.raw_size), part.channels, c.shape);
+        } catch (const CodecError& e) {
+            return e.what();
+        } catch (const std::bad_alloc&) {
+            return "out of memory";
         }
-        const unsigned char* p = raw.data();
-        for (int y = c.shape.y0; y < c.shape.y0 + c.shape.height; ++y) {
-            float* dst = base + static_cast<std::size_t>(y - dw.y_min) * row_floats + 3 * static_cast<std::size_t>(c.shape.x0 - dw.x_min);
-            // The usual case, R, G and B all HALF at full resolution: one sequential pass that
-            // writes whole pixels, instead of three strided passes over the row.
-            const unsigned char* rgb[3] = {nullptr, nullptr, nullptr};
-            for (std::size_t k = 0; k < part.channels.size(); ++k) {
-                const Channel& ch = part.channels[k];
-                if (y % ch.y_sampling != 0) continue;
-                const std::size_t n = static_cast<std::size_t>(sampled_count(c.shape.x0, c.shape.width, ch.x_sampling));
-                const Role r = roles[k];
-                if (rgb_half && r >= role_r && r <= role_b) {
-                    rgb[r] = p;
-                } else if (r != role_none) {
-                    const int slot = r == role_y ? 1 : r == role_ry ? 0 : r == role_by ? 2 : r;
-                    convert(p, n, ch.type, dst + slot, 3 * static_cast<std::size_t>(ch.x_sampling));
-                }
-                p += n * type_size(ch.type);
+        raw = std::span(buffer.data(), c.raw_size);
+    }
+    const std::size_t row_floats = 3 * static_cast<std::size_t>(plan.width);
+    const unsigned char* p = raw.data();
+    for (int y = c.shape.y0; y < c.shape.y0 + c.shape.height; ++y) {
+        float* dst = rows + static_cast<std::size_t>(y - dw.y_min - y_origin) * row_floats + 3 * static_cast<std::size_t>(c.shape.x0 - dw.x_min);
+        // The usual case, R, G and B all HALF at full resolution: one sequential pass that
+        // writes whole pixels, instead of three strided passes over the row.
+        const unsigned char* rgb[3] = {nullptr, nullptr, nullptr};
+        for (std::size_t k = 0; k < part.channels.size(); ++k) {
+            const Channel& ch = part.channels[k];
+            if (y % ch.y_sampling != 0) continue;
+            const std::size_t n = static_cast<std::size_t>(sampled_count(c.shape.x0, c.shape.width, ch.x_sampling));
+            const Role r = plan.roles[k];
+            if (plan.rgb_half && r >= role_r && r <= role_b) {
+                rgb[r] = p;
+            } else if (r != role_none) {
+                const int slot = r == role_y ? 1 : r == role_ry ? 0 : r == role_by ? 2 : r;
+                convert(p, n, ch.type, dst + slot, 3 * static_cast<std::size_t>(ch.x_sampling));
             }
-            if (rgb_half) {
-                const float* table = half_table();
-                const unsigned char *r = rgb[0], *g = rgb[1], *b = rgb[2];
-                for (int x = 0; x < c.shape.width; ++x) {
-                    dst[3 * x] = table[load_le16(r + 2 * x)];
-                    dst[3 * x + 1] = table[load_le16(g + 2 * x)];
-                    dst[3 * x + 2] = table[load_le16(b + 2 * x)];
-                }
-            }
+            p += n * type_size(ch.type);
         }
-    });
-    for (std::size_t i = 0; i < level0; ++i) {
-        if (errors[i]) {
-            in.fail_binary(chunks[i].at, compression_name(part.compression) + " block " + std::to_string(i) + " (" +
-                                             (part.tiled ? "tile" : "lines from " + std::to_string(chunks[i].shape.y0)) + "): " + *errors[i]);
+        if (plan.rgb_half) {
+            const float* table = half_table();
+            const unsigned char *r = rgb[0], *g = rgb[1], *b = rgb[2];
+            for (int x = 0; x < c.shape.width; ++x) {
+                dst[3 * x] = table[load_le16(r + 2 * x)];
+                dst[3 * x + 1] = table[load_le16(g + 2 * x)];
+                dst[3 * x + 2] = table[load_le16(b + 2 * x)];
+            }
         }
     }
+    return std::nullopt;
+}
+
+std::string block_error(const ReadPlan& plan, std::size_t index, const std::string& what) {
+    const Chunk& c = plan.chunks[index];
+    return compression_name(plan.part().compression) + " block " + std::to_string(index) + " (" +
+           (plan.part().tiled ? "tile" : "lines from " + std::to_string(c.shape.y0)) + "): " + what;
+}
+
+void finish_rows(Image& img, const ReadPlan& plan, const std::string& path, const ReadOptions& options,
+                 std::vector<std::string>* warnings) {
+    const PartHeader& part = plan.part();
+    if (!plan.has_rgb && !plan.yc) {  // grey: Y in G
+        const int width = img.width();
+        parallel_for_rows(img.height(), width, [&](const RowChunk& c) {
+            for (int y = c.y0; y < c.y1; ++y) {
+                auto row = img.row(y);
+                for (int x = 0; x < width; ++x) row[3 * x] = row[3 * x + 2] = row[3 * x + 1];
+            }
+        });
+    }
+    const Chromaticities chroma = part.has_chromaticities ? part.chromaticities : rec709_chromaticities;
+    if (part.has_chromaticities && !options.keep_primaries && !is_rec709(chroma)) {
+        if (const auto m = to_rec709(chroma)) {
+            apply_matrix(img, *m);
+        } else if (warnings) {
+            warnings->push_back(quote_name(path) + ": the chromaticities do not define a colour space; the values are kept as they are");
+        }
+    }
+}
+
+FileInfo read_info(const ReadPlan& plan) {
+    const PartHeader& part = plan.part();
+    FileInfo info;
+    info.format = "exr";
+    info.fields = describe(plan.header);
+    info.fields.emplace_back("part read", std::to_string(plan.part_index) + (part.name.empty() ? "" : " (" + part.name + ")"));
+    info.fields.emplace_back("layer read", plan.layer.empty() ? "base" : plan.layer);
+    info.fields.emplace_back("channels read", plan.yc ? "luminance/chroma (Y, RY, BY)" : plan.has_rgb ? "R, G, B" : "Y (grey)");
+    return info;
+}
+
+}  // namespace hdrtone::io::exr
+
+namespace hdrtone::io {
+
+LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& path, const ReadOptions& options) {
+    using namespace exr;
+    const Input in(bytes, path, options);
+    const ReadPlan plan = plan_read(in, in.size(), [&](std::uint64_t offset, std::size_t) { return in.data() + offset; });
+    const PartHeader& part = plan.part();
+    const Box& dw = part.data_window;
+    const int width = plan.width, height = plan.height;
+    const std::vector<Chunk>& chunks = plan.chunks;
+
+    LoadedImage result;
+    result.image = plan.every_value ? Image(width, height, Image::Uninitialized{}) : Image(width, height);
+    Image& img = result.image;
+    std::vector<std::optional<std::string>> errors(chunks.size());
+    parallel_for(static_cast<int>(chunks.size()), [&](int i) {
+        const Chunk& c = chunks[static_cast<std::size_t>(i)];
+        errors[static_cast<std::size_t>(i)] = decode_chunk(plan, c, in.bytes().subspan(c.data, c.size), img.values().data(), 0);
+    });
+    for (std::size_t i = 0; i < chunks.size(); ++i)
+        if (errors[i]) in.fail_binary(chunks[i].at, block_error(plan, i, *errors[i]));
 
     // Channels to RGB.
-    const Chromaticities chroma = part.has_chromaticities ? part.chromaticities : rec709_chromaticities;
-    if (yc) {
+    if (plan.yc) {
         int xs = 1, ys = 1;
         for (std::size_t k = 0; k < part.channels.size(); ++k)
-            if (roles[k] == role_ry || roles[k] == role_by) {
+            if (plan.roles[k] == role_ry || plan.roles[k] == role_by) {
                 xs = std::max(xs, part.channels[k].x_sampling);
                 ys = std::max(ys, part.channels[k].y_sampling);
             }
-        reconstruct_yc(img, xs, ys, chroma);
+        reconstruct_yc(img, xs, ys, part.has_chromaticities ? part.chromaticities : rec709_chromaticities);
     } else {
         // Subsampled R, G, B: each sample covers its x_sampling x y_sampling pixels.
         for (std::size_t k = 0; k < part.channels.size(); ++k) {
             const Channel& ch = part.channels[k];
-            const Role r = roles[k];
+            const Role r = plan.roles[k];
             if (r == role_none || (ch.x_sampling == 1 && ch.y_sampling == 1)) continue;
             const int slot = r == role_y ? 1 : r;
             for (int y = 0; y < height; ++y)
                 for (int x = 0; x < width; ++x)
                     img.row(y)[3 * x + slot] = img.row(y - y % ch.y_sampling)[3 * (x - x % ch.x_sampling) + slot];
         }
-        if (!has_rgb) {  // grey: Y in G
-            parallel_for_rows(height, width, [&](const RowChunk& c) {
-                for (int y = c.y0; y < c.y1; ++y) {
-                    auto row = img.row(y);
-                    for (int x = 0; x < width; ++x) row[3 * x] = row[3 * x + 2] = row[3 * x + 1];
-                }
-            });
-        }
     }
-    if (part.has_chromaticities && !options.keep_primaries && !is_rec709(chroma)) {
-        if (const auto m = to_rec709(chroma)) {
-            apply_matrix(img, *m);
-        } else {
-            result.warnings.push_back(quote_name(path) + ": the chromaticities do not define a colour space; the values are kept as they are");
-        }
-    }
+    finish_rows(img, plan, path, options, &result.warnings);
 
     // The display window.
     if (options.exr.display_window) {
         const Box& v = part.display_window;
-        in.check_size(static_cast<std::uint64_t>(v.width()), static_cast<std::uint64_t>(v.height()), at, false);
+        in.check_size(static_cast<std::uint64_t>(v.width()), static_cast<std::uint64_t>(v.height()), part.header_at, false);
         Image shown(static_cast<int>(v.width()), static_cast<int>(v.height()));
         const std::int64_t x0 = std::max(v.x_min, dw.x_min), x1 = std::min(v.x_max, dw.x_max);
         const std::int64_t y0 = std::max(v.y_min, dw.y_min), y1 = std::min(v.y_max, dw.y_max);
@@ -445,12 +479,7 @@ LoadedImage read_exr(std::span<const unsigned char> bytes, const std::string& pa
         }
         img = std::move(shown);
     }
-
-    result.info.format = "exr";
-    result.info.fields = describe(header);
-    result.info.fields.emplace_back("part read", std::to_string(part_index) + (part.name.empty() ? "" : " (" + part.name + ")"));
-    result.info.fields.emplace_back("layer read", layer.empty() ? "base" : layer);
-    result.info.fields.emplace_back("channels read", yc ? "luminance/chroma (Y, RY, BY)" : has_rgb ? "R, G, B" : "Y (grey)");
+    result.info = read_info(plan);
     return result;
 }
 
