@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // The OpenEXR writer: one scanline part with channels B, G, R (HALF, rounded to nearest even,
 // or FLOAT), increasing line order, data window = display window = the image, the standard
-// attributes and Rec. 709 chromaticities. Blocks are compressed in parallel and written in
-// order after the header and the offset table.
+// attributes and Rec. 709 chromaticities; a row writer, which the whole-image write goes
+// through.
 
 #include <bit>
 #include <cmath>
@@ -15,6 +15,7 @@
 #include "io/bytes.hpp"
 #include "io/exr.hpp"
 #include "io/half.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -54,16 +55,8 @@ Compression file_compression(ExrWriteOptions::Compression c) {
     return Compression::zip;
 }
 
-}  // namespace
-
-WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink& out) {
-    if (image.empty()) throw UsageError("cannot write an empty image as OpenEXR");
-    const int w = image.width(), h = image.height();
-    const Compression compression = file_compression(options.exr.compression);
-    const bool half = options.exr.type == ExrWriteOptions::PixelType::half;
-    const PixelType type = half ? PixelType::half : PixelType::float32;
-    const std::vector<Channel> channels{{"B", type}, {"G", type}, {"R", type}};
-
+// The header: the channels, the standard attributes and Rec. 709 chromaticities.
+std::string make_header(const std::vector<Channel>& channels, Compression compression, int w, int h) {
     std::string header = "\x76\x2f\x31\x01";
     append_le32(header, 2);
     std::string chlist;
@@ -90,29 +83,127 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
     attribute(header, "screenWindowCenter", "v2f", floats({0.0f, 0.0f}));
     attribute(header, "screenWindowWidth", "float", floats({1.0f}));
     header += '\0';
+    return header;
+}
 
-    const int lines = lines_per_block(compression);
-    const int blocks = (h + lines - 1) / lines;
-    const std::size_t sample = half ? 2 : 4;
-    std::vector<std::vector<unsigned char>> packed(static_cast<std::size_t>(blocks));
-    std::vector<std::string> errors(static_cast<std::size_t>(blocks));
-    // HALF holds magnitudes up to 65504: larger values are written as +-65504, not infinity
-    // (counted per block, summed in order).
-    std::vector<std::uint64_t> saturated(static_cast<std::size_t>(blocks), 0);
-    constexpr float half_max = 65504.0f;
-    parallel_for(blocks, [&](int b) {
-        const BlockShape shape{0, b * lines, w, std::min(lines, h - b * lines)};
+
+// The writer behind both paths. Rows are gathered into blocks; the blocks of each band (all
+// of them for a whole image) are compressed in parallel and written in order. The offset table
+// comes before the chunks: on a seekable output it is written as zeros first and filled in at
+// the end (the streamed path); otherwise every chunk is kept until finish(), which writes the
+// header, the table and the chunks (write_exr to memory or a FIFO). Same bytes either way.
+class ExrRowWriter final : public RowWriter {
+public:
+    ExrRowWriter(int width, int height, const WriteOptions& options, ByteSink& out, OutputSink* seekable)
+        : width_(width), out_(out), seekable_(seekable) {
+        compression_ = file_compression(options.exr.compression);
+        half_ = options.exr.type == ExrWriteOptions::PixelType::half;
+        const PixelType type = half_ ? PixelType::half : PixelType::float32;
+        channels_ = {{"B", type}, {"G", type}, {"R", type}};
+        header_ = make_header(channels_, compression_, width, height);
+        lines_ = lines_per_block(compression_);
+        blocks_ = (height + lines_ - 1) / lines_;
+        sizes_.reserve(static_cast<std::size_t>(blocks_));
+        if (seekable_) {
+            write_bytes(header_);
+            write_bytes(std::string(8 * static_cast<std::size_t>(blocks_), '\0'));
+        }
+    }
+
+    void write_rows(const Image& rows) override {
+        int i = 0;
+        if (pending_rows_ > 0) {
+            i = fill_pending(rows, 0);
+            if (pending_rows_ == lines_) {
+                encode_blocks(pending_, 0, 1);
+                pending_rows_ = 0;
+            }
+        }
+        const int whole = (rows.height() - i) / lines_;
+        encode_blocks(rows, i, whole);
+        i += whole * lines_;
+        if (i < rows.height()) fill_pending(rows, i);
+    }
+
+    WriteReport finish() override {
+        if (pending_rows_ > 0) encode_blocks(pending_, 0, 1, pending_rows_);
+        std::string table;
+        std::uint64_t offset = header_.size() + 8 * static_cast<std::uint64_t>(blocks_);
+        for (std::size_t size : sizes_) {
+            append_le32(table, static_cast<std::uint32_t>(offset));
+            append_le32(table, static_cast<std::uint32_t>(offset >> 32));
+            offset += 8 + size;
+        }
+        if (seekable_) {
+            seekable_->write_at(header_.size(), {reinterpret_cast<const unsigned char*>(table.data()), table.size()});
+        } else {
+            write_bytes(header_);
+            write_bytes(table);
+            for (const std::string& chunk : kept_) write_bytes(chunk);
+        }
+        WriteReport report;
+        if (saturated_ > 0)
+            report.warnings.push_back(std::to_string(saturated_) + " value" + (saturated_ == 1 ? " is" : "s are") +
+                                      " beyond the half-float range and written as +-65504 (--exr-type float keeps them)");
+        return report;
+    }
+
+private:
+    void write_bytes(const std::string& s) { out_.write({reinterpret_cast<const unsigned char*>(s.data()), s.size()}); }
+
+    // Copies rows from `i` on into the pending block until it is full; returns the next row.
+    int fill_pending(const Image& rows, int i) {
+        if (pending_.width() != width_) pending_ = Image(width_, lines_, Image::Uninitialized{});
+        for (; i < rows.height() && pending_rows_ < lines_; ++i, ++pending_rows_)
+            std::memcpy(pending_.row(pending_rows_).data(), rows.row(i).data(), rows.row(i).size_bytes());
+        return i;
+    }
+
+    // Compresses `count` blocks of `lines_` rows of `rows` from row `first` on (the last one
+    // `last_height` rows when given) in parallel, then writes or keeps their chunks in order.
+    void encode_blocks(const Image& rows, int first, int count, int last_height = 0) {
+        if (count <= 0) return;
+        std::vector<std::string> chunks(static_cast<std::size_t>(count));
+        std::vector<std::string> errors(static_cast<std::size_t>(count));
+        // HALF holds magnitudes up to 65504: larger values are written as +-65504, not infinity.
+        std::vector<std::uint64_t> saturated(static_cast<std::size_t>(count), 0);
+        const int block0 = static_cast<int>(sizes_.size());
+        parallel_for(count, [&](int j) {
+            const int height = j == count - 1 && last_height ? last_height : lines_;
+            const BlockShape shape{0, (block0 + j) * lines_, width_, height};
+            chunks[static_cast<std::size_t>(j)] = encode_block(rows, first + j * lines_, shape, saturated[static_cast<std::size_t>(j)],
+                                                               errors[static_cast<std::size_t>(j)]);
+        });
+        for (const auto& e : errors)
+            if (!e.empty()) throw UsageError("cannot write OpenEXR with " + compression_name(static_cast<int>(compression_)) + ": " + e);
+        for (std::size_t j = 0; j < chunks.size(); ++j) {
+            saturated_ += saturated[j];
+            sizes_.push_back(chunks[j].size() - 8);
+            if (seekable_) {
+                write_bytes(chunks[j]);
+            } else {
+                kept_.push_back(std::move(chunks[j]));
+            }
+        }
+    }
+
+    // One chunk (its header, then the block compressed, or raw when that is not smaller).
+    std::string encode_block(const Image& rows, int first, const BlockShape& shape, std::uint64_t& saturated,
+                             std::string& error) const {
+        constexpr float half_max = 65504.0f;
+        const std::size_t sample = half_ ? 2 : 4;
+        const int w = width_;
         std::vector<unsigned char> raw(static_cast<std::size_t>(shape.height) * 3 * w * sample);
         unsigned char* p = raw.data();
-        for (int y = shape.y0; y < shape.y0 + shape.height; ++y) {
-            const float* row = image.row(y).data();
+        for (int y = 0; y < shape.height; ++y) {
+            const float* row = rows.row(first + y).data();
             for (int k = 2; k >= 0; --k) {  // B, G, R
-                if (half) {
+                if (half_) {
                     for (int x = 0; x < w; ++x, p += 2) {
                         float f = row[3 * x + k];
                         if (std::fabs(f) > half_max) {
                             f = std::copysign(half_max, f);
-                            ++saturated[static_cast<std::size_t>(b)];
+                            ++saturated;
                         }
                         const std::uint16_t v = float_to_half(f);
                         p[0] = static_cast<unsigned char>(v);
@@ -128,40 +219,48 @@ WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink&
         }
         std::vector<unsigned char> z;
         try {
-            z = compress_block(compression, raw, channels, shape);
+            z = compress_block(compression_, raw, channels_, shape);
         } catch (const CodecError& e) {
-            errors[static_cast<std::size_t>(b)] = e.what();
-            return;
+            error = e.what();
+            return {};
         }
-        packed[static_cast<std::size_t>(b)] = z.size() < raw.size() ? std::move(z) : std::move(raw);
-    });
-    for (const auto& e : errors)
-        if (!e.empty()) throw UsageError("cannot write OpenEXR with " + compression_name(static_cast<int>(compression)) + ": " + e);
+        const std::vector<unsigned char>& data = z.size() < raw.size() ? z : raw;
+        std::string chunk;
+        chunk.reserve(8 + data.size());
+        append_le32(chunk, static_cast<std::uint32_t>(shape.y0));
+        append_le32(chunk, static_cast<std::uint32_t>(data.size()));
+        chunk.append(reinterpret_cast<const char*>(data.data()), data.size());
+        return chunk;
+    }
 
-    std::string table;
-    std::uint64_t offset = header.size() + 8 * static_cast<std::uint64_t>(blocks);
-    for (int b = 0; b < blocks; ++b) {
-        const std::uint64_t v = offset;
-        append_le32(table, static_cast<std::uint32_t>(v));
-        append_le32(table, static_cast<std::uint32_t>(v >> 32));
-        offset += 8 + packed[static_cast<std::size_t>(b)].size();
-    }
-    WriteReport report;
-    std::uint64_t clipped = 0;
-    for (std::uint64_t n : saturated) clipped += n;
-    if (clipped > 0)
-        report.warnings.push_back(std::to_string(clipped) + " value" + (clipped == 1 ? " is" : "s are") +
-                                  " beyond the half-float range and written as +-65504 (--exr-type float keeps them)");
-    out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
-    out.write({reinterpret_cast<const unsigned char*>(table.data()), table.size()});
-    for (int b = 0; b < blocks; ++b) {
-        std::string chunk_header;
-        append_le32(chunk_header, static_cast<std::uint32_t>(b * lines));
-        append_le32(chunk_header, static_cast<std::uint32_t>(packed[static_cast<std::size_t>(b)].size()));
-        out.write({reinterpret_cast<const unsigned char*>(chunk_header.data()), chunk_header.size()});
-        out.write(packed[static_cast<std::size_t>(b)]);
-    }
-    return report;
+    int width_;
+    ByteSink& out_;
+    OutputSink* seekable_;
+    Compression compression_ = Compression::zip;
+    bool half_ = true;
+    std::vector<Channel> channels_;
+    std::string header_;
+    int lines_ = 1, blocks_ = 0;
+    std::vector<std::size_t> sizes_;  // compressed size of each block written or kept
+    std::vector<std::string> kept_;   // the chunks, when the output cannot seek
+    std::uint64_t saturated_ = 0;
+    Image pending_;  // rows of a block not complete yet
+    int pending_rows_ = 0;
+};
+
+}  // namespace
+
+WriteReport write_exr(const Image& image, const WriteOptions& options, ByteSink& out) {
+    if (image.empty()) throw UsageError("cannot write an empty image as OpenEXR");
+    auto* sink = dynamic_cast<OutputSink*>(&out);
+    ExrRowWriter writer(image.width(), image.height(), options, out, sink && sink->seekable() ? sink : nullptr);
+    return write_through_rows(image, writer);
+}
+
+std::unique_ptr<RowWriter> exr_row_writer(const RowWriterSetup& setup) {
+    auto* out = dynamic_cast<OutputSink*>(setup.out);
+    if (!out || !out->seekable() || setup.width <= 0 || setup.height <= 0) return nullptr;
+    return std::make_unique<ExrRowWriter>(setup.width, setup.height, *setup.options, *out, out);
 }
 
 }  // namespace hdrtone::io

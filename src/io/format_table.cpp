@@ -120,7 +120,8 @@ const std::array<Format, 6> table{{
      .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
                     "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",
      .extensions = exr_extensions, .sniff = io::sniff_exr, .read = io::read_exr, .write = io::write_exr,
-     .read_info = io::read_exr_info, .read_params = exr_read_params, .write_params = exr_write_params},
+     .read_info = io::read_exr_info, .read_params = exr_read_params, .write_params = exr_write_params,
+     .row_reader = io::exr_row_reader, .row_writer = io::exr_row_writer},
 }};
 
 std::string lower(std::string s) {

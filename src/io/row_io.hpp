@@ -103,6 +103,10 @@ std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
 // netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) only.
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+// exr_rows.cpp, exr_write.cpp: single-part scanline OpenEXR files without a part or window
+// asked for, neither luminance/chroma nor subsampled; any compression read_image reads.
+std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+std::unique_ptr<RowWriter> exr_row_writer(const RowWriterSetup& setup);
 // Whether netpbm_row_writer needs RowWriterSetup::max_value (the HDR PPM's #MAX=).
 bool netpbm_needs_max(const WriteOptions& options);
 
