@@ -46,4 +46,11 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
                                           const std::filesystem::path& in, const std::filesystem::path& out,
                                           const ReadOptions& read, const WriteOptions& write);
 
+// `in` rewritten as `out` in bands of rows (hdrtone convert), when both formats stream, as
+// tone_map_file does without an operator: the values of read_image, written as write_image
+// writes them (non-finite ones as 0, counted). Not for LDR outputs, nor grey inputs (their
+// whole-image writers choose grey or palette forms from all the values), else nullopt.
+std::optional<StreamResult> convert_file(const std::filesystem::path& in, const std::filesystem::path& out,
+                                         const ReadOptions& read, const WriteOptions& write);
+
 }  // namespace hdrtone

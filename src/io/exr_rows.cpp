@@ -47,6 +47,7 @@ public:
     int height() const override { return plan_.height; }
     const FileInfo& info() const override { return info_; }
     const std::vector<std::string>& warnings() const override { return warnings_; }
+    bool grey() const override { return !plan_.has_rgb && !plan_.yc; }
 
     int read_rows(Image& band, int max_rows) override {
         const int w = plan_.width, h = plan_.height;

@@ -301,6 +301,7 @@ public:
     int height() const override { return static_cast<int>(h_.height); }
     const FileInfo& info() const override { return info_; }
     const std::vector<std::string>& warnings() const override { return warnings_; }
+    bool grey() const override { return h_.grey; }
 
     int read_rows(Image& band, int max_rows) override {
         const int w = width(), h = height();

@@ -62,6 +62,8 @@ public:
     // warnings complete after the last row).
     virtual const FileInfo& info() const = 0;
     virtual const std::vector<std::string>& warnings() const = 0;
+    // True when the file stores one channel (R = G = B in every row): a PFM "Pf", an EXR Y.
+    virtual bool grey() const { return false; }
 };
 
 // The atomic output file of write_image (files.cpp) as a sink that row writers of bottom-up

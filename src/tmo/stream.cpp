@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/map.hpp"
@@ -56,19 +57,26 @@ std::uint64_t stream_bytes(int width) {
     return 3 * band + (std::uint64_t{16} << 20);
 }
 
-std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamValues& values,
-                                          const std::filesystem::path& in, const std::filesystem::path& out,
-                                          const ReadOptions& read, const WriteOptions& write) {
-    if (!splits(op, values)) return std::nullopt;
+namespace {
+
+// The streamed job: `make(width, height)` gives the operator's passes (with statistics passes
+// first when `statistics`), or nullptr to copy the rows as they are (`copy`, convert_file);
+// nullopt when the files cannot be streamed.
+std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<ToneMapPasses>(int, int)>& make, bool statistics,
+                                        const std::filesystem::path& in, const std::filesystem::path& out,
+                                        const ReadOptions& read, const WriteOptions& write, bool copy) {
     const Format* format = write.format.empty() ? &format_for_path(out) : find_format(write.format);
     if (!format || !format->row_writer) return std::nullopt;
+    // A copy keeps the whole-image writer's choices, which see every value first: PNG's grey
+    // or palette forms, PFM's "Pf" for grey images (a grey file is read whole).
+    if (copy && format->ldr) return std::nullopt;
     ReadOptions rows_read = read;
     // Neither bounds the streamed path, whose memory does not grow with the image; the
     // memory limit is checked against stream_bytes below.
     rows_read.max_pixels = std::numeric_limits<std::uint64_t>::max();
     rows_read.max_memory = 0;
     std::unique_ptr<io::RowReader> probe = io::open_row_reader(in, rows_read);
-    if (!probe) return std::nullopt;
+    if (!probe || (copy && probe->grey())) return std::nullopt;
     StreamResult result;
     result.width = probe->width();
     result.height = probe->height();
@@ -93,34 +101,37 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
         if (!writer) return std::nullopt;  // e.g. PFM to a FIFO: the sink leaves nothing behind
     }
 
-    ToneMapPasses passes(op, values, result.width, result.height);
+    const std::unique_ptr<ToneMapPasses> passes = make(result.width, result.height);
+    auto prepare_and_map = [&](Image& band) {
+        if (!passes) return;
+        passes->prepare(band);
+        passes->map(band);
+    };
     // The statistics passes (none for pointwise operators).
-    for (bool more = scope_of(op, values) != Scope::pointwise; more; more = passes.end_pass()) {
+    for (bool more = passes && statistics; more; more = passes->end_pass()) {
         each_band(in, rows_read, band_rows, result, [&](Image& band) {
-            passes.prepare(band);
-            passes.gather(band);
+            passes->prepare(band);
+            passes->gather(band);
         });
     }
-    passes.end_pass();
+    if (passes) passes->end_pass();
     std::uint64_t non_finite = 0;
     if (needs_max) {
         // The HDR PPM's #MAX= is the largest value of the result: one more pass, mapping.
         float largest = -std::numeric_limits<float>::infinity();
         each_band(in, rows_read, band_rows, result, [&](Image& band) {
-            passes.prepare(band);
-            passes.map(band);
+            prepare_and_map(band);
             std::uint64_t ignored = 0;
             finite_in_place(band, ignored);
             if (!band.empty()) largest = std::max(largest, max_value(band));
         });
-        passes.end_pass();
+        if (passes) passes->end_pass();
         setup.max_value = std::isfinite(largest) ? largest : 0.0f;
         writer = format->row_writer(setup);
         if (!writer) return std::nullopt;
     }
     each_band(in, rows_read, band_rows, result, [&](Image& band) {
-        passes.prepare(band);
-        passes.map(band);
+        prepare_and_map(band);
         finite_in_place(band, non_finite);
         writer->write_rows(band);
     });
@@ -131,8 +142,23 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
                                          (non_finite == 1 ? " was" : "s were") + " written as 0");
     }
     sink->commit();
-    result.report = passes.report();
+    if (passes) result.report = passes->report();
     return result;
+}
+
+}  // namespace
+
+std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamValues& values,
+                                          const std::filesystem::path& in, const std::filesystem::path& out,
+                                          const ReadOptions& read, const WriteOptions& write) {
+    if (!splits(op, values)) return std::nullopt;
+    return stream_file([&](int width, int height) { return std::make_unique<ToneMapPasses>(op, values, width, height); },
+                       scope_of(op, values) != Scope::pointwise, in, out, read, write, false);
+}
+
+std::optional<StreamResult> convert_file(const std::filesystem::path& in, const std::filesystem::path& out,
+                                         const ReadOptions& read, const WriteOptions& write) {
+    return stream_file([](int, int) { return std::unique_ptr<ToneMapPasses>(); }, false, in, out, read, write, true);
 }
 
 }  // namespace hdrtone

@@ -14,6 +14,7 @@
 #include "cli/preset.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/scene.hpp"
+#include "hdrtone/stream.hpp"
 
 namespace hdrtone::cli {
 
@@ -26,10 +27,25 @@ constexpr std::array<ParamSpec, 2> scene_specs{{
      .default_value = 400, .min = 1, .max = 65536},
 }};
 
-// One input to one output, for `convert IN OUT` and each file of a batch; returns the pixels.
+// One input to one output, for `convert IN OUT` and each file of a batch, in bands of rows when
+// both formats stream (the same values and bytes); returns the pixels.
 std::uint64_t convert_file(const std::string& in_path, const std::string& out_path, const ReadOptions& read,
                            const WriteOptions& out_options, const ParamValues& out_values) {
     constexpr std::string_view program = "hdrtone convert";
+    if (in_path != "-" && out_path != "-") {  // standard input and output go through memory
+        check_output(out_path, out_options, out_values, in_path);
+        std::optional<StreamResult> done;
+        try {
+            done = convert_file(in_path, out_path, read, out_options);
+        } catch (const std::bad_alloc&) {
+            throw Error(in_path, "out of memory while streaming (see --max-memory)");
+        }
+        if (done) {
+            for (const std::string& w : done->read_warnings) warn(program, w);
+            for (const std::string& w : done->write.warnings) warn(program, quote_name(out_path) + ": " + w);
+            return static_cast<std::uint64_t>(done->width) * static_cast<std::uint64_t>(done->height);
+        }
+    }
     LoadedImage in = load(in_path, read, program);
     save(out_path, in.image, out_options, out_values, in_path, program);
     return in.image.pixel_count();
