@@ -359,13 +359,27 @@ public:
         raster_ = header.size();
     }
     void write_rows(const Image& rows) override {
-        const std::uint64_t row_bytes = 12 * static_cast<std::uint64_t>(setup_.width);
-        for (int i = 0; i < rows.height(); ++i, ++next_) {
-            const std::uint64_t offset = raster_ + static_cast<std::uint64_t>(setup_.height - 1 - next_) * row_bytes;
-            text_.clear();
-            for (float v : rows.row(i)) append_le32(text_, std::bit_cast<std::uint32_t>(v));
-            out_.write_at(offset, {reinterpret_cast<const unsigned char*>(text_.data()), text_.size()});
+        // The band's rows are consecutive in the file, bottom to top: one write of the band
+        // with its rows reversed (a write per row costs a seek and a flush of the stdio buffer).
+        const std::size_t row_bytes = 12 * static_cast<std::size_t>(setup_.width);
+        const int n = rows.height();
+        if (n == 0) return;
+        bytes_.resize(static_cast<std::size_t>(n) * row_bytes);
+        for (int i = 0; i < n; ++i) {
+            unsigned char* dst = bytes_.data() + static_cast<std::size_t>(n - 1 - i) * row_bytes;
+            const auto row = rows.row(i);
+            if constexpr (std::endian::native == std::endian::little) {
+                std::memcpy(dst, row.data(), row_bytes);
+            } else {
+                for (float v : row) {
+                    const std::uint32_t u = std::bit_cast<std::uint32_t>(v);
+                    for (int b = 0; b < 4; ++b) *dst++ = static_cast<unsigned char>(u >> (8 * b));
+                }
+            }
         }
+        const std::uint64_t offset = raster_ + static_cast<std::uint64_t>(setup_.height - next_ - n) * row_bytes;
+        out_.write_at(offset, bytes_);
+        next_ += n;
     }
     WriteReport finish() override { return {}; }
 
@@ -374,7 +388,7 @@ private:
     OutputSink& out_;
     std::uint64_t raster_ = 0;
     int next_ = 0;
-    std::string text_;
+    std::vector<unsigned char> bytes_;
 };
 
 }  // namespace

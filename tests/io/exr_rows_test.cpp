@@ -11,6 +11,7 @@
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/scene.hpp"
+#include "hdrtone/stream.hpp"
 #include "io/bytes.hpp"
 #include "io/row_io.hpp"
 #include "support/test_support.hpp"
@@ -212,6 +213,44 @@ TEST(ExrRowWriter, NeedsASeekableOutput) {
     } plain;
     io::RowWriterSetup setup{.width = 4, .height = 4, .options = &options, .out = &plain};
     EXPECT_FALSE(io::exr_row_writer(setup));
+}
+
+// convert_file (hdrtone convert's streamed path) against read_image + write_image.
+TEST(ConvertFile, SameBytesAndWarningsAsReadImageAndWriteImage) {
+    test::TempDir dir;
+    WriteOptions piz;
+    piz.exr.compression = ExrWriteOptions::Compression::piz;
+    write_image(dir / "in.exr", make_sample_scene(61, 47), piz);
+    // A PFM with a NaN: written as 0 and counted, both ways.
+    write_image(dir / "nan.pfm", make_sample_scene(9, 5));
+    std::string pfm = test::read_bytes(dir / "nan.pfm");
+    const std::string nan("\0\0\xc0\x7f", 4);
+    pfm.replace(pfm.size() - 4, 4, nan);
+    test::write_bytes(dir / "nan.pfm", pfm);
+    const std::filesystem::path inputs[] = {dir / "in.exr", dir / "nan.pfm", test::data_file("exr/Desk.exr"),
+                                            test::data_file("hdr/mpi_atrium_3.hdr")};
+    for (const auto& in : inputs) {
+        for (const char* ext : {".pfm", ".exr", ".hdr", ".ppm"}) {
+            const std::string tag = in.filename().string() + " to " + ext;
+            WriteOptions options;
+            const auto streamed = dir / (std::string("s") + ext), whole = dir / (std::string("w") + ext);
+            const auto done = convert_file(in, streamed, {}, options);
+            ASSERT_TRUE(done) << tag;
+            LoadedImage loaded = read_image(in);
+            const WriteReport report = write_image(whole, loaded.image, options);
+            EXPECT_EQ(test::read_bytes(whole), test::read_bytes(streamed)) << tag;
+            EXPECT_EQ(done->write.warnings, report.warnings) << tag;
+            EXPECT_EQ(done->read_warnings, loaded.warnings) << tag;
+        }
+    }
+    EXPECT_EQ(convert_file(dir / "nan.pfm", dir / "n.pfm", {}, {})->write.warnings.size(), 1u);
+    // What it leaves to the whole-image path: LDR outputs, grey inputs, files without a row reader.
+    EXPECT_FALSE(convert_file(dir / "in.exr", dir / "o.png", {}, {}));
+    write_image(dir / "grey.pfm", read_image(test::data_file("pfm/rstats-gray.pfm")).image);
+    EXPECT_FALSE(convert_file(dir / "grey.pfm", dir / "o.pfm", {}, {}));
+    EXPECT_FALSE(convert_file(test::data_file("exr/KernerEnvLatLong.exr"), dir / "o.pfm", {}, {}));  // tiled
+    EXPECT_FALSE(std::filesystem::exists(dir / "o.pfm"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "o.png"));
 }
 
 }  // namespace
