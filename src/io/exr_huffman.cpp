@@ -141,7 +141,10 @@ std::vector<std::uint8_t> huffman_code_lengths(std::span<const std::uint64_t> fr
     return lengths;
 }
 
-std::vector<std::uint64_t> huffman_canonical_codes(std::span<const std::uint8_t> lengths) {
+namespace {
+
+// huffman_canonical_codes into `codes` (resized to lengths.size()), for the decoder to reuse.
+void canonical_codes(std::span<const std::uint8_t> lengths, std::vector<std::uint64_t>& codes) {
     std::array<std::uint64_t, huffman_max_length + 1> count{};
     for (std::uint8_t l : lengths) {
         if (l > huffman_max_length) {
@@ -166,10 +169,15 @@ std::vector<std::uint64_t> huffman_canonical_codes(std::span<const std::uint8_t>
         }
         c = (c + count[l]) >> 1;
     }
-    std::vector<std::uint64_t> codes(lengths.size(), 0);
-    for (std::size_t i = 0; i < lengths.size(); ++i) {
-        if (lengths[i] != 0) codes[i] = next[lengths[i]]++;
-    }
+    codes.resize(lengths.size());
+    for (std::size_t i = 0; i < lengths.size(); ++i) codes[i] = lengths[i] != 0 ? next[lengths[i]]++ : 0;
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> huffman_canonical_codes(std::span<const std::uint8_t> lengths) {
+    std::vector<std::uint64_t> codes;
+    canonical_codes(lengths, codes);
     return codes;
 }
 
@@ -298,17 +306,21 @@ void huffman_decompress(std::span<const unsigned char> in, std::span<std::uint16
         throw CodecError("expected Huffman symbol range im <= iM < 65537, found im " + num(im) +
                          ", iM " + num(iM));
     }
-    std::vector<std::uint8_t> lengths(huffman_symbols);
+    // The tables are per thread and reused (PIZ decodes a block of 32 lines per call): fresh
+    // ones cost 0.7 MB of allocation and zero fill each time.
+    thread_local std::vector<std::uint8_t> lengths(huffman_symbols);
     std::size_t pos = header_bytes;
     huffman_unpack_lengths(in, pos, im, iM, lengths);
     if (nbits > (in.size() - pos) * 8) {
         throw CodecError("expected " + num((nbits + 7) / 8) + " bytes of Huffman codes, found " +
                          num(in.size() - pos));
     }
-    const std::vector<std::uint64_t> codes = huffman_canonical_codes(lengths);
+    thread_local std::vector<std::uint64_t> codes;
+    canonical_codes(lengths, codes);
 
     // Codes of up to 14 bits: one entry (symbol << 6 | length) per 14-bit prefix.
-    std::vector<std::uint32_t> fast(std::size_t{1} << fast_bits, 0);
+    thread_local std::vector<std::uint32_t> fast;
+    fast.assign(std::size_t{1} << fast_bits, 0);
     // Longer codes: per length, the first code, how many, and where their symbols start in
     // `long_symbols` (sorted by length, then symbol, as the canonical order assigns them).
     struct LongRange {

@@ -78,11 +78,12 @@ void decompress_piz(std::span<const unsigned char> in, std::span<unsigned char> 
         pos += n;
     }
     // The reverse table: rank -> value; 0 always occurs.
-    std::vector<std::uint16_t> lut(65536, 0);
+    thread_local std::vector<std::uint16_t> lut(65536);
     std::size_t k = 0;
     for (std::size_t v = 0; v < 65536; ++v) {
         if (v == 0 || (bitmap[v >> 3] >> (v & 7) & 1)) lut[k++] = static_cast<std::uint16_t>(v);
     }
+    std::fill(lut.begin() + static_cast<std::ptrdiff_t>(k), lut.end(), std::uint16_t{0});
     const auto max_value = static_cast<std::uint16_t>(k - 1);
 
     if (in.size() - pos < 4) {
@@ -95,7 +96,10 @@ void decompress_piz(std::span<const unsigned char> in, std::span<unsigned char> 
         throw CodecError("expected a PIZ Huffman stream of at most " + num(in.size() - pos) +
                          " bytes, found a length of " + num(length));
     }
-    std::vector<std::uint16_t> words(total);
+    // Per thread, reused: every word is written by the decoder (or it throws), so no fill.
+    thread_local std::vector<std::uint16_t> buffer;
+    if (buffer.size() < total) buffer.resize(total);
+    const std::span<std::uint16_t> words(buffer.data(), total);
     huffman_decompress(in.subspan(pos, length), words);
     wavelet_planes(words, planes, max_value, false);
     // A hostile stream can produce ranks above max_value; those map to 0, as in OpenEXR
