@@ -55,10 +55,39 @@ struct Kernel16 {
     }
 };
 
-// One level at distance p (p2 = 2p) of the forward transform.
-template <class K>
-void encode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny, std::size_t oy,
-                  std::size_t p) {
+// One 2x2 square of words at distance p: forward, the horizontal pairs then the vertical ones;
+// inverse, the other way round.
+template <class K, bool forward>
+void square(std::uint16_t* p00, std::uint16_t* p01, std::uint16_t* p10, std::uint16_t* p11) {
+    std::uint16_t i00, i01, i10, i11;
+    if constexpr (forward) {
+        K::encode(*p00, *p01, i00, i01);
+        K::encode(*p10, *p11, i10, i11);
+        K::encode(i00, i10, *p00, *p10);
+        K::encode(i01, i11, *p01, *p11);
+    } else {
+        K::decode(*p00, *p10, i00, i10);
+        K::decode(*p01, *p11, i01, i11);
+        K::decode(i00, i01, *p00, *p01);
+        K::decode(i10, i11, *p10, *p11);
+    }
+}
+
+// One pair (a last odd column or row): a, b replaced in place.
+template <class K, bool forward>
+void pair(std::uint16_t& a, std::uint16_t& b) {
+    std::uint16_t first;
+    if constexpr (forward) {
+        K::encode(a, b, first, b);
+    } else {
+        K::decode(a, b, first, b);
+    }
+    a = first;
+}
+
+// One level at distance p (p2 = 2p), forward or inverse.
+template <class K, bool forward>
+void level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny, std::size_t oy, std::size_t p) {
     const std::size_t p2 = 2 * p;
     const std::size_t ox1 = ox * p, oy1 = oy * p;
     std::size_t y = 0;
@@ -67,67 +96,18 @@ void encode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t 
         std::size_t x = 0;
         for (; x + p2 <= nx; x += p2) {
             std::uint16_t* p00 = row + x * ox;
-            std::uint16_t* p01 = p00 + ox1;
-            std::uint16_t* p10 = p00 + oy1;
-            std::uint16_t* p11 = p10 + ox1;
-            std::uint16_t i00, i01, i10, i11;
-            K::encode(*p00, *p01, i00, i01);
-            K::encode(*p10, *p11, i10, i11);
-            K::encode(i00, i10, *p00, *p10);
-            K::encode(i01, i11, *p01, *p11);
+            square<K, forward>(p00, p00 + ox1, p00 + oy1, p00 + oy1 + ox1);
         }
         if (nx & p) {  // the odd column left over at this level: vertical pair only
             std::uint16_t* p00 = row + x * ox;
-            std::uint16_t i00;
-            K::encode(*p00, p00[oy1], i00, p00[oy1]);
-            *p00 = i00;
+            pair<K, forward>(*p00, p00[oy1]);
         }
     }
     if (ny & p) {  // the odd row left over: horizontal pairs only
         std::uint16_t* row = d + y * oy;
         for (std::size_t x = 0; x + p2 <= nx; x += p2) {
             std::uint16_t* p00 = row + x * ox;
-            std::uint16_t i00;
-            K::encode(*p00, p00[ox1], i00, p00[ox1]);
-            *p00 = i00;
-        }
-    }
-}
-
-template <class K>
-void decode_level(std::uint16_t* d, std::size_t nx, std::size_t ox, std::size_t ny, std::size_t oy,
-                  std::size_t p) {
-    const std::size_t p2 = 2 * p;
-    const std::size_t ox1 = ox * p, oy1 = oy * p;
-    std::size_t y = 0;
-    for (; y + p2 <= ny; y += p2) {
-        std::uint16_t* row = d + y * oy;
-        std::size_t x = 0;
-        for (; x + p2 <= nx; x += p2) {
-            std::uint16_t* p00 = row + x * ox;
-            std::uint16_t* p01 = p00 + ox1;
-            std::uint16_t* p10 = p00 + oy1;
-            std::uint16_t* p11 = p10 + ox1;
-            std::uint16_t i00, i01, i10, i11;
-            K::decode(*p00, *p10, i00, i10);
-            K::decode(*p01, *p11, i01, i11);
-            K::decode(i00, i01, *p00, *p01);
-            K::decode(i10, i11, *p10, *p11);
-        }
-        if (nx & p) {
-            std::uint16_t* p00 = row + x * ox;
-            std::uint16_t i00;
-            K::decode(*p00, p00[oy1], i00, p00[oy1]);
-            *p00 = i00;
-        }
-    }
-    if (ny & p) {
-        std::uint16_t* row = d + y * oy;
-        for (std::size_t x = 0; x + p2 <= nx; x += p2) {
-            std::uint16_t* p00 = row + x * ox;
-            std::uint16_t i00;
-            K::decode(*p00, p00[ox1], i00, p00[ox1]);
-            *p00 = i00;
+            pair<K, forward>(*p00, p00[ox1]);
         }
     }
 }
@@ -150,40 +130,37 @@ void check_plane(std::span<std::uint16_t> data, std::size_t start, std::size_t n
     }
 }
 
-}  // namespace
-
-void wavelet_encode(std::span<std::uint16_t> data, std::size_t start, std::size_t nx,
-                    std::size_t ox, std::size_t ny, std::size_t oy, std::uint16_t max_value) {
+// The levels p = 1, 2, 4, ... while 2p <= min(nx, ny); the inverse runs them in reverse.
+template <bool forward>
+void transform(std::span<std::uint16_t> data, std::size_t start, std::size_t nx, std::size_t ox, std::size_t ny,
+               std::size_t oy, std::uint16_t max_value) {
     check_plane(data, start, nx, ox, ny, oy);
     if (nx == 0 || ny == 0) return;
     const std::size_t n = nx < ny ? nx : ny;
     std::uint16_t* d = data.data() + start;
     const bool w14 = max_value < (1 << 14);
-    for (std::size_t p = 1; 2 * p <= n; p *= 2) {
+    std::size_t top = 1;  // the largest power of two <= n; the last level is top / 2
+    while (top * 2 <= n) top *= 2;
+    for (std::size_t i = 1; i < top; i *= 2) {
+        const std::size_t p = forward ? i : top / (2 * i);
         if (w14) {
-            encode_level<Kernel14>(d, nx, ox, ny, oy, p);
+            level<Kernel14, forward>(d, nx, ox, ny, oy, p);
         } else {
-            encode_level<Kernel16>(d, nx, ox, ny, oy, p);
+            level<Kernel16, forward>(d, nx, ox, ny, oy, p);
         }
     }
 }
 
+}  // namespace
+
+void wavelet_encode(std::span<std::uint16_t> data, std::size_t start, std::size_t nx,
+                    std::size_t ox, std::size_t ny, std::size_t oy, std::uint16_t max_value) {
+    transform<true>(data, start, nx, ox, ny, oy, max_value);
+}
+
 void wavelet_decode(std::span<std::uint16_t> data, std::size_t start, std::size_t nx,
                     std::size_t ox, std::size_t ny, std::size_t oy, std::uint16_t max_value) {
-    check_plane(data, start, nx, ox, ny, oy);
-    if (nx == 0 || ny == 0) return;
-    const std::size_t n = nx < ny ? nx : ny;
-    std::uint16_t* d = data.data() + start;
-    const bool w14 = max_value < (1 << 14);
-    std::size_t top = 1;  // the largest power of two <= n; the encoder's last level is top / 2
-    while (top * 2 <= n) top *= 2;
-    for (std::size_t p = top / 2; p >= 1; p /= 2) {
-        if (w14) {
-            decode_level<Kernel14>(d, nx, ox, ny, oy, p);
-        } else {
-            decode_level<Kernel16>(d, nx, ox, ny, oy, p);
-        }
-    }
+    transform<false>(data, start, nx, ox, ny, oy, max_value);
 }
 
 }  // namespace hdrtone::io::exr
