@@ -167,26 +167,9 @@ TEST(ExrRowReader, ACorruptOrTruncatedChunkFailsAsReadImageFails) {
     EXPECT_THROW(read_image(dir / "short.exr"), Error);
 }
 
-// The row writer in bands of 5 rows, to a file.
-std::string through_rows(const Image& img, const WriteOptions& options, const std::filesystem::path& path) {
-    {
-        auto sink = io::open_output(path);
-        io::RowWriterSetup setup{.width = img.width(), .height = img.height(), .options = &options, .out = sink.get()};
-        auto writer = io::exr_row_writer(setup);
-        EXPECT_TRUE(writer);
-        for (int y = 0; y < img.height(); y += 5) {
-            Image band(img.width(), std::min(5, img.height() - y));
-            for (int r = 0; r < band.height(); ++r)
-                std::memcpy(band.row(r).data(), img.row(y + r).data(), img.row(y + r).size_bytes());
-            writer->write_rows(band);
-        }
-        writer->finish();
-        sink->commit();
-    }
-    return test::read_bytes(path);
-}
-
-TEST(ExrRowWriter, SameBytesAsTheWholeImageWriterToFilesAndMemory) {
+// The whole-image writer to a file (through the row writer, the offset table filled in at the
+// end) and to memory (chunks kept until the end); row_io_test compares bands of rows with both.
+TEST(ExrRowWriter, SameBytesToFilesAndToMemory) {
     test::TempDir dir;
     Image img = make_sample_scene(37, 71);
     img.at(3, 3)[0] = 1e6f;  // beyond HALF: saturated, reported
@@ -201,7 +184,6 @@ TEST(ExrRowWriter, SameBytesAsTheWholeImageWriterToFilesAndMemory) {
             const std::string file = test::read_bytes(dir / "whole.exr");
             const std::vector<unsigned char> memory = encode_image(img, *find_format("exr"), options);
             EXPECT_EQ(file, std::string(memory.begin(), memory.end())) << tag;
-            EXPECT_EQ(file, through_rows(img, options, dir / "rows.exr")) << tag;
         }
     }
 }

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/io.hpp"
@@ -150,7 +151,7 @@ std::string through_rows(const Format& format, const Image& img, const WriteOpti
 
 TEST(RowWriters, SameBytesAsTheWholeImageWriters) {
     test::TempDir dir;
-    Image img = make_sample_scene(53, 31);
+    Image img = make_sample_scene(53, 71);  // EXR: two whole PIZ blocks of 32 lines and a short one
     img.at(2, 2)[1] = -1.0f;  // clipped by the LDR writers, reported
     float largest = 0;
     for (float v : img.values()) largest = std::max(largest, v);
@@ -163,7 +164,11 @@ TEST(RowWriters, SameBytesAsTheWholeImageWriters) {
     WriteOptions ldr{.range = Range::ldr};
     WriteOptions ldr6 = ldr;
     ldr6.netpbm.binary = true;
-    const Case cases[] = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}};
+    std::vector<Case> cases = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}};
+    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle, ExrWriteOptions::Compression::zips,
+                   ExrWriteOptions::Compression::zip, ExrWriteOptions::Compression::piz})
+        for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32})
+            cases.push_back({"exr", WriteOptions{.exr = {.compression = c, .type = t}}});
     int i = 0;
     for (const Case& c : cases) {
         const Format& f = *find_format(c.format);
