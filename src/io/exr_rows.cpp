@@ -170,6 +170,7 @@ std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path, con
             return buffer.data();
         });
         if (plan.header.multipart || plan.part().tiled || plan.yc || plan.subsampled) return nullptr;
+        std::vector<unsigned char>().swap(f->head);  // not needed past the header
         return std::make_unique<ExrRowReader>(std::move(*f), std::move(plan), name, options);
     } catch (const Error&) {
         return nullptr;
