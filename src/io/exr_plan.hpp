@@ -18,7 +18,15 @@
 
 namespace hdrtone::io::exr {
 
-enum Role : int { role_r = 0, role_g = 1, role_b = 2, role_y = 3, role_ry = 4, role_by = 5, role_none = -1 };
+enum Role : int {
+    role_r = 0,
+    role_g = 1,
+    role_b = 2,
+    role_y = 3,
+    role_ry = 4,
+    role_by = 5,
+    role_none = -1
+};
 
 // One chunk after its header was checked.
 struct Chunk {
@@ -55,8 +63,9 @@ ReadPlan plan_read(const Input& in, std::uint64_t file_size, const FileBytes& by
 
 // Decodes chunk `c` from its compressed bytes into `rows`, the rows of the data window from
 // line `y_origin` on, 3 * width floats each; returns what was wrong with the block, if anything.
-std::optional<std::string> decode_chunk(const ReadPlan& plan, const Chunk& c, std::span<const unsigned char> packed,
-                                        float* rows, int y_origin);
+std::optional<std::string> decode_chunk(const ReadPlan& plan, const Chunk& c,
+                                        std::span<const unsigned char> packed, float* rows,
+                                        int y_origin);
 
 // The message of a block that failed to decode (thrown at the chunk's offset).
 std::string block_error(const ReadPlan& plan, std::size_t index, const std::string& what);
@@ -64,8 +73,8 @@ std::string block_error(const ReadPlan& plan, std::size_t index, const std::stri
 // Grey (Y in G) to R, G, B, and the file's primaries to Rec. 709, in place on rows of the
 // image (not for luminance/chroma or subsampled images, whose reconstruction needs neighbours);
 // a warning is added when the chromaticities define no colour space and `warn` is set.
-void finish_rows(Image& rows, const ReadPlan& plan, const std::string& path, const ReadOptions& options,
-                 std::vector<std::string>* warnings);
+void finish_rows(Image& rows, const ReadPlan& plan, const std::string& path,
+                 const ReadOptions& options, std::vector<std::string>* warnings);
 
 // What read_image reports about the file.
 FileInfo read_info(const ReadPlan& plan);

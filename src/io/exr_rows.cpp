@@ -36,9 +36,13 @@ bool read_at(int fd, std::uint64_t offset, unsigned char* out, std::size_t n) {
 }
 
 class ExrRowReader final : public RowReader {
-public:
+  public:
     ExrRowReader(RowFile file, ReadPlan plan, const std::string& path, const ReadOptions& options)
-        : file_(std::move(file)), plan_(std::move(plan)), path_(path), options_(options), info_(read_info(plan_)) {
+        : file_(std::move(file)),
+          plan_(std::move(plan)),
+          path_(path),
+          options_(options),
+          info_(read_info(plan_)) {
         lines_ = lines_per_block(plan_.compression);
         Image none;
         finish_rows(none, plan_, path_, options_, &warnings_);  // the chromaticities' warning, once
@@ -58,7 +62,8 @@ public:
         for (int filled = 0; filled < rows;) {
             if (next_ >= carry_y0_ && next_ < carry_y0_ + carry_.height()) {
                 const int n = std::min(rows - filled, carry_y0_ + carry_.height() - next_);
-                std::memcpy(band.row(filled).data(), carry_.row(next_ - carry_y0_).data(), n * row_bytes);
+                std::memcpy(band.row(filled).data(), carry_.row(next_ - carry_y0_).data(),
+                            n * row_bytes);
                 filled += n;
                 next_ += n;
                 continue;
@@ -68,7 +73,8 @@ public:
             const std::size_t first = static_cast<std::size_t>(next_ / lines_);
             const int end = next_ + rows - filled;
             std::size_t direct = 0;
-            while (first + direct < plan_.chunks.size() && chunk_end(first + direct) <= end) ++direct;
+            while (first + direct < plan_.chunks.size() && chunk_end(first + direct) <= end)
+                ++direct;
             const int direct_end = direct ? chunk_end(first + direct - 1) : next_;
             const bool straddles = direct_end < end;
             if (straddles) {
@@ -76,7 +82,8 @@ public:
                 carry_y0_ = direct_end;
             }
             decode(first, direct + (straddles ? 1 : 0), [&](std::size_t i) {
-                return i < first + direct ? std::pair{band.row(filled).data(), next_} : std::pair{carry_.values().data(), carry_y0_};
+                return i < first + direct ? std::pair{band.row(filled).data(), next_}
+                                          : std::pair{carry_.values().data(), carry_y0_};
             });
             filled += direct_end - next_;
             next_ = direct_end;
@@ -85,7 +92,7 @@ public:
         return rows;
     }
 
-private:
+  private:
     // Last line (exclusive, from the data window's top) of chunk i.
     int chunk_end(std::size_t i) const {
         const Chunk& c = plan_.chunks[i];
@@ -95,7 +102,8 @@ private:
     // `image` as `rows` rows, zero when the blocks do not write every value.
     void fresh(Image& image, int rows) const {
         if (image.width() != plan_.width || image.height() != rows) {
-            image = plan_.every_value ? Image(plan_.width, rows, Image::Uninitialized{}) : Image(plan_.width, rows);
+            image = plan_.every_value ? Image(plan_.width, rows, Image::Uninitialized{})
+                                      : Image(plan_.width, rows);
         } else if (!plan_.every_value) {
             std::fill(image.values().begin(), image.values().end(), 0.0f);
         }
@@ -123,13 +131,17 @@ private:
                 return;
             }
             const auto [rows, y_origin] = target(i);
-            errors[static_cast<std::size_t>(j)] = decode_chunk(plan_, c, std::span(packed.data(), c.size), rows, y_origin);
+            errors[static_cast<std::size_t>(j)] =
+                decode_chunk(plan_, c, std::span(packed.data(), c.size), rows, y_origin);
         });
         for (std::size_t j = 0; j < count; ++j) {
             const std::size_t i = first + j;
             if (unread[j])
-                throw Error(path_, "cannot read chunk " + std::to_string(i) + " (the file changed while it was read?)");
-            if (errors[j]) throw Error(path_, FilePosition{plan_.chunks[i].at, 0}, block_error(plan_, i, *errors[j]));
+                throw Error(path_, "cannot read chunk " + std::to_string(i) +
+                                       " (the file changed while it was read?)");
+            if (errors[j])
+                throw Error(path_, FilePosition{plan_.chunks[i].at, 0},
+                            block_error(plan_, i, *errors[j]));
         }
     }
 
@@ -147,7 +159,8 @@ private:
 
 }  // namespace
 
-std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
+std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path,
+                                          const ReadOptions& options) {
     // What the row reader leaves to read_exr: a part or window asked for, and (below) tiled and
     // multi-part files, luminance/chroma and subsampled channels (their reconstruction reads
     // neighbouring rows and columns).
@@ -163,13 +176,16 @@ std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path, con
         // when they do, else with pread.
         const std::vector<unsigned char>& head = f->head;
         const Input in(head, name, options);
-        ReadPlan plan = plan_read(in, f->size, [&](std::uint64_t offset, std::size_t n) -> const unsigned char* {
-            if (offset + n <= head.size()) return head.data() + offset;
-            buffer.resize(n);
-            if (!read_at(fd, offset, buffer.data(), n)) throw Error(name, "cannot read");
-            return buffer.data();
-        });
-        if (plan.header.multipart || plan.part().tiled || plan.yc || plan.subsampled) return nullptr;
+        ReadPlan plan = plan_read(in, f->size,
+                                  [&](std::uint64_t offset, std::size_t n) -> const unsigned char* {
+                                      if (offset + n <= head.size()) return head.data() + offset;
+                                      buffer.resize(n);
+                                      if (!read_at(fd, offset, buffer.data(), n))
+                                          throw Error(name, "cannot read");
+                                      return buffer.data();
+                                  });
+        if (plan.header.multipart || plan.part().tiled || plan.yc || plan.subsampled)
+            return nullptr;
         std::vector<unsigned char>().swap(f->head);  // not needed past the header
         return std::make_unique<ExrRowReader>(std::move(*f), std::move(plan), name, options);
     } catch (const Error&) {

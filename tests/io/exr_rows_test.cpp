@@ -22,7 +22,8 @@ namespace {
 const std::filesystem::path corpus = std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests/corpus/exr";
 
 // The whole file through its row reader in bands of `band_rows`, or nullopt when it has none.
-std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows, const ReadOptions& options = {}) {
+std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows,
+                                  const ReadOptions& options = {}) {
     auto reader = io::open_row_reader(path, options);
     if (!reader) return std::nullopt;
     Image out(reader->width(), reader->height());
@@ -30,7 +31,8 @@ std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_ro
     int y = 0;
     for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
         EXPECT_EQ(n, std::min(band_rows, out.height() - y));
-        for (int r = 0; r < n; ++r) std::memcpy(out.row(y + r).data(), band.row(r).data(), band.row(r).size_bytes());
+        for (int r = 0; r < n; ++r)
+            std::memcpy(out.row(y + r).data(), band.row(r).data(), band.row(r).size_bytes());
     }
     EXPECT_EQ(y, out.height());
     EXPECT_EQ(reader->warnings(), read_image(path, options).warnings) << path;
@@ -44,8 +46,9 @@ std::string first_difference(const Image& a, const Image& b) {
         const auto ra = a.row(y), rb = b.row(y);
         for (std::size_t i = 0; i < ra.size(); ++i)
             if (std::bit_cast<std::uint32_t>(ra[i]) != std::bit_cast<std::uint32_t>(rb[i]))
-                return "x " + std::to_string(i / 3) + ", y " + std::to_string(y) + ", channel " + std::to_string(i % 3) +
-                       ": " + std::to_string(ra[i]) + " whole, " + std::to_string(rb[i]) + " in rows";
+                return "x " + std::to_string(i / 3) + ", y " + std::to_string(y) + ", channel " +
+                       std::to_string(i % 3) + ": " + std::to_string(ra[i]) + " whole, " +
+                       std::to_string(rb[i]) + " in rows";
     }
     return "";
 }
@@ -63,7 +66,8 @@ TEST(ExrRowReader, SharedFilesReadAsReadImageReadsThem) {
     int streamed = 0;
     for (const auto& e : std::filesystem::directory_iterator(test::data_dir() / "exr")) {
         if (e.path().extension() != ".exr") continue;
-        if (!io::open_row_reader(e.path(), {})) continue;  // tiled, luminance/chroma, ...: read whole
+        if (!io::open_row_reader(e.path(), {}))
+            continue;  // tiled, luminance/chroma, ...: read whole
         expect_rows_as_whole(e.path());
         auto reader = io::open_row_reader(e.path(), {});
         EXPECT_EQ(reader->info().fields, read_image(e.path()).info.fields) << e.path();
@@ -109,15 +113,18 @@ std::string decreasing(const std::string& bytes) {
 TEST(ExrRowReader, EveryCompressionBothLineOrders) {
     test::TempDir dir;
     Image img = make_sample_scene(45, 83);
-    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle, ExrWriteOptions::Compression::zips,
-                   ExrWriteOptions::Compression::zip, ExrWriteOptions::Compression::piz}) {
+    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle,
+                   ExrWriteOptions::Compression::zips, ExrWriteOptions::Compression::zip,
+                   ExrWriteOptions::Compression::piz}) {
         for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32}) {
             WriteOptions options;
             options.exr = {.compression = c, .type = t};
             write_image(dir / "a.exr", img, options);
             expect_rows_as_whole(dir / "a.exr");
             test::write_bytes(dir / "d.exr", decreasing(test::read_bytes(dir / "a.exr")));
-            EXPECT_EQ(first_difference(read_image(dir / "a.exr").image, read_image(dir / "d.exr").image), "");
+            EXPECT_EQ(
+                first_difference(read_image(dir / "a.exr").image, read_image(dir / "d.exr").image),
+                "");
             expect_rows_as_whole(dir / "d.exr");
         }
     }
@@ -134,8 +141,16 @@ TEST(ExrRowReader, WhatItLeavesToReadImage) {
         EXPECT_THROW(read_image(e.path()), Error) << e.path();
         if (auto reader = io::open_row_reader(e.path(), {})) {
             std::string whole, rows;
-            try { read_image(e.path()); } catch (const Error& x) { whole = x.what(); }
-            try { read_in_rows(e.path(), 5); } catch (const Error& x) { rows = x.what(); }
+            try {
+                read_image(e.path());
+            } catch (const Error& x) {
+                whole = x.what();
+            }
+            try {
+                read_in_rows(e.path(), 5);
+            } catch (const Error& x) {
+                rows = x.what();
+            }
             EXPECT_EQ(whole, rows) << e.path();
         }
     }
@@ -150,15 +165,24 @@ TEST(ExrRowReader, ACorruptOrTruncatedChunkFailsAsReadImageFails) {
     // The last byte of chunk 4's zlib stream (its checksum), changed.
     const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
     const std::size_t first = table_offset(bytes);
-    const std::size_t chunk4 = io::load_le64(p + first + 8 * 4), chunk5 = io::load_le64(p + first + 8 * 5);
+    const std::size_t chunk4 = io::load_le64(p + first + 8 * 4),
+                      chunk5 = io::load_le64(p + first + 8 * 5);
     ASSERT_GT(chunk5, chunk4);
     std::string bad = bytes;
     bad[chunk5 - 1] = static_cast<char>(bad[chunk5 - 1] ^ 0x55);
     test::write_bytes(dir / "bad.exr", bad);
     std::string whole, rows;
-    try { read_image(dir / "bad.exr"); } catch (const Error& e) { whole = e.what(); }
+    try {
+        read_image(dir / "bad.exr");
+    } catch (const Error& e) {
+        whole = e.what();
+    }
     ASSERT_TRUE(io::open_row_reader(dir / "bad.exr", {}));
-    try { read_in_rows(dir / "bad.exr", 7); } catch (const Error& e) { rows = e.what(); }
+    try {
+        read_in_rows(dir / "bad.exr", 7);
+    } catch (const Error& e) {
+        rows = e.what();
+    }
     EXPECT_NE(whole.find("ZIP block 4 (lines from 64)"), std::string::npos) << whole;
     EXPECT_EQ(whole, rows);
     // Truncated: the chunk table no longer fits the file, the row reader leaves it to read_image.
@@ -173,16 +197,20 @@ TEST(ExrRowWriter, SameBytesToFilesAndToMemory) {
     test::TempDir dir;
     Image img = make_sample_scene(37, 71);
     img.at(3, 3)[0] = 1e6f;  // beyond HALF: saturated, reported
-    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle, ExrWriteOptions::Compression::zips,
-                   ExrWriteOptions::Compression::zip, ExrWriteOptions::Compression::piz}) {
+    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle,
+                   ExrWriteOptions::Compression::zips, ExrWriteOptions::Compression::zip,
+                   ExrWriteOptions::Compression::piz}) {
         for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32}) {
             WriteOptions options;
             options.exr = {.compression = c, .type = t};
-            const std::string tag = "compression " + std::to_string(static_cast<int>(c)) + ", type " + std::to_string(static_cast<int>(t));
+            const std::string tag = "compression " + std::to_string(static_cast<int>(c)) +
+                                    ", type " + std::to_string(static_cast<int>(t));
             const WriteReport report = write_image(dir / "whole.exr", img, options);
-            EXPECT_EQ(report.warnings.size(), t == ExrWriteOptions::PixelType::half ? 1u : 0u) << tag;
+            EXPECT_EQ(report.warnings.size(), t == ExrWriteOptions::PixelType::half ? 1u : 0u)
+                << tag;
             const std::string file = test::read_bytes(dir / "whole.exr");
-            const std::vector<unsigned char> memory = encode_image(img, *find_format("exr"), options);
+            const std::vector<unsigned char> memory =
+                encode_image(img, *find_format("exr"), options);
             EXPECT_EQ(file, std::string(memory.begin(), memory.end())) << tag;
         }
     }
@@ -209,13 +237,15 @@ TEST(ConvertFile, SameBytesAndWarningsAsReadImageAndWriteImage) {
     const std::string nan("\0\0\xc0\x7f", 4);
     pfm.replace(pfm.size() - 4, 4, nan);
     test::write_bytes(dir / "nan.pfm", pfm);
-    const std::filesystem::path inputs[] = {dir / "in.exr", dir / "nan.pfm", test::data_file("exr/Desk.exr"),
+    const std::filesystem::path inputs[] = {dir / "in.exr", dir / "nan.pfm",
+                                            test::data_file("exr/Desk.exr"),
                                             test::data_file("hdr/mpi_atrium_3.hdr")};
     for (const auto& in : inputs) {
         for (const char* ext : {".pfm", ".exr", ".hdr", ".ppm"}) {
             const std::string tag = in.filename().string() + " to " + ext;
             WriteOptions options;
-            const auto streamed = dir / (std::string("s") + ext), whole = dir / (std::string("w") + ext);
+            const auto streamed = dir / (std::string("s") + ext),
+                       whole = dir / (std::string("w") + ext);
             const auto done = convert_file(in, streamed, {}, options);
             ASSERT_TRUE(done) << tag;
             LoadedImage loaded = read_image(in);
@@ -230,7 +260,8 @@ TEST(ConvertFile, SameBytesAndWarningsAsReadImageAndWriteImage) {
     EXPECT_FALSE(convert_file(dir / "in.exr", dir / "o.png", {}, {}));
     write_image(dir / "grey.pfm", read_image(test::data_file("pfm/rstats-gray.pfm")).image);
     EXPECT_FALSE(convert_file(dir / "grey.pfm", dir / "o.pfm", {}, {}));
-    EXPECT_FALSE(convert_file(test::data_file("exr/KernerEnvLatLong.exr"), dir / "o.pfm", {}, {}));  // tiled
+    EXPECT_FALSE(
+        convert_file(test::data_file("exr/KernerEnvLatLong.exr"), dir / "o.pfm", {}, {}));  // tiled
     EXPECT_FALSE(std::filesystem::exists(dir / "o.pfm"));
     EXPECT_FALSE(std::filesystem::exists(dir / "o.png"));
 }
