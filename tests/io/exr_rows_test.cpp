@@ -110,23 +110,27 @@ std::string decreasing(const std::string& bytes) {
     return out;
 }
 
+// Every compression the writer has, in both sample types.
+std::vector<WriteOptions> every_exr_option() {
+    std::vector<WriteOptions> all;
+    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle,
+                   ExrWriteOptions::Compression::zips, ExrWriteOptions::Compression::zip,
+                   ExrWriteOptions::Compression::piz})
+        for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32})
+            all.push_back({.exr = {.compression = c, .type = t}});
+    return all;
+}
+
 TEST(ExrRowReader, EveryCompressionBothLineOrders) {
     test::TempDir dir;
     Image img = make_sample_scene(45, 83);
-    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle,
-                   ExrWriteOptions::Compression::zips, ExrWriteOptions::Compression::zip,
-                   ExrWriteOptions::Compression::piz}) {
-        for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32}) {
-            WriteOptions options;
-            options.exr = {.compression = c, .type = t};
-            write_image(dir / "a.exr", img, options);
-            expect_rows_as_whole(dir / "a.exr");
-            test::write_bytes(dir / "d.exr", decreasing(test::read_bytes(dir / "a.exr")));
-            EXPECT_EQ(
-                first_difference(read_image(dir / "a.exr").image, read_image(dir / "d.exr").image),
-                "");
-            expect_rows_as_whole(dir / "d.exr");
-        }
+    for (const WriteOptions& options : every_exr_option()) {
+        write_image(dir / "a.exr", img, options);
+        expect_rows_as_whole(dir / "a.exr");
+        test::write_bytes(dir / "d.exr", decreasing(test::read_bytes(dir / "a.exr")));
+        EXPECT_EQ(
+            first_difference(read_image(dir / "a.exr").image, read_image(dir / "d.exr").image), "");
+        expect_rows_as_whole(dir / "d.exr");
     }
 }
 
@@ -197,22 +201,16 @@ TEST(ExrRowWriter, SameBytesToFilesAndToMemory) {
     test::TempDir dir;
     Image img = make_sample_scene(37, 71);
     img.at(3, 3)[0] = 1e6f;  // beyond HALF: saturated, reported
-    for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle,
-                   ExrWriteOptions::Compression::zips, ExrWriteOptions::Compression::zip,
-                   ExrWriteOptions::Compression::piz}) {
-        for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32}) {
-            WriteOptions options;
-            options.exr = {.compression = c, .type = t};
-            const std::string tag = "compression " + std::to_string(static_cast<int>(c)) +
-                                    ", type " + std::to_string(static_cast<int>(t));
-            const WriteReport report = write_image(dir / "whole.exr", img, options);
-            EXPECT_EQ(report.warnings.size(), t == ExrWriteOptions::PixelType::half ? 1u : 0u)
-                << tag;
-            const std::string file = test::read_bytes(dir / "whole.exr");
-            const std::vector<unsigned char> memory =
-                encode_image(img, *find_format("exr"), options);
-            EXPECT_EQ(file, std::string(memory.begin(), memory.end())) << tag;
-        }
+    for (const WriteOptions& options : every_exr_option()) {
+        const auto c = options.exr.compression;
+        const auto t = options.exr.type;
+        const std::string tag = "compression " + std::to_string(static_cast<int>(c)) + ", type " +
+                                std::to_string(static_cast<int>(t));
+        const WriteReport report = write_image(dir / "whole.exr", img, options);
+        EXPECT_EQ(report.warnings.size(), t == ExrWriteOptions::PixelType::half ? 1u : 0u) << tag;
+        const std::string file = test::read_bytes(dir / "whole.exr");
+        const std::vector<unsigned char> memory = encode_image(img, *find_format("exr"), options);
+        EXPECT_EQ(file, std::string(memory.begin(), memory.end())) << tag;
     }
 }
 
