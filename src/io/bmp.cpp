@@ -11,6 +11,8 @@
 #include <bit>
 #include <cstdio>
 #include <limits>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,7 @@
 #include "io/encode.hpp"
 #include "io/formats.hpp"
 #include "io/input.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -237,44 +240,102 @@ LoadedImage read_bmp(std::span<const unsigned char> bytes, const std::string& pa
     return result;
 }
 
-WriteReport write_bmp(const Image& image, const WriteOptions&, ByteSink& out) {
-    WriteReport report = ldr_report(image, "BMP");
-    const std::uint64_t w = image.width(), h = image.height();
-    const std::uint64_t stride = (3 * w + 3) / 4 * 4;
-    const std::uint64_t header_bytes = file_header_size + 40;
-    const std::uint64_t file_bytes = header_bytes + stride * h;
-    if (file_bytes > std::numeric_limits<std::uint32_t>::max()) {
-        throw Error("BMP output", "a " + std::to_string(w) + "x" + std::to_string(h) +
-                                      " image needs " + std::to_string(file_bytes) +
-                                      " bytes, more than a BMP file can hold (4 GiB)");
-    }
-    std::string header = "BM";
-    append_le32(header, static_cast<std::uint32_t>(file_bytes));
-    append_le32(header, 0);  // reserved
-    append_le32(header, static_cast<std::uint32_t>(header_bytes));
-    append_le32(header, 40);  // BITMAPINFOHEADER
-    append_le32(header, static_cast<std::uint32_t>(w));
-    append_le32(header, static_cast<std::uint32_t>(h));  // positive: bottom-up
-    append_le16(header, 1);   // planes
-    append_le16(header, 24);  // bits per pixel
-    append_le32(header, bi_rgb);
-    append_le32(header, static_cast<std::uint32_t>(stride * h));
-    append_le32(header, 2835);  // 72 dpi, in pixels per metre
-    append_le32(header, 2835);
-    append_le32(header, 0);  // colours used
-    append_le32(header, 0);  // colours important
-    out.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
-    std::string row(stride, '\0');
-    for (std::uint64_t y = h; y-- > 0;) {
-        const float* src = image.row(static_cast<int>(y)).data();
-        for (std::uint64_t x = 0; x < w; ++x) {
-            row[3 * x] = static_cast<char>(quantise(src[3 * x + 2], 255));
-            row[3 * x + 1] = static_cast<char>(quantise(src[3 * x + 1], 255));
-            row[3 * x + 2] = static_cast<char>(quantise(src[3 * x], 255));
+namespace {
+
+// The 24-bit BI_RGB writer, a band of rows at a time. Rows are stored bottom-up, so a band goes
+// to its place at the end of the file (OutputSink::write_at); a whole image handed over in one
+// band is written bottom row first to any sink (write_bmp), with the same bytes.
+class BmpRowWriter final : public RowWriter {
+public:
+    BmpRowWriter(const RowWriterSetup& setup, ByteSink& out, OutputSink* seekable)
+        : width_(setup.width), height_(setup.height), out_(out), seekable_(seekable) {
+        const std::uint64_t w = static_cast<std::uint64_t>(width_), h = static_cast<std::uint64_t>(height_);
+        stride_ = (3 * w + 3) / 4 * 4;
+        const std::uint64_t file_bytes = header_bytes + stride_ * h;
+        if (file_bytes > std::numeric_limits<std::uint32_t>::max()) {
+            throw Error("BMP output", "a " + std::to_string(w) + "x" + std::to_string(h) +
+                                          " image needs " + std::to_string(file_bytes) +
+                                          " bytes, more than a BMP file can hold (4 GiB)");
         }
-        out.write({reinterpret_cast<const unsigned char*>(row.data()), row.size()});
+        std::string header = "BM";
+        append_le32(header, static_cast<std::uint32_t>(file_bytes));
+        append_le32(header, 0);  // reserved
+        append_le32(header, static_cast<std::uint32_t>(header_bytes));
+        append_le32(header, 40);  // BITMAPINFOHEADER
+        append_le32(header, static_cast<std::uint32_t>(w));
+        append_le32(header, static_cast<std::uint32_t>(h));  // positive: bottom-up
+        append_le16(header, 1);   // planes
+        append_le16(header, 24);  // bits per pixel
+        append_le32(header, bi_rgb);
+        append_le32(header, static_cast<std::uint32_t>(stride_ * h));
+        append_le32(header, 2835);  // 72 dpi, in pixels per metre
+        append_le32(header, 2835);
+        append_le32(header, 0);  // colours used
+        append_le32(header, 0);  // colours important
+        out_.write({reinterpret_cast<const unsigned char*>(header.data()), header.size()});
+        row_.assign(stride_, '\0');
     }
-    return report;
+
+    void write_rows(const Image& rows) override {
+        clipped_ += count_out_of_unit_range(rows);
+        if (!seekable_) {
+            // Only the whole image, in one band, can be written in file order.
+            if (next_ != 0 || rows.height() != height_)
+                throw std::logic_error("BMP rows in bands need a seekable output");
+            for (int y = height_; y-- > 0;) write_row(rows, y, nullptr);
+        } else {
+            for (int y = 0; y < rows.height(); ++y) write_row(rows, y, seekable_);
+        }
+        next_ += rows.height();
+    }
+
+    WriteReport finish() override {
+        return ldr_report(clipped_, 3 * static_cast<std::uint64_t>(width_) * static_cast<std::uint64_t>(height_),
+                          "BMP");
+    }
+
+private:
+    static constexpr std::uint64_t header_bytes = file_header_size + 40;
+
+    // Row y of the band (image row next_ + y), as B, G, R codes padded to the stride: appended,
+    // or written at its place from the end when `at` is given.
+    void write_row(const Image& rows, int y, OutputSink* at) {
+        const float* src = rows.row(y).data();
+        for (int x = 0; x < width_; ++x) {
+            row_[3 * x] = static_cast<char>(quantise(src[3 * x + 2], 255));
+            row_[3 * x + 1] = static_cast<char>(quantise(src[3 * x + 1], 255));
+            row_[3 * x + 2] = static_cast<char>(quantise(src[3 * x], 255));
+        }
+        const std::span<const unsigned char> bytes(reinterpret_cast<const unsigned char*>(row_.data()), row_.size());
+        if (!at) {
+            out_.write(bytes);
+            return;
+        }
+        const std::uint64_t stored = static_cast<std::uint64_t>(height_ - 1 - (next_ + y));
+        at->write_at(header_bytes + stride_ * stored, bytes);
+    }
+
+    int width_, height_;
+    ByteSink& out_;
+    OutputSink* seekable_;
+    std::uint64_t stride_ = 0;
+    std::uint64_t clipped_ = 0;
+    int next_ = 0;
+    std::string row_;
+};
+
+}  // namespace
+
+WriteReport write_bmp(const Image& image, const WriteOptions& options, ByteSink& out) {
+    const RowWriterSetup setup{.width = image.width(), .height = image.height(), .options = &options, .out = &out};
+    BmpRowWriter writer(setup, out, nullptr);
+    return write_through_rows(image, writer);
+}
+
+std::unique_ptr<RowWriter> bmp_row_writer(const RowWriterSetup& setup) {
+    auto* out = dynamic_cast<OutputSink*>(setup.out);
+    if (!out || !out->seekable()) return nullptr;
+    return std::make_unique<BmpRowWriter>(setup, *out, out);
 }
 
 }  // namespace hdrtone::io

@@ -111,7 +111,7 @@ const std::array<Format, 6> table{{
      .read_file = io::read_pfm_file, .row_reader = io::pfm_row_reader, .row_writer = io::pfm_row_writer},
     {.name = "bmp", .description = "Windows BMP (LDR); writes 24-bit uncompressed",
      .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp,
-     .ldr = true},
+     .ldr = true, .row_writer = io::bmp_row_writer},
     {.name = "png",
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,

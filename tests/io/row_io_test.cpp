@@ -163,7 +163,7 @@ TEST(RowWriters, SameBytesAsTheWholeImageWriters) {
     WriteOptions ldr{.range = Range::ldr};
     WriteOptions ldr6 = ldr;
     ldr6.netpbm.binary = true;
-    const Case cases[] = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}};
+    const Case cases[] = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}, {"bmp", ldr}};
     int i = 0;
     for (const Case& c : cases) {
         const Format& f = *find_format(c.format);
@@ -183,6 +183,7 @@ TEST(RowWriters, PfmNeedsASeekableOutput) {
     } plain;
     io::RowWriterSetup setup{.width = 4, .height = 4, .options = &options, .out = &plain};
     EXPECT_FALSE(io::pfm_row_writer(setup));
+    EXPECT_FALSE(io::bmp_row_writer(setup));
     EXPECT_TRUE(io::rgbe_row_writer(setup));
 }
 
@@ -225,8 +226,11 @@ TEST(ToneMapFile, NotStreamable) {
     const auto in = test::data_file("hdr/mpi_atrium_3.hdr");
     const OperatorSpec& fattal = *find_operator("fattal02");
     EXPECT_FALSE(tone_map_file(fattal, default_values(fattal), in, dir / "o.ppm", {}, {}));
+    // An input without a row reader (a binary LDR PPM: read_image decodes its input encoding).
+    test::TempDir inputs;
+    write_image(inputs / "ldr.ppm", make_sample_scene(8, 8), {.range = Range::ldr, .netpbm = {.binary = true}});
     const OperatorSpec& clamp = *find_operator("clamp");
-    EXPECT_FALSE(tone_map_file(clamp, default_values(clamp), in, dir / "o.bmp", {}, {.range = Range::ldr}));
+    EXPECT_FALSE(tone_map_file(clamp, default_values(clamp), inputs / "ldr.ppm", dir / "o.bmp", {}, {.range = Range::ldr}));
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // nothing left behind
 }
 
