@@ -115,7 +115,7 @@ const std::array<Format, 6> table{{
     {.name = "png",
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
-     .write_params = png_params, .ldr = true, .row_writer = png_rgb_row_writer},
+     .write_params = png_params, .ldr = true, .row_reader = io::png_row_reader, .row_writer = png_rgb_row_writer},
     {.name = "exr",
      .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
                     "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",

@@ -8,16 +8,22 @@
 #include <array>
 #include <cstdint>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "hdrtone/color.hpp"
+#include "hdrtone/error.hpp"
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
 #include "io/formats.hpp"
+#include "io/inflate_stream.hpp"
 #include "io/input.hpp"
 #include "io/png.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io {
 
@@ -48,21 +54,52 @@ struct Segment {
     std::size_t stream_offset, file_offset, length;
 };
 
+// The file's bytes as the chunk walk asks for them: held whole (read_png) or read from the
+// file a chunk header at a time (the row reader, which never holds the file).
+class Bytes {
+  public:
+    virtual ~Bytes() = default;
+    virtual std::size_t size() const = 0;
+    // The n bytes at `offset` (within the file), valid until the next call.
+    virtual const unsigned char* at(std::size_t offset, std::size_t n) = 0;
+    // crc32 of the n bytes at `offset`.
+    virtual std::uint32_t crc(std::size_t offset, std::size_t n) = 0;
+};
+
+class MemoryBytes final : public Bytes {
+  public:
+    explicit MemoryBytes(std::span<const unsigned char> bytes) : bytes_(bytes) {}
+    std::size_t size() const override { return bytes_.size(); }
+    const unsigned char* at(std::size_t offset, std::size_t) override { return bytes_.data() + offset; }
+    std::uint32_t crc(std::size_t offset, std::size_t n) override { return crc32(bytes_.subspan(offset, n)); }
+
+  private:
+    std::span<const unsigned char> bytes_;
+};
+
+// The chunk structure of a PNG and the decoding of its rows, shared by read_png (which
+// inflates the IDAT data whole) and the row reader (which inflates it a row at a time).
 class Reader {
   public:
-    explicit Reader(const Input& in) : in_(in) {}
+    Reader(Bytes& bytes, const std::string& path, const ReadOptions& options)
+        : src_(bytes), path_(path), options_(options) {}
+
+    // The signature, every chunk (lengths, CRCs, order) up to IEND, IHDR and PLTE.
+    void read_structure() {
+        if (src_.size() < 8 || !std::equal(png::signature.begin(), png::signature.end(), src_.at(0, 8)))
+            fail(0, "not a PNG file: the 8-byte signature is missing");
+        read_chunks();
+    }
 
     LoadedImage read() {
-        if (in_.size() < 8 || !std::equal(png::signature.begin(), png::signature.end(), in_.data()))
-            in_.fail_binary(0, "not a PNG file: the 8-byte signature is missing");
-        read_chunks();
+        read_structure();
         std::vector<unsigned char> raw = inflate();
         LoadedImage out;
         out.image = Image(static_cast<int>(h_.width), static_cast<int>(h_.height));
         for (int p = 0; p < (h_.interlace ? 7 : 1); ++p) {
             const png::Pass pass = h_.interlace ? png::adam7[p] : png::Pass{0, 0, 1, 1};
             decode_pass(raw, pass, p, [&](const unsigned char* row, std::uint64_t w, int x0, int dx, int y) {
-                store_row(row, w, x0, dx, y, out.image);
+                store_row(row, w, x0, dx, y, out.image.row(y));
             });
         }
         info(out);
@@ -72,9 +109,7 @@ class Reader {
     // The same file as 8-bit code values, for bit depth 8 (TMQI's input): no float image.
     // nullopt for other depths (the caller reads the image).
     std::optional<LdrCodes> read_codes() {
-        if (in_.size() < 8 || !std::equal(png::signature.begin(), png::signature.end(), in_.data()))
-            in_.fail_binary(0, "not a PNG file: the 8-byte signature is missing");
-        read_chunks();
+        read_structure();
         if (h_.depth != 8) return std::nullopt;
         std::vector<unsigned char> raw = inflate();
         LdrCodes out;
@@ -111,68 +146,92 @@ class Reader {
         return out;
     }
 
+    const Header& header() const { return h_; }
+    const std::vector<Segment>& segments() const { return idat_; }
+    std::size_t idat_total() const { return idat_total_; }
+
+    [[noreturn]] void fail(std::size_t offset, const std::string& message) const {
+        Input({}, path_, options_, offset).fail_binary(0, message);
+    }
+
+    // A bomb claims a size its compressed data cannot possibly hold: rejected before the
+    // output is allocated (or inflated). Returns the size of the filtered data.
+    std::uint64_t check_inflatable() const {
+        const std::uint64_t expected = expected_size();
+        if (expected > max_inflate_ratio * idat_total_ + 64) {
+            fail(idat_.front().file_offset, "IDAT data of " + std::to_string(idat_total_) +
+                                                " bytes cannot inflate to the " + std::to_string(expected) +
+                                                " bytes of a " + std::to_string(h_.width) + "x" +
+                                                std::to_string(h_.height) + " image");
+        }
+        return expected;
+    }
+
+    [[noreturn]] void fail_inflate(const ZlibError& e) const {
+        fail(file_offset(e.offset()), std::string("IDAT: ") + e.what());
+    }
+
   private:
     // Section 5.3 and 5.6: chunks, their order and their CRCs, up to IEND.
     void read_chunks() {
         std::size_t pos = 8;
         bool idat_done = false;
         for (;;) {
-            if (in_.size() - pos < 12) {
-                if (pos == in_.size()) in_.fail_binary(pos, "file ends without an IEND chunk");
-                in_.fail_binary(pos, "truncated chunk: " + std::to_string(in_.size() - pos) +
-                                         " bytes left, a chunk takes at least 12");
+            if (src_.size() - pos < 12) {
+                if (pos == src_.size()) fail(pos, "file ends without an IEND chunk");
+                fail(pos, "truncated chunk: " + std::to_string(src_.size() - pos) +
+                              " bytes left, a chunk takes at least 12");
             }
-            const unsigned char* p = in_.data() + pos;
+            const unsigned char* p = src_.at(pos, 8);
             const std::uint32_t length = be32(p);
             const std::string type(reinterpret_cast<const char*>(p + 4), 4);
             for (unsigned char c : type)
                 if (!((c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z')))
-                    in_.fail_binary(pos + 4,
+                    fail(pos + 4,
                                     "chunk type " + quote(type) + " is not four ASCII letters");
             if (length > 0x7fffffffu)
-                in_.fail_binary(pos, "chunk " + type + " length " + std::to_string(length) +
+                fail(pos, "chunk " + type + " length " + std::to_string(length) +
                                          " exceeds 2^31 - 1");
-            if (length > in_.size() - pos - 12) {
-                in_.fail_binary(pos, "chunk " + type + " of " + std::to_string(length) +
-                                         " bytes runs past the end of the file (" +
-                                         std::to_string(in_.size() - pos - 12) + " bytes left)");
+            if (length > src_.size() - pos - 12) {
+                fail(pos, "chunk " + type + " of " + std::to_string(length) +
+                              " bytes runs past the end of the file (" +
+                              std::to_string(src_.size() - pos - 12) + " bytes left)");
             }
             const std::size_t data = pos + 8, crc_at = data + length;
-            const std::uint32_t stored = be32(in_.data() + crc_at);
-            const std::uint32_t computed =
-                crc32(in_.bytes().subspan(pos + 4, 4 + std::size_t{length}));
+            const std::uint32_t stored = be32(src_.at(crc_at, 4));
+            const std::uint32_t computed = src_.crc(pos + 4, 4 + std::size_t{length});
             if (stored != computed)
-                in_.fail_binary(crc_at, "chunk " + type + " CRC is " + hex32(stored) +
+                fail(crc_at, "chunk " + type + " CRC is " + hex32(stored) +
                                             ", computed " + hex32(computed));
             if (chunks_.empty() && type != "IHDR")
-                in_.fail_binary(pos, "first chunk is " + type + ", expected IHDR");
+                fail(pos, "first chunk is " + type + ", expected IHDR");
             note_chunk(type);
             if (!idat_.empty() && type != "IDAT") idat_done = true;
 
             if (type == "IHDR") {
-                if (h_.depth != 0) in_.fail_binary(pos, "second IHDR chunk");
+                if (h_.depth != 0) fail(pos, "second IHDR chunk");
                 ihdr(data, length);
             } else if (type == "PLTE") {
                 plte(pos, data, length);
             } else if (type == "IDAT") {
-                if (idat_done) in_.fail_binary(pos, "IDAT chunks are not consecutive");
+                if (idat_done) fail(pos, "IDAT chunks are not consecutive");
                 if (h_.colour == png::palette && palette_.empty())
-                    in_.fail_binary(pos, "palette image has no PLTE chunk before its IDAT");
+                    fail(pos, "palette image has no PLTE chunk before its IDAT");
                 idat_.push_back({idat_total_, data, length});
                 idat_total_ += length;
             } else if (type == "IEND") {
                 if (length != 0)
-                    in_.fail_binary(
+                    fail(
                         pos, "IEND chunk has " + std::to_string(length) + " bytes, expected 0");
                 end_ = pos;
                 break;
             } else if (!(static_cast<unsigned char>(type[0]) & 0x20)) {
                 // Section 5.4: bit 5 of the first byte clear means the chunk is critical.
-                in_.fail_binary(pos + 4, "unknown critical chunk " + type);
+                fail(pos + 4, "unknown critical chunk " + type);
             }
             pos = crc_at + 4;
         }
-        if (idat_.empty()) in_.fail_binary(end_, "no IDAT chunk before IEND");
+        if (idat_.empty()) fail(end_, "no IDAT chunk before IEND");
     }
 
     void note_chunk(const std::string& type) {
@@ -186,16 +245,16 @@ class Reader {
     // Section 11.2.2.
     void ihdr(std::size_t data, std::uint32_t length) {
         if (length != 13)
-            in_.fail_binary(data - 8,
+            fail(data - 8,
                             "IHDR chunk has " + std::to_string(length) + " bytes, expected 13");
-        const unsigned char* p = in_.data() + data;
+        const unsigned char* p = src_.at(data, 13);
         h_.width = be32(p);
         h_.height = be32(p + 4);
         h_.depth = p[8];
         h_.colour = p[9];
         h_.interlace = p[12];
         if (h_.width == 0 || h_.height == 0 || h_.width > 0x7fffffffu || h_.height > 0x7fffffffu) {
-            in_.fail_binary(data, "IHDR image size " + std::to_string(h_.width) + "x" +
+            fail(data, "IHDR image size " + std::to_string(h_.width) + "x" +
                                       std::to_string(h_.height) +
                                       " is invalid (each must be 1 .. 2^31 - 1)");
         }
@@ -214,49 +273,50 @@ class Reader {
                 ok_depth = d == 8 || d == 16;
                 break;
             default:
-                in_.fail_binary(data + 9, "IHDR colour type " + std::to_string(h_.colour) +
+                fail(data + 9, "IHDR colour type " + std::to_string(h_.colour) +
                                               " is not 0, 2, 3, 4 or 6");
         }
         if (!ok_depth) {
-            in_.fail_binary(data + 8, "IHDR bit depth " + std::to_string(d) +
+            fail(data + 8, "IHDR bit depth " + std::to_string(d) +
                                           " is not allowed for colour type " +
                                           std::to_string(h_.colour) + " (" +
                                           std::string(png::colour_type_name(h_.colour)) + ")");
         }
         if (p[10] != 0)
-            in_.fail_binary(data + 10,
+            fail(data + 10,
                             "IHDR compression method " + std::to_string(p[10]) + " is not 0");
         if (p[11] != 0)
-            in_.fail_binary(data + 11, "IHDR filter method " + std::to_string(p[11]) + " is not 0");
+            fail(data + 11, "IHDR filter method " + std::to_string(p[11]) + " is not 0");
         if (h_.interlace > 1)
-            in_.fail_binary(data + 12, "IHDR interlace method " + std::to_string(h_.interlace) +
+            fail(data + 12, "IHDR interlace method " + std::to_string(h_.interlace) +
                                            " is not 0 or 1");
-        in_.check_size(h_.width, h_.height, data, false);
+        Input({}, path_, options_, data).check_size(h_.width, h_.height, 0, false);
     }
 
     // Section 11.2.3.
     void plte(std::size_t pos, std::size_t data, std::uint32_t length) {
-        if (!palette_.empty()) in_.fail_binary(pos, "second PLTE chunk");
-        if (!idat_.empty()) in_.fail_binary(pos, "PLTE chunk after IDAT");
+        if (!palette_.empty()) fail(pos, "second PLTE chunk");
+        if (!idat_.empty()) fail(pos, "PLTE chunk after IDAT");
         if (h_.colour == png::grey || h_.colour == png::grey_alpha)
-            in_.fail_binary(pos, "PLTE chunk in a greyscale image");
+            fail(pos, "PLTE chunk in a greyscale image");
         if (length == 0 || length % 3 != 0 || length > 768)
-            in_.fail_binary(pos, "PLTE chunk has " + std::to_string(length) +
+            fail(pos, "PLTE chunk has " + std::to_string(length) +
                                      " bytes, expected 3 to 768 in steps of 3");
         const std::size_t entries = length / 3;
         if (h_.colour == png::palette && entries > (std::size_t{1} << h_.depth)) {
-            in_.fail_binary(pos, "PLTE chunk has " + std::to_string(entries) +
+            fail(pos, "PLTE chunk has " + std::to_string(entries) +
                                      " entries, more than bit depth " + std::to_string(h_.depth) +
                                      " can index");
         }
         // Ignored for RGB and RGBA, where it is only a suggestion for display.
         if (h_.colour != png::palette) return;
         palette_.resize(entries);
+        const unsigned char* p = src_.at(data, length);
         for (std::size_t i = 0; i < entries; ++i)
-            for (int c = 0; c < 3; ++c)
-                palette_[i][c] = static_cast<float>(in_.data()[data + 3 * i + c]) / 255.0f;
+            for (int c = 0; c < 3; ++c) palette_[i][c] = static_cast<float>(p[3 * i + c]) / 255.0f;
     }
 
+  public:
     std::size_t bits_per_pixel() const {
         return static_cast<std::size_t>(png::samples_per_pixel(h_.colour) * h_.depth);
     }
@@ -284,30 +344,23 @@ class Reader {
     }
 
     std::vector<unsigned char> inflate() {
-        const std::uint64_t expected = expected_size();
-        const std::size_t first = idat_.front().file_offset;
-        // A bomb claims a size its compressed data cannot possibly hold: reject it before
-        // allocating the output.
-        if (expected > max_inflate_ratio * idat_total_ + 64) {
-            in_.fail_binary(first, "IDAT data of " + std::to_string(idat_total_) +
-                                       " bytes cannot inflate to the " + std::to_string(expected) +
-                                       " bytes of a " + std::to_string(h_.width) + "x" +
-                                       std::to_string(h_.height) + " image");
-        }
+        const std::uint64_t expected = check_inflatable();
         std::vector<unsigned char> stream;
         stream.reserve(idat_total_);
-        for (const Segment& s : idat_)
-            stream.insert(stream.end(), in_.data() + s.file_offset,
-                          in_.data() + s.file_offset + s.length);
+        for (const Segment& s : idat_) {
+            const unsigned char* d = src_.at(s.file_offset, s.length);
+            stream.insert(stream.end(), d, d + s.length);
+        }
         try {
             return zlib_decompress(stream, static_cast<std::size_t>(expected));
         } catch (const ZlibError& e) {
-            in_.fail_binary(file_offset(e.offset()), std::string("IDAT: ") + e.what());
+            fail_inflate(e);
         }
     }
 
+
     [[noreturn]] void bad_index(int x, int y, unsigned index) const {
-        in_.fail_binary(idat_.front().file_offset,
+        fail(idat_.front().file_offset,
                         "IDAT: pixel (" + std::to_string(x) + ", " + std::to_string(y) +
                             ") has palette index " + std::to_string(index) + ", but PLTE has " +
                             std::to_string(palette_.size()) + " entries");
@@ -361,7 +414,7 @@ class Reader {
                 }
                 return;
             default:
-                in_.fail_binary(
+                fail(
                     idat_.front().file_offset,
                     "IDAT: row " + std::to_string(j) +
                         (h_.interlace ? " of Adam7 pass " + std::to_string(p + 1) : "") +
@@ -372,7 +425,7 @@ class Reader {
     // Samples of a row, unpacked (most significant bits first for depths below 8, big-endian
     // for 16) and scaled, into pixels x0, x0 + dx, ... of image row y.
     void store_row(const unsigned char* row, std::uint64_t w, int x0, int dx, int y,
-                   Image& image) const {
+                   std::span<float> out) const {
         const int spp = png::samples_per_pixel(h_.colour);
         const unsigned max_code = (1u << h_.depth) - 1;
         const float scale = 1.0f / static_cast<float>(max_code);
@@ -388,7 +441,6 @@ class Reader {
                 }
             }
         };
-        std::span<float> out = image.row(y);
         for (std::uint64_t i = 0; i < w; ++i) {
             float* px =
                 out.data() + 3 * (static_cast<std::size_t>(x0) +
@@ -422,10 +474,13 @@ class Reader {
                 (list.empty() ? "" : ", ") + type + (count > 1 ? " x" + std::to_string(count) : "");
         f.emplace_back("chunks", list);
         if (h_.colour == png::grey_alpha || h_.colour == png::rgba)
-            out.warnings.push_back(quote_name(in_.path()) + ": the PNG alpha channel was dropped");
+            out.warnings.push_back(quote_name(path_) + ": the PNG alpha channel was dropped");
     }
 
-    const Input& in_;
+  private:
+    Bytes& src_;
+    const std::string& path_;
+    const ReadOptions& options_;
     Header h_;
     std::vector<std::array<float, 3>> palette_;
     std::vector<Segment> idat_;
@@ -433,6 +488,148 @@ class Reader {
     std::size_t end_ = 0;
     std::size_t pos_ = 0;  // next filter byte in the inflated data
     std::vector<std::pair<std::string, int>> chunks_;
+};
+
+// The file read where the chunk walk asks (a chunk header, IHDR, PLTE) and summed in blocks
+// for the CRCs: the row reader never holds more of it than a block.
+class FileBytes final : public Bytes {
+  public:
+    FileBytes(std::FILE* file, std::size_t size, const std::string& path) : file_(file), size_(size), path_(path) {}
+    std::size_t size() const override { return size_; }
+    const unsigned char* at(std::size_t offset, std::size_t n) override {
+        buffer_.resize(n);
+        load(offset, buffer_);
+        return buffer_.data();
+    }
+    std::uint32_t crc(std::size_t offset, std::size_t n) override {
+        std::uint32_t c = 0;
+        buffer_.resize(std::min(n, block));
+        for (std::size_t done = 0; done < n;) {
+            const std::size_t k = std::min(block, n - done);
+            load(offset + done, std::span(buffer_).first(k));
+            c = crc32(std::span(buffer_).first(k), c);
+            done += k;
+        }
+        return c;
+    }
+    // The bytes at `offset`, for the inflater.
+    void load(std::size_t offset, std::span<unsigned char> out) {
+        if (::fseeko(file_, static_cast<off_t>(offset), SEEK_SET) != 0 ||
+            std::fread(out.data(), 1, out.size(), file_) != out.size())
+            throw Error(path_, "cannot read bytes " + std::to_string(offset) + " to " +
+                                   std::to_string(offset + out.size()) + " (the file changed while it was read?)");
+    }
+
+  private:
+    static constexpr std::size_t block = std::size_t{1} << 16;
+    std::FILE* file_;
+    std::size_t size_;
+    const std::string& path_;
+    std::vector<unsigned char> buffer_;
+};
+
+// A non-interlaced PNG a band of rows at a time: the chunks are walked (and their CRCs checked)
+// when it opens, as read_png walks them before decoding; then the IDAT data is inflated a row
+// at a time (ZlibReader), each row unfiltered against the one above and stored by the code of
+// read_png. Errors come in read_png's order: a zlib error anywhere in the stream before a bad
+// filter type or palette index, which therefore first inflates the rest of the stream.
+class PngRowReader final : public RowReader {
+  public:
+    PngRowReader(RowFile f, const std::string& path, const ReadOptions& options)
+        : file_(std::move(f.file)), path_(path), options_(options),
+          bytes_(file_.get(), static_cast<std::size_t>(f.size), path_), reader_(bytes_, path_, options_) {
+        reader_.read_structure();
+        const Header& h = reader_.header();
+        if (h.interlace) return;  // the caller checks interlaced() and reads the file whole
+        const std::uint64_t expected = reader_.check_inflatable();
+        row_bytes_ = reader_.row_bytes(h.width);
+        bpp_ = std::max<std::size_t>(1, reader_.bits_per_pixel() / 8);
+        row_.assign(row_bytes_ + 1, 0);
+        above_.assign(row_bytes_, 0);
+        zlib_ = std::make_unique<ZlibReader>(
+            [this](std::span<unsigned char> out) { return next_compressed(out); }, reader_.idat_total(), expected);
+        LoadedImage described;
+        reader_.info(described);
+        if (options_.input_encoding == InputEncoding::srgb)
+            described.info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
+        info_ = std::move(described.info);
+        warnings_ = std::move(described.warnings);
+    }
+    bool interlaced() const { return reader_.header().interlace != 0; }
+
+    int width() const override { return static_cast<int>(reader_.header().width); }
+    int height() const override { return static_cast<int>(reader_.header().height); }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+    int read_rows(Image& band, int max_rows) override {
+        const int rows = std::min(max_rows, height() - next_);
+        if (rows <= 0) return 0;
+        if (band.width() != width() || band.height() != rows) band = Image(width(), rows, Image::Uninitialized{});
+        for (int r = 0; r < rows; ++r, ++next_) {
+            inflate(row_);
+            unsigned char* row = row_.data() + 1;
+            try {
+                reader_.unfilter(row_[0], row, above_.data(), row_bytes_, bpp_, static_cast<std::uint64_t>(next_), 0);
+                reader_.store_row(row, reader_.header().width, 0, 1, next_, band.row(r));
+            } catch (const Error&) {
+                finish_inflate();  // a zlib error later in the stream is the one read_png reports
+                throw;
+            }
+            std::copy(row, row + row_bytes_, above_.begin());
+        }
+        if (next_ == height()) finish_inflate();
+        // The one place read_image decodes LDR files (files.cpp), applied to the band.
+        if (options_.input_encoding == InputEncoding::srgb) {
+            band.set_kind(ImageKind::scene_linear);
+            for (float& v : band.values()) v = decode_srgb(v);
+        } else {
+            band.set_kind(ImageKind::display_encoded);
+        }
+        return rows;
+    }
+
+  private:
+    std::size_t next_compressed(std::span<unsigned char> out) {
+        const std::vector<Segment>& segments = reader_.segments();
+        while (segment_ < segments.size() && within_ == segments[segment_].length) {
+            ++segment_;
+            within_ = 0;
+        }
+        if (segment_ == segments.size()) return 0;
+        const Segment& s = segments[segment_];
+        const std::size_t n = std::min(out.size(), s.length - within_);
+        bytes_.load(s.file_offset + within_, out.first(n));
+        within_ += n;
+        return n;
+    }
+    void inflate(std::span<unsigned char> out) {
+        try {
+            zlib_->read(out);
+        } catch (const ZlibError& e) {
+            reader_.fail_inflate(e);
+        }
+    }
+    void finish_inflate() {
+        try {
+            zlib_->finish();
+        } catch (const ZlibError& e) {
+            reader_.fail_inflate(e);
+        }
+    }
+
+    FilePtr file_;
+    std::string path_;
+    ReadOptions options_;
+    FileBytes bytes_;
+    Reader reader_;
+    std::unique_ptr<ZlibReader> zlib_;
+    std::size_t row_bytes_ = 0, bpp_ = 1;
+    std::vector<unsigned char> row_, above_;  // the filter byte and the row; the row above
+    std::size_t segment_ = 0, within_ = 0;
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+    int next_ = 0;
 };
 
 }  // namespace
@@ -444,15 +641,31 @@ bool sniff_png(std::span<const unsigned char> head) {
 
 LoadedImage read_png(std::span<const unsigned char> bytes, const std::string& path,
                      const ReadOptions& options) {
-    const Input in(bytes, path, options);
-    return Reader(in).read();
+    MemoryBytes in(bytes);
+    return Reader(in, path, options).read();
 }
 
 std::optional<LdrCodes> read_png_codes(std::span<const unsigned char> bytes, const std::string& path,
                                        const ReadOptions& options) {
     if (!sniff_png(bytes.first(std::min<std::size_t>(bytes.size(), 8)))) return std::nullopt;
-    const Input in(bytes, path, options);
-    return Reader(in).read_codes();
+    MemoryBytes in(bytes);
+    return Reader(in, path, options).read_codes();
+}
+
+}  // namespace hdrtone::io
+
+namespace hdrtone::io {
+
+std::unique_ptr<RowReader> png_row_reader(const std::filesystem::path& path, const ReadOptions& options) {
+    std::optional<RowFile> f = open_row_file(path, 0);
+    if (!f) return nullptr;
+    try {
+        auto reader = std::make_unique<PngRowReader>(std::move(*f), path.string(), options);
+        if (reader->interlaced()) return nullptr;  // Adam7: read whole
+        return reader;
+    } catch (const Error&) {
+        return nullptr;  // read_image words it
+    }
 }
 
 }  // namespace hdrtone::io

@@ -103,6 +103,8 @@ std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
 // netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) only.
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+// png_read.cpp: PNG of every colour type and depth, not interlaced (Adam7 files: nullptr).
+std::unique_ptr<RowReader> png_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 // bmp.cpp: 24-bit bottom-up BMP, to a seekable OutputSink only.
 std::unique_ptr<RowWriter> bmp_row_writer(const RowWriterSetup& setup);
 // Whether netpbm_row_writer needs RowWriterSetup::max_value (the HDR PPM's #MAX=).

@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <filesystem>
 #include <cstdint>
 #include <optional>
 #include <random>
@@ -17,6 +20,7 @@
 #include "hdrtone/io.hpp"
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
+#include "io/row_io.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -505,39 +509,190 @@ TEST(PngHostile, ValidBaseOfTheCorpusReads) {
     EXPECT_FLOAT_EQ(img.at(3, 2)[2], 35.0f / 255.0f);
 }
 
+// Trial `trial` of the random damage: bytes flipped (every other time with the CRCs recomputed,
+// so the damage reaches the inflater and the filters) or the file truncated.
+Bytes damaged(const Bytes& base, int trial, std::mt19937& rng) {
+    Bytes b = base;
+    if (trial % 4 == 3) {
+        b.resize(rng() % b.size());
+        return b;
+    }
+    for (int k = 0; k < 1 + trial % 3; ++k) b[8 + rng() % (b.size() - 8)] ^= static_cast<unsigned char>(1 + rng() % 255);
+    if (trial % 2 == 0) {  // fix every CRC
+        for (std::size_t pos = 8; pos + 12 <= b.size();) {
+            const std::uint32_t len = static_cast<std::uint32_t>(b[pos]) << 24 | b[pos + 1] << 16 | b[pos + 2] << 8 |
+                                      b[pos + 3];
+            if (len > b.size() - pos - 12) break;
+            const std::uint32_t crc = io::crc32(std::span(b).subspan(pos + 4, 4 + len));
+            for (int k = 0; k < 4; ++k)
+                b[pos + 8 + len + static_cast<std::size_t>(k)] = static_cast<unsigned char>(crc >> (24 - 8 * k));
+            pos += 12 + len;
+        }
+    }
+    return b;
+}
+
 TEST(PngHostile, RandomDamageNeverCrashes) {
-    // Flipped bytes, with CRCs recomputed so the damage reaches the inflater and the filters,
-    // and truncations: each read either succeeds or throws hdrtone::Error.
+    // Each read either succeeds or throws hdrtone::Error.
     std::mt19937 rng(11);
     const Bytes base = fixture_png({9, 7, 2, io::png::palette, 1, 4});
     int errors = 0;
     for (int trial = 0; trial < 3000; ++trial) {
-        Bytes b = base;
-        if (trial % 4 == 3) {
-            b.resize(rng() % b.size());
-        } else {
-            for (int k = 0; k < 1 + trial % 3; ++k)
-                b[8 + rng() % (b.size() - 8)] ^= static_cast<unsigned char>(1 + rng() % 255);
-            if (trial % 2 == 0) {  // fix every CRC
-                for (std::size_t pos = 8; pos + 12 <= b.size();) {
-                    const std::uint32_t len = static_cast<std::uint32_t>(b[pos]) << 24 |
-                                              b[pos + 1] << 16 | b[pos + 2] << 8 | b[pos + 3];
-                    if (len > b.size() - pos - 12) break;
-                    const std::uint32_t crc = io::crc32(std::span(b).subspan(pos + 4, 4 + len));
-                    for (int k = 0; k < 4; ++k)
-                        b[pos + 8 + len + static_cast<std::size_t>(k)] =
-                            static_cast<unsigned char>(crc >> (24 - 8 * k));
-                    pos += 12 + len;
-                }
-            }
-        }
         try {
-            decode_image(b, "fuzz.png");
+            decode_image(damaged(base, trial, rng), "fuzz.png");
         } catch (const Error&) {
             ++errors;
         }
     }
     EXPECT_GT(errors, 1000);
+}
+
+// The row reader (io/row_io.hpp) against read_image: the same bits, the same info and warnings,
+// the same errors.
+
+std::filesystem::path write_png_file(const test::TempDir& dir, const std::string& name, const Bytes& b) {
+    test::write_bytes(dir / name, std::string(b.begin(), b.end()));
+    return dir / name;
+}
+
+// The whole file through the row reader in bands of `band_rows` (nullptr: none for this file).
+std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows, const ReadOptions& options = {}) {
+    auto reader = io::open_row_reader(path, options);
+    if (!reader) return std::nullopt;
+    Image out(reader->width(), reader->height());
+    Image band;
+    int y = 0;
+    for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n)
+        for (int r = 0; r < n; ++r) std::copy(band.row(r).begin(), band.row(r).end(), out.row(y + r).begin());
+    EXPECT_EQ(y, out.height()) << path;
+    return out;
+}
+
+void expect_same_bits(const Image& a, const Image& b, const std::string& what) {
+    ASSERT_EQ(a.width(), b.width()) << what;
+    ASSERT_EQ(a.height(), b.height()) << what;
+    for (int y = 0; y < a.height(); ++y)
+        for (std::size_t i = 0; i < a.row(y).size(); ++i)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(a.row(y)[i]), std::bit_cast<std::uint32_t>(b.row(y)[i]))
+                << what << ": x " << i / 3 << ", y " << y << ", channel " << i % 3 << ": " << a.row(y)[i]
+                << " whole, " << b.row(y)[i] << " in rows";
+}
+
+// The message read_image gives (empty when it reads the file) and the row reader's (empty when
+// it reads it; "none" when it declines the file).
+std::pair<std::string, std::string> both_errors(const std::filesystem::path& path) {
+    std::string whole, rows;
+    try {
+        read_image(path);
+    } catch (const Error& e) {
+        whole = e.what();
+    }
+    try {
+        if (!read_in_rows(path, 3)) rows = "none";
+    } catch (const Error& e) {
+        rows = e.what();
+    }
+    return {whole, rows};
+}
+
+TEST(PngRowReader, EveryColourTypeAndDepthReadsAsReadImage) {
+    test::TempDir dir;
+    const std::vector<std::pair<int, std::vector<int>>> kinds = {{io::png::grey, {1, 2, 4, 8, 16}},
+                                                                 {io::png::rgb, {8, 16}},
+                                                                 {io::png::palette, {1, 2, 4, 8}},
+                                                                 {io::png::grey_alpha, {8, 16}},
+                                                                 {io::png::rgba, {8, 16}}};
+    int checked = 0;
+    for (const auto& [colour, depths] : kinds) {
+        for (int depth : depths) {
+            for (auto [w, h] : {std::pair{13, 11}, std::pair{1, 1}, std::pair{3, 9}, std::pair{301, 67}}) {
+                Fixture f{w, h, depth, colour, 0};
+                f.palette_size = colour == io::png::palette ? std::min(1 << depth, 200) : 0;
+                const auto path = write_png_file(dir, "f.png", fixture_png(f));
+                const std::string what = "colour " + std::to_string(colour) + " depth " + std::to_string(depth) + " " +
+                                         std::to_string(w) + "x" + std::to_string(h);
+                for (InputEncoding encoding : {InputEncoding::linear, InputEncoding::srgb}) {
+                    const ReadOptions options{.input_encoding = encoding};
+                    const LoadedImage whole = read_image(path, options);
+                    for (int band_rows : {1, 4, 64}) {
+                        const std::optional<Image> rows = read_in_rows(path, band_rows, options);
+                        ASSERT_TRUE(rows) << what;
+                        expect_same_bits(whole.image, *rows, what);
+                    }
+                    auto reader = io::open_row_reader(path, options);
+                    ASSERT_TRUE(reader);
+                    EXPECT_EQ(reader->info().fields, whole.info.fields) << what;
+                    EXPECT_EQ(reader->info().format, "png");
+                    EXPECT_EQ(reader->warnings(), whole.warnings) << what;
+                }
+                ++checked;
+            }
+        }
+    }
+    EXPECT_EQ(checked, 15 * 4);
+}
+
+TEST(PngRowReader, StoredBlocksAndARealImage) {
+    test::TempDir dir;
+    // Level 0: stored blocks only, across IDAT chunks and input blocks.
+    Fixture f{700, 50, 8, io::png::rgb, 0};
+    const Bytes stored = png_file({chunk("IHDR", ihdr_data(700, 50, 8, io::png::rgb, 0)),
+                                   chunk("IDAT", io::zlib_compress(filtered_data(f), 0)), chunk("IEND", {})});
+    const auto path = write_png_file(dir, "stored.png", stored);
+    expect_same_bits(read_image(path).image, *read_in_rows(path, 7), "stored");
+    // Our writer's output of a real image (more than one 32 KiB window of data), 8 and 16 bits.
+    const Image scene = read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image;
+    Image display = scene;
+    for (float& v : display.values()) v = std::min(1.0f, v / (1.0f + v));
+    for (int bits : {8, 16}) {
+        WriteOptions options{.range = Range::ldr};
+        options.png.bits = bits;
+        write_image(dir / "real.png", display, options);
+        expect_same_bits(read_image(dir / "real.png").image, *read_in_rows(dir / "real.png", 16),
+                         "real " + std::to_string(bits));
+    }
+}
+
+TEST(PngRowReader, InterlacedFilesAreLeftToReadImage) {
+    test::TempDir dir;
+    const auto path = write_png_file(dir, "i.png", fixture_png({13, 11, 8, io::png::rgb, 1}));
+    EXPECT_FALSE(io::open_row_reader(path, {}));
+}
+
+TEST(PngRowReader, TheHostileCorpusFailsAsReadImageFails) {
+    test::TempDir dir;
+    int streamed = 0;
+    for (const Hostile& h : hostile_corpus()) {
+        const auto path = write_png_file(dir, h.name, h.file);
+        const auto [whole, rows] = both_errors(path);
+        ASSERT_FALSE(whole.empty()) << h.name;
+        if (rows == "none") continue;  // declined at the header: read_image words it
+        EXPECT_EQ(whole, rows) << h.name;
+        ++streamed;
+    }
+    // Those broken inside the IDAT data: zlib header, Adler-32, distance, sizes, filter, palette.
+    EXPECT_GE(streamed, 7);
+}
+
+TEST(PngRowReader, RandomDamageFailsAsReadImageFails) {
+    test::TempDir dir;
+    std::mt19937 rng(5);
+    for (const Fixture& f : {Fixture{9, 7, 2, io::png::palette, 0, 4}, Fixture{40, 30, 16, io::png::rgb, 0}}) {
+        const Bytes base = fixture_png(f);
+        int compared = 0;
+        for (int trial = 0; trial < 1000; ++trial) {
+            const auto path = write_png_file(dir, "fuzz.png", damaged(base, trial, rng));
+            const auto [whole, rows] = both_errors(path);
+            if (rows == "none") {
+                EXPECT_FALSE(whole.empty()) << "trial " << trial;
+                continue;
+            }
+            EXPECT_EQ(whole, rows) << "trial " << trial;
+            if (whole.empty()) expect_same_bits(read_image(path).image, *read_in_rows(path, 2), "fuzz");
+            ++compared;
+        }
+        EXPECT_GT(compared, 150) << f.width << "x" << f.height;
+    }
 }
 
 }  // namespace
