@@ -205,15 +205,8 @@ private:
 // The one place where LDR inputs are decoded to linear: every LDR reader only sets info.ldr.
 void apply_input_encoding(LoadedImage& loaded, const ReadOptions& options) {
     if (!loaded.info.ldr) return;
-    Image& img = loaded.image;
-    img.set_kind(ImageKind::display_encoded);  // code / max, as stored
-    if (options.input_encoding != InputEncoding::srgb) return;
-    img.set_kind(ImageKind::scene_linear);
-    parallel_for_rows(img.height(), img.width(), [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y)
-            for (float& v : img.row(y)) v = decode_srgb(v);
-    });
-    loaded.info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
+    io::decode_ldr_rows(loaded.image, options);
+    io::describe_input_encoding(loaded.info, options);
 }
 
 // No NaN or infinity reaches a file: every writer gets finite values. Non-finite values are
@@ -246,6 +239,21 @@ WriteReport write_finite(const Format& format, const Image& image, const WriteOp
 }
 
 }  // namespace
+
+void io::decode_ldr_rows(Image& rows, const ReadOptions& options) {
+    rows.set_kind(ImageKind::display_encoded);  // code / max, as stored
+    if (options.input_encoding != InputEncoding::srgb) return;
+    rows.set_kind(ImageKind::scene_linear);
+    parallel_for_rows(rows.height(), rows.width(), [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y)
+            for (float& v : rows.row(y)) v = decode_srgb(v);
+    });
+}
+
+void io::describe_input_encoding(FileInfo& info, const ReadOptions& options) {
+    if (info.ldr && options.input_encoding == InputEncoding::srgb)
+        info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
+}
 
 std::unique_ptr<io::OutputSink> io::open_output(const std::filesystem::path& target) {
     return std::make_unique<AtomicFileSink>(target);

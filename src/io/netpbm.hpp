@@ -7,12 +7,15 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "io/formats.hpp"
 #include "io/input.hpp"
+#include "io/row_io.hpp"
 
 namespace hdrtone::io::netpbm {
 
@@ -45,6 +48,16 @@ void describe(const Header& h, LoadedImage& result);
 bool parse_clean_samples(const unsigned char* begin, const unsigned char* end,
                          const unsigned char* readable_end, std::uint64_t first, std::uint64_t last,
                          std::uint64_t maxval, double scale, float* out, int channels_per_sample);
+// Samples [index, last) of a plain raster from bytes [from, to) of d, a byte at a time, checking
+// everything (at least last - index tokens follow `from`), into out from sample `index` on (see
+// channels_per_sample);
+// the first problem as (offset in d, message), in the words of read_netpbm.
+std::optional<std::pair<std::size_t, std::string>> parse_plain_exact(const unsigned char* d, std::size_t from,
+                                                                     std::size_t to, std::uint64_t index,
+                                                                     std::uint64_t last, const Header& h, float* out,
+                                                                     double scale, int channels_per_sample);
+// "pixel (x, y) channel G": where sample i of a plain raster goes.
+std::string sample_place(const Header& h, std::uint64_t i, int channels_per_sample);
 // The plain raster of P2/P3 held in `in`: count samples into out (see channels_per_sample).
 void read_plain_raster(const Input& in, const Header& h, float* out, std::uint64_t count, double scale,
                        int channels_per_sample);
@@ -53,6 +66,11 @@ void read_plain_bits(const Input& in, const Header& h, Image& img);
 // reads the file whole, which words the error).
 bool read_plain_file(const std::filesystem::path& path, const Header& h, std::uint64_t file_size,
                      float* out, std::uint64_t samples, double scale, int channels_per_sample);
+
+// The row reader of a P2/P3 file whose header `h` was parsed from f.head (h.raster within it);
+// nullptr when read_netpbm would reject the file's size (it words that).
+std::unique_ptr<RowReader> plain_row_reader(RowFile f, const Header& h, const std::string& path,
+                                            const ReadOptions& options);
 
 void check_binary_raster(const Input& in, const Header& h);
 // Rows [first_row, first_row + img.height()) of the raster; `in` holds them from h.raster on

@@ -49,6 +49,59 @@ bool parse_clean_samples(const unsigned char* begin, const unsigned char* end,
                : parse_clean_copies<3>(begin, end, readable_end, first, last, maxval, scale, out);
 }
 
+// Parses samples [index, last) from bytes [from, to) a byte at a time, checking everything;
+// returns the first problem (offset in d, message), if any.
+std::optional<std::pair<std::size_t, std::string>> parse_plain_exact(const unsigned char* d, std::size_t from,
+                                                                     std::size_t to, std::uint64_t index,
+                                                                     std::uint64_t last, const Header& h, float* out,
+                                                                     double scale, int channels_per_sample) {
+    const std::uint64_t maxval = h.maxval;
+    std::size_t pos = from;
+    float* dst = out;
+    for (; index < last; ++index) {
+        while (is_space(d[pos])) ++pos;  // a token follows: the counts say so
+        const std::size_t start = pos;
+        // Up to 19 digits cannot overflow 64 bits; longer numbers are checked digit by digit.
+        std::uint64_t s = 0;
+        bool overflow = false;
+        const std::size_t fast_end = std::min(to, start + 19);
+        while (pos < fast_end && static_cast<unsigned>(d[pos] - '0') < 10u) s = s * 10 + (d[pos++] - '0');
+        while (pos < to && static_cast<unsigned>(d[pos] - '0') < 10u) {
+            const unsigned digit = d[pos] - '0';
+            overflow |= s > (std::numeric_limits<std::uint64_t>::max() - digit) / 10;
+            s = s * 10 + digit;
+            ++pos;
+        }
+        if (pos == start || (pos < to && !is_space(d[pos]))) {
+            while (pos < to && !is_space(d[pos])) ++pos;
+            const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
+            if (token[0] == '#') {
+                return std::pair{start, std::string("a comment inside the raster (comments are "
+                                                    "allowed only in the header)")};
+            }
+            return std::pair{start, "expected a sample (a non-negative integer) for " +
+                                        sample_place(h, index, channels_per_sample) + ", got " + quote(token)};
+        }
+        if (overflow || s > maxval) {
+            const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
+            return std::pair{start, "sample " + std::string(token) + " for " +
+                                        sample_place(h, index, channels_per_sample) +
+                                        " is above the colour resolution " + std::to_string(maxval)};
+        }
+        const float v = static_cast<float>(static_cast<double>(s) * scale);
+        for (int c = 0; c < channels_per_sample; ++c) *dst++ = v;
+    }
+    return std::nullopt;
+}
+
+std::string sample_place(const Header& h, std::uint64_t i, int channels_per_sample) {
+    const int per_pixel = channels_per_sample == 3 ? 1 : 3;
+    std::uint64_t pixel = i / per_pixel;
+    std::string s = "pixel (" + std::to_string(pixel % h.width) + ", " + std::to_string(pixel / h.width) + ")";
+    if (per_pixel == 3) s += " channel " + std::string(1, "RGB"[i % 3]);
+    return s;
+}
+
 // The plain (ASCII) raster: `count` unsigned integers <= maxval separated by whitespace,
 // each converted by `scale` as it is read. The raster is cut into pieces at whitespace; a first
 // parallel pass counts the samples of each piece, a second parses every piece into its place.
@@ -171,57 +224,14 @@ private:
                            channels_per_sample);
     }
 
-    // Parses samples [index, last) from bytes [from, to) a byte at a time, checking everything.
     std::optional<std::pair<std::size_t, std::string>> parse_exact(
         std::size_t from, std::size_t to, std::uint64_t index, std::uint64_t last, float* out,
         double scale, int channels_per_sample) const {
-        const unsigned char* d = in_.data();
-        const std::uint64_t maxval = h_.maxval;
-        std::size_t pos = from;
-        float* dst = out + index * channels_per_sample;
-        for (; index < last; ++index) {
-            while (is_space(d[pos])) ++pos;  // a token follows: the counts say so
-            const std::size_t start = pos;
-            // Up to 19 digits cannot overflow 64 bits; longer numbers are checked digit by digit.
-            std::uint64_t s = 0;
-            bool overflow = false;
-            const std::size_t fast_end = std::min(to, start + 19);
-            while (pos < fast_end && static_cast<unsigned>(d[pos] - '0') < 10u) s = s * 10 + (d[pos++] - '0');
-            while (pos < to && static_cast<unsigned>(d[pos] - '0') < 10u) {
-                const unsigned digit = d[pos] - '0';
-                overflow |= s > (std::numeric_limits<std::uint64_t>::max() - digit) / 10;
-                s = s * 10 + digit;
-                ++pos;
-            }
-            if (pos == start || (pos < to && !is_space(d[pos]))) {
-                while (pos < to && !is_space(d[pos])) ++pos;
-                const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
-                if (token[0] == '#') {
-                    return std::pair{start, std::string("a comment inside the raster (comments are "
-                                                        "allowed only in the header)")};
-                }
-                return std::pair{start, "expected a sample (a non-negative integer) for " +
-                                            where(index, channels_per_sample) + ", got " + quote(token)};
-            }
-            if (overflow || s > maxval) {
-                const std::string_view token(reinterpret_cast<const char*>(d) + start, pos - start);
-                return std::pair{start, "sample " + std::string(token) + " for " +
-                                            where(index, channels_per_sample) +
-                                            " is above the colour resolution " + std::to_string(maxval)};
-            }
-            const float v = static_cast<float>(static_cast<double>(s) * scale);
-            for (int c = 0; c < channels_per_sample; ++c) *dst++ = v;
-        }
-        return std::nullopt;
+        return parse_plain_exact(in_.data(), from, to, index, last, h_, out + index * channels_per_sample, scale,
+                                 channels_per_sample);
     }
-
     std::string where(std::uint64_t i, int channels_per_sample) const {
-        const int per_pixel = channels_per_sample == 3 ? 1 : 3;
-        std::uint64_t pixel = i / per_pixel;
-        std::string s = "pixel (" + std::to_string(pixel % h_.width) + ", " +
-                        std::to_string(pixel / h_.width) + ")";
-        if (per_pixel == 3) s += " channel " + std::string(1, "RGB"[i % 3]);
-        return s;
+        return sample_place(h_, i, channels_per_sample);
     }
 
     const Input& in_;

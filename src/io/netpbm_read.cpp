@@ -174,9 +174,12 @@ std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, 
     } catch (const Error&) {
         return nullptr;
     }
-    // HDR binary files only: LDR ones (no #MAX=) take read_image, which decodes their input
-    // encoding; plain (P2, P3) rasters have no fixed row size.
-    if ((h.kind != '5' && h.kind != '6') || !h.max || h.raster > f->head.size()) return nullptr;
+    if (h.raster > f->head.size()) return nullptr;
+    // Plain P2, P3 (HDR with #MAX= or LDR) rows are found by their text.
+    if (h.kind == '2' || h.kind == '3') return plain_row_reader(std::move(*f), h, path.string(), options);
+    // Binary HDR files only: LDR ones (no #MAX=) take read_image, which decodes their input
+    // encoding.
+    if ((h.kind != '5' && h.kind != '6') || !h.max) return nullptr;
     const std::uint64_t needed = h.width * (h.kind == '6' ? 3 : 1) * (h.maxval > 255 ? 2 : 1) * h.height;
     if (f->size < h.raster || f->size - h.raster < needed) return nullptr;  // read_netpbm words it
     if (::fseeko(f->file.get(), static_cast<off_t>(h.raster), SEEK_SET) != 0) return nullptr;

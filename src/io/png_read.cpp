@@ -15,7 +15,6 @@
 #include <string>
 #include <vector>
 
-#include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
@@ -550,8 +549,7 @@ class PngRowReader final : public RowReader {
             [this](std::span<unsigned char> out) { return next_compressed(out); }, reader_.idat_total(), expected);
         LoadedImage described;
         reader_.info(described);
-        if (options_.input_encoding == InputEncoding::srgb)
-            described.info.fields.emplace_back("input encoding", "sRGB (decoded to linear)");
+        describe_input_encoding(described.info, options_);
         info_ = std::move(described.info);
         warnings_ = std::move(described.warnings);
     }
@@ -579,13 +577,7 @@ class PngRowReader final : public RowReader {
             std::copy(row, row + row_bytes_, above_.begin());
         }
         if (next_ == height()) finish_inflate();
-        // The one place read_image decodes LDR files (files.cpp), applied to the band.
-        if (options_.input_encoding == InputEncoding::srgb) {
-            band.set_kind(ImageKind::scene_linear);
-            for (float& v : band.values()) v = decode_srgb(v);
-        } else {
-            band.set_kind(ImageKind::display_encoded);
-        }
+        decode_ldr_rows(band, options_);
         return rows;
     }
 

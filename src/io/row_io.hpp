@@ -64,6 +64,12 @@ public:
     virtual const std::vector<std::string>& warnings() const = 0;
 };
 
+// files.cpp: what read_image does to the pixels of an LDR file (FileInfo::ldr), for row readers
+// to apply to each band: sets the kind and decodes ReadOptions::input_encoding; and the field
+// read_image adds to the info for it.
+void decode_ldr_rows(Image& rows, const ReadOptions& options);
+void describe_input_encoding(FileInfo& info, const ReadOptions& options);
+
 // The atomic output file of write_image (files.cpp) as a sink that row writers of bottom-up
 // formats (PFM, BMP) can also write at an offset of.
 class OutputSink : public ByteSink {
@@ -101,7 +107,7 @@ std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
-// netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) only.
+// netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) and plain P2, P3 (netpbm_plain_rows.cpp).
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 // png_read.cpp: PNG of every colour type and depth, not interlaced (Adam7 files: nullptr).
 std::unique_ptr<RowReader> png_row_reader(const std::filesystem::path& path, const ReadOptions& options);

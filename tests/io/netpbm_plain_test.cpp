@@ -7,6 +7,9 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
+#include <random>
+#include <tuple>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,7 @@
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "io/formats.hpp"
+#include "support/row_io_support.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -187,6 +191,115 @@ TEST(NetpbmPlain, BigFileWithALongSampleIsReadTheGeneralWay) {
     test::write_bytes(dir / "long.ppm", text);
     EXPECT_FALSE(io::read_netpbm_file(dir / "long.ppm", {}));
     EXPECT_TRUE(read_image(dir / "long.ppm").image == decode(text).image);
+}
+
+
+// The row reader of plain rasters (io/row_io.hpp) against read_image: the same bits, info and
+// warnings, the same errors (byte, line, message) wherever they are.
+
+std::filesystem::path write_text(const test::TempDir& dir, const std::string& name, const std::string& text) {
+    test::write_bytes(dir / name, text);
+    return dir / name;
+}
+
+void expect_rows_as_read_image(const std::filesystem::path& path, const ReadOptions& options = {}) {
+    const LoadedImage whole = read_image(path, options);
+    for (int band_rows : {1, 7, 64}) {
+        const std::optional<Image> rows = test::read_in_rows(path, band_rows, options);
+        ASSERT_TRUE(rows) << path;
+        test::expect_same_bits(whole.image, *rows, path.string());
+    }
+    auto reader = io::open_row_reader(path, options);
+    ASSERT_TRUE(reader);
+    Image band;
+    while (reader->read_rows(band, 100) > 0) {}
+    EXPECT_EQ(reader->info().fields, whole.info.fields) << path;
+    EXPECT_EQ(reader->info().ldr, whole.info.ldr) << path;
+    EXPECT_EQ(reader->warnings(), whole.warnings) << path;
+}
+
+TEST(PlainRowReader, RealFilesReadAsReadImageReadsThem) {
+    for (const char* name : {"ppm/mpi_atrium_3.ppm", "ppm/kiara_1_dawn_1k.ppm", "ppm/example_no_tm.ppm",
+                             "ppm/output_no_tm.ppm", "ppm/prueba3.ppm", "ppm/r16a.ppm"})
+        expect_rows_as_read_image(test::data_file(name));
+}
+
+TEST(PlainRowReader, LdrGreyHugeResolutionsAndEveryWhitespace) {
+    test::TempDir dir;
+    const Image scene = read_image(test::data_file("pfm/rstats.pfm")).image;
+    write_image(dir / "hdr.ppm", scene);
+    expect_rows_as_read_image(dir / "hdr.ppm");
+    write_image(dir / "ldr.ppm", scene, {.range = Range::ldr});
+    expect_rows_as_read_image(dir / "ldr.ppm");
+    expect_rows_as_read_image(dir / "ldr.ppm", {.input_encoding = InputEncoding::srgb});
+    expect_rows_as_read_image(write_text(dir, "grey.pgm", "P2\n# grey\n3 2\n1000\n0 1 2\n999 1000 7\n"));
+    // c = 2^63 - 1, separators of every kind, leading zeros, #MAX beyond the largest float.
+    const std::string spaces = " \t\n\v\f\r";
+    std::string text = "P3 #MAX=1e39\n5 4 9223372036854775807\n";
+    for (int i = 0; i < 60; ++i)
+        text += (i % 9 == 0 ? "000" : "") + std::to_string(static_cast<std::uint64_t>(i) * 153722867280912930u) +
+                spaces[static_cast<std::size_t>(i) % spaces.size()];
+    expect_rows_as_read_image(write_text(dir, "huge.ppm", text));
+    EXPECT_FALSE(read_image(dir / "huge.ppm").warnings.empty());  // the clamp to the largest float
+}
+
+TEST(PlainRowReader, ErrorsAnywhereFailAsReadImageFails) {
+    test::TempDir dir;
+    const std::string good = p3(600, 600, 10, [](std::uint64_t) { return std::string("7"); });
+    const std::size_t header = good.find("\n10\n") + 4;
+    const std::pair<std::uint64_t, std::string> places[] = {
+        {0, "11"}, {1799, "12"}, {700001, "99999999999999999999999"}, {900000, "18446744073709551616"},
+        {1079999, "7x"}, {540000, "-1"}, {360002, "#"}};
+    for (const auto& [sample, replacement] : places) {
+        std::string text = good;
+        text.replace(header + 2 * sample, 1, replacement);
+        const auto path = write_text(dir, "bad.ppm", text);
+        const auto [whole, rows] = test::both_errors(path, 50);
+        EXPECT_NE(whole.find("bad.ppm:" + std::to_string(5 + sample / 1800) + " (byte " +
+                             std::to_string(header + 2 * sample) + "): "),
+                  std::string::npos)
+            << whole;
+        EXPECT_EQ(whole, rows);
+    }
+    // Two bad samples: the earlier; a bad sample and too few: too few; too many after the last.
+    std::string two = good;
+    two[header + 2 * 1000000] = 'x';
+    two[header + 2 * 300000] = 'y';
+    std::string short_and_bad = good;  // the last 50 samples blanked: enough bytes, too few samples
+    std::fill(short_and_bad.end() - 101, short_and_bad.end() - 1, ' ');
+    short_and_bad[header + 2 * 10] = 'z';
+    for (const auto& [name, text, what] :
+         {std::tuple{"two.ppm", two, "got \"y\""}, std::tuple{"short.ppm", short_and_bad, "too few samples: expected"},
+          std::tuple{"many.ppm", good + "1 2\n", "too many samples"},
+          std::tuple{"bytes.ppm", good.substr(0, header + 1000), "too few samples: 600x600 needs"},
+          std::tuple{"last.ppm", good.substr(0, good.size() - 2) + "\n", "too few samples: expected"}}) {
+        const auto [whole, rows] = test::both_errors(write_text(dir, name, text), 64);
+        EXPECT_NE(whole.find(what), std::string::npos) << name << ": " << whole;
+        if (rows != "none") EXPECT_EQ(whole, rows) << name;
+    }
+}
+
+TEST(PlainRowReader, RandomDamageFailsAsReadImageFails) {
+    test::TempDir dir;
+    std::mt19937 rng(3);
+    const std::string base = p3(7, 5, 300, [](std::uint64_t i) { return std::to_string(i * 37 % 301); });
+    const std::string junk = "0123456789 \n#x-";
+    int errors = 0;
+    for (int trial = 0; trial < 1500; ++trial) {
+        std::string text = base;
+        if (trial % 5 == 4) {
+            text.resize(text.size() - 1 - rng() % 40);
+        } else {
+            for (int k = 0; k < 1 + trial % 3; ++k) text[rng() % text.size()] = junk[rng() % junk.size()];
+        }
+        const auto path = write_text(dir, "fuzz.ppm", text);
+        const auto [whole, rows] = test::both_errors(path, 1 + trial % 3);
+        if (rows == "none") continue;  // a header the row reader declines (or another variant)
+        EXPECT_EQ(whole, rows) << text;
+        errors += !whole.empty();
+        if (whole.empty()) test::expect_same_bits(read_image(path).image, *test::read_in_rows(path, 2), "fuzz");
+    }
+    EXPECT_GT(errors, 300);
 }
 
 }  // namespace

@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <cstdint>
@@ -21,6 +20,7 @@
 #include "io/checksum.hpp"
 #include "io/deflate.hpp"
 #include "io/row_io.hpp"
+#include "support/row_io_support.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -549,50 +549,13 @@ TEST(PngHostile, RandomDamageNeverCrashes) {
 
 // The row reader (io/row_io.hpp) against read_image: the same bits, the same info and warnings,
 // the same errors.
+using test::both_errors;
+using test::expect_same_bits;
+using test::read_in_rows;
 
 std::filesystem::path write_png_file(const test::TempDir& dir, const std::string& name, const Bytes& b) {
     test::write_bytes(dir / name, std::string(b.begin(), b.end()));
     return dir / name;
-}
-
-// The whole file through the row reader in bands of `band_rows` (nullptr: none for this file).
-std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows, const ReadOptions& options = {}) {
-    auto reader = io::open_row_reader(path, options);
-    if (!reader) return std::nullopt;
-    Image out(reader->width(), reader->height());
-    Image band;
-    int y = 0;
-    for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n)
-        for (int r = 0; r < n; ++r) std::copy(band.row(r).begin(), band.row(r).end(), out.row(y + r).begin());
-    EXPECT_EQ(y, out.height()) << path;
-    return out;
-}
-
-void expect_same_bits(const Image& a, const Image& b, const std::string& what) {
-    ASSERT_EQ(a.width(), b.width()) << what;
-    ASSERT_EQ(a.height(), b.height()) << what;
-    for (int y = 0; y < a.height(); ++y)
-        for (std::size_t i = 0; i < a.row(y).size(); ++i)
-            ASSERT_EQ(std::bit_cast<std::uint32_t>(a.row(y)[i]), std::bit_cast<std::uint32_t>(b.row(y)[i]))
-                << what << ": x " << i / 3 << ", y " << y << ", channel " << i % 3 << ": " << a.row(y)[i]
-                << " whole, " << b.row(y)[i] << " in rows";
-}
-
-// The message read_image gives (empty when it reads the file) and the row reader's (empty when
-// it reads it; "none" when it declines the file).
-std::pair<std::string, std::string> both_errors(const std::filesystem::path& path) {
-    std::string whole, rows;
-    try {
-        read_image(path);
-    } catch (const Error& e) {
-        whole = e.what();
-    }
-    try {
-        if (!read_in_rows(path, 3)) rows = "none";
-    } catch (const Error& e) {
-        rows = e.what();
-    }
-    return {whole, rows};
 }
 
 TEST(PngRowReader, EveryColourTypeAndDepthReadsAsReadImage) {

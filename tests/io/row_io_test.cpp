@@ -15,48 +15,25 @@
 #include "hdrtone/scene.hpp"
 #include "hdrtone/stream.hpp"
 #include "io/row_io.hpp"
+#include "support/row_io_support.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
 namespace {
 
-// Reads the whole file through its row reader, in bands of `band_rows`.
-Image read_in_rows(const std::filesystem::path& path, int band_rows) {
-    auto reader = io::open_row_reader(path, {});
-    if (!reader) throw std::runtime_error("no row reader for " + path.string());
-    Image out(reader->width(), reader->height());
-    Image band;
-    int y = 0;
-    for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
-        EXPECT_LE(n, band_rows);
-        for (int r = 0; r < n; ++r) std::memcpy(out.row(y + r).data(), band.row(r).data(), band.row(r).size_bytes());
-    }
-    EXPECT_EQ(y, out.height());
-    return out;
-}
-
 // read_image and the row reader fail on `path` with the same message, which contains `what`.
 void expect_same_error(const std::filesystem::path& path, const std::string& what) {
-    std::string whole, rows;
-    try { read_image(path); } catch (const Error& e) { whole = e.what(); }
-    try { read_in_rows(path, 5); } catch (const Error& e) { rows = e.what(); }
+    const auto [whole, rows] = test::both_errors(path, 5);
     EXPECT_NE(whole.find(what), std::string::npos) << whole;
     EXPECT_EQ(whole, rows);
 }
 
-void expect_same_bits(const Image& a, const Image& b, const std::string& what) {
-    ASSERT_EQ(a.width(), b.width()) << what;
-    ASSERT_EQ(a.height(), b.height()) << what;
-    for (int y = 0; y < a.height(); ++y) {
-        const auto ra = a.row(y), rb = b.row(y);
-        for (std::size_t i = 0; i < ra.size(); ++i)
-            if (std::bit_cast<std::uint32_t>(ra[i]) != std::bit_cast<std::uint32_t>(rb[i])) {
-                ADD_FAILURE() << what << ": x " << i / 3 << ", y " << y << ", channel " << i % 3 << ": " << ra[i]
-                              << " whole, " << rb[i] << " in rows";
-                return;
-            }
-    }
+Image read_in_rows(const std::filesystem::path& path, int band_rows) {
+    std::optional<Image> rows = test::read_in_rows(path, band_rows);
+    if (!rows) throw std::runtime_error("no row reader for " + path.string());
+    return std::move(*rows);
 }
+using test::expect_same_bits;
 
 TEST(RowReaders, RealFilesReadAsReadImageReadsThem) {
     for (const char* name : {"pfm/rstats.pfm", "pfm/reference_be.pfm", "pfm/reference_le.pfm", "pfm/rstats-gray.pfm",
@@ -100,8 +77,8 @@ TEST(RowReaders, FilesTheyLeaveToReadImage) {
     std::string bytes = test::read_bytes(dir / "a.pfm");
     test::write_bytes(dir / "extra.pfm", bytes + "xx");
     EXPECT_FALSE(io::open_row_reader(dir / "extra.pfm", {}));
-    write_image(dir / "a.ppm", img);
-    EXPECT_FALSE(io::open_row_reader(dir / "a.ppm", {}));  // plain P3: no fixed row size
+    test::write_bytes(dir / "bits.pbm", "P1\n2 1\n0 1\n");
+    EXPECT_FALSE(io::open_row_reader(dir / "bits.pbm", {}));  // plain bitmaps: no row reader
     write_image(dir / "ldr.ppm", img, {.range = Range::ldr, .netpbm = {.binary = true}});
     EXPECT_FALSE(io::open_row_reader(dir / "ldr.ppm", {}));  // LDR: read_image decodes it
 }
