@@ -19,10 +19,12 @@ namespace {
 
 constexpr std::uint64_t band_pixels = 1 << 18;
 
-// Every band of a fresh reader of `in`, handed to f(Image&).
+// Every band of `in`, handed to f(Image&): from `unused`, the reader that gave the size, when
+// it has not been read yet (the first pass), else from a fresh reader.
 template <typename F>
-void each_band(const std::filesystem::path& in, const ReadOptions& read, int band_rows, StreamResult& result, F f) {
-    std::unique_ptr<io::RowReader> reader = io::open_row_reader(in, read);
+void each_band(const std::filesystem::path& in, const ReadOptions& read, int band_rows, StreamResult& result,
+               std::unique_ptr<io::RowReader>& unused, F f) {
+    std::unique_ptr<io::RowReader> reader = unused ? std::move(unused) : io::open_row_reader(in, read);
     if (!reader || reader->width() != result.width || reader->height() != result.height)
         throw Error(in.string(), "the file changed while it was streamed");
     Image band;
@@ -72,7 +74,6 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
     StreamResult result;
     result.width = probe->width();
     result.height = probe->height();
-    probe.reset();
     const std::uint64_t need = stream_bytes(result.width);
     if (read.max_memory != 0 && need > read.max_memory) {
         // A small image may fit in memory whole where the streaming buffers do not.
@@ -96,7 +97,7 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
     ToneMapPasses passes(op, values, result.width, result.height);
     // The statistics passes (none for pointwise operators).
     for (bool more = scope_of(op, values) != Scope::pointwise; more; more = passes.end_pass()) {
-        each_band(in, rows_read, band_rows, result, [&](Image& band) {
+        each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
             passes.prepare(band);
             passes.gather(band);
         });
@@ -106,7 +107,7 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
     if (needs_max) {
         // The HDR PPM's #MAX= is the largest value of the result: one more pass, mapping.
         float largest = -std::numeric_limits<float>::infinity();
-        each_band(in, rows_read, band_rows, result, [&](Image& band) {
+        each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
             passes.prepare(band);
             passes.map(band);
             std::uint64_t ignored = 0;
@@ -118,7 +119,7 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
         writer = format->row_writer(setup);
         if (!writer) return std::nullopt;
     }
-    each_band(in, rows_read, band_rows, result, [&](Image& band) {
+    each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
         passes.prepare(band);
         passes.map(band);
         finite_in_place(band, non_finite);
