@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hdrtone/error.hpp"
+#include "io/decimal.hpp"
 #include "io/netpbm.hpp"
 #include "io/row_io.hpp"
 
@@ -55,8 +56,15 @@ public:
         const std::uint64_t n = row_samples_ * static_cast<std::uint64_t>(rows);
         const std::optional<std::size_t> stop = find_tokens(n);
         if (!stop) too_few(next_sample_ + tokens_left());
-        if (auto e = parse_plain_exact(buffer_.data(), pos_, *stop, next_sample_, next_sample_ + n, h_,
-                                       band.values().data(), scale_, channels_per_sample_)) {
+        // Clean text (digits and whitespace: a good file) by the fast code of decimal.hpp, as
+        // read_netpbm reads it; anything else, or what it gives up on, by the exact code.
+        const unsigned char* d = buffer_.data();
+        const bool fast = scan_decimals({d + pos_, *stop - pos_}).clean &&
+                          parse_clean_samples(d + pos_, d + *stop, d + end_, 0, n, h_.maxval, scale_,
+                                              band.values().data(), channels_per_sample_);
+        if (auto e = fast ? std::nullopt
+                          : parse_plain_exact(d, pos_, *stop, next_sample_, next_sample_ + n, h_,
+                                              band.values().data(), scale_, channels_per_sample_)) {
             const std::uint64_t at = base_ + e->first, line = line_at(e->first);
             // read_netpbm counts the whole raster first.
             const std::uint64_t found = next_sample_ + tokens_left();
