@@ -26,7 +26,7 @@ namespace {
 
 constexpr std::size_t block_bytes = std::size_t{1} << 20;
 
-class PlainRowReader final : public RowReader {
+class PlainRowReader final : public BasicRowReader {
 public:
     PlainRowReader(RowFile f, const Header& h, const std::string& path, const ReadOptions& options)
         : file_(std::move(f.file)), h_(h), path_(path), options_(options), size_(f.size) {
@@ -39,15 +39,13 @@ public:
         count_ = row_samples_ * h.height;
         scale_ = h.max.value_or(1.0) / static_cast<double>(h.maxval);
         clamp_ = h.max && *h.max > static_cast<double>(std::numeric_limits<float>::max());
+        width_ = static_cast<int>(h.width);
+        height_ = static_cast<int>(h.height);
         LoadedImage described;
         describe(h_, described);
         describe_input_encoding(described.info, options_);
         info_ = std::move(described.info);
     }
-    int width() const override { return static_cast<int>(h_.width); }
-    int height() const override { return static_cast<int>(h_.height); }
-    const FileInfo& info() const override { return info_; }
-    const std::vector<std::string>& warnings() const override { return warnings_; }
 
     int read_rows(Image& band, int max_rows) override {
         const int rows = std::min(max_rows, height() - next_row_);
@@ -183,8 +181,6 @@ private:
     bool clamp_ = false;
     std::uint64_t overflowed_ = 0;
     int next_row_ = 0;
-    FileInfo info_;
-    std::vector<std::string> warnings_;
 };
 
 }  // namespace

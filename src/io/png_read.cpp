@@ -532,7 +532,7 @@ class FileBytes final : public Bytes {
 // at a time (ZlibReader), each row unfiltered against the one above and stored by the code of
 // read_png. Errors come in read_png's order: a zlib error anywhere in the stream before a bad
 // filter type or palette index, which therefore first inflates the rest of the stream.
-class PngRowReader final : public RowReader {
+class PngRowReader final : public BasicRowReader {
   public:
     PngRowReader(RowFile f, const std::string& path, const ReadOptions& options)
         : file_(std::move(f.file)), path_(path), options_(options),
@@ -547,6 +547,8 @@ class PngRowReader final : public RowReader {
         above_.assign(row_bytes_, 0);
         zlib_ = std::make_unique<ZlibReader>(
             [this](std::span<unsigned char> out) { return next_compressed(out); }, reader_.idat_total(), expected);
+        width_ = static_cast<int>(h.width);
+        height_ = static_cast<int>(h.height);
         LoadedImage described;
         reader_.info(described);
         describe_input_encoding(described.info, options_);
@@ -554,11 +556,6 @@ class PngRowReader final : public RowReader {
         warnings_ = std::move(described.warnings);
     }
     bool interlaced() const { return reader_.header().interlace != 0; }
-
-    int width() const override { return static_cast<int>(reader_.header().width); }
-    int height() const override { return static_cast<int>(reader_.header().height); }
-    const FileInfo& info() const override { return info_; }
-    const std::vector<std::string>& warnings() const override { return warnings_; }
 
     int read_rows(Image& band, int max_rows) override {
         const int rows = std::min(max_rows, height() - next_);
@@ -619,8 +616,6 @@ class PngRowReader final : public RowReader {
     std::size_t row_bytes_ = 0, bpp_ = 1;
     std::vector<unsigned char> row_, above_;  // the filter byte and the row; the row above
     std::size_t segment_ = 0, within_ = 0;
-    FileInfo info_;
-    std::vector<std::string> warnings_;
     int next_ = 0;
 };
 

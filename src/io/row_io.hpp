@@ -64,6 +64,21 @@ public:
     virtual const std::vector<std::string>& warnings() const = 0;
 };
 
+// What most row readers hold besides their decoding state: the size, read_image's info and the
+// warnings (complete after the last row).
+class BasicRowReader : public RowReader {
+public:
+    int width() const override { return width_; }
+    int height() const override { return height_; }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+protected:
+    int width_ = 0, height_ = 0;
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+};
+
 // files.cpp: what read_image does to the pixels of an LDR file (FileInfo::ldr), for row readers
 // to apply to each band: sets the kind and decodes ReadOptions::input_encoding; and the field
 // read_image adds to the info for it.

@@ -148,12 +148,14 @@ Bytes fixture_png(const Fixture& f) {
     return png_file(chunks);
 }
 
+// Every colour type with the bit depths it allows (section 11.2.2).
+const std::vector<std::pair<int, std::vector<int>>> kinds = {{io::png::grey, {1, 2, 4, 8, 16}},
+                                                             {io::png::rgb, {8, 16}},
+                                                             {io::png::palette, {1, 2, 4, 8}},
+                                                             {io::png::grey_alpha, {8, 16}},
+                                                             {io::png::rgba, {8, 16}}};
+
 TEST(Png, ReadsEveryColourTypeBitDepthAndInterlace) {
-    const std::vector<std::pair<int, std::vector<int>>> kinds = {{io::png::grey, {1, 2, 4, 8, 16}},
-                                                                 {io::png::rgb, {8, 16}},
-                                                                 {io::png::palette, {1, 2, 4, 8}},
-                                                                 {io::png::grey_alpha, {8, 16}},
-                                                                 {io::png::rgba, {8, 16}}};
     int checked = 0;
     for (const auto& [colour, depths] : kinds) {
         for (int depth : depths) {
@@ -560,11 +562,6 @@ std::filesystem::path write_png_file(const test::TempDir& dir, const std::string
 
 TEST(PngRowReader, EveryColourTypeAndDepthReadsAsReadImage) {
     test::TempDir dir;
-    const std::vector<std::pair<int, std::vector<int>>> kinds = {{io::png::grey, {1, 2, 4, 8, 16}},
-                                                                 {io::png::rgb, {8, 16}},
-                                                                 {io::png::palette, {1, 2, 4, 8}},
-                                                                 {io::png::grey_alpha, {8, 16}},
-                                                                 {io::png::rgba, {8, 16}}};
     int checked = 0;
     for (const auto& [colour, depths] : kinds) {
         for (int depth : depths) {
