@@ -76,10 +76,12 @@ std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamVal
     result.height = probe->height();
     const std::uint64_t need = stream_bytes(result.width);
     if (read.max_memory != 0 && need > read.max_memory) {
-        // A small image may fit in memory whole where the streaming buffers do not.
+        // A small image may fit in memory whole where the streaming buffers do not; and where
+        // neither fits but streaming saves nothing, the in-memory path words the refusal (the
+        // image's size, at its place in the header).
         const std::uint64_t whole = static_cast<std::uint64_t>(result.width) * static_cast<std::uint64_t>(result.height) *
                                     read.bytes_per_pixel;
-        if (whole <= read.max_memory) return std::nullopt;
+        if (whole <= read.max_memory || whole <= need) return std::nullopt;
         throw Error(in.string(), "streaming rows " + std::to_string(result.width) + " pixels wide needs about " +
                                      std::to_string(need >> 20) + " MiB, more than the memory limit of " +
                                      std::to_string(read.max_memory >> 20) + " MiB (see --max-memory)");

@@ -219,6 +219,11 @@ TEST(ToneMapFile, MaxPixelsDoesNotBoundItMaxMemoryDoes) {
     read.max_pixels = 1000;
     EXPECT_TRUE(tone_map_file(op, default_values(op), in, dir / "o.ppm", read, {.range = Range::ldr}));
     read.max_memory = 1 << 20;
+    // The whole image (8.3 MB at 12 bytes a pixel) takes less than the streaming buffers: left to
+    // the in-memory path, which words the refusal.
+    EXPECT_FALSE(tone_map_file(op, default_values(op), in, dir / "p.ppm", read, {.range = Range::ldr}));
+    // At 1000 bytes a pixel streaming saves memory, and says that it cannot fit either.
+    read.bytes_per_pixel = 1000;
     EXPECT_THROW(tone_map_file(op, default_values(op), in, dir / "p.ppm", read, {.range = Range::ldr}), Error);
     EXPECT_FALSE(std::filesystem::exists(dir / "p.ppm"));
 }
