@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 // ZlibReader: INFLATE (RFC 1951) in a zlib stream (RFC 1950), pulled from a source a block at a
-// time and handed out a piece at a time. Codes are decoded a bit at a time by length (the
-// method of RFC 1951 section 3.2.2, as zlib's puff.c does): simpler than inflate.cpp's tables
-// and fast enough for a row at a time. Every check of inflate.cpp is made in the same order,
+// time and handed out a piece at a time. Codes of up to 9 bits (most symbols) are decoded by one
+// table look-up, longer ones a bit at a time by length (the method of RFC 1951 section 3.2.2,
+// as zlib's puff.c does): simpler than inflate.cpp's two-level tables and its fast loop. Every check of inflate.cpp is made in the same order,
 // with the same message and offset, so that a streamed PNG fails as the whole-image read does.
 
 #include "io/inflate_stream.hpp"
@@ -12,6 +12,7 @@
 
 #include "io/checksum.hpp"
 #include "io/deflate_tables.hpp"
+#include "io/huffman_build.hpp"
 
 namespace hdrtone::io {
 
@@ -31,7 +32,9 @@ std::string hex(std::uint32_t v) {
 }  // namespace
 
 ZlibReader::ZlibReader(Source source, std::uint64_t stream_size, std::uint64_t expected_size)
-    : source_(std::move(source)), stream_size_(stream_size), expected_(expected_size), input_(input_block) {}
+    : source_(std::move(source)), stream_size_(stream_size), expected_(expected_size), input_(input_block) {
+    window_.reserve(4 * window_size);
+}
 
 void ZlibReader::fail(std::uint64_t offset, const std::string& message) const {
     // Past the end the reader supplies zero bits: the real problem is the missing data.
@@ -110,11 +113,25 @@ std::string ZlibReader::build(Code& code, std::span<const std::uint8_t> lengths,
     for (int len = 1; len < max_bits; ++len) offset[len + 1] = static_cast<std::uint16_t>(offset[len] + code.count[len]);
     for (std::size_t s = 0; s < lengths.size(); ++s)
         if (lengths[s] != 0) code.symbol[offset[lengths[s]]++] = static_cast<std::uint16_t>(s);
+    std::array<std::uint16_t, literal_length_symbols> codes{};
+    canonical_codes(lengths, std::span(codes).first(lengths.size()));
+    code.fast.fill(0);
+    for (std::size_t s = 0; s < lengths.size(); ++s) {
+        const unsigned len = lengths[s];
+        if (len == 0 || len > fast_bits) continue;
+        const auto entry = static_cast<std::uint16_t>(s << 4 | len);
+        for (unsigned i = codes[s]; i < code.fast.size(); i += 1u << len) code.fast[i] = entry;
+    }
     return "";
 }
 
 int ZlibReader::decode(const Code& code) {
     refill();
+    if (const std::uint16_t e = code.fast[buffer_ & ((1u << fast_bits) - 1)]; e != 0) {
+        buffer_ >>= e & 15;
+        count_ -= e & 15;
+        return e >> 4;
+    }
     std::uint64_t b = buffer_;
     int value = 0, first = 0, index = 0;
     for (int len = 1; len <= max_bits; ++len) {

@@ -34,11 +34,15 @@ class ZlibReader {
     void finish();
 
   private:
-    // A canonical Huffman code decoded a bit at a time by code length (RFC 1951 section 3.2.2):
-    // how many codes each length has, and the symbols in code order.
+    // A canonical Huffman code (RFC 1951 section 3.2.2): codes of up to fast_bits bits by a
+    // table of the next fast_bits input bits (symbol << 4 | length; 0: a longer code, or none),
+    // longer ones a bit at a time by length from how many codes each length has and the symbols
+    // in code order.
+    static constexpr int fast_bits = 9;
     struct Code {
         std::array<std::uint16_t, 16> count{};
         std::array<std::uint16_t, 288> symbol{};
+        std::array<std::uint16_t, 1 << fast_bits> fast{};
     };
     enum class State { header, between_blocks, stored, codes, done };
 
