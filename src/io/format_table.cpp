@@ -111,11 +111,11 @@ const std::array<Format, 6> table{{
      .read_file = io::read_pfm_file, .row_reader = io::pfm_row_reader, .row_writer = io::pfm_row_writer},
     {.name = "bmp", .description = "Windows BMP (LDR); writes 24-bit uncompressed",
      .extensions = bmp_extensions, .sniff = io::sniff_bmp, .read = io::read_bmp, .write = io::write_bmp,
-     .ldr = true},
+     .ldr = true, .row_writer = io::bmp_row_writer},
     {.name = "png",
      .description = "PNG; reads every colour type and bit depth; writes 8- or 16-bit (--bits), grey or palette when lossless",
      .extensions = png_extensions, .sniff = io::sniff_png, .read = io::read_png, .write = io::write_png,
-     .write_params = png_params, .ldr = true, .row_writer = png_rgb_row_writer},
+     .write_params = png_params, .ldr = true, .row_reader = io::png_row_reader, .row_writer = png_rgb_row_writer},
     {.name = "exr",
      .description = "OpenEXR; reads scanline and tiled, multi-part, every compression but DWA/HTJ2K; writes "
                     "scanline half or float (--exr-type), NONE/RLE/ZIPS/ZIP/PIZ (--compression)",

@@ -66,6 +66,27 @@ public:
     virtual bool grey() const { return false; }
 };
 
+// What most row readers hold besides their decoding state: the size, read_image's info and the
+// warnings (complete after the last row).
+class BasicRowReader : public RowReader {
+public:
+    int width() const override { return width_; }
+    int height() const override { return height_; }
+    const FileInfo& info() const override { return info_; }
+    const std::vector<std::string>& warnings() const override { return warnings_; }
+
+protected:
+    int width_ = 0, height_ = 0;
+    FileInfo info_;
+    std::vector<std::string> warnings_;
+};
+
+// files.cpp: what read_image does to the pixels of an LDR file (FileInfo::ldr), for row readers
+// to apply to each band: sets the kind and decodes ReadOptions::input_encoding; and the field
+// read_image adds to the info for it.
+void decode_ldr_rows(Image& rows, const ReadOptions& options);
+void describe_input_encoding(FileInfo& info, const ReadOptions& options);
+
 // The atomic output file of write_image (files.cpp) as a sink that row writers of bottom-up
 // formats (PFM, BMP) can also write at an offset of.
 class OutputSink : public ByteSink {
@@ -103,12 +124,16 @@ std::unique_ptr<RowWriter> pfm_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowReader> rgbe_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 std::unique_ptr<RowWriter> rgbe_row_writer(const RowWriterSetup& setup);
 std::unique_ptr<RowWriter> netpbm_row_writer(const RowWriterSetup& setup);
-// netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) only.
+// netpbm_read.cpp: binary HDR PPM (P5, P6 with #MAX=) and plain P2, P3 (netpbm_plain_rows.cpp).
 std::unique_ptr<RowReader> netpbm_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 // exr_rows.cpp, exr_write.cpp: single-part scanline OpenEXR files without a part or window
 // asked for, neither luminance/chroma nor subsampled; any compression read_image reads.
 std::unique_ptr<RowReader> exr_row_reader(const std::filesystem::path& path, const ReadOptions& options);
 std::unique_ptr<RowWriter> exr_row_writer(const RowWriterSetup& setup);
+// png_read.cpp: PNG of every colour type and depth, not interlaced (Adam7 files: nullptr).
+std::unique_ptr<RowReader> png_row_reader(const std::filesystem::path& path, const ReadOptions& options);
+// bmp.cpp: 24-bit bottom-up BMP, to a seekable OutputSink only.
+std::unique_ptr<RowWriter> bmp_row_writer(const RowWriterSetup& setup);
 // Whether netpbm_row_writer needs RowWriterSetup::max_value (the HDR PPM's #MAX=).
 bool netpbm_needs_max(const WriteOptions& options);
 

@@ -20,10 +20,12 @@ namespace {
 
 constexpr std::uint64_t band_pixels = 1 << 18;
 
-// Every band of a fresh reader of `in`, handed to f(Image&).
+// Every band of `in`, handed to f(Image&): from `unused`, the reader that gave the size, when
+// it has not been read yet (the first pass), else from a fresh reader.
 template <typename F>
-void each_band(const std::filesystem::path& in, const ReadOptions& read, int band_rows, StreamResult& result, F f) {
-    std::unique_ptr<io::RowReader> reader = io::open_row_reader(in, read);
+void each_band(const std::filesystem::path& in, const ReadOptions& read, int band_rows, StreamResult& result,
+               std::unique_ptr<io::RowReader>& unused, F f) {
+    std::unique_ptr<io::RowReader> reader = unused ? std::move(unused) : io::open_row_reader(in, read);
     if (!reader || reader->width() != result.width || reader->height() != result.height)
         throw Error(in.string(), "the file changed while it was streamed");
     Image band;
@@ -80,13 +82,14 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
     StreamResult result;
     result.width = probe->width();
     result.height = probe->height();
-    probe.reset();
     const std::uint64_t need = stream_bytes(result.width);
     if (read.max_memory != 0 && need > read.max_memory) {
-        // A small image may fit in memory whole where the streaming buffers do not.
+        // A small image may fit in memory whole where the streaming buffers do not; and where
+        // neither fits but streaming saves nothing, the in-memory path words the refusal (the
+        // image's size, at its place in the header).
         const std::uint64_t whole = static_cast<std::uint64_t>(result.width) * static_cast<std::uint64_t>(result.height) *
                                     read.bytes_per_pixel;
-        if (whole <= read.max_memory) return std::nullopt;
+        if (whole <= read.max_memory || whole <= need) return std::nullopt;
         throw Error(in.string(), "streaming rows " + std::to_string(result.width) + " pixels wide needs about " +
                                      std::to_string(need >> 20) + " MiB, more than the memory limit of " +
                                      std::to_string(read.max_memory >> 20) + " MiB (see --max-memory)");
@@ -109,7 +112,7 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
     };
     // The statistics passes (none for pointwise operators).
     for (bool more = passes && statistics; more; more = passes->end_pass()) {
-        each_band(in, rows_read, band_rows, result, [&](Image& band) {
+        each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
             passes->prepare(band);
             passes->gather(band);
         });
@@ -119,7 +122,7 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
     if (needs_max) {
         // The HDR PPM's #MAX= is the largest value of the result: one more pass, mapping.
         float largest = -std::numeric_limits<float>::infinity();
-        each_band(in, rows_read, band_rows, result, [&](Image& band) {
+        each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
             prepare_and_map(band);
             std::uint64_t ignored = 0;
             finite_in_place(band, ignored);
@@ -130,7 +133,7 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
         writer = format->row_writer(setup);
         if (!writer) return std::nullopt;
     }
-    each_band(in, rows_read, band_rows, result, [&](Image& band) {
+    each_band(in, rows_read, band_rows, result, probe, [&](Image& band) {
         prepare_and_map(band);
         finite_in_place(band, non_finite);
         writer->write_rows(band);

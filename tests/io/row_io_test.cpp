@@ -16,48 +16,25 @@
 #include "hdrtone/scene.hpp"
 #include "hdrtone/stream.hpp"
 #include "io/row_io.hpp"
+#include "support/row_io_support.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
 namespace {
 
-// Reads the whole file through its row reader, in bands of `band_rows`.
-Image read_in_rows(const std::filesystem::path& path, int band_rows) {
-    auto reader = io::open_row_reader(path, {});
-    if (!reader) throw std::runtime_error("no row reader for " + path.string());
-    Image out(reader->width(), reader->height());
-    Image band;
-    int y = 0;
-    for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
-        EXPECT_LE(n, band_rows);
-        for (int r = 0; r < n; ++r) std::memcpy(out.row(y + r).data(), band.row(r).data(), band.row(r).size_bytes());
-    }
-    EXPECT_EQ(y, out.height());
-    return out;
-}
-
 // read_image and the row reader fail on `path` with the same message, which contains `what`.
 void expect_same_error(const std::filesystem::path& path, const std::string& what) {
-    std::string whole, rows;
-    try { read_image(path); } catch (const Error& e) { whole = e.what(); }
-    try { read_in_rows(path, 5); } catch (const Error& e) { rows = e.what(); }
+    const auto [whole, rows] = test::both_errors(path, 5);
     EXPECT_NE(whole.find(what), std::string::npos) << whole;
     EXPECT_EQ(whole, rows);
 }
 
-void expect_same_bits(const Image& a, const Image& b, const std::string& what) {
-    ASSERT_EQ(a.width(), b.width()) << what;
-    ASSERT_EQ(a.height(), b.height()) << what;
-    for (int y = 0; y < a.height(); ++y) {
-        const auto ra = a.row(y), rb = b.row(y);
-        for (std::size_t i = 0; i < ra.size(); ++i)
-            if (std::bit_cast<std::uint32_t>(ra[i]) != std::bit_cast<std::uint32_t>(rb[i])) {
-                ADD_FAILURE() << what << ": x " << i / 3 << ", y " << y << ", channel " << i % 3 << ": " << ra[i]
-                              << " whole, " << rb[i] << " in rows";
-                return;
-            }
-    }
+Image read_in_rows(const std::filesystem::path& path, int band_rows) {
+    std::optional<Image> rows = test::read_in_rows(path, band_rows);
+    if (!rows) throw std::runtime_error("no row reader for " + path.string());
+    return std::move(*rows);
 }
+using test::expect_same_bits;
 
 TEST(RowReaders, RealFilesReadAsReadImageReadsThem) {
     for (const char* name : {"pfm/rstats.pfm", "pfm/reference_be.pfm", "pfm/reference_le.pfm", "pfm/rstats-gray.pfm",
@@ -101,8 +78,8 @@ TEST(RowReaders, FilesTheyLeaveToReadImage) {
     std::string bytes = test::read_bytes(dir / "a.pfm");
     test::write_bytes(dir / "extra.pfm", bytes + "xx");
     EXPECT_FALSE(io::open_row_reader(dir / "extra.pfm", {}));
-    write_image(dir / "a.ppm", img);
-    EXPECT_FALSE(io::open_row_reader(dir / "a.ppm", {}));  // plain P3: no fixed row size
+    test::write_bytes(dir / "bits.pbm", "P1\n2 1\n0 1\n");
+    EXPECT_FALSE(io::open_row_reader(dir / "bits.pbm", {}));  // plain bitmaps: no row reader
     write_image(dir / "ldr.ppm", img, {.range = Range::ldr, .netpbm = {.binary = true}});
     EXPECT_FALSE(io::open_row_reader(dir / "ldr.ppm", {}));  // LDR: read_image decodes it
 }
@@ -164,7 +141,7 @@ TEST(RowWriters, SameBytesAsTheWholeImageWriters) {
     WriteOptions ldr{.range = Range::ldr};
     WriteOptions ldr6 = ldr;
     ldr6.netpbm.binary = true;
-    std::vector<Case> cases = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}};
+    std::vector<Case> cases = {{"ppm", {}}, {"ppm", p6}, {"ppm", ldr}, {"ppm", ldr6}, {"rgbe", {}}, {"pfm", {}}, {"bmp", ldr}};
     for (auto c : {ExrWriteOptions::Compression::none, ExrWriteOptions::Compression::rle, ExrWriteOptions::Compression::zips,
                    ExrWriteOptions::Compression::zip, ExrWriteOptions::Compression::piz})
         for (auto t : {ExrWriteOptions::PixelType::half, ExrWriteOptions::PixelType::float32})
@@ -188,6 +165,7 @@ TEST(RowWriters, PfmNeedsASeekableOutput) {
     } plain;
     io::RowWriterSetup setup{.width = 4, .height = 4, .options = &options, .out = &plain};
     EXPECT_FALSE(io::pfm_row_writer(setup));
+    EXPECT_FALSE(io::bmp_row_writer(setup));
     EXPECT_TRUE(io::rgbe_row_writer(setup));
 }
 
@@ -230,8 +208,11 @@ TEST(ToneMapFile, NotStreamable) {
     const auto in = test::data_file("hdr/mpi_atrium_3.hdr");
     const OperatorSpec& fattal = *find_operator("fattal02");
     EXPECT_FALSE(tone_map_file(fattal, default_values(fattal), in, dir / "o.ppm", {}, {}));
+    // An input without a row reader (a binary LDR PPM: read_image decodes its input encoding).
+    test::TempDir inputs;
+    write_image(inputs / "ldr.ppm", make_sample_scene(8, 8), {.range = Range::ldr, .netpbm = {.binary = true}});
     const OperatorSpec& clamp = *find_operator("clamp");
-    EXPECT_FALSE(tone_map_file(clamp, default_values(clamp), in, dir / "o.bmp", {}, {.range = Range::ldr}));
+    EXPECT_FALSE(tone_map_file(clamp, default_values(clamp), inputs / "ldr.ppm", dir / "o.bmp", {}, {.range = Range::ldr}));
     EXPECT_TRUE(std::filesystem::is_empty(dir.path()));  // nothing left behind
 }
 
@@ -243,6 +224,11 @@ TEST(ToneMapFile, MaxPixelsDoesNotBoundItMaxMemoryDoes) {
     read.max_pixels = 1000;
     EXPECT_TRUE(tone_map_file(op, default_values(op), in, dir / "o.ppm", read, {.range = Range::ldr}));
     read.max_memory = 1 << 20;
+    // The whole image (8.3 MB at 12 bytes a pixel) takes less than the streaming buffers: left to
+    // the in-memory path, which words the refusal.
+    EXPECT_FALSE(tone_map_file(op, default_values(op), in, dir / "p.ppm", read, {.range = Range::ldr}));
+    // At 1000 bytes a pixel streaming saves memory, and says that it cannot fit either.
+    read.bytes_per_pixel = 1000;
     EXPECT_THROW(tone_map_file(op, default_values(op), in, dir / "p.ppm", read, {.range = Range::ldr}), Error);
     EXPECT_FALSE(std::filesystem::exists(dir / "p.ppm"));
 }
