@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 namespace hdrtone::io::deflate {
 
@@ -40,5 +41,35 @@ constexpr int fixed_literal_length(int symbol) {
     return symbol < 144 ? 8 : symbol < 256 ? 9 : symbol < 280 ? 7 : 8;
 }
 constexpr int fixed_distance_length = 5;
+
+// The code lengths of a dynamic block's literal/length and distance codes (RFC 1951 3.2.7),
+// read with the code length code: `next()` refills the input and returns the next symbol (after
+// decoding it) and the byte position it was at, or -1 for an invalid code; `bits(n)` reads n
+// extra bits; `fail(at, message)` throws. Shared by the whole-buffer and the streaming inflater.
+template <typename Lengths, typename Next, typename Bits, typename Fail>
+void read_code_lengths(Lengths& lengths, int total, Next next, Bits bits, Fail fail) {
+    for (int i = 0; i < total;) {
+        const auto [sym, at] = next();
+        if (sym < 0) fail(at, "invalid code in the code lengths");
+        if (sym < 16) {
+            lengths[i++] = static_cast<std::uint8_t>(sym);
+            continue;
+        }
+        std::uint8_t value = 0;
+        int repeat = 0;
+        if (sym == 16) {
+            if (i == 0) fail(at, "code length repeat (16) with no previous length");
+            value = lengths[i - 1];
+            repeat = 3 + static_cast<int>(bits(2));
+        } else if (sym == 17) {
+            repeat = 3 + static_cast<int>(bits(3));
+        } else {
+            repeat = 11 + static_cast<int>(bits(7));
+        }
+        if (i + repeat > total)
+            fail(at, "code length repeat runs past the " + std::to_string(total) + " lengths of the block");
+        for (int k = 0; k < repeat; ++k) lengths[i++] = value;
+    }
+}
 
 }  // namespace hdrtone::io::deflate

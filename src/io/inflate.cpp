@@ -15,6 +15,7 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
+#include <utility>
 #include <string>
 
 #include "io/checksum.hpp"
@@ -351,33 +352,15 @@ class Inflater {
 
         std::array<std::uint8_t, 286 + 30> lengths{};
         const int total = hlit + hdist;
-        for (int i = 0; i < total;) {
-            in_.refill();
-            const std::size_t at = in_.byte_position();
-            const std::uint32_t e = cl.decode(in_);
-            if (entry_kind(e) == invalid) fail(at, "invalid code in the code lengths");
-            const std::uint32_t sym = entry_value(e);
-            if (sym < 16) {
-                lengths[i++] = static_cast<std::uint8_t>(sym);
-                continue;
-            }
-            std::uint8_t value = 0;
-            int repeat = 0;
-            if (sym == 16) {
-                if (i == 0) fail(at, "code length repeat (16) with no previous length");
-                value = lengths[i - 1];
-                repeat = 3 + static_cast<int>(in_.bits(2));
-            } else if (sym == 17) {
-                repeat = 3 + static_cast<int>(in_.bits(3));
-            } else {
-                repeat = 11 + static_cast<int>(in_.bits(7));
-            }
-            if (i + repeat > total) {
-                fail(at, "code length repeat runs past the " + std::to_string(total) +
-                             " lengths of the block");
-            }
-            for (int k = 0; k < repeat; ++k) lengths[i++] = value;
-        }
+        read_code_lengths(
+            lengths, total,
+            [&] {
+                in_.refill();
+                const std::size_t at = in_.byte_position();
+                const std::uint32_t e = cl.decode(in_);
+                return std::pair{entry_kind(e) == invalid ? -1 : static_cast<int>(entry_value(e)), at};
+            },
+            [&](int n) { return in_.bits(n); }, [&](std::size_t at, const std::string& m) { fail(at, m); });
         check_truncated();
         if (lengths[end_of_block] == 0)
             fail(block_start_, "dynamic block has no end-of-block code");

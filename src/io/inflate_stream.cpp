@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include "io/checksum.hpp"
 #include "io/deflate_tables.hpp"
@@ -211,30 +212,14 @@ void ZlibReader::dynamic_codes() {
 
     std::array<std::uint8_t, 286 + 30> lengths{};
     const int total = hlit + hdist;
-    for (int i = 0; i < total;) {
-        refill();
-        const std::uint64_t at = byte_position();
-        const int sym = decode(cl);
-        if (sym < 0) fail(at, "invalid code in the code lengths");
-        if (sym < 16) {
-            lengths[i++] = static_cast<std::uint8_t>(sym);
-            continue;
-        }
-        std::uint8_t value = 0;
-        int repeat = 0;
-        if (sym == 16) {
-            if (i == 0) fail(at, "code length repeat (16) with no previous length");
-            value = lengths[i - 1];
-            repeat = 3 + static_cast<int>(bits(2));
-        } else if (sym == 17) {
-            repeat = 3 + static_cast<int>(bits(3));
-        } else {
-            repeat = 11 + static_cast<int>(bits(7));
-        }
-        if (i + repeat > total)
-            fail(at, "code length repeat runs past the " + std::to_string(total) + " lengths of the block");
-        for (int k = 0; k < repeat; ++k) lengths[i++] = value;
-    }
+    read_code_lengths(
+        lengths, total,
+        [&] {
+            refill();
+            const std::uint64_t at = byte_position();
+            return std::pair{decode(cl), at};
+        },
+        [&](int n) { return bits(n); }, [&](std::uint64_t at, const std::string& m) { fail(at, m); });
     check_truncated();
     if (lengths[end_of_block] == 0) fail(block_start_, "dynamic block has no end-of-block code");
     if (std::string e = build(literal_, std::span(lengths).first(hlit), true); !e.empty())

@@ -14,6 +14,7 @@
 #include "hdrtone/stream.hpp"
 #include "io/bytes.hpp"
 #include "io/row_io.hpp"
+#include "support/row_io_support.hpp"
 #include "support/test_support.hpp"
 
 namespace hdrtone {
@@ -21,21 +22,13 @@ namespace {
 
 const std::filesystem::path corpus = std::filesystem::path(HDRTONE_SOURCE_DIR) / "tests/corpus/exr";
 
-// The whole file through its row reader in bands of `band_rows`, or nullopt when it has none.
+// The whole file through its row reader in bands of exactly `band_rows` rows (the last one
+// shorter), with read_image's warnings; nullopt when it has none.
 std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows,
                                   const ReadOptions& options = {}) {
-    auto reader = io::open_row_reader(path, options);
-    if (!reader) return std::nullopt;
-    Image out(reader->width(), reader->height());
-    Image band;
-    int y = 0;
-    for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
-        EXPECT_EQ(n, std::min(band_rows, out.height() - y));
-        for (int r = 0; r < n; ++r)
-            std::memcpy(out.row(y + r).data(), band.row(r).data(), band.row(r).size_bytes());
-    }
-    EXPECT_EQ(y, out.height());
-    EXPECT_EQ(reader->warnings(), read_image(path, options).warnings) << path;
+    std::vector<std::string> warnings;
+    std::optional<Image> out = test::read_in_rows(path, band_rows, options, true, &warnings);
+    if (out) EXPECT_EQ(warnings, read_image(path, options).warnings) << path;
     return out;
 }
 

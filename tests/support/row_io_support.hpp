@@ -20,9 +20,11 @@
 namespace hdrtone::test {
 
 // The whole file through its row reader in bands of `band_rows`; nullopt when the format has
-// no row reader for this file.
+// no row reader for this file. `full_bands`: every band but the last has band_rows rows;
+// `warnings`: the reader's after the last row.
 inline std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_rows,
-                                         const ReadOptions& options = {}) {
+                                         const ReadOptions& options = {}, bool full_bands = false,
+                                         std::vector<std::string>* warnings = nullptr) {
     auto reader = io::open_row_reader(path, options);
     if (!reader) return std::nullopt;
     Image out(reader->width(), reader->height());
@@ -30,9 +32,11 @@ inline std::optional<Image> read_in_rows(const std::filesystem::path& path, int 
     int y = 0;
     for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
         EXPECT_LE(n, band_rows);
+        if (full_bands) EXPECT_EQ(n, std::min(band_rows, out.height() - y)) << path;
         for (int r = 0; r < n; ++r) std::copy(band.row(r).begin(), band.row(r).end(), out.row(y + r).begin());
     }
     EXPECT_EQ(y, out.height()) << path;
+    if (warnings) *warnings = reader->warnings();
     return out;
 }
 
