@@ -8,11 +8,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <span>
 #include <utility>
 
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -37,14 +41,17 @@ double ferwerda96_log_tvi_scotopic(double l) {
     return std::pow(0.405 * x + 1.6, 2.18) - 2.86;
 }
 
-Image ferwerda96(Image image, const Ferwerda96Params& params) {
-    if (const float s = params.luminance_scale; s != 1.0f) map_values_in_place(image, [s](float v) { return v * s; });
+std::unique_ptr<StatsGatherer> ferwerda96_gatherer(const Ferwerda96Params& params) {
+    return max_luminance_gatherer(params.luminance_scale);
+}
+
+std::unique_ptr<RowMapper> ferwerda96_mapper(std::span<const double> stats, const Ferwerda96Params& params) {
+    const float s = params.luminance_scale;
     const double l_dmax = params.display_max;
     const double l_da = params.display_adaptation ? *params.display_adaptation : l_dmax / 2;
-    const double l_wa = params.world_adaptation ? *params.world_adaptation : max_luminance(image) / 2.0;
+    const double l_wa = params.world_adaptation ? *params.world_adaptation : stats[0] / 2.0;
     if (!(l_wa > 0)) {  // a black image (the default L_wa of a black image is 0)
-        map_values_in_place(image, [](float) { return 0.0f; });
-        return with_kind(std::move(image), ImageKind::display_linear);
+        return row_mapper([](Image& band) { map_values_in_place(band, [](float) { return 0.0f; }); });
     }
     // The scale factors of eq. 7 (cones) and 8 (rods), and the rods' share k.
     const double m_c = std::pow(10.0, ferwerda96_log_tvi_photopic(l_da) - ferwerda96_log_tvi_photopic(l_wa));
@@ -53,14 +60,23 @@ Image ferwerda96(Image image, const Ferwerda96Params& params) {
     const float cone = static_cast<float>(m_c / l_dmax);
     std::array<float, 3> rod{};
     for (int c = 0; c < 3; ++c) rod[c] = static_cast<float>(rod_tint[c] * m_r * k / l_dmax);
-    Image out = map_pixels(std::move(image), [&](const float* in, float* o) {
-        const float l = pixel_luminance(in);
-        const float r = finite_non_negative(in[0]), g = finite_non_negative(in[1]), b = finite_non_negative(in[2]);
-        o[0] = std::clamp(cone * r + rod[0] * l, 0.0f, 1.0f);
-        o[1] = std::clamp(cone * g + rod[1] * l, 0.0f, 1.0f);
-        o[2] = std::clamp(cone * b + rod[2] * l, 0.0f, 1.0f);
+    return row_mapper([=](Image& band) {
+        band = map_pixels(std::move(band), [&](const float* in, float* o) {
+            // The input in cd/m^2 (--luminance-scale), in the same pass.
+            const float v[3] = {in[0] * s, in[1] * s, in[2] * s};
+            const float l = pixel_luminance(v);
+            const float r = finite_non_negative(v[0]), g = finite_non_negative(v[1]), b = finite_non_negative(v[2]);
+            o[0] = std::clamp(cone * r + rod[0] * l, 0.0f, 1.0f);
+            o[1] = std::clamp(cone * g + rod[1] * l, 0.0f, 1.0f);
+            o[2] = std::clamp(cone * b + rod[2] * l, 0.0f, 1.0f);
+        });
     });
-    return with_kind(std::move(out), ImageKind::display_linear);
+}
+
+Image ferwerda96(Image image, const Ferwerda96Params& params) {
+    image = map_with_stats(std::move(image), ferwerda96_gatherer(params),
+                           [&](std::span<const double> s) { return ferwerda96_mapper(s, params); });
+    return with_kind(std::move(image), ImageKind::display_linear);
 }
 
 }  // namespace hdrtone::tmo

@@ -54,18 +54,31 @@ LuminanceStats stats_of(const Partial& total, double n) {
     return s;
 }
 
+// The luminance of the pixel at rgb with every channel multiplied by `scale` first, as an
+// operator that scales the image in place sees it (the same float products).
+inline float scaled_luminance(const float* rgb, float scale) {
+    const float v[3] = {rgb[0] * scale, rgb[1] * scale, rgb[2] * scale};
+    return pixel_luminance(v);
+}
+
 class LuminanceGatherer final : public StatsGatherer {
 public:
-    explicit LuminanceGatherer(double delta) : delta_(delta) {}
+    LuminanceGatherer(double delta, float scale) : delta_(delta), scale_(scale) {}
     void add_rows(const Image& band) override {
         const float* v = band.values().data();
-        total_ = fold(total_, band.width(), band.height(), delta_, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+        if (scale_ == 1.0f) {
+            total_ = fold(total_, band.width(), band.height(), delta_, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+        } else {
+            total_ = fold(total_, band.width(), band.height(), delta_,
+                          [v, s = scale_](std::size_t i) { return scaled_luminance(v + 3 * i, s); });
+        }
         n_ += static_cast<double>(band.width()) * band.height();
     }
     std::vector<double> finish() override { return luminance_stats_vector(stats_of(total_, n_)); }
 
 private:
     double delta_;
+    float scale_;
     Partial total_;
     double n_ = 0;
 };
@@ -85,21 +98,45 @@ LuminanceStats luminance_stats_from(std::span<const double> v) {
     return {.log_average = v[0], .max = v[1], .min_positive = v[2], .mean = v[3]};
 }
 
-std::unique_ptr<StatsGatherer> luminance_gatherer(double delta) { return std::make_unique<LuminanceGatherer>(delta); }
+std::unique_ptr<StatsGatherer> luminance_gatherer(double delta, float scale) {
+    return std::make_unique<LuminanceGatherer>(delta, scale);
+}
 
-float max_luminance(const Image& image) {
+float max_luminance(const Image& image, float scale) {
     return parallel_reduce_rows(image.height(), image.width(), 0.0f, [&](const RowChunk& c) {
         float m = 0.0f;
         for (int y = c.y0; y < c.y1; ++y) {
             const float* p = image.row(y).data();
-            for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
+            if (scale == 1.0f) {
+                for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
+            } else {
+                for (int x = 0; x < image.width(); ++x) m = std::max(m, scaled_luminance(p + 3 * x, scale));
+            }
         }
         return m;
     }, [](float a, float b) { return std::max(a, b); });
 }
 
+namespace {
+
+// The largest luminance over bands: a maximum, the same in any order.
+class MaxLuminanceGatherer final : public StatsGatherer {
+public:
+    explicit MaxLuminanceGatherer(float scale) : scale_(scale) {}
+    void add_rows(const Image& band) override { max_ = std::max(max_, max_luminance(band, scale_)); }
+    std::vector<double> finish() override { return {max_}; }
+
+private:
+    float scale_;
+    float max_ = 0.0f;
+};
+
+}  // namespace
+
+std::unique_ptr<StatsGatherer> max_luminance_gatherer(float scale) { return std::make_unique<MaxLuminanceGatherer>(scale); }
+
 LuminanceStats luminance_stats(const Image& image, double delta) {
-    LuminanceGatherer g(delta);
+    LuminanceGatherer g(delta, 1.0f);
     g.add_rows(image);
     return luminance_stats_from(g.finish());
 }

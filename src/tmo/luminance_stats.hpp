@@ -26,7 +26,8 @@ LuminanceStats luminance_stats(const Image& image, double delta);
 std::vector<double> luminance_stats_vector(const LuminanceStats& stats);
 LuminanceStats luminance_stats_from(std::span<const double> stats);
 
-// Only the largest pixel luminance (0 for an empty image): no logarithms.
-float max_luminance(const Image& image);
+// Only the largest pixel luminance (0 for an empty image): no logarithms. With `scale`, of the
+// pixels with every channel multiplied by it first (an operator's --luminance-scale).
+float max_luminance(const Image& image, float scale = 1.0f);
 
 }  // namespace hdrtone::tmo

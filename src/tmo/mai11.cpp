@@ -6,12 +6,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -25,16 +30,56 @@ inline float floored_log10(float v) {
     return fast_log2(std::max(v, Mai11Curve::floor_value)) * static_cast<float>(log10_of_2);
 }
 
-}  // namespace
-
-float Mai11Curve::operator()(float value) const {
-    const double t = (floored_log10(value) - log_min) / delta;  // position in bins
-    if (!(t > 0.0)) return nodes.front();
-    if (t >= bins) return nodes.back();
+// The curve at `value`; inline, so that the map over every channel value does not call out.
+inline float curve_at(const float* nodes, float value) {
+    const double t = (floored_log10(value) - Mai11Curve::log_min) / Mai11Curve::delta;  // position in bins
+    if (!(t > 0.0)) return nodes[0];
+    if (t >= Mai11Curve::bins) return nodes[Mai11Curve::bins];
     const int i = static_cast<int>(t);
     const double f = t - i;
     return static_cast<float>(nodes[i] + (nodes[i + 1] - nodes[i]) * f);
 }
+
+using Histogram = std::array<double, Mai11Curve::bins>;
+
+Histogram histogram_of(const Image& image) {
+    const int w = image.width();
+    return parallel_reduce_rows(
+        image.height(), w, Histogram{},
+        [&](const RowChunk& c) {
+            Histogram h{};
+            for (int y = c.y0; y < c.y1; ++y) {
+                const float* px = image.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const double t = (floored_log10(pixel_luminance(px + 3 * x)) - Mai11Curve::log_min) /
+                                     Mai11Curve::delta;
+                    if (t >= 0 && t < Mai11Curve::bins) h[static_cast<int>(t)] += 1;
+                }
+            }
+            return h;
+        },
+        [](Histogram a, const Histogram& b) {
+            for (int k = 0; k < Mai11Curve::bins; ++k) a[k] += b[k];
+            return a;
+        });
+}
+
+// The histogram over bands of rows: whole counts, exact in double in any order.
+class HistogramGatherer final : public StatsGatherer {
+public:
+    void add_rows(const Image& band) override {
+        const Histogram h = histogram_of(band);
+        for (int k = 0; k < Mai11Curve::bins; ++k) total_[k] += h[k];
+    }
+    std::vector<double> finish() override { return {total_.begin(), total_.end()}; }
+
+private:
+    Histogram total_{};
+};
+
+}  // namespace
+
+float Mai11Curve::operator()(float value) const { return curve_at(nodes.data(), value); }
 
 Mai11Curve mai11_curve(const std::vector<double>& counts) {
     // Eq. 17: with p_k the probability of bin k, the slope minimising the expected squared
@@ -62,33 +107,22 @@ Mai11Curve mai11_curve(const std::vector<double>& counts) {
 }
 
 std::vector<double> mai11_histogram(const Image& image) {
-    using Hist = std::array<double, Mai11Curve::bins>;
-    const int w = image.width();
-    const Hist hist = parallel_reduce_rows(
-        image.height(), w, Hist{},
-        [&](const RowChunk& c) {
-            Hist h{};
-            for (int y = c.y0; y < c.y1; ++y) {
-                const float* px = image.row(y).data();
-                for (int x = 0; x < w; ++x) {
-                    const double t = (floored_log10(pixel_luminance(px + 3 * x)) - Mai11Curve::log_min) /
-                                     Mai11Curve::delta;
-                    if (t >= 0 && t < Mai11Curve::bins) h[static_cast<int>(t)] += 1;
-                }
-            }
-            return h;
-        },
-        [](Hist a, const Hist& b) {
-            for (int k = 0; k < Mai11Curve::bins; ++k) a[k] += b[k];
-            return a;
-        });
-    return {hist.begin(), hist.end()};
+    const Histogram h = histogram_of(image);
+    return {h.begin(), h.end()};
+}
+
+std::unique_ptr<StatsGatherer> mai11_gatherer() { return std::make_unique<HistogramGatherer>(); }
+
+std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats) {
+    return row_mapper([curve = mai11_curve(std::vector<double>(stats.begin(), stats.end()))](Image& band) {
+        // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
+        const float* nodes = curve.nodes.data();
+        map_values_in_place(band, [nodes](float v) { return curve_at(nodes, finite_non_negative(v)); });
+    });
 }
 
 Image mai11(Image image, const Mai11Params&) {
-    const Mai11Curve curve = mai11_curve(mai11_histogram(image));
-    // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
-    map_values_in_place(image, [&](float v) { return curve(finite_non_negative(v)); });
+    image = map_with_stats(std::move(image), mai11_gatherer(), [](std::span<const double> s) { return mai11_mapper(s); });
     return with_kind(std::move(image), ImageKind::display_encoded);
 }
 

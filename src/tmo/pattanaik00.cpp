@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
@@ -16,6 +17,8 @@
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -131,13 +134,19 @@ Pattanaik00State pattanaik00_steady_state(double cone, double rod) {
     return {.cone = cone, .rod = rod, .cone_bleach = 2e6 / (2e6 + cone), .rod_bleach = 0.04 / (0.04 + rod)};
 }
 
-Pattanaik00State pattanaik00_state(const Image& image, const Pattanaik00Params& p) {
-    double from_image = 0;
-    if (!p.cone || !p.rod) {
-        const double log_avg = luminance_stats(image, log_delta).log_average - log_delta;
-        from_image = white_factor * std::max(log_avg, 1e-6);
-    }
+namespace {
+
+// The state from the image's log-average (cd/m^2), unless both levels are given.
+Pattanaik00State state_from_log_average(double log_average, const Pattanaik00Params& p) {
+    const double from_image = white_factor * std::max(log_average - log_delta, 1e-6);
     return pattanaik00_steady_state(p.cone ? *p.cone : from_image, p.rod ? *p.rod : from_image);
+}
+
+}  // namespace
+
+Pattanaik00State pattanaik00_state(const Image& image, const Pattanaik00Params& p) {
+    if (p.cone && p.rod) return pattanaik00_steady_state(*p.cone, *p.rod);
+    return state_from_log_average(luminance_stats(image, log_delta).log_average, p);
 }
 
 Pattanaik00State pattanaik00_step(const Pattanaik00State& s, double goal_cone, double goal_rod, double dt) {
@@ -154,8 +163,28 @@ Pattanaik00State pattanaik00_step(const Pattanaik00State& s, double goal_cone, d
 
 namespace {
 
-// The model on an image in cd/m^2.
-Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik00State& state);
+// The global model on an image in input units: each pixel is multiplied by `scale` (to cd/m^2)
+// and mapped in the same pass.
+void map_global(Image& image, float scale, const Pattanaik00State& state) {
+    const DisplayMap display(state);
+    const float inv_slope_d = static_cast<float>(1.0 / display.display_slope());
+    const Receptors r = receptors(state);
+    const int w = image.width();
+    parallel_for_rows(image.height(), w, [&](const RowChunk& c) {
+        for (int y = c.y0; y < c.y1; ++y) {
+            float* px = image.row(y).data();
+            for (int x = 0; x < w; ++x) {
+                float* p = px + 3 * x;
+                if (scale != 1.0f) p[0] *= scale, p[1] *= scale, p[2] *= scale;
+                map_pixel(p, pixel_luminance(p), r, display, inv_slope_d);
+            }
+        }
+    });
+    image.set_kind(ImageKind::display_linear);
+}
+
+// The local model on an image in cd/m^2.
+Image apply_local(Image image, const Pattanaik00State& state);
 
 void to_luminance_units(Image& image, float scale) {
     if (scale != 1.0f) map_values_in_place(image, [scale](float v) { return v * scale; });
@@ -163,33 +192,41 @@ void to_luminance_units(Image& image, float scale) {
 
 }  // namespace
 
+std::unique_ptr<StatsGatherer> pattanaik00_gatherer(const Pattanaik00Params& params) {
+    if (params.local) return nullptr;
+    return luminance_gatherer(log_delta, params.luminance_scale);
+}
+
+std::unique_ptr<RowMapper> pattanaik00_mapper(std::span<const double> stats, const Pattanaik00Params& params) {
+    const Pattanaik00State state = state_from_log_average(luminance_stats_from(stats).log_average, params);
+    return row_mapper([state, scale = params.luminance_scale](Image& band) { map_global(band, scale, state); });
+}
+
 Image pattanaik00(Image image, const Pattanaik00Params& params) {
+    if (!params.local) {
+        return map_with_stats(std::move(image), pattanaik00_gatherer(params),
+                              [&](std::span<const double> s) { return pattanaik00_mapper(s, params); });
+    }
     to_luminance_units(image, params.luminance_scale);
     const Pattanaik00State state = pattanaik00_state(image, params);
-    return apply_model(std::move(image), params, state);
+    return apply_local(std::move(image), state);
 }
 
 Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik00State& state) {
+    if (!params.local) {
+        map_global(image, params.luminance_scale, state);
+        return image;
+    }
     to_luminance_units(image, params.luminance_scale);
-    return apply_model(std::move(image), params, state);
+    return apply_local(std::move(image), state);
 }
 
 namespace {
 
-Image apply_model(Image image, const Pattanaik00Params& params, const Pattanaik00State& state) {
+Image apply_local(Image image, const Pattanaik00State& state) {
     const DisplayMap display(state);
     const float inv_slope_d = static_cast<float>(1.0 / display.display_slope());
     const int w = image.width(), h = image.height();
-    if (!params.local) {
-        const Receptors r = receptors(state);
-        parallel_for_rows(h, w, [&](const RowChunk& c) {
-            for (int y = c.y0; y < c.y1; ++y) {
-                float* px = image.row(y).data();
-                for (int x = 0; x < w; ++x) map_pixel(px + 3 * x, pixel_luminance(px + 3 * x), r, display, inv_slope_d);
-            }
-        });
-        return with_kind(std::move(image), ImageKind::display_linear);
-    }
     // Local: each pixel adapts to the mean luminance of the disc of radius 4 around it, each
     // neighbour weighted by exp(-(log5 L(q) - log5 L(p))^6), so that pixels across an edge
     // (a factor of 5 and more) barely count and no halo forms. Every pixel of the disc inside

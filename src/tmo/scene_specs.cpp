@@ -4,6 +4,8 @@
 // parameter structs.
 
 #include <array>
+#include <span>
+#include <string_view>
 #include <utility>
 
 #include "hdrtone/tmo/ferwerda96.hpp"
@@ -83,6 +85,34 @@ constexpr std::array pattanaik00_params{
     param<&Pattanaik00Params::luminance_scale>(luminance_scale_spec),
 };
 
+// mai11's statistics: the histogram, one count per bin, named "bin_0" .. "bin_149".
+constexpr int mai11_bins = tmo::Mai11Curve::bins;
+constexpr auto mai11_bin_names = [] {
+    std::array<std::array<char, 8>, mai11_bins> names{};
+    for (int k = 0; k < mai11_bins; ++k) {
+        auto& n = names[k];
+        n[0] = 'b', n[1] = 'i', n[2] = 'n', n[3] = '_';
+        int at = 4;
+        if (k >= 100) n[at++] = static_cast<char>('0' + k / 100);
+        if (k >= 10) n[at++] = static_cast<char>('0' + k / 10 % 10);
+        n[at] = static_cast<char>('0' + k % 10);
+    }
+    return names;
+}();
+constexpr auto mai11_stats = [] {
+    std::array<StatSpec, mai11_bins> specs{};
+    for (int k = 0; k < mai11_bins; ++k) {
+        const auto& n = mai11_bin_names[k];
+        specs[k] = {.name = std::string_view(n.data(), k >= 100 ? 7 : k >= 10 ? 6 : 5),
+                    .help = "pixels whose log10 luminance falls in this 0.1-decade bin, from -6"};
+    }
+    return specs;
+}();
+
+constexpr std::array<StatSpec, 1> ferwerda96_stats{{
+    {.name = "max", .help = "the largest luminance, cd/m^2 (after --luminance-scale)", .luminance = true},
+}};
+
 constexpr std::array kimkautz08_tunables{TunableParam{"c1", 0.5, 6, false}, TunableParam{"c2", 0.2, 1.5, false}};
 constexpr std::array vanhateren06_tunables{TunableParam{"pupil-area", 1, 1000, true}};
 constexpr std::array ferwerda96_tunables{TunableParam{"display-max", 10, 1000, true}};
@@ -90,7 +120,7 @@ constexpr std::array pattanaik00_tunables{TunableParam{"cone", 0.01, 1e4, true}}
 
 }  // namespace
 
-const OperatorSpec mai11 = typed_operator<Mai11Params>({
+const OperatorSpec mai11 = typed_split<Mai11Params>(typed_operator<Mai11Params>({
     .name = "mai11",
     .summary = "tone curve minimising the 8-bit encoding error for the image's histogram, per channel",
     .description =
@@ -104,7 +134,10 @@ const OperatorSpec mai11 = typed_operator<Mai11Params>({
     .output = OutputKind::display_encoded,
     .scope = Scope::global,
     .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
-}, [](Image img, const Mai11Params& p) { return tmo::mai11(std::move(img), p); });
+    .stats = mai11_stats,
+}, [](Image img, const Mai11Params& p) { return tmo::mai11(std::move(img), p); }),
+    [](const Mai11Params&, int, int) { return tmo::mai11_gatherer(); },
+    [](std::span<const double> s, const Mai11Params&) { return tmo::mai11_mapper(s); });
 
 const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
     .name = "kimkautz08",
@@ -122,7 +155,7 @@ const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
     .work_bytes_per_pixel = 18,  // luminance plane + percentile buckets: measured peak 26 B/px
 }, [](Image img, const KimKautz08Params& p) { return tmo::kimkautz08(std::move(img), p); });
 
-const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
+const OperatorSpec vanhateren06 = typed_split<VanHateren06Params>(typed_operator<VanHateren06Params>({
     .name = "vanhateren06",
     .summary = "static model of human cones (van Hateren)",
     .description =
@@ -136,9 +169,12 @@ const OperatorSpec vanhateren06 = typed_operator<VanHateren06Params>({
     .params = vanhateren06_params,
     .tunables = vanhateren06_tunables,
     .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
-}, [](Image img, const VanHateren06Params& p) { return tmo::vanhateren06(std::move(img), p); });
+    .stats = luminance_stat_specs,
+}, [](Image img, const VanHateren06Params& p) { return tmo::vanhateren06(std::move(img), p); }),
+    [](const VanHateren06Params&, int, int) { return tmo::vanhateren06_gatherer(); },
+    [](std::span<const double> s, const VanHateren06Params& p) { return tmo::vanhateren06_mapper(s, p); });
 
-const OperatorSpec ferwerda96 = typed_operator<Ferwerda96Params>({
+const OperatorSpec ferwerda96 = typed_split<Ferwerda96Params>(typed_operator<Ferwerda96Params>({
     .name = "ferwerda96",
     .summary = "threshold-versus-intensity matching of scene and display, cones and rods",
     .description =
@@ -153,9 +189,12 @@ const OperatorSpec ferwerda96 = typed_operator<Ferwerda96Params>({
     .params = ferwerda96_params,
     .tunables = ferwerda96_tunables,
     .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
-}, [](Image img, const Ferwerda96Params& p) { return tmo::ferwerda96(std::move(img), p); });
+    .stats = ferwerda96_stats,
+}, [](Image img, const Ferwerda96Params& p) { return tmo::ferwerda96(std::move(img), p); }),
+    [](const Ferwerda96Params& p, int, int) { return tmo::ferwerda96_gatherer(p); },
+    [](std::span<const double> s, const Ferwerda96Params& p) { return tmo::ferwerda96_mapper(s, p); });
 
-const OperatorSpec pattanaik00 = typed_operator<Pattanaik00Params>({
+const OperatorSpec pattanaik00 = typed_split<Pattanaik00Params>(typed_operator<Pattanaik00Params>({
     .name = "pattanaik00",
     .summary = "visual adaptation model of cones and rods (static), global or local",
     .description =
@@ -173,6 +212,9 @@ const OperatorSpec pattanaik00 = typed_operator<Pattanaik00Params>({
     .params = pattanaik00_params,
     .tunables = pattanaik00_tunables,
     .work_bytes_per_pixel = 26,  // --local: luminance and log5 planes, measured peak 26 B/px in all
-}, [](Image img, const Pattanaik00Params& p) { return tmo::pattanaik00(std::move(img), p); });
+    .stats = luminance_stat_specs,
+}, [](Image img, const Pattanaik00Params& p) { return tmo::pattanaik00(std::move(img), p); }),
+    [](const Pattanaik00Params& p, int, int) { return tmo::pattanaik00_gatherer(p); },
+    [](std::span<const double> s, const Pattanaik00Params& p) { return tmo::pattanaik00_mapper(s, p); });
 
 }  // namespace hdrtone::specs

@@ -13,8 +13,12 @@
 #include "hdrtone/tmo/basic.hpp"
 #include "hdrtone/tmo/display_curves.hpp"
 #include "hdrtone/tmo/drago03.hpp"
+#include "hdrtone/tmo/ferwerda96.hpp"
+#include "hdrtone/tmo/mai11.hpp"
+#include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "hdrtone/tmo/reinhard05.hpp"
+#include "hdrtone/tmo/vanhateren06.hpp"
 
 namespace hdrtone::tmo {
 
@@ -32,8 +36,11 @@ std::unique_ptr<StatsGatherer> value_range_gatherer();
 std::unique_ptr<RowMapper> equalize_mapper(std::span<const double> stats, const EqualizeParams& params);
 std::unique_ptr<RowMapper> gamma_mapper(std::span<const double> stats, const GammaParams& params);
 
-// luminance_stats.cpp: LuminanceStats as {log_average, max, min_positive, mean}.
-std::unique_ptr<StatsGatherer> luminance_gatherer(double delta);
+// luminance_stats.cpp: LuminanceStats as {log_average, max, min_positive, mean}; with `scale`,
+// of the pixels with every channel multiplied by it (an operator's --luminance-scale, applied
+// in place before the statistics). max_luminance_gatherer: {max} alone, no logarithms.
+std::unique_ptr<StatsGatherer> luminance_gatherer(double delta, float scale = 1.0f);
+std::unique_ptr<StatsGatherer> max_luminance_gatherer(float scale = 1.0f);
 
 // reinhard02.cpp: the luminance statistics; null with --auto-key (exact percentiles) or --local.
 std::unique_ptr<StatsGatherer> reinhard02_gatherer(const Reinhard02Params& params);
@@ -52,5 +59,22 @@ std::unique_ptr<RowMapper> reinhard05_mapper(std::span<const double> stats, cons
 std::unique_ptr<StatsGatherer> reinhard_extended_gatherer(const ReinhardExtendedParams& params);
 std::unique_ptr<RowMapper> reinhard_extended_mapper(std::span<const double> stats,
                                                     const ReinhardExtendedParams& params);
+
+// mai11.cpp: the histogram of log10 luminance, Mai11Curve::bins counts.
+std::unique_ptr<StatsGatherer> mai11_gatherer();
+std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats);
+
+// vanhateren06.cpp: the luminance statistics (delta 0; the map reads max and min_positive).
+std::unique_ptr<StatsGatherer> vanhateren06_gatherer();
+std::unique_ptr<RowMapper> vanhateren06_mapper(std::span<const double> stats, const VanHateren06Params& params);
+
+// ferwerda96.cpp: the largest luminance after --luminance-scale.
+std::unique_ptr<StatsGatherer> ferwerda96_gatherer(const Ferwerda96Params& params);
+std::unique_ptr<RowMapper> ferwerda96_mapper(std::span<const double> stats, const Ferwerda96Params& params);
+
+// pattanaik00.cpp, global mode: the luminance statistics after --luminance-scale (delta
+// 1e-4); null with --local.
+std::unique_ptr<StatsGatherer> pattanaik00_gatherer(const Pattanaik00Params& params);
+std::unique_ptr<RowMapper> pattanaik00_mapper(std::span<const double> stats, const Pattanaik00Params& params);
 
 }  // namespace hdrtone::tmo

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -12,6 +14,8 @@
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
@@ -88,17 +92,26 @@ double vanhateren06_response(double trolands) {
     return std::clamp(1.0 - vanhateren06_outer_segment(trolands) / x_max, 0.0, 1.0);
 }
 
-Image vanhateren06(Image image, const VanHateren06Params& params) {
-    const LuminanceStats stats = luminance_stats(image, 0.0);
+std::unique_ptr<StatsGatherer> vanhateren06_gatherer() { return luminance_gatherer(0.0); }
+
+std::unique_ptr<RowMapper> vanhateren06_mapper(std::span<const double> stats, const VanHateren06Params& params) {
+    const LuminanceStats s = luminance_stats_from(stats);
     const float area = params.pupil_area * params.luminance_scale;
-    const ResponseTable table(stats.min_positive * area, stats.max * area);
-    Image out = map_luminance_curve(
-        std::move(image), params.color, [&](float l) { return table(l * area); },
-        [&](float l) { return table.slope(l * area); });
-    // The ratio can push a saturated pixel's channel above the response, and above 1: the
-    // display cannot show it, so it is clipped here (the result is final display values).
-    map_values_in_place(out, [](float v) { return std::min(v, 1.0f); });
-    return with_kind(std::move(out), ImageKind::display_encoded);
+    const ColorParams color = params.color;
+    return row_mapper([table = ResponseTable(s.min_positive * area, s.max * area), area, color](Image& band) {
+        band = map_luminance_curve(
+            std::move(band), color, [&](float l) { return table(l * area); },
+            [&](float l) { return table.slope(l * area); });
+        // The ratio can push a saturated pixel's channel above the response, and above 1: the
+        // display cannot show it, so it is clipped here (the result is final display values).
+        map_values_in_place(band, [](float v) { return std::min(v, 1.0f); });
+    });
+}
+
+Image vanhateren06(Image image, const VanHateren06Params& params) {
+    image = map_with_stats(std::move(image), vanhateren06_gatherer(),
+                           [&](std::span<const double> s) { return vanhateren06_mapper(s, params); });
+    return with_kind(std::move(image), ImageKind::display_encoded);
 }
 
 }  // namespace hdrtone::tmo

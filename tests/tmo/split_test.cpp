@@ -108,6 +108,12 @@ TEST(Split, NonDefaultParametersToo) {
         {"reinhard05", {{"chromatic", "0.5"}, {"light", "0.3"}, {"brightness", "1"}}},
         {"reinhard-extended", {{"white", "3"}}},
         {"clamp-gamma", {{"value", "4"}, {"exposure", "-2"}}},
+        {"mai11", {{"exposure", "3"}}},
+        {"vanhateren06", {{"pupil-area", "50"}, {"color", "mantiuk09"}, {"luminance-scale", "1"}}},
+        {"ferwerda96", {{"display-max", "300"}, {"luminance-scale", "3.5"}}},
+        {"ferwerda96", {{"world-adaptation", "30"}}},
+        {"pattanaik00", {{"cone", "10"}, {"luminance-scale", "7"}}},
+        {"pattanaik00", {{"cone", "10"}, {"rod", "0.5"}}},
     };
     for (const auto& [name, params] : cases) {
         const OperatorSpec* op = find_operator(name);
@@ -154,6 +160,11 @@ TEST(Split, WholeImageParametersDoNotSplit) {
     set_param(r02, values, "local", "");
     EXPECT_FALSE(splits(r02, values));
     EXPECT_FALSE(splits(*find_operator("fattal02"), default_values(*find_operator("fattal02"))));
+    const OperatorSpec& p00 = *find_operator("pattanaik00");
+    values = default_values(p00);
+    EXPECT_TRUE(splits(p00, values));
+    set_param(p00, values, "local", "");
+    EXPECT_FALSE(splits(p00, values));  // the local adaptation reads the neighbourhood
 }
 
 TEST(Split, ReplacedStatisticsChangeTheMap) {
