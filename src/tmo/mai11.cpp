@@ -22,22 +22,27 @@ namespace hdrtone::tmo {
 
 namespace {
 
-constexpr double log10_of_2 = 0.30102999566398119521;
+// Bins per decade (1 / Mai11Curve::delta) and, in float, bins per octave.
+constexpr double bins_per_decade = 10.0;
+constexpr float bins_per_octave = static_cast<float>(0.30102999566398119521 * bins_per_decade);
+constexpr float bins_below_one = static_cast<float>(-Mai11Curve::log_min * bins_per_decade);
 
-// log10 of a value floored at Mai11Curve::floor_value (pfstmo's floor: zeros and the
-// darkest values share the bin of 1e-5).
-inline float floored_log10(float v) {
-    return fast_log2(std::max(v, Mai11Curve::floor_value)) * static_cast<float>(log10_of_2);
+// The position in bins of log10 of a value floored at Mai11Curve::floor_value (pfstmo's
+// floor: zeros and the darkest values share the bin of 1e-5), in float: the histogram and the
+// curve both use it, so a value is mapped through the bin it was counted in.
+inline float bin_position(float v) {
+    // NaN takes the floor too: the position stays finite, its conversion to int defined.
+    return fast_log2(v > Mai11Curve::floor_value ? v : Mai11Curve::floor_value) * bins_per_octave + bins_below_one;
 }
 
-// The curve at `value`; inline, so that the map over every channel value does not call out.
+// The curve at `value`, without branches; inline, so the map over every channel value does not
+// call out.
 inline float curve_at(const float* nodes, float value) {
-    const double t = (floored_log10(value) - Mai11Curve::log_min) / Mai11Curve::delta;  // position in bins
-    if (!(t > 0.0)) return nodes[0];
-    if (t >= Mai11Curve::bins) return nodes[Mai11Curve::bins];
-    const int i = static_cast<int>(t);
-    const double f = t - i;
-    return static_cast<float>(nodes[i] + (nodes[i + 1] - nodes[i]) * f);
+    constexpr int bins = Mai11Curve::bins;
+    const float t = std::clamp(bin_position(value), 0.0f, static_cast<float>(bins));
+    const int i = std::min(static_cast<int>(t), bins - 1);
+    const float f = t - static_cast<float>(i);
+    return nodes[i] + (nodes[i + 1] - nodes[i]) * f;
 }
 
 using Histogram = std::array<double, Mai11Curve::bins>;
@@ -51,9 +56,8 @@ Histogram histogram_of(const Image& image) {
             for (int y = c.y0; y < c.y1; ++y) {
                 const float* px = image.row(y).data();
                 for (int x = 0; x < w; ++x) {
-                    const double t = (floored_log10(pixel_luminance(px + 3 * x)) - Mai11Curve::log_min) /
-                                     Mai11Curve::delta;
-                    if (t >= 0 && t < Mai11Curve::bins) h[static_cast<int>(t)] += 1;
+                    const float t = bin_position(pixel_luminance(px + 3 * x));
+                    if (t >= 0.0f && t < static_cast<float>(Mai11Curve::bins)) h[static_cast<int>(t)] += 1;
                 }
             }
             return h;
@@ -79,7 +83,9 @@ private:
 
 }  // namespace
 
-float Mai11Curve::operator()(float value) const { return curve_at(nodes.data(), value); }
+float Mai11Curve::operator()(float value) const {
+    return std::isnan(value) ? nodes.front() : curve_at(nodes.data(), value);
+}
 
 Mai11Curve mai11_curve(const std::vector<double>& counts) {
     // Eq. 17: with p_k the probability of bin k, the slope minimising the expected squared
