@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <bit>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <utility>
@@ -27,20 +29,35 @@ constexpr double bins_per_decade = 10.0;
 constexpr float bins_per_octave = static_cast<float>(0.30102999566398119521 * bins_per_decade);
 constexpr float bins_below_one = static_cast<float>(-Mai11Curve::log_min * bins_per_decade);
 
-// The position in bins of log10 of a value floored at Mai11Curve::floor_value (pfstmo's
-// floor: zeros and the darkest values share the bin of 1e-5), in float: the histogram and the
-// curve both use it, so a value is mapped through the bin it was counted in.
-inline float bin_position(float v) {
-    // NaN takes the floor too: the position stays finite, its conversion to int defined.
-    return fast_log2(v > Mai11Curve::floor_value ? v : Mai11Curve::floor_value) * bins_per_octave + bins_below_one;
+// The position in bins of log10 x for x at or above Mai11Curve::floor_value (pfstmo's floor:
+// zeros and the darkest values share the bin of 1e-5), in float; fast_log2 of a positive
+// normal x without its selects for zero, infinity and subnormals, which keeps the loops over
+// it vectorisable. The histogram and the curve both use it, so a value is mapped through the
+// bin it was counted in.
+inline float floored_position(float x) {
+    const fast_math_detail::Split xs = fast_math_detail::split_normal(x);
+    return (static_cast<float>(xs.e) + fast_math_detail::log2_mantissa(xs.m)) * bins_per_octave + bins_below_one;
+}
+inline float floored(float v) { return v > Mai11Curve::floor_value ? v : Mai11Curve::floor_value; }  // NaN too
+
+// finite_non_negative(v) floored at Mai11Curve::floor_value, on the bits as signed integers
+// (one comparison each way, which vectorises): NaN, infinities, negative values and anything
+// below the floor give the floor.
+inline float finite_floored(float v) {
+    const std::int32_t bits = std::bit_cast<std::int32_t>(v);
+    const bool keep = bits > std::bit_cast<std::int32_t>(Mai11Curve::floor_value) && bits < 0x7f800000;
+    return keep ? v : Mai11Curve::floor_value;
 }
 
-// The curve at `value`, without branches; inline, so the map over every channel value does not
-// call out.
-inline float curve_at(const float* nodes, float value) {
-    constexpr int bins = Mai11Curve::bins;
-    const float t = std::clamp(bin_position(value), 0.0f, static_cast<float>(bins));
-    const int i = std::min(static_cast<int>(t), bins - 1);
+// The position of a floored value clamped to the curve's nodes, [0, bins]; and the curve
+// there, interpolated between the nodes, without branches.
+inline float node_position(float x) {
+    const float t = floored_position(x);
+    constexpr float last = static_cast<float>(Mai11Curve::bins);
+    return t > 0.0f ? (t < last ? t : last) : 0.0f;
+}
+inline float interpolate(const float* nodes, float t) {
+    const int i = std::min(static_cast<int>(t), Mai11Curve::bins - 1);
     const float f = t - static_cast<float>(i);
     return nodes[i] + (nodes[i + 1] - nodes[i]) * f;
 }
@@ -56,7 +73,7 @@ Histogram histogram_of(const Image& image) {
             for (int y = c.y0; y < c.y1; ++y) {
                 const float* px = image.row(y).data();
                 for (int x = 0; x < w; ++x) {
-                    const float t = bin_position(pixel_luminance(px + 3 * x));
+                    const float t = floored_position(floored(pixel_luminance(px + 3 * x)));
                     if (t >= 0.0f && t < static_cast<float>(Mai11Curve::bins)) h[static_cast<int>(t)] += 1;
                 }
             }
@@ -84,7 +101,7 @@ private:
 }  // namespace
 
 float Mai11Curve::operator()(float value) const {
-    return std::isnan(value) ? nodes.front() : curve_at(nodes.data(), value);
+    return std::isnan(value) ? nodes.front() : interpolate(nodes.data(), node_position(floored(value)));
 }
 
 Mai11Curve mai11_curve(const std::vector<double>& counts) {
@@ -122,8 +139,14 @@ std::unique_ptr<StatsGatherer> mai11_gatherer() { return std::make_unique<Histog
 std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats) {
     return row_mapper([curve = mai11_curve(std::vector<double>(stats.begin(), stats.end()))](Image& band) {
         // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
+        // Three loops over each row: the first two vectorise (four values per SSE2 vector; GCC
+        // 12 does not if-convert them as one loop), the table look-ups do not.
         const float* nodes = curve.nodes.data();
-        map_values_in_place(band, [nodes](float v) { return curve_at(nodes, finite_non_negative(v)); });
+        map_rows_in_place(band, [nodes](std::span<float> row) {
+            for (float& v : row) v = finite_floored(v);
+            for (float& v : row) v = node_position(v);
+            for (float& v : row) v = interpolate(nodes, v);
+        });
     });
 }
 
