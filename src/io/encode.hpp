@@ -19,7 +19,9 @@ namespace hdrtone::io {
 inline unsigned quantise(float v, unsigned max_code) {
     if (!(v > 0.0f)) return 0;
     if (v >= 1.0f) return max_code;
-    return static_cast<unsigned>(std::lround(v * static_cast<float>(max_code)));
+    // lround of the positive product as truncation of the sum in double: exact (no product
+    // reaches 2^52), and inline where lround is a call per value.
+    return static_cast<unsigned>(static_cast<double>(v * static_cast<float>(max_code)) + 0.5);
 }
 
 // How many values of the image `pred` holds for, counted in parallel: one partial per row

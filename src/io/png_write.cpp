@@ -173,30 +173,66 @@ void pack_row(const PngLayout& layout, const unsigned char* codes, int width, un
     }
 }
 
+// The Paeth predictor (section 9.4) with selects instead of branches, so the loops over it
+// vectorise; the same value as png::paeth_predictor.
+inline int paeth_select(int a, int b, int c) {
+    const int p = a + b - c;
+    const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+    const int bc = pb <= pc ? b : c;
+    return pa <= pb && pa <= pc ? a : bc;
+}
+
+// The cost of a filtered byte: its absolute value as a signed byte.
+inline unsigned byte_cost(int filtered) { return static_cast<unsigned>(std::abs(static_cast<int>(static_cast<signed char>(filtered)))); }
+
 // Writes filter type + filtered bytes of `row` (with `above` the previous row, zeros for the
 // first) into `out`, choosing the filter by the minimum sum of absolute signed differences.
+// The five costs are summed first, without storing any filtered byte, and only the chosen
+// filter is then applied: two passes over the row, both branch-free.
 void filter_row(std::span<const unsigned char> row, std::span<const unsigned char> above,
-                std::size_t bpp, std::array<std::vector<unsigned char>, 5>& scratch,
-                unsigned char* out) {
+                std::size_t bpp, unsigned char* out) {
     const std::size_t n = row.size();
+    const unsigned char* x = row.data();
+    const unsigned char* up = above.data();
+    const std::size_t head = std::min(bpp, n);  // the bytes with no left neighbour: a = c = 0
     std::array<std::uint64_t, 5> cost{};
-    for (int f = 0; f < 5; ++f) scratch[f].resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const int x = row[i], a = i >= bpp ? row[i - bpp] : 0, b = above[i],
-                  c = i >= bpp ? above[i - bpp] : 0;
-        const unsigned char r[5] = {
-            static_cast<unsigned char>(x), static_cast<unsigned char>(x - a),
-            static_cast<unsigned char>(x - b), static_cast<unsigned char>(x - ((a + b) >> 1)),
-            static_cast<unsigned char>(x - png::paeth_predictor(a, b, c))};
-        for (int f = 0; f < 5; ++f) {
-            scratch[f][i] = r[f];
-            cost[f] +=
-                static_cast<unsigned>(std::abs(static_cast<int>(static_cast<signed char>(r[f]))));
+    for (std::size_t i = 0; i < head; ++i) {
+        cost[0] += byte_cost(x[i]);
+        cost[1] += byte_cost(x[i]);
+        cost[2] += byte_cost(x[i] - up[i]);
+        cost[3] += byte_cost(x[i] - (up[i] >> 1));
+        cost[4] += byte_cost(x[i] - paeth_select(0, up[i], 0));
+    }
+    // In blocks, so that 32-bit sums (at most 128 a byte) cannot overflow and vectorise.
+    constexpr std::size_t block = std::size_t{1} << 20;
+    for (std::size_t start = head; start < n; start += block) {
+        const std::size_t end = std::min(n, start + block);
+        std::uint32_t c0 = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
+        for (std::size_t i = start; i < end; ++i) {
+            const int v = x[i], a = x[i - bpp], b = up[i], c = up[i - bpp];
+            c0 += byte_cost(v);
+            c1 += byte_cost(v - a);
+            c2 += byte_cost(v - b);
+            c3 += byte_cost(v - ((a + b) >> 1));
+            c4 += byte_cost(v - paeth_select(a, b, c));
         }
+        cost[0] += c0, cost[1] += c1, cost[2] += c2, cost[3] += c3, cost[4] += c4;
     }
     const int best = static_cast<int>(std::min_element(cost.begin(), cost.end()) - cost.begin());
     out[0] = static_cast<unsigned char>(best);
-    std::copy(scratch[best].begin(), scratch[best].end(), out + 1);
+    unsigned char* f = out + 1;
+    auto apply = [&](auto predict) {
+        for (std::size_t i = 0; i < head; ++i) f[i] = static_cast<unsigned char>(x[i] - predict(0, up[i], 0));
+        for (std::size_t i = head; i < n; ++i)
+            f[i] = static_cast<unsigned char>(x[i] - predict(x[i - bpp], up[i], up[i - bpp]));
+    };
+    switch (best) {
+        case png::none: std::copy(x, x + n, f); break;
+        case png::sub: apply([](int a, int, int) { return a; }); break;
+        case png::up: apply([](int, int b, int) { return b; }); break;
+        case png::average: apply([](int a, int b, int) { return (a + b) >> 1; }); break;
+        default: apply([](int a, int b, int c) { return paeth_select(a, b, c); }); break;
+    }
 }
 
 void check_bits(int bits) {
@@ -259,7 +295,6 @@ class PngRowWriter final : public RowWriter {
         // each counts its clipped values, summed in chunk order.
         clipped_ += parallel_reduce_rows(n, width_, std::uint64_t{0}, [&](const RowChunk& c) {
             std::vector<unsigned char> codes(code_row), row(row_bytes), above(row_bytes);
-            std::array<std::vector<unsigned char>, 5> scratch;
             std::uint64_t clipped = 0;
             if (c.y0 > 0) {
                 quantise_row(image, y0 + c.y0 - 1, bits_, codes.data());
@@ -273,7 +308,7 @@ class PngRowWriter final : public RowWriter {
                 quantise_row(image, y0 + y, bits_, codes.data());
                 pack_row(layout_, codes.data(), width_, row.data());
                 if (layout_.adaptive_filter()) {
-                    filter_row(row, above, bpp, scratch, out);
+                    filter_row(row, above, bpp, out);
                 } else {
                     out[0] = png::none;
                     std::copy(row.begin(), row.end(), out + 1);
