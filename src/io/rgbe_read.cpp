@@ -499,38 +499,55 @@ public:
         if (rows <= 0) return 0;
         if (band.width() != w || band.height() != rows) band = Image(w, rows, Image::Uninitialized{});
         if (codes_.size() < 4 * h_.width * static_cast<std::uint64_t>(rows)) codes_.resize(4 * h_.width * rows);
+        // The band's scanlines are located and checked one after the other (a walk that stores
+        // nothing and skips literals), then run-length decoded and converted in parallel.
+        fill(static_cast<std::size_t>(rows) * window_);
+        const Input in(std::span<const unsigned char>(buf_.data() + start_, buf_.size() - start_), path_, options_,
+                       base_);
+        starts_.resize(static_cast<std::size_t>(rows) + 1);
+        std::size_t pos = 0;
         for (int r = 0; r < rows; ++r) {
-            fill();
-            const Input in(std::span<const unsigned char>(buf_.data() + start_, buf_.size() - start_), path_, options_,
-                           base_);
-            std::size_t pos = 0;
-            ++encodings_[static_cast<int>(read_scanline(in, pos, h_.width, next_ + r, codes_.data() + 4 * h_.width * r))];
-            start_ += pos;
-            base_ += pos;
+            starts_[r] = pos;
+            ++encodings_[static_cast<int>(read_scanline(in, pos, h_.width, next_ + r, nullptr))];
         }
-        parallel_for_rows(rows, w, [&](const RowChunk& c) {
-            for (int y = c.y0; y < c.y1; ++y) decode_scanline(h_, codes_.data() + 4 * h_.width * y, h_.width, band.row(y).data());
-        });
-        if (matrix_) apply_matrix(band, *matrix_);
-        overflowed_ += clamp_infinities(band.values());
+        const bool clamp_here = !matrix_;  // else after the matrix, which can overflow too
+        overflowed_ += parallel_reduce_rows(rows, w, std::uint64_t{0}, [&](const RowChunk& c) {
+            std::uint64_t overflowed = 0;
+            for (int y = c.y0; y < c.y1; ++y) {
+                std::size_t p = starts_[y];
+                unsigned char* codes = codes_.data() + 4 * h_.width * y;
+                read_scanline(in, p, h_.width, next_ + y, codes);
+                decode_scanline(h_, codes, h_.width, band.row(y).data());
+                if (clamp_here) overflowed += clamp_infinities(band.row(y));
+            }
+            return overflowed;
+        }, [](std::uint64_t a, std::uint64_t b) { return a + b; });
+        if (matrix_) {
+            apply_matrix(band, *matrix_);
+            overflowed_ += clamp_infinities(band.values());
+        }
+        start_ += pos;
+        base_ += pos;
         next_ += rows;
         if (next_ == height()) finish();
         return rows;
     }
 
 private:
-    // Keeps at least window_ bytes from the current scanline in buf_ (fewer at the file's end).
-    void fill() {
-        if (buf_.size() - start_ >= window_ || eof_) return;
+    // Keeps at least `need` bytes from the current scanline in buf_ (fewer at the file's end).
+    void fill(std::size_t need) {
+        if (buf_.size() - start_ >= need || eof_) return;
         buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(start_));
         start_ = 0;
-        const std::size_t want = std::max<std::size_t>(window_ * 2, 1 << 20);
-        const std::size_t have = buf_.size();
-        buf_.resize(have + want);
-        const std::size_t got = std::fread(buf_.data() + have, 1, want, file_.get());
-        buf_.resize(have + got);
-        if (got < want) eof_ = true;
-        if (std::ferror(file_.get())) throw Error(path_, "cannot read the file");
+        while (buf_.size() < need && !eof_) {
+            const std::size_t want = std::max<std::size_t>(need - buf_.size() + window_, 1 << 20);
+            const std::size_t have = buf_.size();
+            buf_.resize(have + want);
+            const std::size_t got = std::fread(buf_.data() + have, 1, want, file_.get());
+            buf_.resize(have + got);
+            if (got < want) eof_ = true;
+            if (std::ferror(file_.get())) throw Error(path_, "cannot read the file");
+        }
     }
     void finish() {
         std::uint64_t rest = buf_.size() - start_;
@@ -548,7 +565,9 @@ private:
     std::string path_;
     ReadOptions options_;
     std::optional<Matrix3> matrix_;
-    std::vector<unsigned char> buf_, codes_;
+    // Grown without zero-filling: every byte is read into or decoded before it is used.
+    std::vector<unsigned char, detail::DefaultInitAllocator<unsigned char>> buf_, codes_;
+    std::vector<std::size_t> starts_;  // of the band's scanlines in buf_, from start_
     std::size_t start_ = 0, window_ = 0;
     std::uint64_t base_ = 0;  // file offset of buf_[start_]
     bool eof_ = false;
