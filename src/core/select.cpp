@@ -10,11 +10,11 @@
 
 namespace hdrtone {
 
-float kth_smallest(std::span<const float> values, std::size_t k) {
+void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks, std::span<float> out) {
     // Radix selection on an order-preserving 32-bit key of the float: a histogram of the top 16
     // bits (per-chunk counts, added in chunk order: exact integers, so thread-independent),
-    // then nth_element over the values of the one bucket that holds rank k. Two parallel passes
-    // instead of a serial nth_element over a copy.
+    // then nth_element over the values of the bucket that holds each rank. Two passes for all
+    // the ranks instead of a serial nth_element over a copy per rank.
     auto key = [](float v) {
         const auto b = std::bit_cast<std::uint32_t>(v);
         return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
@@ -28,20 +28,43 @@ float kth_smallest(std::span<const float> values, std::size_t k) {
         const std::size_t b = n * c / chunks, e = n * (c + 1) / chunks;
         for (std::size_t i = b; i < e; ++i) ++hist[c][key(values[i]) >> 16];
     });
-    std::size_t below = 0;
-    std::uint32_t bucket = 0;
-    for (; bucket < static_cast<std::uint32_t>(bins); ++bucket) {
-        std::size_t count = 0;
-        for (const auto& h : hist) count += h[bucket];
-        if (below + count > k) break;
-        below += count;
+    // The bucket of each rank and the count below it.
+    std::vector<std::uint32_t> bucket(ks.size());
+    std::vector<std::size_t> below(ks.size());
+    for (std::size_t j = 0; j < ks.size(); ++j) {
+        std::size_t under = 0;
+        std::uint32_t b = 0;
+        for (; b < static_cast<std::uint32_t>(bins); ++b) {
+            std::size_t count = 0;
+            for (const auto& h : hist) count += h[b];
+            if (under + count > ks[j]) break;
+            under += count;
+        }
+        bucket[j] = b;
+        below[j] = under;
     }
-    std::vector<float> in_bucket;
-    for (float v : values)
-        if ((key(v) >> 16) == bucket) in_bucket.push_back(v);
-    const std::size_t r = k - below;
-    std::nth_element(in_bucket.begin(), in_bucket.begin() + static_cast<long>(r), in_bucket.end());
-    return in_bucket[r];
+    // The values of every bucket wanted, in one pass, in their order in `values`.
+    std::vector<std::uint32_t> wanted(bucket);
+    std::sort(wanted.begin(), wanted.end());
+    wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    std::vector<std::vector<float>> in_bucket(wanted.size());
+    for (float v : values) {
+        const std::uint32_t b = key(v) >> 16;
+        for (std::size_t w = 0; w < wanted.size(); ++w)
+            if (b == wanted[w]) in_bucket[w].push_back(v);
+    }
+    for (std::size_t j = 0; j < ks.size(); ++j) {
+        std::vector<float> vs = in_bucket[std::lower_bound(wanted.begin(), wanted.end(), bucket[j]) - wanted.begin()];
+        const std::size_t r = ks[j] - below[j];
+        std::nth_element(vs.begin(), vs.begin() + static_cast<long>(r), vs.end());
+        out[j] = vs[r];
+    }
+}
+
+float kth_smallest(std::span<const float> values, std::size_t k) {
+    float v = 0;
+    kth_smallest(values, std::span<const std::size_t>(&k, 1), std::span<float>(&v, 1));
+    return v;
 }
 
 float quantile(std::span<const float> values, double q) {

@@ -11,6 +11,9 @@ namespace hdrtone {
 // The k-th smallest value (k < size), as std::nth_element would give it, without a copy of the
 // whole plane and the same for every thread count.
 float kth_smallest(std::span<const float> values, std::size_t k);
+// The same for several ranks (each below size) at once: out[j] is the ks[j]-th smallest; one
+// histogram pass and one collecting pass for all of them.
+void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks, std::span<float> out);
 
 // The value of rank floor(q (size - 1)) of a non-empty plane, q in [0, 1].
 float quantile(std::span<const float> values, double q);

@@ -17,9 +17,8 @@ constexpr float m09_k2 = 0.82f;
 
 }  // namespace
 
-std::vector<float> luminance_plane(const Image& image) {
+void fill_luminance_plane(const Image& image, std::span<float> lum) {
     const int w = image.width();
-    std::vector<float> lum(image.pixel_count());
     parallel_for_rows(image.height(), w, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const float* p = image.row(y).data();
@@ -27,6 +26,11 @@ std::vector<float> luminance_plane(const Image& image) {
             for (int x = 0; x < w; ++x) out[x] = pixel_luminance(p + 3 * x);
         }
     });
+}
+
+std::vector<float> luminance_plane(const Image& image) {
+    std::vector<float> lum(image.pixel_count());
+    fill_luminance_plane(image, lum);
     return lum;
 }
 

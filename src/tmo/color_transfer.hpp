@@ -25,6 +25,9 @@ inline float pixel_luminance(const float* rgb) {
 }
 // The luminance of every pixel, row-major.
 std::vector<float> luminance_plane(const Image& image);
+// The same into `lum` (image.pixel_count() values), in parallel: a plane allocated without
+// zero-filling is then first touched by the threads that fill it.
+void fill_luminance_plane(const Image& image, std::span<float> lum);
 
 // s(c) of Mantiuk et al. 2009 (eq. 5), for a contrast compression factor c >= 0.
 float mantiuk09_saturation(float contrast);
@@ -85,7 +88,10 @@ Image map_luminance_curve(Image image, const ColorParams& color, Curve curve, Sl
 // slope) when contrast is not null; it is asked for only with ColorMode::mantiuk09.
 template <typename Kernel>
 Image map_luminance(Image image, const ColorParams& color, Kernel kernel) {
-    std::vector<float> lum = luminance_plane(image);
+    // Not zero-filled: fill_luminance_plane writes every value (a serial memset of 4 bytes a pixel
+    // and its page faults, otherwise).
+    std::vector<float, detail::DefaultInitAllocator<float>> lum(image.pixel_count());
+    fill_luminance_plane(image, lum);
     std::vector<float> contrast;
     std::vector<float>* want = color.mode == ColorMode::mantiuk09 ? &contrast : nullptr;
     kernel(std::span<float>(lum), image.width(), image.height(), want);

@@ -69,8 +69,10 @@ void kimkautz08_luminance(std::span<float> lum, int width, int height, const Kim
     const auto index = [&](double f) {
         return std::min(lum.size() - 1, static_cast<std::size_t>(f * static_cast<double>(lum.size())));
     };
-    const float lo = kth_smallest(lum, index(0.01));
-    const float hi = kth_smallest(lum, index(0.99));
+    const std::size_t ranks[2] = {index(0.01), index(0.99)};
+    float bounds[2] = {};
+    kth_smallest(lum, ranks, bounds);
+    const float lo = bounds[0], hi = bounds[1];
     const float range = hi - lo;
     for_each_pixel(width, height, [&](std::size_t i) {
         // A flat L_d (one value for 98 % of the pixels): every pixel at or above it is white.

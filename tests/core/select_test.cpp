@@ -32,6 +32,26 @@ TEST(Select, KthSmallestMatchesNthElement) {
     }
 }
 
+TEST(Select, SeveralRanksAtOnceMatchNthElement) {
+    // Ranks in different buckets, two in one bucket (the many equal values), and a rank given
+    // twice: each result is nth_element's.
+    std::mt19937 rng(5);
+    std::lognormal_distribution<float> d(0, 2);
+    std::vector<float> v(200000);
+    for (auto& x : v) x = d(rng);
+    for (std::size_t i = 0; i < v.size(); i += 4) v[i] = 1.0f;  // the median: ranks 37.5 % to 62.5 %
+    const std::vector<std::size_t> ks{v.size() / 100, v.size() / 2, v.size() / 2 + 7, v.size() - 1, v.size() / 100};
+    std::vector<float> got(ks.size());
+    kth_smallest(v, ks, got);
+    for (std::size_t j = 0; j < ks.size(); ++j) {
+        auto sorted = v;
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(ks[j]), sorted.end());
+        EXPECT_EQ(got[j], sorted[ks[j]]) << "rank " << ks[j];
+    }
+    EXPECT_EQ(got[1], 1.0f);
+    EXPECT_EQ(got[2], 1.0f);
+}
+
 TEST(Select, QuantileIsTheRankOfFloorQTimesNMinusOne) {
     std::vector<float> v(101);
     for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(100 - i);  // 100 .. 0
