@@ -169,16 +169,9 @@ void map_global(Image& image, float scale, const Pattanaik00State& state) {
     const DisplayMap display(state);
     const float inv_slope_d = static_cast<float>(1.0 / display.display_slope());
     const Receptors r = receptors(state);
-    const int w = image.width();
-    parallel_for_rows(image.height(), w, [&](const RowChunk& c) {
-        for (int y = c.y0; y < c.y1; ++y) {
-            float* px = image.row(y).data();
-            for (int x = 0; x < w; ++x) {
-                float* p = px + 3 * x;
-                if (scale != 1.0f) p[0] *= scale, p[1] *= scale, p[2] *= scale;
-                map_pixel(p, pixel_luminance(p), r, display, inv_slope_d);
-            }
-        }
+    image = map_pixels(std::move(image), [&](const float*, float* p) {
+        if (scale != 1.0f) p[0] *= scale, p[1] *= scale, p[2] *= scale;
+        map_pixel(p, pixel_luminance(p), r, display, inv_slope_d);
     });
     image.set_kind(ImageKind::display_linear);
 }
