@@ -24,6 +24,13 @@ namespace {
 
 constexpr double rod_saturation = 100.0;                 // sigma of k, cd/m^2 (Walraven-Valeton)
 constexpr std::array<double, 3> rod_tint{1.05, 0.97, 1.27};  // the rod signal's RGB
+// The default L_wa: 5 x the log-average luminance, exp(mean ln(L + 1e-4)) - 1e-4, the
+// adaptation level Pattanaik et al. 2000 (a co-author's successor model, pattanaik00.cpp)
+// derive from an image. The log-average is the usual estimate of the level the eye adapts to
+// (Ward 1994, whose contrast-matching scale factor this model extends); HDR Toolbox's max / 2
+// puts one highlight in charge of the whole image (a sun or a lamp: the rest is near black).
+constexpr double adaptation_factor = 5.0;
+constexpr double log_delta = 1e-4;
 
 }  // namespace
 
@@ -42,14 +49,16 @@ double ferwerda96_log_tvi_scotopic(double l) {
 }
 
 std::unique_ptr<StatsGatherer> ferwerda96_gatherer(const Ferwerda96Params& params) {
-    return max_luminance_gatherer(params.luminance_scale);
+    return luminance_gatherer(log_delta, params.luminance_scale);
 }
 
 std::unique_ptr<RowMapper> ferwerda96_mapper(std::span<const double> stats, const Ferwerda96Params& params) {
     const float s = params.luminance_scale;
     const double l_dmax = params.display_max;
     const double l_da = params.display_adaptation ? *params.display_adaptation : l_dmax / 2;
-    const double l_wa = params.world_adaptation ? *params.world_adaptation : stats[0] / 2.0;
+    const double l_wa = params.world_adaptation
+                            ? *params.world_adaptation
+                            : adaptation_factor * (luminance_stats_from(stats).log_average - log_delta);
     if (!(l_wa > 0)) {  // a black image (the default L_wa of a black image is 0)
         return row_mapper([](Image& band) { map_values_in_place(band, [](float) { return 0.0f; }); });
     }

@@ -102,38 +102,16 @@ std::unique_ptr<StatsGatherer> luminance_gatherer(double delta, float scale) {
     return std::make_unique<LuminanceGatherer>(delta, scale);
 }
 
-float max_luminance(const Image& image, float scale) {
+float max_luminance(const Image& image) {
     return parallel_reduce_rows(image.height(), image.width(), 0.0f, [&](const RowChunk& c) {
         float m = 0.0f;
         for (int y = c.y0; y < c.y1; ++y) {
             const float* p = image.row(y).data();
-            if (scale == 1.0f) {
-                for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
-            } else {
-                for (int x = 0; x < image.width(); ++x) m = std::max(m, scaled_luminance(p + 3 * x, scale));
-            }
+            for (int x = 0; x < image.width(); ++x) m = std::max(m, pixel_luminance(p + 3 * x));
         }
         return m;
     }, [](float a, float b) { return std::max(a, b); });
 }
-
-namespace {
-
-// The largest luminance over bands: a maximum, the same in any order.
-class MaxLuminanceGatherer final : public StatsGatherer {
-public:
-    explicit MaxLuminanceGatherer(float scale) : scale_(scale) {}
-    void add_rows(const Image& band) override { max_ = std::max(max_, max_luminance(band, scale_)); }
-    std::vector<double> finish() override { return {max_}; }
-
-private:
-    float scale_;
-    float max_ = 0.0f;
-};
-
-}  // namespace
-
-std::unique_ptr<StatsGatherer> max_luminance_gatherer(float scale) { return std::make_unique<MaxLuminanceGatherer>(scale); }
 
 LuminanceStats luminance_stats(const Image& image, double delta) {
     LuminanceGatherer g(delta, 1.0f);

@@ -214,6 +214,18 @@ Image pattanaik00(Image image, const Pattanaik00Params& params, const Pattanaik0
     return apply_local(std::move(image), state);
 }
 
+Image pattanaik00_frame(Image image, const Pattanaik00Params& params,
+                        std::optional<Pattanaik00State>& state, double dt) {
+    to_luminance_units(image, params.luminance_scale);
+    const Pattanaik00State goal = pattanaik00_state(image, params);
+    state = state ? pattanaik00_step(*state, goal.cone, goal.rod, dt) : goal;
+    if (!params.local) {
+        map_global(image, 1.0f, *state);  // already in cd/m^2
+        return image;
+    }
+    return apply_local(std::move(image), *state);
+}
+
 namespace {
 
 Image apply_local(Image image, const Pattanaik00State& state) {

@@ -65,7 +65,7 @@ constexpr std::array ferwerda96_params{
                                                   .min = 0, .max = 1e5, .min_exclusive = true}),
     param<&Ferwerda96Params::world_adaptation>({.name = "world-adaptation",
                                                 .help = "the scene's adaptation luminance L_wa (cd/m^2, after --luminance-scale)",
-                                                .unit = "cd/m^2", .auto_default = "half the largest luminance",
+                                                .unit = "cd/m^2", .auto_default = "5 x the log-average luminance",
                                                 .min = 0, .max = 1e9, .min_exclusive = true}),
     param<&Ferwerda96Params::luminance_scale>(luminance_scale_spec),
 };
@@ -108,10 +108,6 @@ constexpr auto mai11_stats = [] {
     }
     return specs;
 }();
-
-constexpr std::array<StatSpec, 1> ferwerda96_stats{{
-    {.name = "max", .help = "the largest luminance, cd/m^2 (after --luminance-scale)", .luminance = true},
-}};
 
 constexpr std::array kimkautz08_tunables{TunableParam{"c1", 0.5, 6, false}, TunableParam{"c2", 0.2, 1.5, false}};
 constexpr std::array vanhateren06_tunables{TunableParam{"pupil-area", 1, 1000, true}};
@@ -189,7 +185,7 @@ const OperatorSpec ferwerda96 = typed_split<Ferwerda96Params>(typed_operator<Fer
     .params = ferwerda96_params,
     .tunables = ferwerda96_tunables,
     .work_bytes_per_pixel = 18,  // measured peak 21 B/px in all; the global floor is 30
-    .stats = ferwerda96_stats,
+    .stats = luminance_stat_specs,
 }, [](Image img, const Ferwerda96Params& p) { return tmo::ferwerda96(std::move(img), p); }),
     [](const Ferwerda96Params& p, int, int) { return tmo::ferwerda96_gatherer(p); },
     [](std::span<const double> s, const Ferwerda96Params& p) { return tmo::ferwerda96_mapper(s, p); });

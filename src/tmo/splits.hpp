@@ -38,9 +38,8 @@ std::unique_ptr<RowMapper> gamma_mapper(std::span<const double> stats, const Gam
 
 // luminance_stats.cpp: LuminanceStats as {log_average, max, min_positive, mean}; with `scale`,
 // of the pixels with every channel multiplied by it (an operator's --luminance-scale, applied
-// in place before the statistics). max_luminance_gatherer: {max} alone, no logarithms.
+// in place before the statistics).
 std::unique_ptr<StatsGatherer> luminance_gatherer(double delta, float scale = 1.0f);
-std::unique_ptr<StatsGatherer> max_luminance_gatherer(float scale = 1.0f);
 
 // reinhard02.cpp: the luminance statistics; null with --auto-key (exact percentiles) or --local.
 std::unique_ptr<StatsGatherer> reinhard02_gatherer(const Reinhard02Params& params);
@@ -68,7 +67,8 @@ std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats);
 std::unique_ptr<StatsGatherer> vanhateren06_gatherer();
 std::unique_ptr<RowMapper> vanhateren06_mapper(std::span<const double> stats, const VanHateren06Params& params);
 
-// ferwerda96.cpp: the largest luminance after --luminance-scale.
+// ferwerda96.cpp: the luminance statistics after --luminance-scale (delta 1e-4; the map reads
+// the log-average).
 std::unique_ptr<StatsGatherer> ferwerda96_gatherer(const Ferwerda96Params& params);
 std::unique_ptr<RowMapper> ferwerda96_mapper(std::span<const double> stats, const Ferwerda96Params& params);
 
