@@ -54,18 +54,31 @@ LuminanceStats stats_of(const Partial& total, double n) {
     return s;
 }
 
+// The luminance of the pixel at rgb with every channel multiplied by `scale` first, as an
+// operator that scales the image in place sees it (the same float products).
+inline float scaled_luminance(const float* rgb, float scale) {
+    const float v[3] = {rgb[0] * scale, rgb[1] * scale, rgb[2] * scale};
+    return pixel_luminance(v);
+}
+
 class LuminanceGatherer final : public StatsGatherer {
 public:
-    explicit LuminanceGatherer(double delta) : delta_(delta) {}
+    LuminanceGatherer(double delta, float scale) : delta_(delta), scale_(scale) {}
     void add_rows(const Image& band) override {
         const float* v = band.values().data();
-        total_ = fold(total_, band.width(), band.height(), delta_, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+        if (scale_ == 1.0f) {
+            total_ = fold(total_, band.width(), band.height(), delta_, [=](std::size_t i) { return pixel_luminance(v + 3 * i); });
+        } else {
+            total_ = fold(total_, band.width(), band.height(), delta_,
+                          [v, s = scale_](std::size_t i) { return scaled_luminance(v + 3 * i, s); });
+        }
         n_ += static_cast<double>(band.width()) * band.height();
     }
     std::vector<double> finish() override { return luminance_stats_vector(stats_of(total_, n_)); }
 
 private:
     double delta_;
+    float scale_;
     Partial total_;
     double n_ = 0;
 };
@@ -85,7 +98,9 @@ LuminanceStats luminance_stats_from(std::span<const double> v) {
     return {.log_average = v[0], .max = v[1], .min_positive = v[2], .mean = v[3]};
 }
 
-std::unique_ptr<StatsGatherer> luminance_gatherer(double delta) { return std::make_unique<LuminanceGatherer>(delta); }
+std::unique_ptr<StatsGatherer> luminance_gatherer(double delta, float scale) {
+    return std::make_unique<LuminanceGatherer>(delta, scale);
+}
 
 float max_luminance(const Image& image) {
     return parallel_reduce_rows(image.height(), image.width(), 0.0f, [&](const RowChunk& c) {
@@ -99,7 +114,7 @@ float max_luminance(const Image& image) {
 }
 
 LuminanceStats luminance_stats(const Image& image, double delta) {
-    LuminanceGatherer g(delta);
+    LuminanceGatherer g(delta, 1.0f);
     g.add_rows(image);
     return luminance_stats_from(g.finish());
 }

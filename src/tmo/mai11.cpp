@@ -6,34 +6,102 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <bit>
+#include <cstdint>
+#include <memory>
+#include <span>
 #include <utility>
+#include <vector>
 
 #include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
 namespace {
 
-constexpr double log10_of_2 = 0.30102999566398119521;
+// Bins per decade (1 / Mai11Curve::delta) and, in float, bins per octave.
+constexpr double bins_per_decade = 10.0;
+constexpr float bins_per_octave = static_cast<float>(0.30102999566398119521 * bins_per_decade);
+constexpr float bins_below_one = static_cast<float>(-Mai11Curve::log_min * bins_per_decade);
 
-// log10 of a value floored at Mai11Curve::floor_value (pfstmo's floor: zeros and the
-// darkest values share the bin of 1e-5).
-inline float floored_log10(float v) {
-    return fast_log2(std::max(v, Mai11Curve::floor_value)) * static_cast<float>(log10_of_2);
+// The position in bins of log10 x for x at or above Mai11Curve::floor_value (pfstmo's floor:
+// zeros and the darkest values share the bin of 1e-5), in float; fast_log2 of a positive
+// normal x without its selects for zero, infinity and subnormals, which keeps the loops over
+// it vectorisable. The histogram and the curve both use it, so a value is mapped through the
+// bin it was counted in.
+inline float floored_position(float x) {
+    const fast_math_detail::Split xs = fast_math_detail::split_normal(x);
+    return (static_cast<float>(xs.e) + fast_math_detail::log2_mantissa(xs.m)) * bins_per_octave + bins_below_one;
 }
+inline float floored(float v) { return v > Mai11Curve::floor_value ? v : Mai11Curve::floor_value; }  // NaN too
+
+// finite_non_negative(v) floored at Mai11Curve::floor_value, on the bits as signed integers
+// (one comparison each way, which vectorises): NaN, infinities, negative values and anything
+// below the floor give the floor.
+inline float finite_floored(float v) {
+    const std::int32_t bits = std::bit_cast<std::int32_t>(v);
+    const bool keep = bits > std::bit_cast<std::int32_t>(Mai11Curve::floor_value) && bits < 0x7f800000;
+    return keep ? v : Mai11Curve::floor_value;
+}
+
+// The position of a floored value clamped to the curve's nodes, [0, bins]; and the curve
+// there, interpolated between the nodes, without branches.
+inline float node_position(float x) {
+    const float t = floored_position(x);
+    constexpr float last = static_cast<float>(Mai11Curve::bins);
+    return t > 0.0f ? (t < last ? t : last) : 0.0f;
+}
+inline float interpolate(const float* nodes, float t) {
+    const int i = std::min(static_cast<int>(t), Mai11Curve::bins - 1);
+    const float f = t - static_cast<float>(i);
+    return nodes[i] + (nodes[i + 1] - nodes[i]) * f;
+}
+
+using Histogram = std::array<double, Mai11Curve::bins>;
+
+Histogram histogram_of(const Image& image) {
+    const int w = image.width();
+    return parallel_reduce_rows(
+        image.height(), w, Histogram{},
+        [&](const RowChunk& c) {
+            Histogram h{};
+            for (int y = c.y0; y < c.y1; ++y) {
+                const float* px = image.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const float t = floored_position(floored(pixel_luminance(px + 3 * x)));
+                    if (t >= 0.0f && t < static_cast<float>(Mai11Curve::bins)) h[static_cast<int>(t)] += 1;
+                }
+            }
+            return h;
+        },
+        [](Histogram a, const Histogram& b) {
+            for (int k = 0; k < Mai11Curve::bins; ++k) a[k] += b[k];
+            return a;
+        });
+}
+
+// The histogram over bands of rows: whole counts, exact in double in any order.
+class HistogramGatherer final : public StatsGatherer {
+public:
+    void add_rows(const Image& band) override {
+        const Histogram h = histogram_of(band);
+        for (int k = 0; k < Mai11Curve::bins; ++k) total_[k] += h[k];
+    }
+    std::vector<double> finish() override { return {total_.begin(), total_.end()}; }
+
+private:
+    Histogram total_{};
+};
 
 }  // namespace
 
 float Mai11Curve::operator()(float value) const {
-    const double t = (floored_log10(value) - log_min) / delta;  // position in bins
-    if (!(t > 0.0)) return nodes.front();
-    if (t >= bins) return nodes.back();
-    const int i = static_cast<int>(t);
-    const double f = t - i;
-    return static_cast<float>(nodes[i] + (nodes[i + 1] - nodes[i]) * f);
+    return std::isnan(value) ? nodes.front() : interpolate(nodes.data(), node_position(floored(value)));
 }
 
 Mai11Curve mai11_curve(const std::vector<double>& counts) {
@@ -62,33 +130,28 @@ Mai11Curve mai11_curve(const std::vector<double>& counts) {
 }
 
 std::vector<double> mai11_histogram(const Image& image) {
-    using Hist = std::array<double, Mai11Curve::bins>;
-    const int w = image.width();
-    const Hist hist = parallel_reduce_rows(
-        image.height(), w, Hist{},
-        [&](const RowChunk& c) {
-            Hist h{};
-            for (int y = c.y0; y < c.y1; ++y) {
-                const float* px = image.row(y).data();
-                for (int x = 0; x < w; ++x) {
-                    const double t = (floored_log10(pixel_luminance(px + 3 * x)) - Mai11Curve::log_min) /
-                                     Mai11Curve::delta;
-                    if (t >= 0 && t < Mai11Curve::bins) h[static_cast<int>(t)] += 1;
-                }
-            }
-            return h;
-        },
-        [](Hist a, const Hist& b) {
-            for (int k = 0; k < Mai11Curve::bins; ++k) a[k] += b[k];
-            return a;
+    const Histogram h = histogram_of(image);
+    return {h.begin(), h.end()};
+}
+
+std::unique_ptr<StatsGatherer> mai11_gatherer() { return std::make_unique<HistogramGatherer>(); }
+
+std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats) {
+    return row_mapper([curve = mai11_curve(std::vector<double>(stats.begin(), stats.end()))](Image& band) {
+        // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
+        // Three loops over each row: the first two vectorise (four values per SSE2 vector; GCC
+        // 12 does not if-convert them as one loop), the table look-ups do not.
+        const float* nodes = curve.nodes.data();
+        map_rows_in_place(band, [nodes](std::span<float> row) {
+            for (float& v : row) v = finite_floored(v);
+            for (float& v : row) v = node_position(v);
+            for (float& v : row) v = interpolate(nodes, v);
         });
-    return {hist.begin(), hist.end()};
+    });
 }
 
 Image mai11(Image image, const Mai11Params&) {
-    const Mai11Curve curve = mai11_curve(mai11_histogram(image));
-    // Per channel (the paper's and pfstmo's choice: the 8-bit stream is the codec's base layer).
-    map_values_in_place(image, [&](float v) { return curve(finite_non_negative(v)); });
+    image = map_with_stats(std::move(image), mai11_gatherer(), [](std::span<const double> s) { return mai11_mapper(s); });
     return with_kind(std::move(image), ImageKind::display_encoded);
 }
 
