@@ -28,7 +28,9 @@ std::optional<Image> read_in_rows(const std::filesystem::path& path, int band_ro
                                   const ReadOptions& options = {}) {
     std::vector<std::string> warnings;
     std::optional<Image> out = test::read_in_rows(path, band_rows, options, true, &warnings);
-    if (out) EXPECT_EQ(warnings, read_image(path, options).warnings) << path;
+    if (out) {
+        EXPECT_EQ(warnings, read_image(path, options).warnings) << path;
+    }
     return out;
 }
 

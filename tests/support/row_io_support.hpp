@@ -32,7 +32,9 @@ inline std::optional<Image> read_in_rows(const std::filesystem::path& path, int 
     int y = 0;
     for (int n; (n = reader->read_rows(band, band_rows)) > 0; y += n) {
         EXPECT_LE(n, band_rows);
-        if (full_bands) EXPECT_EQ(n, std::min(band_rows, out.height() - y)) << path;
+        if (full_bands) {
+            EXPECT_EQ(n, std::min(band_rows, out.height() - y)) << path;
+        }
         for (int r = 0; r < n; ++r) std::copy(band.row(r).begin(), band.row(r).end(), out.row(y + r).begin());
     }
     EXPECT_EQ(y, out.height()) << path;
