@@ -1,29 +1,41 @@
 // SPDX-License-Identifier: MIT
-// The viewer in a real browser (Debian's chromium, headless, software WebGL):
-//   - for every live operator, at its defaults and at one other setting, a screenshot of the page
-//     at ui=0&zoom=1 equals `hdrtone OP IN OUT.png` within one code value on >= 99.9 % of the
-//     samples, on crops of real images;
-//   - no request leaves the page (DevTools Network events, the document itself excepted);
+// The viewer in a real browser: Debian's chromium (headless, SwiftShader) or, with
+// --browser firefox, Debian's firefox-esr (WebDriver BiDi, a window on Xvfb, llvmpipe):
+//   - for every live operator (firefox: a few, see firefoxOps), at its defaults and at one other
+//     setting, a screenshot of the page at ui=0&zoom=1 equals `hdrtone OP IN OUT.png` within one
+//     code value on >= 99.9 % of the samples, on crops of real images;
+//   - no request leaves the page (chromium: DevTools Network events, the document itself
+//     excepted; firefox: BiDi network events, which report no file:// load, not even the
+//     document, so a control page first shows that they see a request to a local server);
 //   - the probe shows the file's values; the fragment round-trips the state.
-// usage: node view_test.mjs --hdrtone BIN --work DIR --node-modules DIR --data DIR
-// Exit 77 (CTest: skipped) only when chromium is missing and cannot be installed.
+// usage: node view_test.mjs --hdrtone BIN --work DIR --node-modules DIR --data DIR [--browser firefox]
+// Exit 77 (CTest: skipped) when chromium is missing and cannot be installed, or, for firefox,
+// when firefox-esr or Xvfb is not installed.
 import {spawn, spawnSync} from 'node:child_process';
 import fs from 'node:fs';
+import http from 'node:http';
 import path from 'node:path';
 
 const arg = (name) => { const i = process.argv.indexOf('--' + name); return i > 0 ? process.argv[i + 1] : undefined; };
 const hdrtone = arg('hdrtone'), work = arg('work'), nodeDir = arg('node-modules'), data = arg('data');
+const firefox = arg('browser') === 'firefox';
 fs.mkdirSync(work, {recursive: true});
 
-// ---- setup: chromium from Debian, puppeteer-core from npm into the build folder -------------
-const {findChromium, launch, open} = await import('./browser.mjs');
-let chromium = findChromium();
-if (!chromium && process.getuid && process.getuid() === 0) {
+// ---- setup: the browser from Debian, puppeteer-core from npm into the build folder ----------
+const {findChromium, findFirefox, findXvfb, startXvfb, launch, launchFirefox, open} = await import('./browser.mjs');
+let chromium = firefox ? undefined : findChromium();
+if (firefox) {
+    if (!findFirefox() || !findXvfb()) {
+        console.log('SKIP: firefox-esr or Xvfb is not installed (apt-get install firefox-esr xvfb): ' +
+                    'the viewer is not tested in Firefox');
+        process.exit(77);
+    }
+} else if (!chromium && process.getuid && process.getuid() === 0) {
     console.log('installing chromium (apt-get install -y chromium)');
     spawnSync('apt-get', ['install', '-y', '-qq', 'chromium'], {stdio: 'inherit', env: {...process.env, DEBIAN_FRONTEND: 'noninteractive'}});
     chromium = findChromium();
 }
-if (!chromium) {
+if (!firefox && !chromium) {
     console.log('SKIP: chromium is not installed and cannot be installed here (apt-get install chromium)');
     process.exit(77);
 }
@@ -85,7 +97,23 @@ function cliArgs(fragment) {
 // A real image cropped to 512 x 256 (hdrtone tile keeps the top-left corner of a larger image).
 const sources = ['hdr/empty_warehouse_01_1k.hdr', 'exr/Desk.exr'];
 const W = 512, H = 256;
-const browser = await launch(path.join(nodeDir, 'node_modules'), chromium);
+// Firefox: the operators whose screenshots are compared (each kind of shader path: a global
+// statistic, a plain curve, a 3D look, a colour appearance model), to keep the test short.
+const firefoxOps = ['reinhard02', 'clamp-gamma', 'agx', 'mai11'];
+const t0 = Date.now();
+const xvfb = firefox ? await startXvfb(findXvfb()) : undefined;
+let browser;
+try {
+    browser = firefox ? await launchFirefox(path.join(nodeDir, 'node_modules'), findFirefox(), xvfb.display)
+                      : await launch(path.join(nodeDir, 'node_modules'), chromium);
+} catch (e) {
+    if (xvfb) xvfb.stop();
+    throw e;
+}
+console.log('browser: ' + await browser.version() + ' (' + ((Date.now() - t0) / 1000).toFixed(1) + ' s to launch)');
+// Only the document: chromium reports it (and so shows that its instrumentation is live);
+// firefox reports no file:// load, and its control page below shows that it sees the others.
+const onlyDocument = (requests) => (firefox ? requests.length === 0 : requests.length === 1 && requests[0].startsWith('file://'));
 const compare = await browser.newPage();
 // Decodes a screenshot and a PNG of the CLI in the browser (no PNG code of our own) and
 // compares them sample by sample.
@@ -115,18 +143,36 @@ async function sameAsPng(shot, png) {
 async function screenshotAt(page, hash) {
     await page.evaluate((h) => { location.hash = h; return new Promise((r) => setTimeout(r, 0)); }, hash);
     await page.evaluate(() => window.hdrtoneView.render());
-    return page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64', captureBeyondViewport: false, optimizeForSpeed: true});
+    // (BiDi has no optimizeForSpeed)
+    return page.screenshot({clip: {x: 0, y: 0, width: W, height: H}, encoding: 'base64', captureBeyondViewport: false,
+                            ...(firefox ? {} : {optimizeForSpeed: true})});
 }
-const t0 = Date.now();
 try {
+    if (firefox) {
+        // The control: BiDi's events see a page's requests to a server on this machine.
+        let hits = 0;
+        const server = http.createServer((q, r) => { ++hits; r.end(''); });
+        await new Promise((r) => server.listen(0, '127.0.0.1', r));
+        const control = path.join(work, 'control.html');
+        const origin = 'http://127.0.0.1:' + server.address().port;
+        fs.writeFileSync(control, `<!doctype html><img src="${origin}/a.png"><script>window.hdrtoneView = {ready: ` +
+                         `fetch('${origin}/b', {mode: 'no-cors'}).then(() => 0, () => 0)};</script>`);
+        const c = await open(browser, 'file://' + control, W, H);
+        await c.page.close();
+        server.close();
+        check(c.requests.length === 2 && hits === 2, 'control page: BiDi network events see ' + JSON.stringify(c.requests) +
+              ' (the server saw ' + hits + ' of 2 requests)');
+    }
     for (const [index, source] of sources.entries()) {
         const crop = path.join(work, 'crop' + index + '.pfm');
         run(['tile', path.join(data, source), crop, '--width', String(W), '--height', String(H)]);
         const html = path.join(work, 'view' + index + '.html');
         run(['view', crop, html, '--title', source]);
         const config = JSON.parse(/<script type="application\/json" id="hdrtone-config">(.*?)<\/script>/s.exec(fs.readFileSync(html, 'utf8'))[1]);
-        const live = config.operators.filter((o) => o.live).map((o) => o.name);
-        if (index === 0) {
+        const allLive = config.operators.filter((o) => o.live).map((o) => o.name);
+        const live = firefox ? allLive.filter((o) => firefoxOps.includes(o)) : allLive;
+        if (firefox && index === 0) check(live.length === firefoxOps.length, 'live: ' + live.join(' '));
+        if (!firefox && index === 0) {
             check(live.length >= 10, live.length + ' live operators: ' + live.join(' '));
             for (const o of live) check(other[o] !== undefined, o + ' has a non-default setting in the test');
         }
@@ -184,17 +230,18 @@ try {
             const again = await reload.page.evaluate(() => location.hash);
             check(again === back, 'the fragment reproduces the view after a reload: ' + again);
             await reload.page.close();
-            check(reload.requests.length === 1, 'reloaded page: no request besides the document (' + reload.requests.length + ')');
+            check(onlyDocument(reload.requests), 'reloaded page: no request besides the document ' + JSON.stringify(reload.requests));
         }
         check(errors.length === 0, source + ': no script error ' + errors.join(' | '));
-        check(requests.length === 1 && requests[0].startsWith('file://'), source + ': requests seen by DevTools: ' + JSON.stringify(requests) +
+        check(onlyDocument(requests), source + ': requests seen by ' + (firefox ? 'BiDi' : 'DevTools') + ': ' + JSON.stringify(requests) +
               ' (only the document itself is allowed)');
         await page.close();
     }
     // Tiling: with textures limited to 200 pixels the image is drawn from 3 x 2 textures.
     {
         const t = await open(browser, 'file://' + path.join(work, 'view0.html') + '?max-texture=200', W, H);
-        for (const [op, setting] of [['reinhard02', ''], ['drago03', other.drago03]]) {
+        const second = firefox ? 'agx' : 'drago03';
+        for (const [op, setting] of [['reinhard02', ''], [second, other[second]]]) {
             const png = path.join(work, `cli-0-${op}-${setting ? 1 : 0}.png`);
             const r = await sameAsPng(await screenshotAt(t.page, '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0'), png);
             check(r.fraction >= 0.999, `tiled (textures of 200 pixels) ${op}: ${(100 * r.fraction).toFixed(3)} % within 1 code value, max ${r.max}`);
@@ -213,25 +260,28 @@ try {
         const b = await open(browser, 'file://' + bakedPage, W, H);
         const r = await sameAsPng(await screenshotAt(b.page, '#op=' + op + '&ui=0&zoom=1&x=0&y=0'), png);
         check(r.fraction === 1 && r.max === 0, `--bake ${op}: ${(100 * r.fraction).toFixed(3)} % equal to the CLI's PNG, max ${r.max}`);
-        check(b.requests.length === 1 && b.errors.length === 0, `--bake page: no request, no error ${b.errors.join(' | ')}`);
+        check(onlyDocument(b.requests) && b.errors.length === 0, `--bake page: no request, no error ${b.errors.join(' | ')}`);
         await b.page.close();
     }
 
-    // --compare: the B side shows IN2 with the same settings (here aces on the second crop).
+    // --compare: the B side shows IN2 with the same settings (here aces, in firefox reinhard02,
+    // on the second crop).
+    const abOp = firefox ? 'reinhard02' : 'aces', notOp = firefox ? 'clamp-gamma' : 'clamp';
     const ab = path.join(work, 'compare.html');
     run(['view', path.join(work, 'crop0.pfm'), ab, '--compare', path.join(work, 'crop1.pfm')]);
     const {page, requests} = await open(browser, 'file://' + ab, W, H);
-    for (const [side, png] of [['b', 'cli-1-aces-0.png'], ['a', 'cli-0-aces-0.png']]) {
-        const r = await sameAsPng(await screenshotAt(page, '#op=aces&ab=image&side=' + side + '&ui=0&zoom=1&x=0&y=0'), path.join(work, png));
+    for (const [side, png] of [['b', `cli-1-${abOp}-0.png`], ['a', `cli-0-${abOp}-0.png`]]) {
+        const r = await sameAsPng(await screenshotAt(page, '#op=' + abOp + '&ab=image&side=' + side + '&ui=0&zoom=1&x=0&y=0'), path.join(work, png));
         check(r.fraction >= 0.999, `--compare, side ${side}: ${(100 * r.fraction).toFixed(3)} % within 1 code value of ${png}`);
     }
-    // The comparison itself tells operators apart: aces is not clamp.
-    const wrong = await sameAsPng(await screenshotAt(page, '#op=aces&ui=0&zoom=1&x=0&y=0'), path.join(work, 'cli-0-clamp-0.png'));
-    check(wrong.fraction < 0.99, `the pixel comparison sees aces differ from clamp (${(100 * wrong.fraction).toFixed(1)} % within 1)`);
-    check(requests.length === 1, '--compare page: no request besides the document');
+    // The comparison itself tells operators apart: aces is not clamp (reinhard02 not clamp-gamma).
+    const wrong = await sameAsPng(await screenshotAt(page, '#op=' + abOp + '&ui=0&zoom=1&x=0&y=0'), path.join(work, `cli-0-${notOp}-0.png`));
+    check(wrong.fraction < 0.99, `the pixel comparison sees ${abOp} differ from ${notOp} (${(100 * wrong.fraction).toFixed(1)} % within 1)`);
+    check(onlyDocument(requests), '--compare page: no request besides the document');
     await page.close();
 } finally {
     await browser.close();
+    if (xvfb) xvfb.stop();
 }
 console.log(`${failures} failure(s), ${((Date.now() - t0) / 1000).toFixed(1)} s`);
 process.exit(failures ? 1 : 0);
