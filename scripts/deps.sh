@@ -23,6 +23,9 @@ command -v exrmaketiled >/dev/null || need+=(openexr)
 [ -n "$(find /usr/lib -path '*coders/exr.so' 2>/dev/null | head -1)" ] || need+=(libmagickcore-6.q16-6-extra)
 # The viewer's browser test (tests/view): headless chromium with software WebGL, driven from node.
 command -v chromium >/dev/null || need+=(chromium)
+# The same in Firefox (view.firefox): Debian's firefox-esr in a window on a virtual X server.
+command -v firefox-esr >/dev/null || need+=(firefox-esr)
+command -v Xvfb >/dev/null || need+=(xvfb)
 command -v node >/dev/null || need+=(nodejs)
 command -v npm >/dev/null || need+=(npm)
 if [ ${#need[@]} -gt 0 ]; then

@@ -10,4 +10,5 @@ cmake --build build-sanitize -j"$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The installed-package test builds the example without sanitizers; it is covered by the Release run.
-ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -E '^package\.'
+# view.firefox runs hdrtone as view.browser does (a subset): only the Release run has it (CI time).
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" -E '^(package\.|view\.firefox$)'

@@ -49,11 +49,13 @@ export function startXvfb(xvfb) {
 export async function launchFirefox(nodeModules, executablePath, display) {
     const require = createRequire(nodeModules + '/');
     const puppeteer = require('puppeteer-core');
+    const env = {...process.env, DISPLAY: display, LIBGL_ALWAYS_SOFTWARE: '1'};
+    delete env.MOZ_HEADLESS;
     return puppeteer.launch({
         browser: 'firefox',
         executablePath,
         headless: false,
-        env: {...process.env, DISPLAY: display, LIBGL_ALWAYS_SOFTWARE: '1', MOZ_HEADLESS: ''},
+        env,
         extraPrefsFirefox: {
             'webgl.force-enabled': true,
             'gfx.color_management.mode': 0,  // no colour management of the page or the PNGs compared
