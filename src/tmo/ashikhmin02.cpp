@@ -49,23 +49,66 @@ std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width,
                                           const Ashikhmin02Params& p) {
     const float undecided = std::numeric_limits<float>::quiet_NaN();
     std::vector<float> adapt(lum.size(), undecided);
-    Plane prev, cur, twice, scratch;  // G_{s-1}, G_s, G_2s
+    if (lum.empty() || p.max_scale < 1) return adapt;
+    // G_sigma for sigma = 1 .. 2 max_scale, each blurred once: G_2s of step s is G_s of step 2s
+    // (and G_{s-1} of step 2s + 1), so 3/4 of the 2 max_scale blurs are distinct. A plane is
+    // released to `spare` after its last use and reused (fresh memory costs page faults).
+    std::vector<Plane> blurred(2 * static_cast<std::size_t>(p.max_scale) + 1);
+    std::vector<Plane> spare;
+    Plane scratch;
+    auto blur = [&](int sigma) -> const Plane& {
+        Plane& g = blurred[sigma];
+        if (g.empty()) {
+            if (!spare.empty()) {
+                g = std::move(spare.back());
+                spare.pop_back();
+            }
+            gaussian_blur(lum, width, height, sigma, g, scratch);
+        }
+        return g;
+    };
+    auto release = [&](int sigma) {
+        if (sigma < 1 || blurred[sigma].empty()) return;
+        spare.push_back(std::move(blurred[sigma]));
+        blurred[sigma] = Plane{};
+    };
     const float t = p.threshold;
+    int last = p.max_scale;  // the scale whose G_s the pixels still undecided take
     for (int s = 1; s <= p.max_scale; ++s) {
-        gaussian_blur(lum, width, height, s, cur, scratch);
-        gaussian_blur(lum, width, height, 2.0 * s, twice, scratch);
-        const Plane& chosen = s == 1 ? cur : prev;
-        for_each_pixel(width, height, [&](std::size_t k) {
-            if (!std::isnan(adapt[k])) return;
-            // LC(s) >= t, written without a division (G_s may be 0: then LC is undefined and
-            // the pixel keeps growing its neighbourhood, as a flat black area should).
-            if (std::abs(cur[k] - twice[k]) >= t * cur[k] && cur[k] > 0.0f) adapt[k] = chosen[k];
-        });
-        std::swap(prev, cur);
+        const Plane& cur = blur(s);
+        const Plane& twice = blur(2 * s);
+        const Plane& chosen = s == 1 ? cur : blurred[s - 1];
+        const std::size_t left = parallel_reduce_rows(height, width, std::size_t{0},
+            [&](const RowChunk& c) {
+                std::size_t n = 0;
+                const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+                for (std::size_t k = static_cast<std::size_t>(c.y0) * width; k < end; ++k) {
+                    if (!std::isnan(adapt[k])) continue;
+                    // LC(s) >= t, written without a division (G_s may be 0: then LC is
+                    // undefined and the pixel keeps growing its neighbourhood, as a flat black
+                    // area should).
+                    if (std::abs(cur[k] - twice[k]) >= t * cur[k] && cur[k] > 0.0f) {
+                        adapt[k] = chosen[k];
+                    } else {
+                        ++n;
+                    }
+                }
+                return n;
+            },
+            [](std::size_t a, std::size_t b) { return a + b; });
+        release(s - 1);
+        if (2 * s > p.max_scale) release(2 * s);
+        if (left == 0) {
+            last = 0;
+            break;
+        }
     }
-    for_each_pixel(width, height, [&](std::size_t k) {
-        if (std::isnan(adapt[k])) adapt[k] = prev[k];  // every scale within the threshold
-    });
+    if (last > 0) {
+        const Plane& g = blurred[last];
+        for_each_pixel(width, height, [&](std::size_t k) {
+            if (std::isnan(adapt[k])) adapt[k] = g[k];  // every scale within the threshold
+        });
+    }
     return adapt;
 }
 
