@@ -128,7 +128,9 @@ GridSystem coarsen(const GridSystem& a) {
 // Red-black Gauss-Seidel half sweep over the pixels of one colour ((x + y) % 2 == colour):
 // u_p = (f_p + sum_q c_pq u_q) / d_p. Pixels of one colour have no neighbours of that colour,
 // so the rows can run in parallel.
-void gauss_seidel(const GridSystem& a, std::span<const double> f, std::span<double> u, int colour) {
+// `diag` holds diagonal() of every pixel (computed once per level, not per sweep).
+void gauss_seidel(const GridSystem& a, std::span<const double> diag, std::span<const double> f,
+                  std::span<double> u, int colour) {
     const std::size_t w = static_cast<std::size_t>(a.width);
     parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
@@ -140,7 +142,7 @@ void gauss_seidel(const GridSystem& a, std::span<const double> f, std::span<doub
                 if (x > 0) s += a.east[k - 1] * u[k - 1];
                 if (y + 1 < a.height) s += a.south[k] * u[k + w];
                 if (y > 0) s += a.south[k - w] * u[k - w];
-                u[k] = s / diagonal(a, k, x, y);
+                u[k] = s / diag[k];
             }
         }
     });
@@ -163,6 +165,8 @@ class Multigrid {
             rhs_.emplace_back(n);
             u_.emplace_back(n);
         }
+        diag_.push_back(diagonals(a));
+        for (const GridSystem& c : coarse_) diag_.push_back(diagonals(c));
         scratch_.resize(static_cast<std::size_t>(a.width) * a.height);
     }
 
@@ -170,20 +174,33 @@ class Multigrid {
     void apply(std::span<const double> r, std::span<double> z) { cycle(0, fine_, r, z); }
 
   private:
+    static Vec diagonals(const GridSystem& a) {
+        Vec d(static_cast<std::size_t>(a.width) * a.height);
+        parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
+            for (int y = c.y0; y < c.y1; ++y)
+                for (int x = 0; x < a.width; ++x) {
+                    const std::size_t k = static_cast<std::size_t>(y) * a.width + x;
+                    d[k] = diagonal(a, k, x, y);
+                }
+        });
+        return d;
+    }
+
     void cycle(std::size_t level, const GridSystem& a, std::span<const double> f,
                std::span<double> u) {
         std::fill(u.begin(), u.end(), 0.0f);
+        const std::span<const double> d = diag_[level];
         if (level == coarse_.size()) {  // a few pixels: symmetric sweeps until nearly solved
             for (int i = 0; i < coarsest_sweeps; ++i) {
-                gauss_seidel(a, f, u, 0);
-                gauss_seidel(a, f, u, 1);
-                gauss_seidel(a, f, u, 1);
-                gauss_seidel(a, f, u, 0);
+                gauss_seidel(a, d, f, u, 0);
+                gauss_seidel(a, d, f, u, 1);
+                gauss_seidel(a, d, f, u, 1);
+                gauss_seidel(a, d, f, u, 0);
             }
             return;
         }
-        gauss_seidel(a, f, u, 0);
-        gauss_seidel(a, f, u, 1);
+        gauss_seidel(a, d, f, u, 0);
+        gauss_seidel(a, d, f, u, 1);
         // The residual, summed over each 2x2 block into the coarse right-hand side (P^T).
         const GridSystem& c = coarse_[level];
         std::span<double> res(scratch_.data(), u.size());
@@ -208,13 +225,14 @@ class Multigrid {
                 for (int x = 0; x < a.width; ++x) ur[x] += cr[x / 2];
             }
         });
-        gauss_seidel(a, f, u, 1);
-        gauss_seidel(a, f, u, 0);
+        gauss_seidel(a, d, f, u, 1);
+        gauss_seidel(a, d, f, u, 0);
     }
 
     const GridSystem& fine_;
     std::vector<GridSystem> coarse_;
     std::vector<Vec> rhs_, u_;
+    std::vector<Vec> diag_;  // per level, the fine grid first
     Vec scratch_;  // the fine residual (coarse levels use its first part)
 };
 

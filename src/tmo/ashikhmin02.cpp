@@ -45,11 +45,18 @@ double ashikhmin02_tvi(double l) { return tvi(l); }
 
 double ashikhmin02_capacity(double l) { return capacity(l); }
 
-std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width, int height,
-                                          const Ashikhmin02Params& p) {
+namespace {
+
+// ashikhmin02_adaptation into a plane that is not zero-filled first (the pass of s = 1 writes
+// every value; a serial fill and its page faults, otherwise).
+Plane adaptation(std::span<const float> lum, int width, int height, const Ashikhmin02Params& p) {
     const float undecided = std::numeric_limits<float>::quiet_NaN();
-    std::vector<float> adapt(lum.size(), undecided);
-    if (lum.empty() || p.max_scale < 1) return adapt;
+    Plane adapt(lum.size());
+    if (lum.empty()) return adapt;
+    if (p.max_scale < 1) {
+        std::fill(adapt.begin(), adapt.end(), undecided);
+        return adapt;
+    }
     // G_sigma for sigma = 1 .. 2 max_scale, each blurred once: G_2s of step s is G_s of step 2s
     // (and G_{s-1} of step 2s + 1), so 3/4 of the 2 max_scale blurs are distinct. A plane is
     // released to `spare` after its last use and reused (fresh memory costs page faults).
@@ -80,18 +87,20 @@ std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width,
         const Plane& chosen = s == 1 ? cur : blurred[s - 1];
         const std::size_t left = parallel_reduce_rows(height, width, std::size_t{0},
             [&](const RowChunk& c) {
+                // Branch-free (an unconditional store, a count of 0 or 1), so that the loop
+                // vectorises: on real images most pixels stay undecided to the largest scale.
                 std::size_t n = 0;
                 const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+                const bool first = s == 1;
                 for (std::size_t k = static_cast<std::size_t>(c.y0) * width; k < end; ++k) {
-                    if (!std::isnan(adapt[k])) continue;
+                    const float g = cur[k], a = first ? undecided : adapt[k];
                     // LC(s) >= t, written without a division (G_s may be 0: then LC is
                     // undefined and the pixel keeps growing its neighbourhood, as a flat black
                     // area should).
-                    if (std::abs(cur[k] - twice[k]) >= t * cur[k] && cur[k] > 0.0f) {
-                        adapt[k] = chosen[k];
-                    } else {
-                        ++n;
-                    }
+                    const bool hit = std::abs(g - twice[k]) >= t * g && g > 0.0f;
+                    const bool open = std::isnan(a);  // not decided by a smaller scale
+                    adapt[k] = open && hit ? chosen[k] : a;
+                    n += open && !hit;
                 }
                 return n;
             },
@@ -112,6 +121,14 @@ std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width,
     return adapt;
 }
 
+}  // namespace
+
+std::vector<float> ashikhmin02_adaptation(std::span<const float> lum, int width, int height,
+                                          const Ashikhmin02Params& p) {
+    const Plane adapt = adaptation(lum, width, height, p);
+    return {adapt.begin(), adapt.end()};
+}
+
 void ashikhmin02_luminance(std::span<float> lum, int width, int height,
                            const Ashikhmin02Params& p) {
     if (lum.empty()) return;
@@ -129,7 +146,7 @@ void ashikhmin02_luminance(std::span<float> lum, int width, int height,
         for_each_pixel(width, height, [&](std::size_t k) { lum[k] = tm(lum[k]); });
         return;
     }
-    const std::vector<float> adapt = ashikhmin02_adaptation(lum, width, height, p);
+    const Plane adapt = adaptation(lum, width, height, p);
     const bool eq4 = p.detail == AshikhminDetail::capacity;
     const float dmax = static_cast<float>(display_max);
     for_each_pixel(width, height, [&](std::size_t k) {

@@ -174,22 +174,28 @@ Block block_of(int cx, int cy, int factor, int width, int height) {
 // around the sun: measured 0.17 stops with the four bilinear taps).
 constexpr float upsample_sigma = 1.0f;  // stops of log2 luminance
 
-std::vector<float> upsample_exposure(std::span<const float> lum, int width, int height,
-                                     LogLuminance logl, const std::vector<double>& coarse,
-                                     const Plane& coarse_logl, int cw, int ch, int factor) {
-    std::vector<float> e(lum.size());
+// sink(k, e) receives the exposure e of pixel k, once per pixel, from the row chunks in
+// parallel (so that the caller can apply it on the spot instead of keeping a plane of it).
+template <typename Sink>
+void upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
+                       const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
+                       int factor, Sink sink) {
     const float inv_sigma = 1.0f / upsample_sigma, inv_f = 1.0f / static_cast<float>(factor);
+    // The exposure of the cells in float once, not per tap (the same value the taps converted).
+    Plane coarse_f(coarse.size());
+    for_each_pixel(cw, ch, [&](std::size_t k) { coarse_f[k] = static_cast<float>(coarse[k]); });
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
             const int cy = y / factor;
             const float py = (y + 0.5f) * inv_f - 0.5f;  // position in cell units
+            const int j0 = std::max(0, cy - 1), j1 = std::min(ch - 1, cy + 1);
             for (int x = 0; x < width; ++x) {
                 const int cx = x / factor;
                 const float px = (x + 0.5f) * inv_f - 0.5f;
                 const std::size_t k = static_cast<std::size_t>(y) * width + x;
                 const float l = logl(lum[k]);
                 float sw = 0, se = 0;
-                for (int j = std::max(0, cy - 1); j <= std::min(ch - 1, cy + 1); ++j) {
+                for (int j = j0; j <= j1; ++j) {
                     const float wy = 1.5f - std::abs(py - static_cast<float>(j));
                     if (wy <= 0) continue;
                     for (int i = std::max(0, cx - 1); i <= std::min(cw - 1, cx + 1); ++i) {
@@ -200,14 +206,29 @@ std::vector<float> upsample_exposure(std::span<const float> lum, int width, int 
                         const float q = 1.0f + d * d;
                         const float wgt = wx * wy * (1.0f / (q * q) + 1e-6f);
                         sw += wgt;
-                        se += wgt * static_cast<float>(coarse[kc]);
+                        se += wgt * coarse_f[kc];
                     }
                 }
-                e[k] = se / sw;
+                sink(k, se / sw);
             }
         }
     });
-    return e;
+}
+
+// sink(k, e) for every pixel: the solve's exposure, upsampled when the grid is coarser.
+template <typename Sink>
+void lischinski06_for_each_exposure(std::span<const float> lum, int width, int height,
+                                    const Lischinski06Params& p, Sink sink) {
+    const Lischinski06Solve s = lischinski06_solve(lum, width, height, p);
+    if (s.exposure.empty()) {
+        for_each_pixel(width, height, [&](std::size_t k) { sink(k, 0.0f); });
+    } else if (s.factor == 1) {
+        for_each_pixel(width, height,
+                       [&](std::size_t k) { sink(k, static_cast<float>(s.exposure[k])); });
+    } else {
+        upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure, s.mean_logl,
+                          s.width, s.height, s.factor, sink);
+    }
 }
 
 }  // namespace
@@ -290,21 +311,18 @@ Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int 
 
 std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
                                          const Lischinski06Params& p) {
-    const Lischinski06Solve s = lischinski06_solve(lum, width, height, p);
-    if (s.exposure.empty()) return std::vector<float>(lum.size(), 0.0f);
-    if (s.factor == 1) return std::vector<float>(s.exposure.begin(), s.exposure.end());
-    return upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure,
-                             s.mean_logl, s.width, s.height, s.factor);
+    std::vector<float> e(lum.size());
+    lischinski06_for_each_exposure(lum, width, height, p,
+                                   [&](std::size_t k, float ek) { e[k] = ek; });
+    return e;
 }
 
 Image lischinski06(Image image, const Lischinski06Params& params) {
-    std::vector<float> lum = luminance_plane(image);
-    {
-        const std::vector<float> e =
-            lischinski06_exposure(lum, image.width(), image.height(), params);
-        for_each_pixel(image.width(), image.height(),
-                       [&](std::size_t k) { lum[k] *= std::exp2(e[k]); });
-    }
+    Plane lum(image.pixel_count());  // filled in parallel, not zero-filled first
+    fill_luminance_plane(image, lum);
+    // The exposure applied as it is computed: the upsampling reads lum[k] before writing it.
+    lischinski06_for_each_exposure(lum, image.width(), image.height(), params,
+                                   [&](std::size_t k, float e) { lum[k] *= std::exp2(e); });
     return with_kind(apply_color(std::move(image), lum, params.color), ImageKind::display_linear);
 }
 
