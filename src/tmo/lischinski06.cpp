@@ -55,19 +55,14 @@ float ZonePlan::target_of(double l) const {
     if (mode == ZoneTargets::zones)
         return static_cast<float>(target[static_cast<std::size_t>(zone(l))]);
     // Linear in l between the representatives of the non-empty zones, constant beyond.
-    double prev_l = std::numeric_limits<double>::quiet_NaN(), prev_g = 0;
-    for (int z = 0; z < zone_count; ++z) {
-        const double rz = log2_representative[static_cast<std::size_t>(z)];
-        if (std::isnan(rz)) continue;
-        const double gz = target[static_cast<std::size_t>(z)];
-        if (l <= rz) {
-            if (std::isnan(prev_l)) return static_cast<float>(gz);
-            return static_cast<float>(prev_g + (gz - prev_g) * (l - prev_l) / (rz - prev_l));
-        }
-        prev_l = rz;
-        prev_g = gz;
-    }
-    return static_cast<float>(prev_g);
+    if (knot_l.empty()) return 0.0f;
+    if (std::isnan(l)) return static_cast<float>(knot_g.back());
+    const auto i = static_cast<std::size_t>(
+        std::lower_bound(knot_l.begin(), knot_l.end(), l) - knot_l.begin());  // l <= knot_l[i]
+    if (i == 0) return static_cast<float>(knot_g[0]);
+    if (i == knot_l.size()) return static_cast<float>(knot_g.back());
+    const double prev_l = knot_l[i - 1], prev_g = knot_g[i - 1];
+    return static_cast<float>(prev_g + (knot_g[i] - prev_g) * (l - prev_l) / (knot_l[i] - prev_l));
 }
 
 ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
@@ -137,6 +132,12 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
         const double f = rs * (1 + rs / (white * white)) / (1 + rs);
         plan.log2_representative[zi] = lr;
         plan.target[zi] = std::log2(f / r);
+    }
+    for (int z = 0; z < plan.zone_count; ++z) {
+        const auto zi = static_cast<std::size_t>(z);
+        if (std::isnan(plan.log2_representative[zi])) continue;
+        plan.knot_l.push_back(plan.log2_representative[zi]);
+        plan.knot_g.push_back(plan.target[zi]);
     }
     plan.valid = true;
     return plan;

@@ -21,6 +21,9 @@ struct ZonePlan {
     ZoneTargets mode = ZoneTargets::interpolated;
     bool valid = false;  // false: no positive luminance, the exposure is 0
     float floor = 1.0f;  // the smallest positive luminance (LogLuminance's floor)
+    // The non-empty zones' (log2 R_z, g_z), increasing: what target_of interpolates between
+    // (filled by lischinski06_zones with the two vectors above).
+    std::vector<double> knot_l, knot_g;
 
     // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
     int zone(double l) const;
