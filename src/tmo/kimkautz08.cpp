@@ -4,20 +4,27 @@
 #include "hdrtone/tmo/kimkautz08.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <utility>
 #include <vector>
 
-#include "core/map.hpp"
 #include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
-#include "core/select.hpp"
+#include "tmo/operator_decl.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 
 namespace {
+
+// Stats: {mean, min, max of ln(L + delta); the 1st and 99th percentiles of L_d}.
+constexpr std::size_t log_mean_at = 0, log_min_at = 1, log_max_at = 2, low_at = 3, high_at = 4;
 
 struct LogStats {
     double sum = 0;  // of ln(L + delta)
@@ -25,69 +32,187 @@ struct LogStats {
     double max = -std::numeric_limits<double>::infinity();
 };
 
-LogStats log_stats(std::span<const float> lum, int width, int height) {
-    return parallel_reduce_rows(
-        height, width, LogStats{},
-        [&](const RowChunk& c) {
-            LogStats s;
-            const std::size_t end = static_cast<std::size_t>(c.y1) * width;
-            for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
-                const double l = std::log(lum[i] + kimkautz08_delta);
-                s.sum += l;
-                s.min = std::min(s.min, l);
-                s.max = std::max(s.max, l);
-            }
-            return s;
-        },
-        [](LogStats a, const LogStats& b) {
-            a.sum += b.sum;
-            a.min = std::min(a.min, b.min);
-            a.max = std::max(a.max, b.max);
-            return a;
-        });
-}
+// Eqs. 6-8 fixed by the log statistics.
+struct Curve {
+    double mu, k1, inv_two_var, c2;
+};
 
-void kimkautz08_luminance(std::span<float> lum, int width, int height, const KimKautz08Params& p) {
-    if (lum.empty()) return;
-    const LogStats s = log_stats(lum, width, height);
-    const double mu = s.sum / static_cast<double>(lum.size());
-    const double d0 = s.max - s.min;
+Curve curve_of(double mu, double log_min, double log_max, const KimKautz08Params& p) {
+    const double d0 = log_max - log_min;
     // Eq. 6: the display's log range over the scene's. A flat image (d0 = 0) needs no
     // compression: k1 = 1 makes k2 = 1 everywhere.
     const double k1 = d0 > 0 ? std::log(kimkautz08_display_max / kimkautz08_display_min) / d0 : 1.0;
     const double sigma = d0 / p.c1;
-    const double inv_two_var = sigma > 0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
-    const double c2 = p.c2;
-    for_each_pixel(width, height, [&](std::size_t i) {
-        const double d = std::log(lum[i] + kimkautz08_delta) - mu;
-        const double w = std::exp(-d * d * inv_two_var);  // eq. 7
-        const double k2 = (1.0 - k1) * w + k1;
-        lum[i] = static_cast<float>(std::exp(c2 * k2 * d + mu));  // eq. 8
-    });
-    // The robust normalisation of Luminance HDR and HDR Toolbox: the 1st and 99th percentiles
-    // of L_d (index floor(f N)) go to 0 and 1.
-    const auto index = [&](double f) {
-        return std::min(lum.size() - 1, static_cast<std::size_t>(f * static_cast<double>(lum.size())));
-    };
-    const std::size_t ranks[2] = {index(0.01), index(0.99)};
-    float bounds[2] = {};
-    kth_smallest(lum, ranks, bounds);
-    const float lo = bounds[0], hi = bounds[1];
-    const float range = hi - lo;
-    for_each_pixel(width, height, [&](std::size_t i) {
-        // A flat L_d (one value for 98 % of the pixels): every pixel at or above it is white.
-        const float v = range > 0 ? (lum[i] - lo) / range : (lum[i] >= hi ? 1.0f : 0.0f);
-        lum[i] = std::clamp(v, 0.0f, 1.0f);
-    });
+    return {.mu = mu, .k1 = k1, .inv_two_var = sigma > 0 ? 1.0 / (2.0 * sigma * sigma) : 0.0, .c2 = p.c2};
 }
+
+// L_d of a pixel of luminance l (eqs. 7 and 8), before the normalisation.
+inline float display_luminance(const Curve& c, float l) {
+    const double d = std::log(l + kimkautz08_delta) - c.mu;
+    const double w = std::exp(-d * d * c.inv_two_var);
+    const double k2 = (1.0 - c.k1) * w + c.k1;
+    return static_cast<float>(std::exp(c.c2 * k2 * d + c.mu));
+}
+
+// An order-preserving 32-bit key of a float (as core/select.cpp's), and back.
+inline std::uint32_t key_of(float v) {
+    const auto b = std::bit_cast<std::uint32_t>(v);
+    return (b & 0x80000000u) ? ~b : (b | 0x80000000u);
+}
+inline float value_of(std::uint32_t key) {
+    return std::bit_cast<float>((key & 0x80000000u) ? (key & 0x7fffffffu) : ~key);
+}
+
+constexpr int bins = 1 << 16;  // the high, then the low 16 bits of the key
+
+// The exact k-th smallest L_d in two passes of histograms over the keys: the high 16 bits of
+// every key, then the low 16 bits of the keys in the bucket holding each rank. Whole counts,
+// so the slices of rows (one histogram each, reused from band to band) may be any: the same
+// values for every thread count and banding, and no copy of the values.
+class KimKautz08Gatherer final : public StatsGatherer {
+public:
+    explicit KimKautz08Gatherer(const KimKautz08Params& p) : params_(p) {}
+
+    void add_rows(const Image& band) override {
+        const int w = band.width();
+        if (pass_ == 0) {
+            log_ = parallel_reduce_rows(band.height(), w, log_, [&](const RowChunk& c) {
+                LogStats s;
+                for (int y = c.y0; y < c.y1; ++y) {
+                    const float* px = band.row(y).data();
+                    for (int x = 0; x < w; ++x) {
+                        const double l = std::log(pixel_luminance(px + 3 * x) + kimkautz08_delta);
+                        s.sum += l;
+                        s.min = std::min(s.min, l);
+                        s.max = std::max(s.max, l);
+                    }
+                }
+                return s;
+            }, [](LogStats a, const LogStats& b) {
+                a.sum += b.sum;
+                a.min = std::min(a.min, b.min);
+                a.max = std::max(a.max, b.max);
+                return a;
+            });
+            pixels_ += static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(band.height());
+            return;
+        }
+        const int h = band.height();
+        const int slices = static_cast<int>(hist_.size() / (static_cast<std::size_t>(bins) * tables_));
+        parallel_for(slices, [&](int s) {
+            std::uint32_t* hist = hist_.data() + static_cast<std::size_t>(s) * bins * tables_;
+            const int y0 = static_cast<int>(static_cast<long>(h) * s / slices);
+            const int y1 = static_cast<int>(static_cast<long>(h) * (s + 1) / slices);
+            for (int y = y0; y < y1; ++y) {
+                const float* px = band.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const std::uint32_t k = key_of(display_luminance(curve_, pixel_luminance(px + 3 * x)));
+                    if (pass_ == 1) {
+                        ++hist[k >> 16];
+                    } else {
+                        for (int t = 0; t < tables_; ++t)
+                            if (k >> 16 == bucket_[t]) ++hist[t * bins + (k & 0xffffu)];
+                    }
+                }
+            }
+        });
+    }
+
+    bool next_pass() override {
+        if (pass_ == 0) {
+            if (pixels_ == 0) return false;
+            const double n = static_cast<double>(pixels_);
+            stats_ = {log_.sum / n, log_.min, log_.max, 0.0, 0.0};
+            curve_ = curve_of(stats_[log_mean_at], log_.min, log_.max, params_);
+            // The robust normalisation of Luminance HDR and HDR Toolbox: the 1st and 99th
+            // percentiles of L_d, of rank floor(f N).
+            for (int j = 0; j < 2; ++j)
+                rank_[j] = std::min(pixels_ - 1, static_cast<std::uint64_t>((j == 0 ? 0.01 : 0.99) * n));
+            start_histograms(1);
+            pass_ = 1;
+            return true;
+        }
+        if (pass_ == 1) {
+            const std::vector<std::uint64_t> high = summed();
+            for (int j = 0; j < 2; ++j) {
+                std::uint64_t under = 0;
+                std::uint32_t b = 0;
+                while (under + high[b] <= rank_[j]) under += high[b++];
+                bucket_of_rank_[j] = b;
+                below_[j] = under;
+            }
+            bucket_[0] = bucket_of_rank_[0];
+            bucket_[1] = bucket_of_rank_[1];
+            start_histograms(bucket_[0] == bucket_[1] ? 1 : 2);
+            pass_ = 2;
+            return true;
+        }
+        return false;
+    }
+
+    std::vector<double> finish() override {
+        if (pixels_ == 0) return std::vector<double>(5, 0.0);
+        const std::vector<std::uint64_t> low = summed();
+        for (int j = 0; j < 2; ++j) {
+            const std::uint64_t* h = low.data() + (bucket_of_rank_[j] == bucket_[0] ? 0 : bins);
+            std::uint64_t under = below_[j];
+            std::uint32_t b = 0;
+            while (under + h[b] <= rank_[j]) under += h[b++];
+            stats_[low_at + j] = value_of(bucket_of_rank_[j] << 16 | b);
+        }
+        return stats_;
+    }
+
+private:
+    // `tables` zeroed histograms for every slice of rows.
+    void start_histograms(int tables) {
+        tables_ = tables;
+        const int slices = std::clamp(2 * thread_limit(), 1, 16);
+        hist_.assign(static_cast<std::size_t>(slices) * bins * tables, 0);
+    }
+    // The slices' histograms added up: tables_ x bins counts.
+    std::vector<std::uint64_t> summed() const {
+        const std::size_t size = static_cast<std::size_t>(bins) * tables_;
+        std::vector<std::uint64_t> total(size, 0);
+        for (std::size_t i = 0; i < hist_.size(); ++i) total[i % size] += hist_[i];
+        return total;
+    }
+
+    KimKautz08Params params_;
+    int pass_ = 0;
+    LogStats log_;
+    std::uint64_t pixels_ = 0;
+    std::vector<double> stats_;
+    Curve curve_{};
+    std::array<std::uint64_t, 2> rank_{}, below_{};
+    std::array<std::uint32_t, 2> bucket_of_rank_{}, bucket_{};
+    int tables_ = 1;
+    std::vector<std::uint32_t> hist_;
+};
 
 }  // namespace
 
+std::unique_ptr<StatsGatherer> kimkautz08_gatherer(const KimKautz08Params& params) {
+    return std::make_unique<KimKautz08Gatherer>(params);
+}
+
+std::unique_ptr<RowMapper> kimkautz08_mapper(std::span<const double> stats, const KimKautz08Params& params) {
+    const Curve c = curve_of(stats[log_mean_at], stats[log_min_at], stats[log_max_at], params);
+    const float lo = static_cast<float>(stats[low_at]), hi = static_cast<float>(stats[high_at]);
+    return row_mapper([=](Image& band) {
+        const float range = hi - lo;
+        band = map_luminance_curve(std::move(band), ColorParams{}, [&](float l) {
+            const float ld = display_luminance(c, l);
+            // A flat L_d (one value for 98 % of the pixels): every pixel at or above it is white.
+            const float v = range > 0 ? (ld - lo) / range : (ld >= hi ? 1.0f : 0.0f);
+            return std::clamp(v, 0.0f, 1.0f);
+        }, [](float) { return 1.0f; });
+    });
+}
+
 Image kimkautz08(Image image, const KimKautz08Params& params) {
-    return map_luminance(std::move(image), ColorParams{},
-                         [&](std::span<float> lum, int width, int height, std::vector<float>*) {
-                             kimkautz08_luminance(lum, width, height, params);
-                         });
+    return map_with_stats(std::move(image), kimkautz08_gatherer(params),
+                          [&](std::span<const double> s) { return kimkautz08_mapper(s, params); });
 }
 
 }  // namespace hdrtone::tmo

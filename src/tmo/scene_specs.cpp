@@ -109,6 +109,15 @@ constexpr auto mai11_stats = [] {
     return specs;
 }();
 
+// kimkautz08's statistics, in the order of its gatherer (src/tmo/kimkautz08.cpp).
+constexpr std::array<StatSpec, 5> kimkautz08_stats{{
+    {.name = "log_mean", .help = "the mean mu of l = ln(L + 1e-6)"},
+    {.name = "log_min", .help = "the smallest l"},
+    {.name = "log_max", .help = "the largest l"},
+    {.name = "low", .help = "the 1st percentile of L_d (rank floor(0.01 N)), mapped to 0", .luminance = true},
+    {.name = "high", .help = "the 99th percentile of L_d (rank floor(0.99 N)), mapped to 1", .luminance = true},
+}};
+
 constexpr std::array kimkautz08_tunables{TunableParam{"c1", 0.5, 6, false}, TunableParam{"c2", 0.2, 1.5, false}};
 constexpr std::array vanhateren06_tunables{TunableParam{"pupil-area", 1, 1000, true}};
 constexpr std::array ferwerda96_tunables{TunableParam{"display-max", 10, 1000, true}};
@@ -135,7 +144,7 @@ const OperatorSpec mai11 = typed_split<Mai11Params>(typed_operator<Mai11Params>(
     [](const Mai11Params&, int, int) { return tmo::mai11_gatherer(); },
     [](std::span<const double> s, const Mai11Params&) { return tmo::mai11_mapper(s); });
 
-const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
+const OperatorSpec kimkautz08 = typed_split<KimKautz08Params>(typed_operator<KimKautz08Params>({
     .name = "kimkautz08",
     .summary = "consistent tone reproduction: Gaussian-weighted compression of log luminance",
     .description =
@@ -148,8 +157,11 @@ const OperatorSpec kimkautz08 = typed_operator<KimKautz08Params>({
     .scope = Scope::global,
     .params = kimkautz08_params,
     .tunables = kimkautz08_tunables,
-    .work_bytes_per_pixel = 18,  // luminance plane + percentile buckets: measured peak 26 B/px
-}, [](Image img, const KimKautz08Params& p) { return tmo::kimkautz08(std::move(img), p); });
+    .work_bytes_per_pixel = 18,  // the global floor; the split's histograms are a fixed 1-8 MB
+    .stats = kimkautz08_stats,
+}, [](Image img, const KimKautz08Params& p) { return tmo::kimkautz08(std::move(img), p); }),
+    [](const KimKautz08Params& p, int, int) { return tmo::kimkautz08_gatherer(p); },
+    [](std::span<const double> s, const KimKautz08Params& p) { return tmo::kimkautz08_mapper(s, p); });
 
 const OperatorSpec vanhateren06 = typed_split<VanHateren06Params>(typed_operator<VanHateren06Params>({
     .name = "vanhateren06",

@@ -14,6 +14,7 @@
 #include "hdrtone/tmo/display_curves.hpp"
 #include "hdrtone/tmo/drago03.hpp"
 #include "hdrtone/tmo/ferwerda96.hpp"
+#include "hdrtone/tmo/kimkautz08.hpp"
 #include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
@@ -62,6 +63,11 @@ std::unique_ptr<RowMapper> reinhard_extended_mapper(std::span<const double> stat
 // mai11.cpp: the histogram of log10 luminance, Mai11Curve::bins counts.
 std::unique_ptr<StatsGatherer> mai11_gatherer();
 std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats);
+
+// kimkautz08.cpp: the mean, min and max of ln(L + 1e-6); then (two more passes of histograms)
+// the exact 1st and 99th percentiles of the curve's L_d.
+std::unique_ptr<StatsGatherer> kimkautz08_gatherer(const KimKautz08Params& params);
+std::unique_ptr<RowMapper> kimkautz08_mapper(std::span<const double> stats, const KimKautz08Params& params);
 
 // vanhateren06.cpp: the luminance statistics (delta 0; the map reads max and min_positive).
 std::unique_ptr<StatsGatherer> vanhateren06_gatherer();

@@ -11,9 +11,12 @@
 #include <cmath>
 #include <vector>
 
+#include "core/select.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
 #include "support/test_support.hpp"
+#include "tmo/color_transfer.hpp"
+#include "tmo/splits.hpp"
 
 namespace hdrtone::tmo {
 namespace {
@@ -107,6 +110,70 @@ TEST(KimKautz08, RangeAndThreads) {
     EXPECT_GT(black, n / 200);
     EXPECT_LT(black, n / 50);
     EXPECT_TRUE(kimkautz08(Image{}).empty());
+}
+
+// The split's statistics over the whole image: every pass of its gatherer.
+std::vector<double> split_stats(const Image& img, const KimKautz08Params& p) {
+    auto g = kimkautz08_gatherer(p);
+    g->add_rows(img);
+    while (g->next_pass()) g->add_rows(img);
+    return g->finish();
+}
+
+// The in-memory computation the split replaces: the plane of L_d (the operator's arithmetic:
+// double logarithm and exponentials of the float luminance) and kth_smallest over it.
+std::vector<double> plane_stats(const Image& img, const KimKautz08Params& p) {
+    const std::vector<float> lum = luminance_plane(img);
+    double sum = 0, lo = INFINITY, hi = -INFINITY;
+    for (float v : lum) {
+        const double l = std::log(v + kimkautz08_delta);
+        sum += l;
+        lo = std::min(lo, l);
+        hi = std::max(hi, l);
+    }
+    const double mu = sum / static_cast<double>(lum.size()), d0 = hi - lo;
+    const double k1 = d0 > 0 ? std::log(kimkautz08_display_max / kimkautz08_display_min) / d0 : 1.0;
+    const double sigma = d0 / p.c1, inv = sigma > 0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
+    std::vector<float> ld(lum.size());
+    for (std::size_t i = 0; i < lum.size(); ++i) {
+        const double d = std::log(lum[i] + kimkautz08_delta) - mu;
+        const double k2 = (1.0 - k1) * std::exp(-d * d * inv) + k1;
+        ld[i] = static_cast<float>(std::exp(static_cast<double>(p.c2) * k2 * d + mu));
+    }
+    const std::size_t ranks[2] = {std::min(ld.size() - 1, static_cast<std::size_t>(0.01 * ld.size())),
+                                  std::min(ld.size() - 1, static_cast<std::size_t>(0.99 * ld.size()))};
+    float bounds[2] = {};
+    kth_smallest(ld, ranks, bounds);
+    return {bounds[0], bounds[1]};
+}
+
+TEST(KimKautz08, SplitPercentilesAreTheExactOrderStatistics) {
+    // Real images, a flat one (every L_d equal), two levels (the percentiles' buckets differ
+    // or coincide), and a 1-pixel one; at 1 and 3 threads.
+    std::vector<Image> images;
+    images.push_back(read_image(test::data_file("hdr/kiara_1_dawn_1k.hdr")).image);
+    images.push_back(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image);
+    images.emplace_back(64, 48);
+    for (float& v : images.back().values()) v = 0.25f;
+    images.emplace_back(300, 7);
+    for (int y = 0; y < 7; ++y)
+        for (int x = 0; x < 300; ++x)
+            for (int c = 0; c < 3; ++c) images.back().at(x, y)[c] = x % 3 == 0 ? 0.0f : 1.0f + 1e-3f * y;
+    images.emplace_back(1, 1);
+    images.back().at(0, 0)[1] = 2.0f;
+    for (const KimKautz08Params p : {KimKautz08Params{}, KimKautz08Params{.c1 = 0.7f, .c2 = 1.3f}}) {
+        for (std::size_t i = 0; i < images.size(); ++i) {
+            const std::vector<double> want = plane_stats(images[i], p);
+            for (int threads : {1, 3}) {
+                set_thread_limit(threads);
+                const std::vector<double> got = split_stats(images[i], p);
+                ASSERT_EQ(got.size(), 5u);
+                EXPECT_EQ(got[3], want[0]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
+                EXPECT_EQ(got[4], want[1]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
+            }
+            set_thread_limit(0);
+        }
+    }
 }
 
 }  // namespace

@@ -95,7 +95,7 @@ TEST(Split, BandsGiveTheBitsOfTheWholeImageForEveryOperatorThatSplits) {
         EXPECT_EQ(band_report.non_finite, 2u) << op->name;
         EXPECT_EQ(band_report.negative, 1u) << op->name;
     }
-    EXPECT_GE(split_count, 14);
+    EXPECT_GE(split_count, 15);
 }
 
 TEST(Split, NonDefaultParametersToo) {
@@ -114,6 +114,8 @@ TEST(Split, NonDefaultParametersToo) {
         {"ferwerda96", {{"world-adaptation", "30"}}},
         {"pattanaik00", {{"cone", "10"}, {"luminance-scale", "7"}}},
         {"pattanaik00", {{"cone", "10"}, {"rod", "0.5"}}},
+        {"kimkautz08", {{"c1", "0.7"}, {"c2", "1.3"}, {"exposure", "-4"}}},
+        {"kimkautz08", {{"c1", "8"}, {"c2", "0.2"}}},
     };
     for (const auto& [name, params] : cases) {
         const OperatorSpec* op = find_operator(name);
