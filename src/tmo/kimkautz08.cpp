@@ -66,7 +66,8 @@ inline float value_of(std::uint32_t key) {
 constexpr int bins = 1 << 16;  // the high, then the low 16 bits of the key
 
 // The exact k-th smallest L_d in two passes of histograms over the keys: the high 16 bits of
-// every key, then the low 16 bits of the keys in the bucket holding each rank. Whole counts,
+// every key, then the low 16 bits of the keys in the bucket holding each rank (computed again
+// only for the pixels whose luminance lies in the range of those that fell in it). Whole counts,
 // so the slices of rows (one histogram each, reused from band to band) may be any: the same
 // values for every thread count and banding, and no copy of the values.
 class KimKautz08Gatherer final : public StatsGatherer {
@@ -103,16 +104,31 @@ public:
             std::uint32_t* hist = hist_.data() + static_cast<std::size_t>(s) * bins * tables_;
             const int y0 = static_cast<int>(static_cast<long>(h) * s / slices);
             const int y1 = static_cast<int>(static_cast<long>(h) * (s + 1) / slices);
+            if (pass_ == 1) {
+                float* lo = low_l_.data() + static_cast<std::size_t>(s) * bins;
+                float* hi = high_l_.data() + static_cast<std::size_t>(s) * bins;
+                for (int y = y0; y < y1; ++y) {
+                    const float* px = band.row(y).data();
+                    for (int x = 0; x < w; ++x) {
+                        const float l = pixel_luminance(px + 3 * x);
+                        const std::uint32_t b = key_of(display_luminance(curve_, l)) >> 16;
+                        ++hist[b];
+                        lo[b] = std::min(lo[b], l);
+                        hi[b] = std::max(hi[b], l);
+                    }
+                }
+                return;
+            }
+            // Only the pixels whose luminance lies in the range that fell in a wanted bucket in
+            // the first pass (the same pixels, so none is missed) need their L_d again.
             for (int y = y0; y < y1; ++y) {
                 const float* px = band.row(y).data();
                 for (int x = 0; x < w; ++x) {
-                    const std::uint32_t k = key_of(display_luminance(curve_, pixel_luminance(px + 3 * x)));
-                    if (pass_ == 1) {
-                        ++hist[k >> 16];
-                    } else {
-                        for (int t = 0; t < tables_; ++t)
-                            if (k >> 16 == bucket_[t]) ++hist[t * bins + (k & 0xffffu)];
-                    }
+                    const float l = pixel_luminance(px + 3 * x);
+                    if (!(l >= range_[0][0] && l <= range_[0][1]) && !(l >= range_[1][0] && l <= range_[1][1])) continue;
+                    const std::uint32_t k = key_of(display_luminance(curve_, l));
+                    for (int t = 0; t < tables_; ++t)
+                        if (k >> 16 == bucket_[t]) ++hist[t * bins + (k & 0xffffu)];
                 }
             }
         });
@@ -129,6 +145,8 @@ public:
             for (int j = 0; j < 2; ++j)
                 rank_[j] = std::min(pixels_ - 1, static_cast<std::uint64_t>((j == 0 ? 0.01 : 0.99) * n));
             start_histograms(1);
+            low_l_.assign(hist_.size(), std::numeric_limits<float>::infinity());
+            high_l_.assign(hist_.size(), -std::numeric_limits<float>::infinity());
             pass_ = 1;
             return true;
         }
@@ -143,6 +161,17 @@ public:
             }
             bucket_[0] = bucket_of_rank_[0];
             bucket_[1] = bucket_of_rank_[1];
+            // The luminance range of each wanted bucket's pixels, over every slice.
+            const std::size_t slices = low_l_.size() / bins;
+            for (int j = 0; j < 2; ++j) {
+                range_[j] = {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+                for (std::size_t sl = 0; sl < slices; ++sl) {
+                    range_[j][0] = std::min(range_[j][0], low_l_[sl * bins + bucket_[j]]);
+                    range_[j][1] = std::max(range_[j][1], high_l_[sl * bins + bucket_[j]]);
+                }
+            }
+            low_l_ = {};
+            high_l_ = {};
             start_histograms(bucket_[0] == bucket_[1] ? 1 : 2);
             pass_ = 2;
             return true;
@@ -188,6 +217,9 @@ private:
     std::array<std::uint32_t, 2> bucket_of_rank_{}, bucket_{};
     int tables_ = 1;
     std::vector<std::uint32_t> hist_;
+    // First histogram pass: per slice and bucket, the smallest and largest luminance in it.
+    std::vector<float> low_l_, high_l_;
+    std::array<std::array<float, 2>, 2> range_{};
 };
 
 }  // namespace
