@@ -64,6 +64,14 @@ inline float value_of(std::uint32_t key) {
 }
 
 constexpr int bins = 1 << 16;  // the high, then the low 16 bits of the key
+constexpr int coarse_shift = 20, coarse_bins = 1 << (32 - coarse_shift);  // of luminance keys
+constexpr std::size_t candidate_limit = std::size_t{1} << 20;  // values collected per rank
+
+// The log statistics and the coarse histogram of luminance keys of a chunk of rows.
+struct First {
+    LogStats log;
+    std::array<std::uint32_t, coarse_bins> coarse;
+};
 
 // The exact k-th smallest L_d in two passes of histograms over the keys: the high 16 bits of
 // every key, then the low 16 bits of the keys in the bucket holding each rank (computed again
@@ -77,24 +85,29 @@ public:
     void add_rows(const Image& band) override {
         const int w = band.width();
         if (pass_ == 0) {
-            log_ = parallel_reduce_rows(band.height(), w, log_, [&](const RowChunk& c) {
-                LogStats s;
+            First f = parallel_reduce_rows(band.height(), w, First{.log = log_, .coarse = {}}, [&](const RowChunk& c) {
+                First s{};
                 for (int y = c.y0; y < c.y1; ++y) {
                     const float* px = band.row(y).data();
                     for (int x = 0; x < w; ++x) {
-                        const double l = std::log(pixel_luminance(px + 3 * x) + kimkautz08_delta);
-                        s.sum += l;
-                        s.min = std::min(s.min, l);
-                        s.max = std::max(s.max, l);
+                        const float lum = pixel_luminance(px + 3 * x);
+                        const double l = std::log(lum + kimkautz08_delta);
+                        s.log.sum += l;
+                        s.log.min = std::min(s.log.min, l);
+                        s.log.max = std::max(s.log.max, l);
+                        ++s.coarse[key_of(lum) >> coarse_shift];
                     }
                 }
                 return s;
-            }, [](LogStats a, const LogStats& b) {
-                a.sum += b.sum;
-                a.min = std::min(a.min, b.min);
-                a.max = std::max(a.max, b.max);
+            }, [](First a, const First& b) {
+                a.log.sum += b.log.sum;
+                a.log.min = std::min(a.log.min, b.log.min);
+                a.log.max = std::max(a.log.max, b.log.max);
+                for (int i = 0; i < coarse_bins; ++i) a.coarse[i] += b.coarse[i];
                 return a;
             });
+            log_ = f.log;
+            for (int i = 0; i < coarse_bins; ++i) coarse_[i] += f.coarse[i];
             pixels_ += static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(band.height());
             return;
         }
@@ -107,14 +120,19 @@ public:
             if (pass_ == 1) {
                 float* lo = low_l_.data() + static_cast<std::size_t>(s) * bins;
                 float* hi = high_l_.data() + static_cast<std::size_t>(s) * bins;
+                std::vector<float>* cand = &candidates_[2 * static_cast<std::size_t>(s)];
                 for (int y = y0; y < y1; ++y) {
                     const float* px = band.row(y).data();
                     for (int x = 0; x < w; ++x) {
                         const float l = pixel_luminance(px + 3 * x);
-                        const std::uint32_t b = key_of(display_luminance(curve_, l)) >> 16;
+                        const float ld = display_luminance(curve_, l);
+                        const std::uint32_t b = key_of(ld) >> 16;
                         ++hist[b];
                         lo[b] = std::min(lo[b], l);
                         hi[b] = std::max(hi[b], l);
+                        for (int j = 0; j < 2; ++j)
+                            if (b - window_[j][0] <= window_[j][1] - window_[j][0] && cand[j].size() < cap_)
+                                cand[j].push_back(ld);
                     }
                 }
                 return;
@@ -145,6 +163,21 @@ public:
             for (int j = 0; j < 2; ++j)
                 rank_[j] = std::min(pixels_ - 1, static_cast<std::uint64_t>((j == 0 ? 0.01 : 0.99) * n));
             start_histograms(1);
+            // A guess of the buckets of the two ranks, to collect their values during the
+            // histogram pass and save the second one: L_d at the ends of the coarse bucket of
+            // luminance holding the rank (right where the curve is increasing there), one
+            // bucket more on each side. Checked after the pass: a miss costs the second pass.
+            for (int j = 0; j < 2; ++j) {
+                std::uint64_t under = 0;
+                std::uint32_t cb = 0;
+                while (cb + 1 < coarse_bins && under + coarse_[cb] <= rank_[j]) under += coarse_[cb++];
+                const std::uint32_t a = key_of(display_luminance(curve_, value_of(cb << coarse_shift))) >> 16;
+                const std::uint32_t z = key_of(display_luminance(curve_, value_of(((cb + 1) << coarse_shift) - 1))) >> 16;
+                window_[j] = {std::max(std::min(a, z), 1u) - 1, std::min(std::max(a, z), bins - 2u) + 1};
+            }
+            const std::size_t slices = hist_.size() / bins;
+            candidates_.assign(2 * slices, {});
+            cap_ = candidate_limit / slices;
             low_l_.assign(hist_.size(), std::numeric_limits<float>::infinity());
             high_l_.assign(hist_.size(), -std::numeric_limits<float>::infinity());
             pass_ = 1;
@@ -161,6 +194,7 @@ public:
             }
             bucket_[0] = bucket_of_rank_[0];
             bucket_[1] = bucket_of_rank_[1];
+            if (select_from_candidates()) return false;
             // The luminance range of each wanted bucket's pixels, over every slice.
             const std::size_t slices = low_l_.size() / bins;
             for (int j = 0; j < 2; ++j) {
@@ -181,6 +215,7 @@ public:
 
     std::vector<double> finish() override {
         if (pixels_ == 0) return std::vector<double>(5, 0.0);
+        if (resolved_) return stats_;
         const std::vector<std::uint64_t> low = summed();
         for (int j = 0; j < 2; ++j) {
             const std::uint64_t* h = low.data() + (bucket_of_rank_[j] == bucket_[0] ? 0 : bins);
@@ -193,6 +228,29 @@ public:
     }
 
 private:
+    // The two percentiles from the values collected during the histogram pass, when each rank's
+    // bucket was in its window and none of its values was left out.
+    bool select_from_candidates() {
+        const std::size_t slices = candidates_.size() / 2;
+        for (int j = 0; j < 2; ++j) {
+            if (bucket_[j] < window_[j][0] || bucket_[j] > window_[j][1]) return false;
+            for (std::size_t sl = 0; sl < slices; ++sl)
+                if (candidates_[2 * sl + j].size() >= cap_) return false;
+        }
+        for (int j = 0; j < 2; ++j) {
+            std::vector<float> vs;
+            for (std::size_t sl = 0; sl < slices; ++sl)
+                for (float v : candidates_[2 * sl + j])
+                    if (key_of(v) >> 16 == bucket_[j]) vs.push_back(v);
+            const std::size_t r = rank_[j] - below_[j];
+            std::nth_element(vs.begin(), vs.begin() + static_cast<long>(r), vs.end());
+            stats_[low_at + j] = vs[r];
+        }
+        candidates_ = {};
+        resolved_ = true;
+        return true;
+    }
+
     // `tables` zeroed histograms for every slice of rows.
     void start_histograms(int tables) {
         tables_ = tables;
@@ -220,6 +278,13 @@ private:
     // First histogram pass: per slice and bucket, the smallest and largest luminance in it.
     std::vector<float> low_l_, high_l_;
     std::array<std::array<float, 2>, 2> range_{};
+    // The first pass's histogram of luminance keys, and the guessed windows of buckets whose
+    // values the histogram pass collects (per slice and rank, at most cap_ each).
+    std::array<std::uint64_t, coarse_bins> coarse_{};
+    std::array<std::array<std::uint32_t, 2>, 2> window_{};
+    std::vector<std::vector<float>> candidates_;
+    std::size_t cap_ = 0;
+    bool resolved_ = false;
 };
 
 }  // namespace

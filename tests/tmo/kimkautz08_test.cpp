@@ -112,11 +112,11 @@ TEST(KimKautz08, RangeAndThreads) {
     EXPECT_TRUE(kimkautz08(Image{}).empty());
 }
 
-// The split's statistics over the whole image: every pass of its gatherer.
-std::vector<double> split_stats(const Image& img, const KimKautz08Params& p) {
+// The split's statistics over the whole image: every pass of its gatherer (counted in *passes).
+std::vector<double> split_stats(const Image& img, const KimKautz08Params& p, int* passes) {
     auto g = kimkautz08_gatherer(p);
     g->add_rows(img);
-    while (g->next_pass()) g->add_rows(img);
+    for (*passes = 1; g->next_pass(); ++*passes) g->add_rows(img);
     return g->finish();
 }
 
@@ -149,7 +149,8 @@ std::vector<double> plane_stats(const Image& img, const KimKautz08Params& p) {
 
 TEST(KimKautz08, SplitPercentilesAreTheExactOrderStatistics) {
     // Real images, a flat one (every L_d equal), two levels (the percentiles' buckets differ
-    // or coincide), and a 1-pixel one; at 1 and 3 threads.
+    // or coincide), a 1-pixel one, and a flat one too big for the collected values; at 1 and 3
+    // threads.
     std::vector<Image> images;
     images.push_back(read_image(test::data_file("hdr/kiara_1_dawn_1k.hdr")).image);
     images.push_back(read_image(test::data_file("hdr/mpi_atrium_3.hdr")).image);
@@ -161,12 +162,24 @@ TEST(KimKautz08, SplitPercentilesAreTheExactOrderStatistics) {
             for (int c = 0; c < 3; ++c) images.back().at(x, y)[c] = x % 3 == 0 ? 0.0f : 1.0f + 1e-3f * y;
     images.emplace_back(1, 1);
     images.back().at(0, 0)[1] = 2.0f;
+    // More values in the guessed buckets than the histogram pass collects: the second pass.
+    images.emplace_back(1100, 1000);
+    for (float& v : images.back().values()) v = 0.25f;
     for (const KimKautz08Params p : {KimKautz08Params{}, KimKautz08Params{.c1 = 0.7f, .c2 = 1.3f}}) {
         for (std::size_t i = 0; i < images.size(); ++i) {
             const std::vector<double> want = plane_stats(images[i], p);
             for (int threads : {1, 3}) {
                 set_thread_limit(threads);
-                const std::vector<double> got = split_stats(images[i], p);
+                int passes = 0;
+                const std::vector<double> got = split_stats(images[i], p, &passes);
+                // The histogram pass collects the values of the real images' percentiles (the
+                // curve rises there); the big flat image has too many of them.
+                if (i == 0 || i == 1) {
+                    EXPECT_EQ(passes, 2) << "image " << i;
+                }
+                if (i + 1 == images.size()) {
+                    EXPECT_EQ(passes, 3);
+                }
                 ASSERT_EQ(got.size(), 5u);
                 EXPECT_EQ(got[3], want[0]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
                 EXPECT_EQ(got[4], want[1]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
