@@ -38,9 +38,9 @@ constexpr std::array<LevelConfig, 10> level_configs{{
     {4, 4, 16, 16, true},
     {8, 16, 32, 32, true},
     // Level 6 (PNG, EXR ZIP): the walk of the chain is most of the CPU time, so the second look
-    // of a lazy match (best >= `good` = 4) follows a quarter of it and the first 112 candidates
-    // instead of zlib's 128; the bytes this costs on filtered PNG rows are in bench/results.
-    {4, 8, 128, 112, true},
+    // of a lazy match (best >= `good` = 4, not zlib's 8) follows a quarter of it; the bytes this
+    // costs on filtered PNG rows are in bench/results/2026-12-18_deflate2.md.
+    {4, 16, 128, 128, true},
     {8, 32, 128, 256, true},
     {32, 128, 258, 1024, true},
     {32, 258, 258, 4096, true},
@@ -51,7 +51,7 @@ constexpr std::uint32_t window_mask = window_size - 1;
 // Matches of 3 bytes this far back cost more bits than three literals (zlib's TOO_FAR).
 constexpr std::uint32_t too_far = 4096;
 // Symbols per block: enough to amortise a dynamic header, few enough to adapt to the data.
-constexpr std::size_t block_symbols = 32768;
+constexpr std::size_t block_symbols = 16384;
 
 // One LZ77 symbol: a literal (dist == 0, value = the byte) or a match (value = its length).
 struct Symbol {
