@@ -37,7 +37,10 @@ constexpr std::array<LevelConfig, 10> level_configs{{
     {4, 6, 32, 32, false},
     {4, 4, 16, 16, true},
     {8, 16, 32, 32, true},
-    {8, 16, 128, 128, true},
+    // Level 6 (PNG, EXR ZIP): the walk of the chain is most of the CPU time, so the second look
+    // of a lazy match (best >= `good` = 4, not zlib's 8) follows a quarter of it; the bytes this
+    // costs on filtered PNG rows are in bench/results/2026-12-18_deflate2.md.
+    {4, 16, 128, 128, true},
     {8, 32, 128, 256, true},
     {32, 128, 258, 1024, true},
     {32, 258, 258, 4096, true},
