@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "core/bilateral.hpp"
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "core/select.hpp"
@@ -27,6 +28,8 @@ constexpr double spatial_fraction = 0.02;  // section 6: sigma_s = 2 % of the im
 // at 1 (the paper), the details above it clipped 11-30 % of the pixels of real scenes
 // (bench/results/2026-12-18_display_scale.md); the base contrast is unchanged.
 constexpr double output_white_quantile = 0.999;
+constexpr float log10_of_2 = 0.30102999566f;
+constexpr float log2_of_10 = 3.32192809489f;
 
 
 }  // namespace
@@ -47,7 +50,9 @@ void durand02_luminance(std::span<float> lum, int width, int height, const Duran
     // Section 6: log10 luminance; zeros take the smallest positive value (the log of 0 has no
     // place in a bilateral filter).
     const float floor_l = static_cast<float>(stats.min_positive);
-    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::log10(std::max(lum[k], floor_l)); });
+    // fast_math.hpp's log2 and exp2 (relative error 2e-7 and 1e-7) vectorise; std:: is a call
+    // per value.
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_log2(std::max(lum[k], floor_l)) * log10_of_2; });
     const std::vector<float> base =
         bilateral_grid(lum, width, height,
                        {.sigma_spatial = durand02_sigma_spatial(p, width, height), .sigma_range = p.sigma_range});
@@ -62,7 +67,7 @@ void durand02_luminance(std::span<float> lum, int width, int height, const Duran
         lum[k] = (base[k] - top) * cf + detail;  // l_out, log10
     });
     const float white = static_cast<float>(quantile(lum, output_white_quantile));
-    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::exp2(3.32192809f * (lum[k] - white)); });
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_exp2(log2_of_10 * (lum[k] - white)); });
     if (contrast) contrast->assign(lum.size(), cf);
 }
 

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "core/select.hpp"
@@ -28,8 +29,17 @@ constexpr double low_quantile = 0.001, high_quantile = 0.999;
 // TMQI below the same result scaled by its 99.5th; bench/results/2026-12-18_display_scale.md).
 constexpr double white_quantile = 0.995;
 
-// Section 5.1 weights: the inverse discrimination threshold at the target contrast.
-inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(g)), 0.537756f)); }
+// Section 5.1 weights: the inverse discrimination threshold at the target contrast,
+// 1 / (0.038737 |G|^0.537756), as 2^(log2(1 / 0.038737) - 0.537756 log2 |G|). In float
+// (fast_math.hpp) the relative error is about 1e-5, far below what moves the least-squares
+// solution, and a loop of it vectorises (std::pow is a call per value).
+constexpr float weight_log2_scale = 4.690144f;  // log2(1 / 0.038737)
+constexpr float weight_exponent = 0.537756f;
+inline float weight(float g) {
+    return fast_exp2(weight_log2_scale - weight_exponent * fast_log2(std::max(0.001f, std::abs(g))));
+}
+constexpr float log10_of_2 = 0.30102999566f;
+constexpr float log2_of_10 = 3.32192809489f;
 
 
 // Contrast equalisation (section 6.2): each pixel's response vector (R_x, R_y) keeps its
@@ -103,7 +113,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // faults).
     m06::Plane gx(layout.total), gy(layout.total), pyr(layout.total);
     {
-        for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = std::log10(std::max(lum[k], floor_l)); });
+        for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = fast_log2(std::max(lum[k], floor_l)) * log10_of_2; });
         m06::build_pyramid(pyr, layout);
         for (const m06::LevelSize& s : layout.levels)
             m06::gradients(std::span<const float>(pyr).subspan(s.offset, s.size()), s,
@@ -149,16 +159,24 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     m06::Plane wx = std::move(pyr), wy(layout.total);
     for (const m06::LevelSize& s : layout.levels)
         parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
-            for (int y = ch.y0; y < ch.y1; ++y)
+            for (int y = ch.y0; y < ch.y1; ++y) {
+                const std::size_t i0 = s.offset + static_cast<std::size_t>(y) * s.width;
+                float* rx = gx.data() + i0;
+                float* ry = gy.data() + i0;
+                float* ox = wx.data() + i0;
+                float* oy = wy.data() + i0;
+                // Two loops: the table look-ups of the targets, then the weights (vectorised).
                 for (int x = 0; x < s.width; ++x) {
-                    const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
-                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] *
-                                                          s.rows[static_cast<std::size_t>(y)]);
-                    target(gx[i]);
-                    target(gy[i]);
-                    wx[i] = weight(gx[i]) * area;
-                    wy[i] = weight(gy[i]) * area;
+                    target(rx[x]);
+                    target(ry[x]);
                 }
+                const float row_area = static_cast<float>(s.rows[static_cast<std::size_t>(y)]);
+                for (int x = 0; x < s.width; ++x) {
+                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)]) * row_area;
+                    ox[x] = weight(rx[x]) * area;
+                    oy[x] = weight(ry[x]) * area;
+                }
+            }
         });
     m06::Workspace ws;
     const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx),
@@ -181,7 +199,8 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     const double l_min = quantile(lum, low_quantile), l_max = quantile(lum, high_quantile);
     const double c = l_max > l_min ? display_range / (l_max - l_min) : 1.0;
     const float cf = static_cast<float>(c), white = static_cast<float>(quantile(lum, white_quantile));
-    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::pow(10.0f, (lum[k] - white) * cf); });
+    const float cf2 = cf * log2_of_10;
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_exp2((lum[k] - white) * cf2); });
     if (contrast) contrast->assign(lum.size(), input_range > 0 ? static_cast<float>(display_range / input_range) : 1.0f);
     return report;
 }
