@@ -146,12 +146,6 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
         each(gx, to_g);
         each(gy, to_g);
     }
-    const auto target = [&](float& g) {
-        if (equalizing) return;
-        to_r(g);
-        g *= f;
-        to_g(g);
-    };
     // Each level's misfit counts per unit of image area (a level-k gradient stands for the
     // level-0 pixels of its cell), so every pyramid level weighs about equally in the total, as
     // in the reference implementations' sum of up-sampled divergences. Without it the coarse
@@ -165,10 +159,10 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
                 float* ry = gy.data() + i0;
                 float* ox = wx.data() + i0;
                 float* oy = wy.data() + i0;
-                // Two loops: the table look-ups of the targets, then the weights (vectorised).
-                for (int x = 0; x < s.width; ++x) {
-                    target(rx[x]);
-                    target(ry[x]);
+                // The table look-ups of the targets, then the weights (a vectorised loop).
+                if (!equalizing) {
+                    m06::map_contrast_in_place({rx, static_cast<std::size_t>(s.width)}, d, f);
+                    m06::map_contrast_in_place({ry, static_cast<std::size_t>(s.width)}, d, f);
                 }
                 const float row_area = static_cast<float>(s.rows[static_cast<std::size_t>(y)]);
                 for (int x = 0; x < s.width; ++x) {

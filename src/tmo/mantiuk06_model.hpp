@@ -70,6 +70,10 @@ double transducer(double g);          // |G| (decades) -> response R (JNDs), odd
 double inverse_transducer(double r);  // R -> G, odd in R
 // The response of the largest contrast pfstmo tabulates (W = 10510), to scale equalisation.
 double transducer_reference_max();
+// Contrast mapping (section 6.1) of every value, in place: G = inverse_transducer(factor *
+// R) / detail with R = transducer(detail * G), each step rounded to float as in the scalar
+// form. One call per row keeps the table look-ups inline (a call per value costs more).
+void map_contrast_in_place(std::span<float> g, double detail, float factor);
 
 // ---- The least-squares system ----------------------------------------------------------------
 // Minimise sum_k sum_pixels wx_k (d/dx (D_k x) - Gx_k)^2 + wy_k (d/dy (D_k x) - Gy_k)^2 over the

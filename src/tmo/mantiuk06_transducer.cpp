@@ -98,6 +98,19 @@ double inverse_transducer(double r) {
     return r < 0 ? -g : g;
 }
 
+void map_contrast_in_place(std::span<float> g, double detail, float factor) {
+    const Tables& t = tables();
+    const double fwd_slope = t.forward_end_slope / g_steps_per_decade;
+    const double inv_slope = t.inverse_end_slope * t.r_step;
+    for (float& v : g) {
+        const double dg = detail * v;
+        const double r = lookup(t.forward, std::abs(dg) * g_steps_per_decade, fwd_slope);
+        const float rf = static_cast<float>(dg < 0 ? -r : r) * factor;
+        const double back = lookup(t.inverse, std::abs(static_cast<double>(rf)) / t.r_step, inv_slope);
+        v = static_cast<float>((rf < 0 ? -back : back) / detail);
+    }
+}
+
 double transducer_reference_max() { return transducer(std::log10(1.0 + 10510.0)); }
 
 }  // namespace hdrtone::tmo::m06
