@@ -9,14 +9,15 @@
 #include <span>
 #include <vector>
 
+#include "core/huge_pages.hpp"
 #include "hdrtone/image.hpp"
 
 namespace hdrtone::tmo::m06 {
 
 // The operator's planes: floats left uninitialised by resize (every one is written before it
 // is read), so their pages are first touched by the parallel loops that fill them instead of
-// a serial zero fill.
-using Plane = std::vector<float, detail::DefaultInitAllocator<float>>;
+// a serial zero fill; big ones on transparent huge pages (core/huge_pages.hpp).
+using Plane = std::vector<float, detail::HugePageAllocator<float>>;
 
 // ---- Pyramid -----------------------------------------------------------------------------
 // Level 0 is the full plane; level k+1 has floor(w/2) x floor(h/2) pixels, each the mean of a
