@@ -47,12 +47,21 @@ void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks
     std::vector<std::uint32_t> wanted(bucket);
     std::sort(wanted.begin(), wanted.end());
     wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+    // Collected per chunk in parallel, then joined in chunk order (the k-th value does not
+    // depend on the order anyway).
+    std::vector<std::vector<std::vector<float>>> parts(chunks, std::vector<std::vector<float>>(wanted.size()));
+    parallel_for(chunks, [&](int c) {
+        const std::size_t b0 = n * c / chunks, e = n * (c + 1) / chunks;
+        for (std::size_t i = b0; i < e; ++i) {
+            const std::uint32_t b = key(values[i]) >> 16;
+            for (std::size_t w = 0; w < wanted.size(); ++w)
+                if (b == wanted[w]) parts[c][w].push_back(values[i]);
+        }
+    });
     std::vector<std::vector<float>> in_bucket(wanted.size());
-    for (float v : values) {
-        const std::uint32_t b = key(v) >> 16;
+    for (const auto& part : parts)
         for (std::size_t w = 0; w < wanted.size(); ++w)
-            if (b == wanted[w]) in_bucket[w].push_back(v);
-    }
+            in_bucket[w].insert(in_bucket[w].end(), part[w].begin(), part[w].end());
     for (std::size_t j = 0; j < ks.size(); ++j) {
         std::vector<float> vs = in_bucket[std::lower_bound(wanted.begin(), wanted.end(), bucket[j]) - wanted.begin()];
         const std::size_t r = ks[j] - below[j];
@@ -67,9 +76,22 @@ float kth_smallest(std::span<const float> values, std::size_t k) {
     return v;
 }
 
+namespace {
+
+std::size_t quantile_rank(std::size_t size, double q) {
+    return static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(size - 1));
+}
+
+}  // namespace
+
 float quantile(std::span<const float> values, double q) {
-    const double rank = std::clamp(q, 0.0, 1.0) * static_cast<double>(values.size() - 1);
-    return kth_smallest(values, static_cast<std::size_t>(rank));
+    return kth_smallest(values, quantile_rank(values.size(), q));
+}
+
+void quantiles(std::span<const float> values, std::span<const double> qs, std::span<float> out) {
+    std::vector<std::size_t> ks(qs.size());
+    for (std::size_t j = 0; j < qs.size(); ++j) ks[j] = quantile_rank(values.size(), qs[j]);
+    kth_smallest(values, ks, out);
 }
 
 }  // namespace hdrtone

@@ -17,5 +17,8 @@ void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks
 
 // The value of rank floor(q (size - 1)) of a non-empty plane, q in [0, 1].
 float quantile(std::span<const float> values, double q);
+// The same for several q at once (out[j] for qs[j]), by one kth_smallest call: one histogram
+// and one collecting pass for all of them.
+void quantiles(std::span<const float> values, std::span<const double> qs, std::span<float> out);
 
 }  // namespace hdrtone

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/huge_pages.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/image.hpp"
 #include "hdrtone/parallel.hpp"
@@ -89,8 +90,8 @@ Image map_luminance_curve(Image image, const ColorParams& color, Curve curve, Sl
 template <typename Kernel>
 Image map_luminance(Image image, const ColorParams& color, Kernel kernel) {
     // Not zero-filled: fill_luminance_plane writes every value (a serial memset of 4 bytes a pixel
-    // and its page faults, otherwise).
-    std::vector<float, detail::DefaultInitAllocator<float>> lum(image.pixel_count());
+    // and its page faults, otherwise); on huge pages when big (fewer page faults).
+    std::vector<float, detail::HugePageAllocator<float>> lum(image.pixel_count());
     fill_luminance_plane(image, lum);
     std::vector<float> contrast;
     std::vector<float>* want = color.mode == ColorMode::mantiuk09 ? &contrast : nullptr;

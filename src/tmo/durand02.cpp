@@ -56,8 +56,10 @@ void durand02_luminance(std::span<float> lum, int width, int height, const Duran
     const std::vector<float> base =
         bilateral_grid(lum, width, height,
                        {.sigma_spatial = durand02_sigma_spatial(p, width, height), .sigma_range = p.sigma_range});
-    const double b_min = quantile(base, base_low_quantile);
-    const double b_max = quantile(base, base_high_quantile);
+    float b_range[2];
+    const double b_qs[2] = {base_low_quantile, base_high_quantile};
+    quantiles(base, b_qs, b_range);
+    const double b_min = b_range[0], b_max = b_range[1];
     // The compression factor; a base already within the target range is not expanded.
     const double target = std::log10(static_cast<double>(p.contrast));
     const double c = b_max > b_min ? std::min(1.0, target / (b_max - b_min)) : 1.0;

@@ -123,7 +123,10 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // For Mantiuk 2009 colour: the overall compression, output decades over the input's robust range.
     double input_range = 0;
     if (contrast) {
-        input_range = quantile(lum, high_quantile) - quantile(lum, low_quantile);
+        float q[2];
+        const double qs[2] = {low_quantile, high_quantile};
+        quantiles(lum, qs, q);
+        input_range = q[1] - q[0];
     }
     // To responses, process, and back to log contrast (section 4 and 6).
     const double d = p.detail;
@@ -190,9 +193,12 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     report.relative_residual = solved.relative_residual;
     report.converged = solved.converged;
     // Section 6.1: the robust range of the result onto the display's 2.3 decades.
-    const double l_min = quantile(lum, low_quantile), l_max = quantile(lum, high_quantile);
+    float q[3];
+    const double qs[3] = {low_quantile, high_quantile, white_quantile};
+    quantiles(lum, qs, q);
+    const double l_min = q[0], l_max = q[1];
     const double c = l_max > l_min ? display_range / (l_max - l_min) : 1.0;
-    const float cf = static_cast<float>(c), white = static_cast<float>(quantile(lum, white_quantile));
+    const float cf = static_cast<float>(c), white = q[2];
     const float cf2 = cf * log2_of_10;
     for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_exp2((lum[k] - white) * cf2); });
     if (contrast) contrast->assign(lum.size(), input_range > 0 ? static_cast<float>(display_range / input_range) : 1.0f);
