@@ -30,10 +30,6 @@ struct HugePageAllocator : DefaultInitAllocator<T> {
     struct rebind {
         using other = HugePageAllocator<U>;
     };
-    HugePageAllocator() = default;
-    template <typename U>
-    HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
-
     T* allocate(std::size_t n) {
         if (n > static_cast<std::size_t>(-1) / sizeof(T) - huge_page_bytes) throw std::bad_array_new_length();
         const std::size_t bytes = n * sizeof(T);
@@ -53,6 +49,9 @@ struct HugePageAllocator : DefaultInitAllocator<T> {
         }
         std::free(p);
     }
+    HugePageAllocator() = default;
+    template <typename U>
+    HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
     friend bool operator==(const HugePageAllocator&, const HugePageAllocator&) noexcept { return true; }
 };
 
