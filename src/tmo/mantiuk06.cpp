@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "core/select.hpp"
@@ -28,8 +29,17 @@ constexpr double low_quantile = 0.001, high_quantile = 0.999;
 // TMQI below the same result scaled by its 99.5th; bench/results/2026-12-18_display_scale.md).
 constexpr double white_quantile = 0.995;
 
-// Section 5.1 weights: the inverse discrimination threshold at the target contrast.
-inline float weight(float g) { return 1.0f / (0.038737f * std::pow(std::max(0.001f, std::abs(g)), 0.537756f)); }
+// Section 5.1 weights: the inverse discrimination threshold at the target contrast,
+// 1 / (0.038737 |G|^0.537756), as 2^(log2(1 / 0.038737) - 0.537756 log2 |G|). In float
+// (fast_math.hpp) the relative error is about 1e-5, far below what moves the least-squares
+// solution, and a loop of it vectorises (std::pow is a call per value).
+constexpr float weight_log2_scale = 4.690144f;  // log2(1 / 0.038737)
+constexpr float weight_exponent = 0.537756f;
+inline float weight(float g) {
+    return fast_exp2(weight_log2_scale - weight_exponent * fast_log2(std::max(0.001f, std::abs(g))));
+}
+constexpr float log10_of_2 = 0.30102999566f;
+constexpr float log2_of_10 = 3.32192809489f;
 
 
 // Contrast equalisation (section 6.2): each pixel's response vector (R_x, R_y) keeps its
@@ -103,7 +113,7 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // faults).
     m06::Plane gx(layout.total), gy(layout.total), pyr(layout.total);
     {
-        for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = std::log10(std::max(lum[k], floor_l)); });
+        for_each_pixel(width, height, [&](std::size_t k) { pyr[k] = fast_log2(std::max(lum[k], floor_l)) * log10_of_2; });
         m06::build_pyramid(pyr, layout);
         for (const m06::LevelSize& s : layout.levels)
             m06::gradients(std::span<const float>(pyr).subspan(s.offset, s.size()), s,
@@ -113,7 +123,10 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     // For Mantiuk 2009 colour: the overall compression, output decades over the input's robust range.
     double input_range = 0;
     if (contrast) {
-        input_range = quantile(lum, high_quantile) - quantile(lum, low_quantile);
+        float q[2];
+        const double qs[2] = {low_quantile, high_quantile};
+        quantiles(lum, qs, q);
+        input_range = q[1] - q[0];
     }
     // To responses, process, and back to log contrast (section 4 and 6).
     const double d = p.detail;
@@ -136,12 +149,6 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
         each(gx, to_g);
         each(gy, to_g);
     }
-    const auto target = [&](float& g) {
-        if (equalizing) return;
-        to_r(g);
-        g *= f;
-        to_g(g);
-    };
     // Each level's misfit counts per unit of image area (a level-k gradient stands for the
     // level-0 pixels of its cell), so every pyramid level weighs about equally in the total, as
     // in the reference implementations' sum of up-sampled divergences. Without it the coarse
@@ -149,16 +156,24 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     m06::Plane wx = std::move(pyr), wy(layout.total);
     for (const m06::LevelSize& s : layout.levels)
         parallel_for_rows(s.height, s.width, [&](const RowChunk& ch) {
-            for (int y = ch.y0; y < ch.y1; ++y)
-                for (int x = 0; x < s.width; ++x) {
-                    const std::size_t i = s.offset + static_cast<std::size_t>(y) * s.width + x;
-                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)] *
-                                                          s.rows[static_cast<std::size_t>(y)]);
-                    target(gx[i]);
-                    target(gy[i]);
-                    wx[i] = weight(gx[i]) * area;
-                    wy[i] = weight(gy[i]) * area;
+            for (int y = ch.y0; y < ch.y1; ++y) {
+                const std::size_t i0 = s.offset + static_cast<std::size_t>(y) * s.width;
+                float* rx = gx.data() + i0;
+                float* ry = gy.data() + i0;
+                float* ox = wx.data() + i0;
+                float* oy = wy.data() + i0;
+                // The table look-ups of the targets, then the weights (a vectorised loop).
+                if (!equalizing) {
+                    m06::map_contrast_in_place({rx, static_cast<std::size_t>(s.width)}, d, f);
+                    m06::map_contrast_in_place({ry, static_cast<std::size_t>(s.width)}, d, f);
                 }
+                const float row_area = static_cast<float>(s.rows[static_cast<std::size_t>(y)]);
+                for (int x = 0; x < s.width; ++x) {
+                    const float area = static_cast<float>(s.cols[static_cast<std::size_t>(x)]) * row_area;
+                    ox[x] = weight(rx[x]) * area;
+                    oy[x] = weight(ry[x]) * area;
+                }
+            }
         });
     m06::Workspace ws;
     const m06::System sys = m06::make_system(layout, std::move(gx), std::move(gy), std::move(wx),
@@ -178,10 +193,14 @@ Mantiuk06Report mantiuk06_luminance(std::span<float> lum, int width, int height,
     report.relative_residual = solved.relative_residual;
     report.converged = solved.converged;
     // Section 6.1: the robust range of the result onto the display's 2.3 decades.
-    const double l_min = quantile(lum, low_quantile), l_max = quantile(lum, high_quantile);
+    float q[3];
+    const double qs[3] = {low_quantile, high_quantile, white_quantile};
+    quantiles(lum, qs, q);
+    const double l_min = q[0], l_max = q[1];
     const double c = l_max > l_min ? display_range / (l_max - l_min) : 1.0;
-    const float cf = static_cast<float>(c), white = static_cast<float>(quantile(lum, white_quantile));
-    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = std::pow(10.0f, (lum[k] - white) * cf); });
+    const float cf = static_cast<float>(c), white = q[2];
+    const float cf2 = cf * log2_of_10;
+    for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_exp2((lum[k] - white) * cf2); });
     if (contrast) contrast->assign(lum.size(), input_range > 0 ? static_cast<float>(display_range / input_range) : 1.0f);
     return report;
 }

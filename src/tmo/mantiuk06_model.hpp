@@ -9,14 +9,15 @@
 #include <span>
 #include <vector>
 
+#include "core/huge_pages.hpp"
 #include "hdrtone/image.hpp"
 
 namespace hdrtone::tmo::m06 {
 
 // The operator's planes: floats left uninitialised by resize (every one is written before it
 // is read), so their pages are first touched by the parallel loops that fill them instead of
-// a serial zero fill.
-using Plane = std::vector<float, detail::DefaultInitAllocator<float>>;
+// a serial zero fill; big ones on transparent huge pages (core/huge_pages.hpp).
+using Plane = std::vector<float, detail::HugePageAllocator<float>>;
 
 // ---- Pyramid -----------------------------------------------------------------------------
 // Level 0 is the full plane; level k+1 has floor(w/2) x floor(h/2) pixels, each the mean of a
@@ -70,6 +71,10 @@ double transducer(double g);          // |G| (decades) -> response R (JNDs), odd
 double inverse_transducer(double r);  // R -> G, odd in R
 // The response of the largest contrast pfstmo tabulates (W = 10510), to scale equalisation.
 double transducer_reference_max();
+// Contrast mapping (section 6.1) of every value, in place: G = inverse_transducer(factor *
+// R) / detail with R = transducer(detail * G), each step rounded to float as in the scalar
+// form. One call per row keeps the table look-ups inline (a call per value costs more).
+void map_contrast_in_place(std::span<float> g, double detail, float factor);
 
 // ---- The least-squares system ----------------------------------------------------------------
 // Minimise sum_k sum_pixels wx_k (d/dx (D_k x) - Gx_k)^2 + wy_k (d/dy (D_k x) - Gy_k)^2 over the
