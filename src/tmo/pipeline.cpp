@@ -17,6 +17,7 @@
 
 #include "core/fast_math.hpp"
 #include "core/map.hpp"
+#include "tmo/pipeline_steps.hpp"
 #include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
 #include "hdrtone/parallel.hpp"
@@ -141,13 +142,7 @@ void ToneMapPasses::prepare(Image& band) {
         report_.negative += found.negative;
         dirty = found.non_finite || found.negative;
     }
-    const double ev = values_.number("exposure");
-    if (ev != 0.0 || dirty) {
-        // NaN, infinities and negative values become 0; exposure never overflows to infinity.
-        const float scale = static_cast<float>(std::exp2(ev));
-        constexpr float largest = std::numeric_limits<float>::max();
-        map_values_in_place(band, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
-    }
+    tmo::clean_and_expose(band, values_.number("exposure"), dirty);
 }
 
 void ToneMapPasses::gather(const Image& band) {
@@ -175,13 +170,7 @@ void ToneMapPasses::map(Image& band) {
     } else {
         band = op_.apply(std::move(band), values_, op_.params, report_);
     }
-    if (op_.output == OutputKind::display_encoded) {
-        // The operators are written for finite inputs; keep their rare overflows out of files.
-        map_values_in_place(band, [](float v) { return std::isfinite(v) ? v : 0.0f; });
-        band.set_kind(ImageKind::display_encoded);
-        return;
-    }
-    band = to_display(std::move(band), parse_encoding(values_.text("encode")));
+    band = tmo::finish_output(op_, std::move(band), values_);
 }
 
 Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, ToneMapReport* report) {
@@ -195,17 +184,27 @@ Image tone_map(const OperatorSpec& op, Image image, const ParamValues& values, T
         if (report) *report = passes.report();
         return image;
     }
-    const double ev = values.number("exposure");
     ToneMapReport local;
     ToneMapReport& found = report ? *report : local;
-    found = count_invalid(image);
-    if (ev != 0.0 || found.non_finite || found.negative) {
-        // NaN, infinities and negative values become 0; exposure never overflows to infinity.
-        const float scale = static_cast<float>(std::exp2(ev));
-        constexpr float largest = std::numeric_limits<float>::max();
-        map_values_in_place(image, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
-    }
+    found = tmo::prepare_input(image, values);
     Image result = op.apply(std::move(image), values, op.params, found);
+    return tmo::finish_output(op, std::move(result), values);
+}
+
+void tmo::clean_and_expose(Image& image, double ev, bool dirty) {
+    if (ev == 0.0 && !dirty) return;
+    const float scale = static_cast<float>(std::exp2(ev));
+    constexpr float largest = std::numeric_limits<float>::max();
+    map_values_in_place(image, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
+}
+
+ToneMapReport tmo::prepare_input(Image& image, const ParamValues& values) {
+    const ToneMapReport found = count_invalid(image);
+    clean_and_expose(image, values.number("exposure"), found.non_finite || found.negative);
+    return found;
+}
+
+Image tmo::finish_output(const OperatorSpec& op, Image result, const ParamValues& values) {
     if (op.output == OutputKind::display_encoded) {
         // The operators are written for finite inputs; keep their rare overflows out of files.
         map_values_in_place(result, [](float v) { return std::isfinite(v) ? v : 0.0f; });

@@ -10,6 +10,7 @@
 #include "core/param_decl.hpp"
 #include "hdrtone/display.hpp"
 #include "hdrtone/error.hpp"
+#include "tmo/pipeline_steps.hpp"
 
 namespace hdrtone {
 
@@ -67,21 +68,11 @@ Image SequenceToneMapper::next(Image frame, ToneMapReport* report) {
 // tone_map's pipeline (invalid values to 0, counted; exposure; the operator; the encoding)
 // around pattanaik00_frame, which carries the adaptation state from frame to frame.
 Image SequenceToneMapper::next_adapting(Image frame, ToneMapReport* report) {
-    ToneMapReport found;
-    for (float v : frame.values()) {
-        found.non_finite += !std::isfinite(v);
-        found.negative += std::isfinite(v) && v < 0.0f;
-    }
-    const double ev = values_.number("exposure");
-    if (ev != 0.0 || found.non_finite || found.negative) {
-        const float scale = static_cast<float>(std::exp2(ev));
-        constexpr float largest = std::numeric_limits<float>::max();
-        map_values_in_place(frame, [=](float v) { return v > 0.0f && v <= largest ? std::min(v * scale, largest) : 0.0f; });
-    }
+    const ToneMapReport found = tmo::prepare_input(frame, values_);
     const auto params = typed_params<tmo::Pattanaik00Params>(op_.params, values_);
     Image result = tmo::pattanaik00_frame(std::move(frame), params, adaptation_, frame_seconds_);
     if (report) *report = found;
-    return to_display(std::move(result), parse_encoding(values_.text("encode")));
+    return tmo::finish_output(op_, std::move(result), values_);
 }
 
 }  // namespace hdrtone
