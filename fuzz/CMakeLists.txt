@@ -8,6 +8,7 @@ target_link_libraries(cli_fuzzer PRIVATE hdrtone_cli)
 add_executable(zlib_fuzzer zlib_fuzzer.cpp)
 target_link_libraries(zlib_fuzzer PRIVATE hdrtone::hdrtone)
 target_include_directories(zlib_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(read_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/row_io.hpp
 foreach(t read_fuzzer cli_fuzzer zlib_fuzzer)
     target_link_options(${t} PRIVATE -fsanitize=fuzzer)
 endforeach()

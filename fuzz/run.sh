@@ -4,7 +4,8 @@
 # and runs each target for SECONDS (default 60), one after the other on one core:
 #   bash fuzz/run.sh [SECONDS] [TARGET...]
 # Targets: read-<format> for every entry of the format table (asked from the binary, so a new
-# format is fuzzed without changes here), zlib (our INFLATE and DEFLATE below PNG), read-auto
+# format is fuzzed without changes here), rows-<format> for every format with a row reader (the
+# streamed path, checked against read_image on the same file), zlib (our INFLATE and DEFLATE below PNG), read-auto
 # (decode_image's sniffing) and cli (the command-line parser and tone_map).
 # Seeds: fuzz/seeds/<format>/, the hostile corpus tests/corpus/<format>/, and the small real
 # images of $HDRTONE_DATA (default ../shared/data). Each target's corpus grows in
@@ -28,6 +29,7 @@ data=${HDRTONE_DATA:-../shared/data}
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
     for f in $("$bin/read_fuzzer" --list-formats); do targets+=("read-$f"); done
+    for f in $("$bin/read_fuzzer" --list-row-formats); do targets+=("rows-$f"); done
     targets+=(zlib read-auto cli)
 fi
 
@@ -56,7 +58,8 @@ for t in "${targets[@]}"; do
                        [ -d "$d" ] && [ "$d" != fuzz/seeds/cli ] && [ "$d" != fuzz/seeds/zlib ] && seeds+=("$d")
                    done
                    seeds+=("$small") ;;
-        read-*) exe=$bin/read_fuzzer; f=${t#read-}; args=(--format="$f")
+        read-* | rows-*) exe=$bin/read_fuzzer; f=${t#*-}; args=(--format="$f")
+                [ "${t%%-*}" = rows ] && args=(--rows)
                 for d in "fuzz/seeds/$f" "tests/corpus/$f"; do [ -d "$d" ] && seeds+=("$d"); done
                 seeds+=("$small") ;;
         *) echo "fuzz/run.sh: unknown target $t" >&2; exit 2 ;;
