@@ -11,7 +11,8 @@
 // in the log domain (as the eye adapts: in ratios), when both values are positive. The first
 // frame is taken as it is. tau = 0 turns the smoothing off (frame by frame).
 //
-// pattanaik00 has a time-dependent model of its own (Pattanaik et al. 2000, section 4): its
+// An operator with a time-dependent model of its own (OperatorSpec::apply_frame) is driven by
+// it instead. pattanaik00's (Pattanaik et al. 2000, section 4): its
 // adaptation state (cone and rod adaptation luminances, bleaching) follows each frame's static
 // state with the paper's time constants (80 ms / 150 ms, bleaching 110 s / 400 s), one step of
 // 1 / fps per frame; adapt_seconds does not apply to it. The first frame is the static result.
@@ -19,6 +20,7 @@
 //   hdrtone::SequenceToneMapper seq(*hdrtone::find_operator("reinhard02"), values, {.fps = 25});
 //   for (auto& frame : frames) write(seq.next(std::move(frame)));
 
+#include <any>
 #include <optional>
 #include <vector>
 
@@ -49,9 +51,12 @@ public:
     const std::vector<double>& measured() const { return measured_; }
     // alpha of the leaky integrator.
     double alpha() const { return alpha_; }
-    // pattanaik00: the adaptation state the last frame was mapped with (empty before the first
+    // The state of the operator's own time-dependent model after the last frame
+    // (OperatorSpec::apply_frame; empty before the first frame and for operators without one).
+    const std::any& model_state() const { return model_state_; }
+    // pattanaik00: its adaptation state the last frame was mapped with (empty before the first
     // frame and for the other operators).
-    const std::optional<tmo::Pattanaik00State>& adaptation() const { return adaptation_; }
+    std::optional<tmo::Pattanaik00State> adaptation() const;
 
 private:
     Image next_adapting(Image frame, ToneMapReport* report);
@@ -60,9 +65,9 @@ private:
     ParamValues values_;
     double alpha_ = 1.0;
     double frame_seconds_ = 1.0 / 25.0;
-    bool adapts_ = false;  // the operator has its own time-dependent model (pattanaik00)
+    bool adapts_ = false;  // the operator has its own time-dependent model (apply_frame)
     bool first_ = true;
-    std::optional<tmo::Pattanaik00State> adaptation_;
+    std::any model_state_;
     std::vector<double> smoothed_, measured_;
 };
 

@@ -10,7 +10,9 @@
 //
 // The function may also take a ToneMapReport& third, to return what it found besides the image.
 
+#include <any>
 #include <memory>
+#include <optional>
 #include <type_traits>
 #include <utility>
 
@@ -50,6 +52,15 @@ std::unique_ptr<RowMapper> typed_mapper(std::span<const double> stats, const Par
     return Map{}(stats, typed_params<P>(params, values));
 }
 
+template <typename P, typename State, typename Frame>
+Image typed_frame(Image image, const ParamValues& values, std::span<const ParamSpec> params, std::any& state,
+                  double seconds) {
+    static_assert(std::is_empty_v<Frame>, "the frame function is a captureless lambda");
+    if (!state.has_value()) state = std::optional<State>{};
+    return Frame{}(std::move(image), typed_params<P>(params, values), std::any_cast<std::optional<State>&>(state),
+                   seconds);
+}
+
 template <typename F>
 class FunctionMapper final : public RowMapper {
 public:
@@ -79,6 +90,15 @@ template <typename P, typename Gather, typename Map>
 OperatorSpec typed_split(OperatorSpec spec, Gather, Map) {
     spec.gather = &decl::typed_gather<P, Gather>;
     spec.mapper = &decl::typed_mapper<P, Map>;
+    return spec;
+}
+
+// An operator's own time-dependent model (OperatorSpec::apply_frame): `frame(Image, const P&,
+// std::optional<State>& state, double seconds)`, a captureless lambda; the sequence keeps the
+// std::optional<State> (empty before the first frame) in its std::any.
+template <typename P, typename State, typename Frame>
+OperatorSpec typed_temporal(OperatorSpec spec, Frame) {
+    spec.apply_frame = &decl::typed_frame<P, State, Frame>;
     return spec;
 }
 

@@ -202,7 +202,7 @@ const OperatorSpec ferwerda96 = typed_split<Ferwerda96Params>(typed_operator<Fer
     [](const Ferwerda96Params& p, int, int) { return tmo::ferwerda96_gatherer(p); },
     [](std::span<const double> s, const Ferwerda96Params& p) { return tmo::ferwerda96_mapper(s, p); });
 
-const OperatorSpec pattanaik00 = typed_split<Pattanaik00Params>(typed_operator<Pattanaik00Params>({
+const OperatorSpec pattanaik00 = typed_temporal<Pattanaik00Params, tmo::Pattanaik00State>(typed_split<Pattanaik00Params>(typed_operator<Pattanaik00Params>({
     .name = "pattanaik00",
     .summary = "visual adaptation model of cones and rods (static), global or local",
     .description =
@@ -223,6 +223,9 @@ const OperatorSpec pattanaik00 = typed_split<Pattanaik00Params>(typed_operator<P
     .stats = luminance_stat_specs,
 }, [](Image img, const Pattanaik00Params& p) { return tmo::pattanaik00(std::move(img), p); }),
     [](const Pattanaik00Params& p, int, int) { return tmo::pattanaik00_gatherer(p); },
-    [](std::span<const double> s, const Pattanaik00Params& p) { return tmo::pattanaik00_mapper(s, p); });
+    [](std::span<const double> s, const Pattanaik00Params& p) { return tmo::pattanaik00_mapper(s, p); }),
+    [](Image img, const Pattanaik00Params& p, std::optional<tmo::Pattanaik00State>& state, double seconds) {
+        return tmo::pattanaik00_frame(std::move(img), p, state, seconds);
+    });
 
 }  // namespace hdrtone::specs

@@ -7,20 +7,11 @@
 #include <utility>
 
 #include "core/map.hpp"
-#include "core/param_decl.hpp"
 #include "hdrtone/display.hpp"
 #include "hdrtone/error.hpp"
 #include "tmo/pipeline_steps.hpp"
 
 namespace hdrtone {
-
-namespace {
-
-// Operators whose own model is time-dependent: the sequence drives that model instead of
-// smoothing statistics. One today, named here (the registry has no field for it).
-bool has_temporal_model(const OperatorSpec& op) { return op.name == "pattanaik00"; }
-
-}  // namespace
 
 SequenceToneMapper::SequenceToneMapper(const OperatorSpec& op, ParamValues values, SequenceParams params)
     : op_(op), values_(std::move(values)) {
@@ -29,7 +20,7 @@ SequenceToneMapper::SequenceToneMapper(const OperatorSpec& op, ParamValues value
     if (!(params.adapt_seconds >= 0.0) || !std::isfinite(params.adapt_seconds))
         throw UsageError("--adapt-seconds expects a number >= 0, got " + std::to_string(params.adapt_seconds));
     frame_seconds_ = 1.0 / params.fps;
-    adapts_ = has_temporal_model(op_);
+    adapts_ = op_.apply_frame != nullptr;
     if (!adapts_ && !splits(op_, values_))
         throw UsageError(std::string(op_.name) + " cannot tone-map a sequence with these parameters: it needs "
                          "the whole image, not statistics and a pointwise map");
@@ -66,13 +57,17 @@ Image SequenceToneMapper::next(Image frame, ToneMapReport* report) {
 }
 
 // tone_map's pipeline (invalid values to 0, counted; exposure; the operator; the encoding)
-// around pattanaik00_frame, which carries the adaptation state from frame to frame.
+// around the operator's own time-dependent model, which carries its state from frame to frame.
 Image SequenceToneMapper::next_adapting(Image frame, ToneMapReport* report) {
     const ToneMapReport found = tmo::prepare_input(frame, values_);
-    const auto params = typed_params<tmo::Pattanaik00Params>(op_.params, values_);
-    Image result = tmo::pattanaik00_frame(std::move(frame), params, adaptation_, frame_seconds_);
+    Image result = op_.apply_frame(std::move(frame), values_, op_.params, model_state_, frame_seconds_);
     if (report) *report = found;
     return tmo::finish_output(op_, std::move(result), values_);
+}
+
+std::optional<tmo::Pattanaik00State> SequenceToneMapper::adaptation() const {
+    const auto* state = std::any_cast<std::optional<tmo::Pattanaik00State>>(&model_state_);
+    return state ? *state : std::nullopt;
 }
 
 }  // namespace hdrtone

@@ -18,7 +18,9 @@
 #include <thread>
 #include <vector>
 
+#include "cli/batch.hpp"
 #include "hdrtone/io.hpp"
+#include "hdrtone/parallel.hpp"
 #include "hdrtone/registry.hpp"
 #include "support/test_support.hpp"
 
@@ -282,6 +284,21 @@ TEST(BatchCli, InterruptLeavesNoTemporaryFiles) {
 }
 
 // Without --out-dir the command keeps its IN OUT form: a third file is a usage error.
+// Without --jobs: as many files at once as threads when there are that many files (measured
+// faster, bench/results/2026-12-18_batch.md), else one after another with the pool inside.
+TEST(BatchCli, JobsDefaultFollowsTheThreadsAndTheFiles) {
+    set_thread_limit(4);
+    EXPECT_EQ(cli::batch_jobs_at_once(std::nullopt, 1), 1);
+    EXPECT_EQ(cli::batch_jobs_at_once(std::nullopt, 3), 1);
+    EXPECT_EQ(cli::batch_jobs_at_once(std::nullopt, 4), 4);
+    EXPECT_EQ(cli::batch_jobs_at_once(std::nullopt, 29), 4);
+    EXPECT_EQ(cli::batch_jobs_at_once(2.0, 29), 2);
+    EXPECT_EQ(cli::batch_jobs_at_once(1.0, 29), 1);
+    set_thread_limit(1);
+    EXPECT_EQ(cli::batch_jobs_at_once(std::nullopt, 29), 1);
+    set_thread_limit(0);
+}
+
 TEST(BatchCli, WithoutOutDirTheFormIsInOut) {
     TempDir tmp;
     const std::string a = write_ramp(tmp / "a.pfm", 8, 8);

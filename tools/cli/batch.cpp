@@ -34,7 +34,7 @@ constexpr std::array<ParamSpec, 4> batch_specs{{
      .type = ParamType::integer,
      .help = "batch: files processed at once, each single-threaded (1: one after another, the "
              "threads inside each)",
-     .default_value = 1,
+     .auto_default = "--threads when there are at least that many files, else 1",
      .min = 1,
      .max = max_concurrent_writes},
     {.name = "progress",
@@ -72,10 +72,10 @@ std::string batch_help() {
            "that\n"
            "fails does not stop the others: each failure is reported at the end as\n"
            "\"PROGRAM: FILE: message\", and the exit status is 1 if any failed. Files run\n"
-           "one after another, the threads inside each; --jobs N runs N at once, each "
-           "single-threaded,\n"
-           "sharing --max-memory (1/N each; a file refused with its share runs again alone "
-           "afterwards).\n"
+           "at once, as many as --threads, each single-threaded, when there are at least that many;\n"
+           "else one after another with the threads inside each (--jobs N chooses N at once,\n"
+           "--jobs 1 one after another). Files at once share --max-memory (1/N each; a file\n"
+           "refused with its share runs again alone afterwards).\n"
            "On a terminal stderr shows one line redrawn in place: files done, pixels per second "
            "and\n"
            "time left (--progress forces it, --quiet removes it and the warnings).\n"
@@ -111,6 +111,16 @@ std::vector<BatchJob> batch_jobs(std::span<const std::string> inputs, const std:
         jobs.push_back({in, out});
     }
     return jobs;
+}
+
+int batch_jobs_at_once(std::optional<double> jobs_option, std::size_t files) {
+    if (jobs_option) return static_cast<int>(*jobs_option);
+    // Files at once, each single-threaded, were 6-27 % faster than one after another with the
+    // pool inside each on the real images and 9-15 % on 8 MP files, at up to twice the memory
+    // (bench/results/2026-12-18_batch.md, quiet machine). With fewer files than threads the pool
+    // inside each file keeps every core busy instead.
+    const int threads = thread_limit();
+    return files >= static_cast<std::size_t>(threads) ? threads : 1;
 }
 
 std::vector<BatchResult> run_in_order(std::span<const BatchJob> jobs, std::uint64_t memory,
@@ -179,9 +189,7 @@ int run_batch_command(std::string_view program, std::span<const std::string> inp
                     "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
     if (!preset_path.empty()) write_text_file(preset_path, preset);
 
-    // --jobs defaults to 1: files at once were no faster on the real images and used more
-    // memory (bench/results/2026-12-18_batch.md).
-    const BatchPlan plan{.jobs = static_cast<int>(extra.number("jobs")), .memory = memory};
+    const BatchPlan plan{.jobs = batch_jobs_at_once(extra.optional_number("jobs"), jobs.size()), .memory = memory};
     std::vector<BatchResult> results;
     {
         Progress progress(program, jobs.size(),

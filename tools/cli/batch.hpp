@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -53,6 +54,10 @@ struct BatchPlan {
 };
 
 // Every job once (a retried job reports only its last attempt); results in input order.
+// --jobs: the number given, or without it thread_limit() files at once when there are at least
+// that many files, else 1.
+int batch_jobs_at_once(std::optional<double> jobs_option, std::size_t files);
+
 std::vector<BatchResult> run_batch(std::span<const BatchJob> jobs, const BatchPlan& plan,
                                    const BatchJobFn& run, const BatchDoneFn& done);
 

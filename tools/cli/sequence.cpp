@@ -44,7 +44,7 @@ std::span<const ParamSpec> sequence_options() { return sequence_specs; }
 int run_sequence(const OperatorSpec& op, std::string_view program, std::span<const std::string> frames,
                  const ParamValues& values, const ParamValues& extra, const ReadOptions& read,
                  const WriteOptions& out_options, std::string_view extension, const std::string& preset) {
-    if (extra.number("jobs") > 1) throw UsageError("--sequence runs the frames one after another: drop --jobs");
+    if (extra.optional_number("jobs").value_or(1) > 1) throw UsageError("--sequence runs the frames one after another: drop --jobs");
     // Usage errors (an operator with nothing to smooth) before any work.
     SequenceToneMapper sequence(op, values, {.fps = values.number("fps"), .adapt_seconds = values.number("adapt-seconds")});
     return run_batch_command(program, frames, extra, extension, values.flag("force"), read.max_memory, preset,
