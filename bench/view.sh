@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # hdrtone view: the page's size against the same image as a Radiance .hdr written by hdrtone, for
 # real images, and the time to the first frame of a 2 MP page in headless chromium (software
-# WebGL), measured through the DevTools protocol (bench/view_first_frame.mjs, 5 fresh pages).
+# WebGL), measured through the DevTools protocol (bench/view_first_frame.mjs, 5 fresh pages), also
+# opened on mantiuk08, and mantiuk08's statistics and curve solve in the page (bench/view_mantiuk08.mjs).
 #   bash bench/view.sh [build/bin/hdrtone] [data folder] [node_modules parent, default build/view-node]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,3 +33,9 @@ echo
 echo "2 MP page (empty_warehouse_01_1k tiled to 2048x1024): $(stat -c %s "$tmp/big.html") bytes, .hdr $(stat -c %s "$tmp/big.hdr") bytes"
 echo "time to first frame (ms; first_frame_ms from navigation start, wall_ms from page.goto in node):"
 node bench/view_first_frame.mjs "$tmp/big.html" "$(realpath "$node_dir")/node_modules" 5
+echo
+echo "the same page opened on mantiuk08 (the page solves its tone curve before the first frame):"
+node bench/view_first_frame.mjs "$tmp/big.html#op=mantiuk08" "$(realpath "$node_dir")/node_modules" 5
+echo
+echo "mantiuk08 in the 2 MP page: statistics and tone-curve solve per setting (ms):"
+node bench/view_mantiuk08.mjs "$tmp/big.html" "$(realpath "$node_dir")/node_modules"

@@ -11,7 +11,7 @@ target_compile_options(hdrtone_cli PRIVATE -Wall -Wextra -Wno-missing-field-init
 file(GLOB HDRTONE_VIEW_SHADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/view/shaders/*.glsl")
 list(SORT HDRTONE_VIEW_SHADERS)
 # The page's scripts, in the order they are joined (later files use what earlier ones declare).
-set(HDRTONE_VIEW_SCRIPTS data operators state render controls probe main)
+set(HDRTONE_VIEW_SCRIPTS data operators qp mantiuk08 state render controls probe main)
 list(TRANSFORM HDRTONE_VIEW_SCRIPTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/view/js/")
 list(TRANSFORM HDRTONE_VIEW_SCRIPTS APPEND ".js")
 string(REPLACE ";" "|" HDRTONE_VIEW_SCRIPT_ARG "${HDRTONE_VIEW_SCRIPTS}")

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // hdrtone view, the C++ side: the page's size against the same image as a Radiance .hdr, the
 // operator table it embeds (every pointwise or global operator of the registry is live or
-// listed as baked-only, with a reason), the statistics it embeds (the library's), and errors.
+// listed as baked-only, with a reason), the statistics it embeds (the library's, mantiuk08's
+// contrast counts of every band among them), and errors.
 // The page itself is tested in a browser by tests/view/view_test.mjs.
 
 #include <gtest/gtest.h>
@@ -15,6 +16,7 @@
 #include "hdrtone/stats.hpp"
 #include "support/test_support.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/mantiuk08_model.hpp"
 
 namespace hdrtone {
 namespace {
@@ -106,6 +108,52 @@ TEST(ViewCli, EmbedsTheLibrarysStatistics) {
     EXPECT_EQ(number_after(config, "log_average", at), st.log_average);
     EXPECT_EQ(number_after(config, "max", at), st.max);
     EXPECT_EQ(config.find("\"width\":1024,\"height\":512") != std::string::npos, true);
+}
+
+// mantiuk08's counts of band f as the page has them: {"x0":A,"x1":B,"c":[...]} per band, the
+// counts of nodes A..B contrast bin after contrast bin. Returns the counts of every band.
+std::vector<std::vector<double>> mantiuk08_bands(const std::string& config) {
+    std::vector<std::vector<double>> bands;
+    auto at = config.find("\"mantiuk08\":{\"bands\":[");
+    EXPECT_NE(at, std::string::npos);
+    const auto end = config.find("]}]}", at);
+    for (at = config.find("{\"x0\":", at); at < end; at = config.find("{\"x0\":", at + 1)) {
+        const int x0 = static_cast<int>(number_after(config, "x0", at)), x1 = static_cast<int>(number_after(config, "x1", at));
+        std::vector<double> band(static_cast<std::size_t>(tmo::m08::contrast_bins) * tmo::m08::node_count, 0.0);
+        const char* p = config.data() + config.find("\"c\":[", at) + 5;
+        for (int g = 0; g < tmo::m08::contrast_bins; ++g)
+            for (int x = x0; x <= x1; ++x) {
+                ++p;  // '[' or ','
+                p = std::from_chars(p, config.data() + config.size(), band[g * tmo::m08::node_count + x]).ptr;
+            }
+        bands.push_back(std::move(band));
+    }
+    return bands;
+}
+
+TEST(ViewCli, EmbedsMantiuk08sCountsOfEveryBand) {
+    // A band's counts do not depend on the pixels per degree, which only sets how many bands the
+    // curve uses: the page's bands are the library's at 30 ppd (4 bands) and at 3000 (all 9).
+    TempDir dir;
+    const std::string in = test::data_file("hdr/mpi_atrium_3.hdr").string();
+    const auto bands = mantiuk08_bands(config_of(read_bytes(write_view(dir, in))));
+    const Image image = read_image(in).image;
+    ASSERT_EQ(bands.size(), 9u);
+    for (const double ppd : {30.0, 3000.0}) {
+        const tmo::m08::ConditionalDensity c = tmo::m08::conditional_density(image, ppd, false);
+        ASSERT_LE(c.bands, 9);
+        double total = 0;
+        for (int f = 0; f < c.bands; ++f)
+            for (int x = 0; x < tmo::m08::node_count; ++x)
+                for (int g = 0; g < tmo::m08::contrast_bins; ++g) {
+                    const double v = bands[f][g * tmo::m08::node_count + x];
+                    ASSERT_EQ(v, c.at(x, g, f)) << "ppd " << ppd << " band " << f << " node " << x << " bin " << g;
+                    if (g != tmo::m08::contrast_centre && bands[f][tmo::m08::contrast_centre * tmo::m08::node_count + x] != 0)
+                        total += v;
+                }
+        EXPECT_EQ(total, c.total) << ppd;  // the page's total (js/mantiuk08.js, m08Total)
+        EXPECT_GT(total, 0);
+    }
 }
 
 TEST(ViewCli, BakesRequestedOperatorsAndCompareImages) {

@@ -3,7 +3,8 @@
 // --browser firefox, Debian's firefox-esr (WebDriver BiDi, a window on Xvfb, llvmpipe):
 //   - for every live operator (firefox: a few, see firefoxOps), at its defaults and at one other
 //     setting, a screenshot of the page at ui=0&zoom=1 equals `hdrtone OP IN OUT.png` within one
-//     code value on >= 99.9 % of the samples, on crops of real images;
+//     code value on >= 99.9 % of the samples, on crops of real images (mantiuk08, whose curve the
+//     page solves, at three more settings on every image: `extra`);
 //   - no request leaves the page (chromium: DevTools Network events, the document itself
 //     excepted; firefox: BiDi network events, which report no file:// load, not even the
 //     document, so a control page first shows that they see a request to a local server);
@@ -82,14 +83,22 @@ const other = {
     'hable': 'white=6', 'agx': 'look=punchy', 'pbr-neutral': 'ev=2', 'lottes': 'ev=-2&encode=gamma:1.8',
     'reinhard-extended': 'white=3&saturation=0.6', 'ferwerda96': 'display-max=300&ev=1',
     'pattanaik00': 'rod=0.1&ev=1', 'kimkautz08': 'c1=2&c2=0.8&ev=-1', 'mai11': 'ev=-1.5',
-    'vanhateren06': 'pupil-area=50&color=mantiuk09',
+    'vanhateren06': 'pupil-area=50&color=mantiuk09', 'mantiuk08': 'display=lcd_bright&contrast=1.2&saturation=0.8',
+};
+// More settings, on every image: mantiuk08's curve is solved by the page (js/mantiuk08.js) from
+// embedded statistics (EV 0) or from its own (another exposure, --pfstmo-statistics); the pixels
+// per degree change the number of bands, the viewing geometry depends on the image's height.
+const extra = {
+    'mantiuk08': ['display=crt&ppd=60&white-y=2', 'ev=1.5&pfstmo-statistics=1&display-peak=300',
+                  'viewing-distance=60&screen-height=30&scene-adaptation=100&ambient=1000'],
 };
 function cliArgs(fragment) {
     const out = [];
     for (const [k, v] of new URLSearchParams(fragment)) {
         const name = k === 'ev' ? 'exposure' : k;
-        if (v === '1' && ['from-min', 'auto-key'].includes(k)) out.push('--' + name);
-        else if (v !== '0' || !['from-min', 'auto-key'].includes(k)) out.push('--' + name, v);
+        const flag = ['from-min', 'auto-key', 'pfstmo-statistics'].includes(k);
+        if (v === '1' && flag) out.push('--' + name);
+        else if (v !== '0' || !flag) out.push('--' + name, v);
     }
     return out;
 }
@@ -98,8 +107,9 @@ function cliArgs(fragment) {
 const sources = ['hdr/empty_warehouse_01_1k.hdr', 'exr/Desk.exr'];
 const W = 512, H = 256;
 // Firefox: the operators whose screenshots are compared (each kind of shader path: a global
-// statistic, a plain curve, a 3D look, a colour appearance model), to keep the test short.
-const firefoxOps = ['reinhard02', 'clamp-gamma', 'agx', 'mai11'];
+// statistic, a plain curve, a 3D look, a colour appearance model, a curve solved by the page),
+// to keep the test short.
+const firefoxOps = ['reinhard02', 'clamp-gamma', 'agx', 'mai11', 'mantiuk08'];
 const t0 = Date.now();
 const xvfb = firefox ? await startXvfb(findXvfb()) : undefined;
 let browser;
@@ -176,19 +186,21 @@ try {
             check(live.length >= 10, live.length + ' live operators: ' + live.join(' '));
             for (const o of live) check(other[o] !== undefined, o + ' has a non-default setting in the test');
         }
-        // The first image at the defaults and the other setting, the others at the defaults.
-        const settings = (op) => (index === 0 ? ['', other[op] || ''] : ['']);
+        // The first image at the defaults and the other setting, the others at the defaults; the
+        // extra settings on every image (firefox: not).
+        const settings = (op) => [...(index === 0 ? ['', other[op] || ''] : ['']), ...(firefox ? [] : extra[op] || [])];
+        const pngName = (op, j) => path.join(work, `cli-${index}-${op}-${j === 0 ? 0 : j === 1 && index === 0 ? 1 : 'extra' + j}.png`);
         const pngs = {};
         for (const op of live) {
-            for (const setting of settings(op)) {
-                const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
+            for (const [j, setting] of settings(op).entries()) {
+                const png = pngName(op, j);
                 pngs[png] = runAsync([op, crop, png, ...cliArgs(setting)]);
             }
         }
         const {page, requests, errors} = await open(browser, 'file://' + html, W, H);
         for (const op of live) {
-            for (const setting of settings(op)) {
-                const png = path.join(work, `cli-${index}-${op}-${setting ? 1 : 0}.png`);
+            for (const [j, setting] of settings(op).entries()) {
+                const png = pngName(op, j);
                 await pngs[png];
                 const hash = '#op=' + op + (setting ? '&' + setting : '') + '&ui=0&zoom=1&x=0&y=0';
                 const shot = await screenshotAt(page, hash);
@@ -231,6 +243,12 @@ try {
             check(again === back, 'the fragment reproduces the view after a reload: ' + again);
             await reload.page.close();
             check(onlyDocument(reload.requests), 'reloaded page: no request besides the document ' + JSON.stringify(reload.requests));
+            // mantiuk08 with a display the CLI refuses says so, as the CLI does.
+            if (live.includes('mantiuk08')) {
+                await page.evaluate(() => { location.hash = '#op=mantiuk08&display-black=300&ui=0'; return new Promise((r) => setTimeout(r, 0)); });
+                const shown = await page.evaluate(() => { try { window.hdrtoneView.render(); } catch (e) { /* shown on the page */ } return document.getElementById('error').textContent; });
+                check(shown.includes('must be below its peak'), 'mantiuk08 with black above peak: ' + shown);
+            }
         }
         check(errors.length === 0, source + ': no script error ' + errors.join(' | '));
         check(onlyDocument(requests), source + ': requests seen by ' + (firefox ? 'BiDi' : 'DevTools') + ': ' + JSON.stringify(requests) +
@@ -253,8 +271,8 @@ try {
 
     // --bake: a local operator rendered by hdrtone at view time is shown exactly.
     const bakedPage = path.join(work, 'baked.html');
-    run(['view', path.join(work, 'crop0.pfm'), bakedPage, '--bake', 'durand02,mantiuk08']);
-    for (const op of ['durand02', 'mantiuk08']) {
+    run(['view', path.join(work, 'crop0.pfm'), bakedPage, '--bake', 'durand02,ashikhmin02']);
+    for (const op of ['durand02', 'ashikhmin02']) {
         const png = path.join(work, 'cli-baked-' + op + '.png');
         run([op, path.join(work, 'crop0.pfm'), png]);
         const b = await open(browser, 'file://' + bakedPage, W, H);

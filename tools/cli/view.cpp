@@ -36,6 +36,7 @@
 #include "hdrtone/io.hpp"
 #include "hdrtone/stats.hpp"
 #include "hdrtone/tmo/ferwerda96.hpp"
+#include "hdrtone/tmo/mantiuk08.hpp"
 #include "hdrtone/tmo/mai11.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
@@ -43,8 +44,10 @@
 #include "io/deflate.hpp"
 #include "io/encode.hpp"
 #include "io/half.hpp"
+#include "core/qp.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/luminance_stats.hpp"
+#include "tmo/mantiuk08_view_stats.hpp"
 
 namespace hdrtone::cli {
 
@@ -68,11 +71,8 @@ constexpr std::array<ParamSpec, 4> view_specs{{
 struct BakedOnly {
     std::string_view name, reason;
 };
-constexpr std::array baked_only{
-    BakedOnly{"mantiuk08",
-              "its tone curve comes from a quadratic programme over the image's contrast histogram "
-              "and a display model, solved on the CPU (not a closed formula)"},
-};
+// (None at present: mantiuk08's tone curve is solved in the page from the statistics below.)
+constexpr std::array<BakedOnly, 0> baked_only{};
 
 // The log-average offsets (delta of exp(mean(ln(delta + L)))) of the operators with a
 // log-average, as their sources define them (src/tmo/<operator>.cpp), and the factor the
@@ -199,6 +199,57 @@ Image scaled(Image image, float k) {
     return image;
 }
 
+// mantiuk08's contrast counts C(x, g, f) of every band (tmo/mantiuk08_view_stats.hpp), at EV 0,
+// paper statistics: per band the node range [x0, x1] holding every non-zero count, then the
+// counts of that range, contrast bin after contrast bin. The page solves the curve from them for
+// the current parameters (tools/view/js/mantiuk08.js); at other exposures and with
+// --pfstmo-statistics it computes them itself.
+std::string mantiuk08_json(const Image& image) {
+    namespace m08 = tmo::m08;
+    const m08::ConditionalDensity c = m08::conditional_density_all_bands(image, false);
+    std::string s = "{\"bands\":[";
+    for (int f = 0; f < c.bands; ++f) {
+        int x0 = m08::node_count, x1 = -1;
+        for (int g = 0; g < m08::contrast_bins; ++g)
+            for (int x = 0; x < m08::node_count; ++x)
+                if (c.at(x, g, f) != 0) x0 = std::min(x0, x), x1 = std::max(x1, x);
+        if (x1 < 0) x0 = 0;
+        s += std::string(f ? "," : "") + "{\"x0\":" + std::to_string(x0) + ",\"x1\":" + std::to_string(x1) + ",\"c\":[";
+        bool first = true;
+        for (int g = 0; g < m08::contrast_bins; ++g)
+            for (int x = x0; x <= x1; ++x) {
+                s += (first ? "" : ",") + number(c.at(x, g, f));
+                first = false;
+            }
+        s += "]}";
+    }
+    return s + "]}";
+}
+
+// The constants of mantiuk08's model (tmo/mantiuk08_model.hpp) and its display presets, for the
+// page's statistics, curve and shader.
+std::string mantiuk08_constants() {
+    namespace m08 = tmo::m08;
+    std::string s = "{\"log_min\":" + number(m08::log_min) + ",\"node_step\":" + number(m08::node_step) +
+                    ",\"node_count\":" + std::to_string(m08::node_count) + ",\"contrast_max\":" +
+                    number(m08::contrast_max) + ",\"contrast_bins\":" + std::to_string(m08::contrast_bins) +
+                    ",\"contrast_centre\":" + std::to_string(m08::contrast_centre) +
+                    ",\"discrimination_threshold\":" + number(m08::discrimination_threshold) +
+                    ",\"luminance_floor\":" + number(m08::luminance_floor) + ",\"luminance_ceiling\":" +
+                    number(m08::luminance_ceiling) + ",\"max_bands\":" + std::to_string(m08::max_band_count()) +
+                    ",\"qp_max_iterations\":" + std::to_string(qp::Options{}.max_iterations) +
+                    ",\"qp_tolerance\":" + number(qp::Options{}.tolerance) + ",\"displays\":{";
+    bool first = true;
+    for (std::string_view name : tmo::display_preset_names()) {
+        const tmo::DisplayModel d = tmo::display_preset(name);
+        s += (first ? "" : ",") + json_string(name) + ":{\"gamma\":" + number(d.gamma) + ",\"peak\":" +
+             number(d.peak) + ",\"black\":" + number(d.black) + ",\"reflectivity\":" + number(d.reflectivity) +
+             ",\"ambient\":" + number(d.ambient) + "}";
+        first = false;
+    }
+    return s + "}}";
+}
+
 // The statistics of `image` (already cleaned: finite values >= 0) at EV 0.
 std::string stats_json(const Image& image) {
     std::string s = "{\"max_value\":" + number(max_value(image)) + ",\"min_value\":" + number(min_value(image)) +
@@ -250,7 +301,8 @@ std::string stats_json(const Image& image) {
             s += std::string(",\"reinhard02_auto_key\":") +
                  number(tmo::reinhard02_estimate_key(lum, st.log_average));
     }
-    return s + "}}";
+    s += "}";
+    return s + ",\"mantiuk08\":" + mantiuk08_json(image) + "}";
 }
 
 // Rows per band of the embedded data: a multiple of 4, so that the page un-shuffles whole
@@ -402,7 +454,8 @@ int run_view(std::span<char* const> args) {
                              ",\"constants\":{\"vanhateren06\":{\"u_a_c\":" + number(tmo::vanhateren06_a_c) +
                              ",\"u_c_beta\":" + number(tmo::vanhateren06_c_beta) + ",\"u_k_beta\":" +
                              number(tmo::vanhateren06_k_beta) + ",\"u_x_max\":" +
-                             number(tmo::vanhateren06_outer_segment(0.0)) + "}},\"shaders\":{";
+                             number(tmo::vanhateren06_outer_segment(0.0)) + "},\"mantiuk08\":" +
+                             mantiuk08_constants() + "},\"shaders\":{";
         for (std::size_t i = 0; i < view_assets::shaders.size(); ++i)
             config += (i ? "," : "") + json_string(view_assets::shaders[i].name) + ":" +
                       json_string(view_assets::shaders[i].source);

@@ -6,6 +6,7 @@ const start = performance.now();
 // the parser reads the data.
 applyFragment();
 startProgram(isBaked(state.op) ? 'baked' : state.op);
+m08Early(state.op, state.params);
 // Images are decoded and uploaded band by band as the parser hands their chunks over.
 const decoding = config.images.map((_, i) => decodeImage(i));
 const ready = (async () => {
@@ -33,4 +34,4 @@ const ready = (async () => {
     return {first_frame_ms: performance.now(), script_start_ms: start, ...marks};
 })();
 // For tests and scripts: the state, the probe and the number of frames drawn.
-window.hdrtoneView = {ready, state, probe, fragment, tiles: () => images[0].tiles.length, frames: () => frames, render: () => { render(); gl.finish(); return frames; }};
+window.hdrtoneView = {ready, state, probe, fragment, tiles: () => images[0].tiles.length, frames: () => frames, mantiuk08Timing: () => ({...m08Timing}), render: () => { render(); gl.finish(); return frames; }};

@@ -89,7 +89,7 @@ function uploadRows(tiles, pixels, y0, rows, type) {
 
 function setUniform(u, v) {
     if (!u) return;
-    if (v instanceof Float32Array) gl.uniform1fv(u.loc, v);
+    if (v instanceof Float32Array) (u.type === gl.FLOAT_VEC4 ? gl.uniform4fv : gl.uniform1fv).call(gl, u.loc, v);
     else if (Array.isArray(v)) gl.uniform3f(u.loc, v[0], v[1], v[2]);
     else if (u.type === gl.INT) gl.uniform1i(u.loc, v);
     else gl.uniform1f(u.loc, v);
