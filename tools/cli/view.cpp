@@ -10,7 +10,9 @@
 // The statistics the operators need (log-averages with each operator's own offset, maxima,
 // means, percentiles) are computed here with the library's functions at EV 0 and written as
 // numbers; the page scales them for other exposures (maxima, means and percentiles scale
-// exactly by 2^EV) and recomputes only the log-averages, whose offset does not scale.
+// exactly by 2^EV) and recomputes only the log-averages, whose offset does not scale. mantiuk08's
+// contrast counts of every band are embedded too: the page solves its tone curve from them for
+// the current parameters (tools/view/js/mantiuk08.js).
 
 #include <algorithm>
 #include <array>
