@@ -246,8 +246,11 @@ try {
             // mantiuk08 with a display the CLI refuses says so, as the CLI does.
             if (live.includes('mantiuk08')) {
                 await page.evaluate(() => { location.hash = '#op=mantiuk08&display-black=300&ui=0'; return new Promise((r) => setTimeout(r, 0)); });
-                const shown = await page.evaluate(() => { try { window.hdrtoneView.render(); } catch (e) { /* shown on the page */ } return document.getElementById('error').textContent; });
+                const shown = await page.evaluate(() => { window.hdrtoneView.render(); return document.getElementById('error').textContent; });
                 check(shown.includes('must be below its peak'), 'mantiuk08 with black above peak: ' + shown);
+                await page.evaluate(() => { location.hash = '#op=mantiuk08&viewing-distance=60&ui=0'; return new Promise((r) => setTimeout(r, 0)); });
+                const alone = await page.evaluate(() => { window.hdrtoneView.render(); return document.getElementById('error').textContent; });
+                check(alone.includes('go together'), 'mantiuk08 with --viewing-distance alone: ' + alone);
             }
         }
         check(errors.length === 0, source + ': no script error ' + errors.join(' | '));

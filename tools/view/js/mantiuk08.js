@@ -33,15 +33,17 @@ function m08Csf(frequency, l) {
 // DisplayModel (mantiuk08_display.cpp).
 const m08Reflected = (d) => d.reflectivity / Math.PI * d.ambient;
 const m08DisplayLuminance = (d, v) => (d.peak - d.black) * Math.pow(Math.min(Math.max(v, 0), 1), d.gamma) + d.black + m08Reflected(d);
+// An error of parameters that the CLI refuses together: shown on the page (render()).
+const usageError = (message) => Object.assign(new Error(message), {usage: true});
 // Mantiuk08Params from the page's parameters, as library_params (mantiuk08_specs.cpp) makes them.
 function m08Params(p) {
     const d = {...m08.displays[p.display]};
     for (const [name, key] of [['display-gamma', 'gamma'], ['display-peak', 'peak'], ['display-black', 'black'],
                                ['display-reflectivity', 'reflectivity'], ['ambient', 'ambient']])
         if (p[name] !== null) d[key] = p[name];
-    if (!(d.black < d.peak)) throw new Error('mantiuk08: the display\'s black (' + d.black + ' cd/m^2) must be below its peak (' + d.peak + ' cd/m^2)');
+    if (!(d.black < d.peak)) throw usageError('mantiuk08: the display\'s black (' + d.black + ' cd/m^2) must be below its peak (' + d.peak + ' cd/m^2)');
     const vd = p['viewing-distance'], sh = p['screen-height'];
-    if ((vd === null) !== (sh === null)) throw new Error('mantiuk08: --viewing-distance and --screen-height go together');
+    if ((vd === null) !== (sh === null)) throw usageError('mantiuk08: --viewing-distance and --screen-height go together');
     const ppd = vd !== null ? Math.max(H, 1) / (2 * Math.atan(0.5 * sh / vd) * 180 / Math.PI) : p.ppd;
     return {display: d, ppd, contrast: p.contrast, saturation: p.saturation, white_y: p['white-y'],
             scene_adaptation: p['scene-adaptation'], pfstmo: !!p['pfstmo-statistics']};

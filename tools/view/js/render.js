@@ -180,7 +180,9 @@ function render() {
         $('error').textContent = '';
     } catch (e) {
         $('error').textContent = String(e.message || e);
-        throw e;
+        // Parameters the CLI would refuse together (e.usage): the message is the answer, as the
+        // CLI's is; anything else is a bug of the page.
+        if (!e.usage) throw e;
     }
     ++frames;
     $('zoom-text').textContent = (state.zoom >= 1 ? state.zoom.toFixed(2).replace(/\.?0+$/, '') + ':1' : '1:' + (1 / state.zoom).toFixed(2).replace(/\.?0+$/, ''));
