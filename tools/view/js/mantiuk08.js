@@ -13,7 +13,8 @@ const m08 = config.constants.mantiuk08;
 const m08MaxIterations = 200, m08AnchorWeight = 0.1;
 const m08NodeLog = (i) => m08.log_min + m08.node_step * i;
 function m08BandFrequency(f, ppd) { return 0.5 * ppd / 2 ** f; }
-function m08BandCount(ppd) { let f = 0; while (f < 8 && m08BandFrequency(f, ppd) > 3) ++f; return f + 1; }
+// band_count: bands down to 3 cycles/degree (that one included), at most max_bands.
+function m08BandCount(ppd) { let f = 0; while (f < m08.max_bands - 1 && m08BandFrequency(f, ppd) > 3) ++f; return f + 1; }
 // mantiuk08_visual.cpp: the transducer (eq. 6) and Daly's CSF (eq. 7).
 function m08Transducer(contrast, sensitivity) {
     const w = Math.pow(10, Math.abs(contrast)) - 1, sw = sensitivity * w;
