@@ -89,7 +89,7 @@ function uploadRows(tiles, pixels, y0, rows, type) {
 
 function setUniform(u, v) {
     if (!u) return;
-    if (v instanceof Float32Array) gl.uniform1fv(u.loc, v);
+    if (v instanceof Float32Array) (u.type === gl.FLOAT_VEC4 ? gl.uniform4fv : gl.uniform1fv).call(gl, u.loc, v);
     else if (Array.isArray(v)) gl.uniform3f(u.loc, v[0], v[1], v[2]);
     else if (u.type === gl.INT) gl.uniform1i(u.loc, v);
     else gl.uniform1f(u.loc, v);
@@ -180,7 +180,9 @@ function render() {
         $('error').textContent = '';
     } catch (e) {
         $('error').textContent = String(e.message || e);
-        throw e;
+        // Parameters the CLI would refuse together (e.usage): the message is the answer, as the
+        // CLI's is; anything else is a bug of the page.
+        if (!e.usage) throw e;
     }
     ++frames;
     $('zoom-text').textContent = (state.zoom >= 1 ? state.zoom.toFixed(2).replace(/\.?0+$/, '') + ':1' : '1:' + (1 / state.zoom).toFixed(2).replace(/\.?0+$/, ''));
