@@ -342,11 +342,16 @@ void direct_blur(const std::vector<float>& kernel, const float* in, float* out, 
 void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
                    Plane& out, Plane& scratch) {
     out.resize(plane.size());
+    if (sigma > 0.0) scratch.resize(plane.size());
+    gaussian_blur(plane, width, height, sigma, std::span<float>(out), std::span<float>(scratch));
+}
+
+void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
+                   std::span<float> out, std::span<float> scratch) {
     if (!(sigma > 0.0) || plane.empty()) {
         std::copy(plane.begin(), plane.end(), out.begin());
         return;
     }
-    scratch.resize(plane.size());
     if (sigma < recursive_sigma_min) {
         direct_blur(sampled_kernel(sigma), plane.data(), out.data(), scratch.data(), width, height);
         return;

@@ -33,6 +33,10 @@ std::vector<float> gaussian_blur(std::span<const float> plane, int width, int he
 // the plane's size is allocated.
 void gaussian_blur(std::span<const float> plane, int width, int height, double sigma, Plane& out,
                    Plane& scratch);
+// The same into spans of the plane's size that the caller allocated (scratch is not used
+// when sigma <= 0).
+void gaussian_blur(std::span<const float> plane, int width, int height, double sigma,
+                   std::span<float> out, std::span<float> scratch);
 
 // One line (for tests): the same filter along a single row.
 std::vector<float> gaussian_blur_line(std::span<const float> line, double sigma);

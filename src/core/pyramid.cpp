@@ -126,25 +126,27 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
     return out;
 }
 
+namespace {
+
+// Per fine position along one side: the two coarse samples and the weight of the second.
+std::vector<BilinearTap> bilinear_taps(int n, int cn, int factor) {
+    std::vector<BilinearTap> t(n);
+    for (int x = 0; x < n; ++x) {
+        const double pos = (x + 0.5) / factor - 0.5;
+        const int i0 = static_cast<int>(std::floor(pos));
+        const double frac = pos - i0;
+        const int a = std::clamp(i0, 0, cn - 1), b = std::clamp(i0 + 1, 0, cn - 1);
+        t[x] = {a, b, static_cast<float>(frac)};
+    }
+    return t;
+}
+
+}  // namespace
+
 Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
                         int factor) {
-    // Per fine column: the two coarse columns and the weight of the second.
-    struct Tap {
-        int i0, i1;
-        float t;
-    };
-    auto taps = [factor](int n, int cn) {
-        std::vector<Tap> t(n);
-        for (int x = 0; x < n; ++x) {
-            const double pos = (x + 0.5) / factor - 0.5;
-            const int i0 = static_cast<int>(std::floor(pos));
-            const double frac = pos - i0;
-            const int a = std::clamp(i0, 0, cn - 1), b = std::clamp(i0 + 1, 0, cn - 1);
-            t[x] = {a, b, static_cast<float>(frac)};
-        }
-        return t;
-    };
-    const std::vector<Tap> tx = taps(width, cw), ty = taps(height, ch);
+    const std::vector<BilinearTap> tx = bilinear_taps(width, cw, factor),
+                                   ty = bilinear_taps(height, ch, factor);
     Plane out(static_cast<std::size_t>(width) * height);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
         for (int y = c.y0; y < c.y1; ++y) {
@@ -153,7 +155,7 @@ Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width
             const float wy = ty[y].t;
             float* o = out.data() + static_cast<std::size_t>(y) * width;
             for (int x = 0; x < width; ++x) {
-                const Tap& t = tx[x];
+                const BilinearTap& t = tx[x];
                 const float a = r0[t.i0] + t.t * (r0[t.i1] - r0[t.i0]);
                 const float b = r1[t.i0] + t.t * (r1[t.i1] - r1[t.i0]);
                 o[x] = a + wy * (b - a);
@@ -161,6 +163,21 @@ Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width
         }
     });
     return out;
+}
+
+BilinearRows::BilinearRows(int cw, int ch, int width, int height, int factor)
+    : cw_(cw), tx_(bilinear_taps(width, cw, factor)), ty_(bilinear_taps(height, ch, factor)) {}
+
+void BilinearRows::row(std::span<const float> coarse, int y, float* out, float* work) const {
+    const float* r0 = coarse.data() + static_cast<std::size_t>(ty_[y].i0) * cw_;
+    const float* r1 = coarse.data() + static_cast<std::size_t>(ty_[y].i1) * cw_;
+    const float wy = ty_[y].t;
+    for (int i = 0; i < cw_; ++i) work[i] = r0[i] + wy * (r1[i] - r0[i]);
+    const int n = static_cast<int>(tx_.size());
+    for (int x = 0; x < n; ++x) {
+        const BilinearTap& t = tx_[x];
+        out[x] = work[t.i0] + t.t * (work[t.i1] - work[t.i0]);
+    }
 }
 
 }  // namespace hdrtone

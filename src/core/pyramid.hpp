@@ -40,4 +40,23 @@ PlaneLevel box_downsample(std::span<const float> plane, int width, int height, i
 Plane upsample_bilinear(std::span<const float> coarse, int cw, int ch, int width, int height,
                         int factor);
 
+struct BilinearTap {
+    int i0, i1;  // the two coarse samples (clamped to the plane)
+    float t;     // the weight of i1
+};
+
+// The same enlargement one fine row at a time, for passes that consume it row by row without
+// a full-size plane: the two coarse rows are blended first (cw values), then interpolated
+// along x (so the rounding differs from upsample_bilinear's by an ulp or so).
+class BilinearRows {
+public:
+    BilinearRows(int cw, int ch, int width, int height, int factor);
+    // Fine row y into out (width values); work holds cw floats.
+    void row(std::span<const float> coarse, int y, float* out, float* work) const;
+
+private:
+    int cw_;
+    std::vector<BilinearTap> tx_, ty_;
+};
+
 }  // namespace hdrtone

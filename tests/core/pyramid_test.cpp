@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -77,6 +78,25 @@ TEST(Pyramid, BoxDownsampleAndBilinear) {
     for (int y = 2; y < 42; ++y)
         for (int x = 2; x < 66; ++x)
             ASSERT_NEAR(up[y * w + x], ramp[y * w + x], 1e-4) << x << "," << y;
+}
+
+TEST(Pyramid, BilinearRowsIsTheBilinearEnlargement) {
+    // Odd sizes (partial edge blocks) and both factors, on a non-separable pattern.
+    for (const int f : {2, 4}) {
+        const int w = 37, h = 23;
+        std::vector<float> p(w * h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                p[y * w + x] = 1.0f + std::sin(0.7f * x) * std::cos(0.4f * y + 0.1f * x);
+        const auto d = box_downsample(p, w, h, f);
+        const auto up = upsample_bilinear(d.values, d.width, d.height, w, h, f);
+        const BilinearRows rows(d.width, d.height, w, h, f);
+        std::vector<float> row(w), work(d.width);
+        for (int y = 0; y < h; ++y) {
+            rows.row(d.values, y, row.data(), work.data());
+            for (int x = 0; x < w; ++x) ASSERT_NEAR(row[x], up[y * w + x], 1e-6) << f << ": " << x << "," << y;
+        }
+    }
 }
 
 }  // namespace

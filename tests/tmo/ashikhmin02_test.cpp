@@ -175,19 +175,24 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
                 ashikhmin02_luminance(out, w, h, p);
                 // The scale choice is a threshold on a ratio: where LC sits within rounding of
                 // t the two choose neighbouring scales, and that pixel's value jumps (measured
-                // up to 0.19 for one bright pixel of forest_slope with eq. 2). All but 0.5 %
-                // of the pixels within 1e-3 (display value, 0..1); simple: every pixel.
+                // up to 0.19 for one bright pixel of forest_slope with eq. 2). G_sigma for
+                // sigma >= 4 is computed at 1/2 or 1/4 resolution (ashikhmin02.cpp), within
+                // about 1e-3 of the direct sum: at these 128-pixel-wide images up to 11 % of
+                // the pixels are off by more than 1e-3 (display value, 0..1), at most 0.44 % by
+                // more than 1e-2 (measured; the exact blurs had fewer than 0.5 % beyond 1e-3).
+                // All but 0.5 % of the pixels within 1e-2; simple (no blurs): every pixel.
+                const double tolerance = simple ? 1e-3 : 1e-2;
                 std::size_t off = 0;
                 double worst = 0;
                 for (std::size_t k = 0; k < ref.size(); ++k) {
                     const double d = std::abs(out[k] - ref[k]);
-                    if (d > 1e-3 * std::max(1.0, ref[k])) ++off;
+                    if (d > tolerance * std::max(1.0, ref[k])) ++off;
                     worst = std::max(worst, d);
                 }
-                std::printf("%s %dx%d %s%s: %zu of %zu pixels off by > 1e-3, largest %.2e\n", file,
+                std::printf("%s %dx%d %s%s: %zu of %zu pixels off by > %.0e, largest %.2e\n", file,
                             w, h, simple ? "simple" : "local ",
                             simple ? "" : (detail == AshikhminDetail::ratio ? " eq. 2" : " eq. 4"),
-                            off, ref.size(), worst);
+                            off, ref.size(), tolerance, worst);
                 EXPECT_LE(off, ref.size() / 200) << file;
                 if (simple) {
                     EXPECT_LE(worst, 1e-5) << file;

@@ -11,7 +11,9 @@
 //          32.0693 + ln(L / 7.2444) / 0.0556   otherwise.
 // Global tone function (eq. 1): TM(L) = L_dmax (C(L) - C(L_min)) / (C(L_max) - C(L_min)),
 // L_min and L_max the smallest positive and the largest luminance, L_dmax = 500 cd/m^2.
-// Local adaptation (section 4): G_s = L blurred by a Gaussian of standard deviation s pixels;
+// Local adaptation (section 4): G_s = L blurred by a Gaussian of standard deviation s pixels
+// (for s >= 4 computed on a 1/2 or 1/4 resolution plane and enlarged bilinearly, within about
+// 1e-3 of the exact blur; see ashikhmin02.cpp);
 // the local contrast LC(s) = |G_s - G_2s| / G_s; the adaptation luminance L_a is G_s for the
 // largest s in 1 .. max_scale with LC(s') < threshold for every s' <= s (G_1 when even s = 1
 // fails: the smallest neighbourhood).
