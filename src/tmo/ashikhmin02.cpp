@@ -187,15 +187,18 @@ void ashikhmin02_luminance(std::span<float> lum, int width, int height,
                            const Ashikhmin02Params& p) {
     if (lum.empty()) return;
     const LuminanceStats stats = luminance_stats(lum, width, height, 1e-4);
-    const double c_min = ashikhmin02_capacity(stats.min_positive);
-    const double c_range = ashikhmin02_capacity(stats.max) - c_min;
+    // C, TVI and the display are in cd/m^2: the input times `scale`. (L_a / L and L - L_a need
+    // it only where they meet an absolute level, so the plane itself is not scaled.)
+    const float scale = p.luminance_scale;
+    const double c_min = ashikhmin02_capacity(scale * stats.min_positive);
+    const double c_range = ashikhmin02_capacity(scale * stats.max) - c_min;
     if (!(stats.max > 0.0) || !(c_range > 0.0)) {  // black or flat: TM is undefined
         for_each_pixel(width, height, [&](std::size_t k) { lum[k] = lum[k] > 0.0f ? 1.0f : 0.0f; });
         return;
     }
     // TM(L) / L_dmax, so that the output is L_d / L_dmax.
     const float cmin = static_cast<float>(c_min), inv_range = static_cast<float>(1.0 / c_range);
-    auto tm = [&](float l) { return std::max(0.0f, (capacity(l) - cmin) * inv_range); };
+    auto tm = [&](float l) { return std::max(0.0f, (capacity(scale * l) - cmin) * inv_range); };
     if (p.simple) {
         for_each_pixel(width, height, [&](std::size_t k) { lum[k] = tm(lum[k]); });
         return;
@@ -220,8 +223,8 @@ void ashikhmin02_luminance(std::span<float> lum, int width, int height,
                 // levels are in the Weber range (TVI proportional to L) this is eq. 2. Luminance
                 // HDR scales the detail by C(TM(L_a)) / C(L_a), capacities instead of
                 // thresholds: about 2-10x less detail (flat) on photopic scenes.
-                const float gain = tvi(dmax * tma) / tvi(la);
-                row[x] = std::max(0.0f, tma + gain * (l - la) / dmax);
+                const float gain = tvi(dmax * tma) / tvi(scale * la);
+                row[x] = std::max(0.0f, tma + gain * scale * (l - la) / dmax);
             } else {
                 row[x] = l * tma / la;
             }

@@ -43,6 +43,7 @@ constexpr std::array ashikhmin02_params{
          .unit = "pixels",
          .min = 1,
          .max = 64}),
+    luminance_scale_param<&Ashikhmin02Params::luminance_scale>(),
     saturation_param<&Ashikhmin02Params::color>(),
 };
 

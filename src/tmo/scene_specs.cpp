@@ -23,16 +23,6 @@ namespace {
 using tmo::Ferwerda96Params, tmo::KimKautz08Params, tmo::Mai11Params, tmo::Pattanaik00Params,
     tmo::VanHateren06Params;
 
-// The calibration of the operators that model the eye's response to absolute luminance.
-constexpr ParamSpec luminance_scale_spec{
-    .name = "luminance-scale",
-    .help = "cd/m^2 per input unit; the default 179 (Radiance's luminous efficacy) turns an RGBE "
-            "file's radiance (W/(sr m^2)) into luminance; 1 for input already in cd/m^2",
-    .min = 0,
-    .max = 1e9,
-    .min_exclusive = true,
-};
-
 constexpr std::array kimkautz08_params{
     param<&KimKautz08Params::c1>({.name = "c1",
                                   .help = "fall-off c1: the Gaussian around the mean log luminance has sigma = "
@@ -49,7 +39,7 @@ constexpr std::array vanhateren06_params{
                                             .help = "pupil area: the input (cd/m^2) times it is the retinal "
                                                     "illuminance in trolands; larger is brighter",
                                             .unit = "mm^2", .min = 0, .max = 1000, .min_exclusive = true}),
-    param<&VanHateren06Params::luminance_scale>(luminance_scale_spec),
+    luminance_scale_param<&VanHateren06Params::luminance_scale>(),
     saturation_param<&VanHateren06Params::color>(),
     color_param<&VanHateren06Params::color>(),
 };
@@ -67,7 +57,7 @@ constexpr std::array ferwerda96_params{
                                                 .help = "the scene's adaptation luminance L_wa (cd/m^2, after --luminance-scale)",
                                                 .unit = "cd/m^2", .auto_default = "5 x the log-average luminance",
                                                 .min = 0, .max = 1e9, .min_exclusive = true}),
-    param<&Ferwerda96Params::luminance_scale>(luminance_scale_spec),
+    luminance_scale_param<&Ferwerda96Params::luminance_scale>(),
 };
 
 constexpr std::array pattanaik00_params{
@@ -82,7 +72,7 @@ constexpr std::array pattanaik00_params{
     param<&Pattanaik00Params::local>({.name = "local",
                                       .help = "local adaptation: each pixel adapts to the edge-preserving mean "
                                               "of the 9x9 disc around it (Pattanaik & Yee 2002)"}),
-    param<&Pattanaik00Params::luminance_scale>(luminance_scale_spec),
+    luminance_scale_param<&Pattanaik00Params::luminance_scale>(),
 };
 
 // mai11's statistics: the histogram, one count per bin, named "bin_0" .. "bin_149".

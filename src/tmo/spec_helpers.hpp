@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Pieces shared by registry entries: the colour re-application parameters of luminance
-// operators, declared once with one meaning and one range for every operator that has them.
+// operators and the absolute-luminance calibration, declared once with one meaning and one range for every operator that has them.
 
 #include <array>
 #include <string_view>
@@ -27,6 +27,16 @@ inline constexpr ParamSpec saturation_spec{
 template <auto... Path>
 constexpr ParamSpec saturation_param() {
     return param<Path..., &ColorParams::saturation>(saturation_spec);
+}
+// --luminance-scale, the calibration of the operators that model the eye's response to
+// absolute luminance, bound to the float member at Path.
+template <auto... Path>
+constexpr ParamSpec luminance_scale_param() {
+    return param<Path...>({.name = "luminance-scale",
+                           .help = "cd/m^2 per input unit; the default 179 (Radiance's luminous "
+                                   "efficacy) turns an RGBE file's radiance (W/(sr m^2)) into "
+                                   "luminance; 1 for input already in cd/m^2",
+                           .min = 0, .max = 1e9, .min_exclusive = true});
 }
 template <auto... Path>
 constexpr ParamSpec color_param() {

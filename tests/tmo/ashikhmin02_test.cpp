@@ -68,12 +68,15 @@ std::vector<double> direct_gaussian(const std::vector<float>& lum, int w, int h,
 
 std::vector<double> reference(const std::vector<float>& lum, int w, int h,
                               const Ashikhmin02Params& p) {
+    // in cd/m^2
+    const double scale = p.luminance_scale;
     double lmin = 1e300, lmax = 0;
     for (float l : lum) {
-        if (l > 0) lmin = std::min(lmin, static_cast<double>(l));
-        lmax = std::max(lmax, static_cast<double>(l));
+        if (l > 0) lmin = std::min(lmin, scale * l);
+        lmax = std::max(lmax, scale * l);
     }
-    auto tm = [&](double l) {
+    auto tm = [&](double l) {  // l in input units
+        l *= scale;
         return std::max(0.0, (capacity(l) - capacity(lmin)) / (capacity(lmax) - capacity(lmin)));
     };
     std::vector<std::vector<double>> g(static_cast<std::size_t>(2 * p.max_scale + 1));
@@ -104,7 +107,7 @@ std::vector<double> reference(const std::vector<float>& lum, int w, int h,
             out[k] = l * tm(la) / la;  // eq. 2
         } else {
             const double td = 500 * tm(la);  // eq. 4 in cd/m^2, then / L_dmax
-            out[k] = std::max(0.0, (td + tvi(td) / tvi(la) * (l - la)) / 500);
+            out[k] = std::max(0.0, (td + tvi(td) / tvi(scale * la) * scale * (l - la)) / 500);
         }
     }
     return out;
@@ -146,8 +149,9 @@ TEST(Ashikhmin02, CapacityDetailIsRatioDetailInTheWeberRange) {
             img.at(x, y)[0] = img.at(x, y)[1] = img.at(x, y)[2] = v;
         }
     std::vector<float> ratio = luminance_plane(img), steps = ratio;
-    ashikhmin02_luminance(ratio, w, h, {});
-    ashikhmin02_luminance(steps, w, h, {.detail = AshikhminDetail::capacity});
+    ashikhmin02_luminance(ratio, w, h, {.luminance_scale = 1});  // the values are cd/m^2
+    ashikhmin02_luminance(steps, w, h,
+                          {.detail = AshikhminDetail::capacity, .luminance_scale = 1});
     double worst = 0, detail = 0;
     for (std::size_t k = 0; k < ratio.size(); ++k) {
         worst = std::max(worst, double(std::abs(ratio[k] - steps[k])));
@@ -155,6 +159,30 @@ TEST(Ashikhmin02, CapacityDetailIsRatioDetailInTheWeberRange) {
     }
     EXPECT_LT(worst, 1e-5);
     EXPECT_GT(detail, 0.01);  // the checkerboard is still there
+}
+
+// The input is radiance in W/(sr m^2) by default: 179 times it is cd/m^2, so the default on L
+// is the unit scale on 179 L (up to float rounding of the blurs, which can move a pixel near
+// the threshold to the next scale), and differs from the unit scale on L.
+TEST(Ashikhmin02, DefaultScaleIsRadiancesLuminousEfficacy) {
+    const Image img = read_image(test::data_file("hdr/potsdamer_platz_1k.hdr")).image;
+    int w = 0, h = 0;
+    const std::vector<float> lum = test::downscaled_luminance(img, 8, w, h);
+    for (const AshikhminDetail detail : {AshikhminDetail::ratio, AshikhminDetail::capacity}) {
+        std::vector<float> radiance = lum, cd = lum, unit = lum;
+        for (float& v : cd) v *= 179.0f;
+        ashikhmin02_luminance(radiance, w, h, {.detail = detail});
+        ashikhmin02_luminance(cd, w, h, {.detail = detail, .luminance_scale = 1});
+        ashikhmin02_luminance(unit, w, h, {.detail = detail, .luminance_scale = 1});
+        std::size_t off = 0;
+        double moved = 0;
+        for (std::size_t k = 0; k < lum.size(); ++k) {
+            off += std::abs(radiance[k] - cd[k]) > 1e-4f;
+            moved = std::max(moved, double(std::abs(radiance[k] - unit[k])));
+        }
+        EXPECT_LE(off, lum.size() / 1000);
+        EXPECT_GT(moved, 0.05);
+    }
 }
 
 TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
@@ -175,12 +203,13 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
                 ashikhmin02_luminance(out, w, h, p);
                 // The scale choice is a threshold on a ratio: where LC sits within rounding of
                 // t the two choose neighbouring scales, and that pixel's value jumps (measured
-                // up to 0.19 for one bright pixel of forest_slope with eq. 2). G_sigma for
+                // up to 1.6 for one bright pixel of the atrium with eq. 2). G_sigma for
                 // sigma >= 4 is computed at 1/2 or 1/4 resolution (ashikhmin02.cpp), within
-                // about 1e-3 of the direct sum: at these 128-pixel-wide images up to 11 % of
-                // the pixels are off by more than 1e-3 (display value, 0..1), at most 0.44 % by
-                // more than 1e-2 (measured; the exact blurs had fewer than 0.5 % beyond 1e-3).
-                // All but 0.5 % of the pixels within 1e-2; simple (no blurs): every pixel.
+                // about 1e-3 of the direct sum, which moves more pixels to a neighbouring scale:
+                // at these 128-pixel-wide images 0.15-0.80 % of the pixels are off by more than
+                // 1e-2 (display value, 0..1), with full-resolution blurs 0.01-0.06 % (which had
+                // fewer than 0.5 % beyond 1e-3, the tolerance before). All but 1 % of the pixels
+                // within 1e-2; simple (no blurs): every pixel within 1e-3.
                 const double tolerance = simple ? 1e-3 : 1e-2;
                 std::size_t off = 0;
                 double worst = 0;
@@ -193,7 +222,7 @@ TEST(Ashikhmin02, MatchesDirectGaussiansPerScale) {
                             w, h, simple ? "simple" : "local ",
                             simple ? "" : (detail == AshikhminDetail::ratio ? " eq. 2" : " eq. 4"),
                             off, ref.size(), tolerance, worst);
-                EXPECT_LE(off, ref.size() / 200) << file;
+                EXPECT_LE(off, ref.size() / 100) << file;
                 if (simple) {
                     EXPECT_LE(worst, 1e-5) << file;
                 }

@@ -4,7 +4,8 @@
 // Workshop on Rendering (EGRW 2002), pp. 145-156 (operators.md section 2.8).
 //
 // Perceptual capacity (the integrated threshold-versus-intensity curve, section 3, eq. 3),
-// L in cd/m^2 (the input's values are taken as such, as Luminance HDR does):
+// L in cd/m^2 (the input times luminance_scale, 179 by default: Radiance's W/(sr m^2) to
+// cd/m^2, as Luminance HDR's RGBE reader does before its operators see the values):
 //   C(L) = L / 0.0014                          L < 0.0034
 //          2.4483 + ln(L / 0.0034) / 0.4027    L < 1
 //          16.5630 + (L - 1) / 0.4027          L < 7.2444
@@ -41,6 +42,10 @@ struct Ashikhmin02Params {
     AshikhminDetail detail = AshikhminDetail::ratio;
     float threshold = 0.5f;  // local contrast threshold t (the paper's 0.5)
     int max_scale = 10;      // largest s in pixels (the paper's 10)
+    // cd/m^2 per input unit: C, TVI and L_dmax are absolute. 179 is Radiance's luminous
+    // efficacy (lm/W): an RGBE file holds radiance in W/(sr m^2), and 179 times it is luminance
+    // in cd/m^2 (Luminance HDR's RGBE reader applies it too). Use 1 for input in cd/m^2.
+    float luminance_scale = 179.0f;
     ColorParams color{};
 };
 
