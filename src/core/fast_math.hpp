@@ -66,6 +66,7 @@ inline constexpr double fast_log2_max_absolute_error = 1.2e-7;  // for x in [0.5
 inline constexpr double fast_exp2_max_ulp = 1.3;
 inline constexpr double fast_pow_max_ulp = 0.55;
 inline constexpr double fast_srgb_encode_max_ulp = 0.51;
+inline constexpr double log2_wide_max_absolute_error = 4e-10;  // fast_math_detail::log2_wide(double)
 
 namespace fast_math_detail {
 
@@ -135,6 +136,16 @@ inline double log2_mantissa(double m) {
 inline double log2_wide(Split xs) {
     return static_cast<double>(xs.e) + log2_mantissa(static_cast<double>(xs.m));
 }
+// log2 x of a positive normal double x, as split_bits on 64 bits (the bits of the double
+// nearest sqrt(1/2)): 3.5e-10 absolute, from the polynomial (log2_wide_max_absolute_error). The exponent comes from the high 32
+// bits, so that SSE2 (no 64-bit arithmetic shift or conversion) can vectorise it.
+inline double log2_wide(double x) {
+    constexpr std::uint64_t sqrt_half_bits64 = 0x3fe6a09e667f3bcdu;
+    const std::uint64_t offset = std::bit_cast<std::uint64_t>(x) - sqrt_half_bits64;
+    const double m = std::bit_cast<double>((offset & 0x000fffffffffffffu) + sqrt_half_bits64);
+    const std::int32_t e = static_cast<std::int32_t>(static_cast<std::uint32_t>(offset >> 32)) >> 20;
+    return static_cast<double>(e) + log2_mantissa(m);
+}
 
 // 2^f = 1 + f q(f) for f in [-0.5001, 0.5001]; q is the Chebyshev interpolant of (2^f - 1) / f
 // (mpmath, 50 digits). The constant term is exactly 1, so 2^n for integer n comes out exact.
@@ -191,13 +202,16 @@ inline double exp2_wide(double t) {
 
 // fast_pow and fast_srgb_encode in two halves, the exponent t = y log2 x in double and the rest,
 // so that the in-place versions below can run each half over a block: see there.
-inline double pow_exponent(float x, float y) {
-    const double t = static_cast<double>(y) * log2_wide(split(x));
-    // One clamp of |t|, both arms computed from t: two clamps in a row are control flow that GCC
-    // threads (the second test is known after the first), and a mask select on a double compare
-    // does not vectorise for SSE2. A NaN t (non-finite y) becomes +-160 and is replaced below.
+// t clamped to [-160, 160] for exp2_wide, NaN to +-160. One clamp of |t|, both arms computed
+// from t: two clamps in a row are control flow that GCC threads (the second test is known after
+// the first), and a mask select on a double compare does not vectorise for SSE2.
+inline double clamp_exponent(double t) {
     const double limit = exp2_limit;
     return std::abs(t) < limit ? t : std::copysign(limit, t);
+}
+inline double pow_exponent(float x, float y) {
+    // A NaN t (non-finite y) becomes +-160 and is replaced in pow_finish.
+    return clamp_exponent(static_cast<double>(y) * log2_wide(split(x)));
 }
 inline float pow_finish(float x, float y, double t) {
     float r = static_cast<float>(exp2_wide(t));

@@ -4,6 +4,7 @@
 // one gatherer and one mapper factory per operator, defined next to the operator, which the
 // registry entries and the operators' own functions (tmo::drago03, ...) both use.
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <utility>
@@ -64,9 +65,12 @@ std::unique_ptr<RowMapper> reinhard_extended_mapper(std::span<const double> stat
 std::unique_ptr<StatsGatherer> mai11_gatherer();
 std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats);
 
-// kimkautz08.cpp: the mean, min and max of ln(L + 1e-6); then (two more passes of histograms)
-// the exact 1st and 99th percentiles of the curve's L_d.
-std::unique_ptr<StatsGatherer> kimkautz08_gatherer(const KimKautz08Params& params);
+// kimkautz08.cpp: the mean, min and max of ln(L + 1e-6); then (histograms) the exact 1st and
+// 99th percentiles of the curve's L_d: from the luminance kept in the first pass for images of
+// up to keep_limit pixels (4 bytes a pixel; one pass), else in one or two more passes.
+inline constexpr std::uint64_t kimkautz08_keep_limit = std::uint64_t{1} << 24;
+std::unique_ptr<StatsGatherer> kimkautz08_gatherer(const KimKautz08Params& params,
+                                                   std::uint64_t keep_limit = kimkautz08_keep_limit);
 std::unique_ptr<RowMapper> kimkautz08_mapper(std::span<const double> stats, const KimKautz08Params& params);
 
 // vanhateren06.cpp: the luminance statistics (delta 0; the map reads max and min_positive).

@@ -160,6 +160,21 @@ TEST(FastLog2, SpecialValuesAsStd) {
     EXPECT_EQ(out[9], -149.0f);
 }
 
+// The double log2 of positive normal doubles (kimkautz08's ln(L + 1e-6)): a million
+// logarithmically spaced values from 1e-300 to 1e300 and every power of two in [2^-1022, 2^1023].
+TEST(Log2Wide, PositiveNormalDoubles) {
+    std::vector<double> in;
+    for (int i = 0; i <= 1000000; ++i) in.push_back(std::pow(10.0, -300.0 + 600.0 * i / 1000000.0));
+    for (int k = -1022; k <= 1023; ++k) in.push_back(std::ldexp(1.0, k));
+    std::vector<double> out(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) out[i] = fast_math_detail::log2_wide(in[i]);
+    double worst = 0;
+    for (std::size_t i = 0; i < in.size(); ++i) worst = std::max(worst, std::abs(out[i] - std::log2(in[i])));
+    std::cout << "log2_wide(double): worst absolute error " << worst << "\n";
+    EXPECT_LE(worst, log2_wide_max_absolute_error);
+    for (int k = -1022; k <= 1023; ++k) EXPECT_EQ(out[1000001 + (k + 1022)], static_cast<double>(k)) << "2^" << k;
+}
+
 // ---------------------------------------------------------------------------------------- exp2
 
 double exact_exp2(float x) { return std::exp2(static_cast<double>(x)); }

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/select.hpp"
 #include "hdrtone/io.hpp"
 #include "hdrtone/parallel.hpp"
@@ -112,33 +114,38 @@ TEST(KimKautz08, RangeAndThreads) {
     EXPECT_TRUE(kimkautz08(Image{}).empty());
 }
 
-// The split's statistics over the whole image: every pass of its gatherer (counted in *passes).
-std::vector<double> split_stats(const Image& img, const KimKautz08Params& p, int* passes) {
-    auto g = kimkautz08_gatherer(p);
+// The split's statistics over the whole image: every pass of its gatherer (counted in *passes),
+// keeping the luminance of images of up to keep_limit pixels.
+std::vector<double> split_stats(const Image& img, const KimKautz08Params& p, std::uint64_t keep_limit, int* passes) {
+    auto g = kimkautz08_gatherer(p, keep_limit);
     g->add_rows(img);
     for (*passes = 1; g->next_pass(); ++*passes) g->add_rows(img);
     return g->finish();
 }
 
 // The in-memory computation the split replaces: the plane of L_d (the operator's arithmetic:
-// double logarithm and exponentials of the float luminance) and kth_smallest over it.
+// core/fast_math.hpp's double logarithm and exponentials of the float luminance) and
+// kth_smallest over it.
 std::vector<double> plane_stats(const Image& img, const KimKautz08Params& p) {
+    using fast_math_detail::clamp_exponent, fast_math_detail::exp2_wide, fast_math_detail::log2_wide;
+    constexpr double ln2 = 0.69314718055994531, log2e = 1.4426950408889634;
     const std::vector<float> lum = luminance_plane(img);
+    const auto log_of = [](float v) { return log2_wide(static_cast<double>(v) + kimkautz08_delta) * ln2; };
     double sum = 0, lo = INFINITY, hi = -INFINITY;
     for (float v : lum) {
-        const double l = std::log(v + kimkautz08_delta);
+        const double l = log_of(v);
         sum += l;
         lo = std::min(lo, l);
         hi = std::max(hi, l);
     }
     const double mu = sum / static_cast<double>(lum.size()), d0 = hi - lo;
     const double k1 = d0 > 0 ? std::log(kimkautz08_display_max / kimkautz08_display_min) / d0 : 1.0;
-    const double sigma = d0 / p.c1, inv = sigma > 0 ? 1.0 / (2.0 * sigma * sigma) : 0.0;
+    const double sigma = d0 / p.c1, inv = sigma > 0 ? log2e / (2.0 * sigma * sigma) : 0.0;
     std::vector<float> ld(lum.size());
     for (std::size_t i = 0; i < lum.size(); ++i) {
-        const double d = std::log(lum[i] + kimkautz08_delta) - mu;
-        const double k2 = (1.0 - k1) * std::exp(-d * d * inv) + k1;
-        ld[i] = static_cast<float>(std::exp(static_cast<double>(p.c2) * k2 * d + mu));
+        const double d = log_of(lum[i]) - mu;
+        const double k2 = (1.0 - k1) * exp2_wide(clamp_exponent(-d * d * inv)) + k1;
+        ld[i] = static_cast<float>(exp2_wide(clamp_exponent((static_cast<double>(p.c2) * k2 * d + mu) * log2e)));
     }
     const std::size_t ranks[2] = {std::min(ld.size() - 1, static_cast<std::size_t>(0.01 * ld.size())),
                                   std::min(ld.size() - 1, static_cast<std::size_t>(0.99 * ld.size()))};
@@ -169,20 +176,26 @@ TEST(KimKautz08, SplitPercentilesAreTheExactOrderStatistics) {
         for (std::size_t i = 0; i < images.size(); ++i) {
             const std::vector<double> want = plane_stats(images[i], p);
             for (int threads : {1, 3}) {
+              // The luminance kept (one pass), and not kept (the streamed passes).
+              for (const std::uint64_t keep : {kimkautz08_keep_limit, std::uint64_t{0}}) {
                 set_thread_limit(threads);
                 int passes = 0;
-                const std::vector<double> got = split_stats(images[i], p, &passes);
+                const std::vector<double> got = split_stats(images[i], p, keep, &passes);
+                if (keep > 0) {
+                    EXPECT_EQ(passes, 1) << "image " << i;
+                }
                 // The histogram pass collects the values of the real images' percentiles (the
                 // curve rises there); the big flat image has too many of them.
-                if (i == 0 || i == 1) {
+                if (keep == 0 && (i == 0 || i == 1)) {
                     EXPECT_EQ(passes, 2) << "image " << i;
                 }
-                if (i + 1 == images.size()) {
+                if (keep == 0 && i + 1 == images.size()) {
                     EXPECT_EQ(passes, 3);
                 }
                 ASSERT_EQ(got.size(), 5u);
-                EXPECT_EQ(got[3], want[0]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
-                EXPECT_EQ(got[4], want[1]) << "image " << i << ", " << threads << " threads, c1 " << p.c1;
+                EXPECT_EQ(got[3], want[0]) << "image " << i << ", " << threads << " threads, c1 " << p.c1 << ", keep " << keep;
+                EXPECT_EQ(got[4], want[1]) << "image " << i << ", " << threads << " threads, c1 " << p.c1 << ", keep " << keep;
+              }
             }
             set_thread_limit(0);
         }
