@@ -390,7 +390,27 @@ std::string overflow_cause(const Header& h) {
                              : std::string("after the colour conversion");
 }
 
+// RGB with nothing to divide out: (m + 0.5) 2^(e - 136) = (2m + 1) 2^(e - 137) has 9 significant
+// bits and is at least 2^-136, so a float product gives it exactly (the double path's value),
+// and it is below 2^128: no value can overflow.
+bool plain_rgb(const Header& h) {
+    return !h.xyze && h.exposure == 1.0 && h.colorcorr[0] == 1.0 && h.colorcorr[1] == 1.0 && h.colorcorr[2] == 1.0;
+}
+const std::array<float, 256> decode_factors_float = [] {
+    std::array<float, 256> t{};
+    for (int e = 0; e < 256; ++e) t[e] = static_cast<float>(rgbe::decode_factors[e]);  // exact
+    return t;
+}();
+
 void decode_scanline(const Header& h, const unsigned char* buf, std::uint64_t length, float* dst) {
+    if (plain_rgb(h)) {
+        for (std::uint64_t i = 0; i < length; ++i) {
+            const unsigned char* px = &buf[4 * i];
+            const float f = decode_factors_float[px[3]];
+            for (int c = 0; c < 3; ++c) dst[3 * i + c] = (static_cast<float>(px[c]) + 0.5f) * f;
+        }
+        return;
+    }
     std::array<double, 3> scale;
     // At most 1e200 (a product of EXPOSURE values that underflowed to 0 would make 1 / 0, and
     // 0 * inf = NaN for black pixels): RGBE values below 2^127 times that stay finite in double,
@@ -510,7 +530,8 @@ public:
             starts_[r] = pos;
             ++encodings_[static_cast<int>(read_scanline(in, pos, h_.width, next_ + r, nullptr))];
         }
-        const bool clamp_here = !matrix_;  // else after the matrix, which can overflow too
+        // Else after the matrix, which can overflow too; plain RGB cannot overflow.
+        const bool clamp_here = !matrix_ && !plain_rgb(h_);
         overflowed_ += parallel_reduce_rows(rows, w, std::uint64_t{0}, [&](const RowChunk& c) {
             std::uint64_t overflowed = 0;
             for (int y = c.y0; y < c.y1; ++y) {

@@ -101,6 +101,24 @@ TEST(Rgbe, DecodesAsRadianceDoes) {
     EXPECT_EQ(field(img, "scanline encoding"), "flat (1 scanlines)");
 }
 
+TEST(Rgbe, EveryMantissaAndExponentDecodesExactly) {
+    // Row e, column x: mantissas x, x + 1 and x + 7 (mod 256; never 2, 2 first nor 1, 1, 1:
+    // flat scanlines), exponent e; against (m + 0.5) 2^(e - 136) in double, rounded to float.
+    std::string bytes = rgbe_header("", "-Y 256 +X 256");
+    for (int e = 0; e < 256; ++e)
+        for (int x = 0; x < 256; ++x)
+            bytes += std::string{char(x), char((x + 1) & 255), char((x + 7) & 255), char(e)};
+    LoadedImage img = decode(bytes);
+    for (int e = 0; e < 256; ++e)
+        for (int x = 0; x < 256; ++x) {
+            const int m[3] = {x, (x + 1) & 255, (x + 7) & 255};
+            for (int c = 0; c < 3; ++c) {
+                const float want = e == 0 ? 0.0f : static_cast<float>((m[c] + 0.5) * std::ldexp(1.0, e - 136));
+                ASSERT_EQ(img.image.at(x, e)[c], want) << "m " << m[c] << " e " << e;
+            }
+        }
+}
+
 TEST(Rgbe, ExposureAndColorcorrAreDividedOut) {
     const std::string px{char(128), char(128), char(128), char(129)};  // 1.00390625 each
     const std::string bytes =
