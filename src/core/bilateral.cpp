@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <stdexcept>
 
 #include "hdrtone/parallel.hpp"
 
@@ -20,6 +21,10 @@ constexpr double cell_per_sigma = 0.5;       // grid cell = sigma / 2 (spatial a
 // Grid size cap: 8 cells per input pixel or 4 Mi cells (32 MiB), whichever is larger.
 constexpr double max_cells_per_pixel = 8.0;
 constexpr double min_cell_cap = 4.0 * 1024 * 1024;
+// From this cell size (pixels) on, a pixel row is splatted once into a grid row of its own,
+// which then goes to the two grid rows around it, and sliced from the two grid rows around it
+// interpolated once into one.
+constexpr double line_min_cell = 4.0;
 
 std::vector<double> gaussian_taps(double sigma, int radius) {
     std::vector<double> taps(static_cast<std::size_t>(2 * radius + 1));
@@ -33,10 +38,44 @@ struct Grid {
     int nx = 0, ny = 0, nr = 0;
     double cell_s = 1, cell_r = 1, v0 = 0;
     std::vector<float> data;  // 2 floats per cell
-    std::size_t index(int gy, int gx, int gr) const {
-        return 2 * ((static_cast<std::size_t>(gy) * nx + gx) * nr + gr);
-    }
 };
+
+// The grid column left of every pixel column and the pixel's hat weight towards the next one.
+struct Axis {
+    std::vector<int> index;
+    std::vector<float> frac;
+};
+Axis axis_positions(int width, double cell_s, int nx) {
+    Axis a{std::vector<int>(static_cast<std::size_t>(width)), std::vector<float>(static_cast<std::size_t>(width))};
+    for (int x = 0; x < width; ++x) {
+        const double fx = x / cell_s;
+        const int ix = std::min(static_cast<int>(fx), nx - 2);
+        a.index[static_cast<std::size_t>(x)] = ix;
+        a.frac[static_cast<std::size_t>(x)] = static_cast<float>(fx - ix);
+    }
+    return a;
+}
+
+// Adds the finite pixels of one row, times `weight`, to one grid row `dst` (nx x nr cells of
+// (sum w v, sum w)) with hat weights in x and range.
+void splat_row(const float* row, int width, const Axis& ax, float v0, float inv_cr, int nr, float weight,
+               float* dst) {
+    for (int x = 0; x < width; ++x) {
+        const float v = row[x];
+        if (!std::isfinite(v)) continue;
+        const float fr = (v - v0) * inv_cr;
+        const int ir = std::min(static_cast<int>(fr), nr - 2);
+        const float ar = fr - static_cast<float>(ir);
+        const float wx1 = weight * ax.frac[static_cast<std::size_t>(x)], wx0 = weight - wx1;
+        float* c0 = dst + 2 * (static_cast<std::size_t>(ax.index[static_cast<std::size_t>(x)]) * nr + ir);
+        float* c1 = c0 + 2 * static_cast<std::size_t>(nr);
+        const float w00 = wx0 - wx0 * ar, w01 = wx0 * ar, w10 = wx1 - wx1 * ar, w11 = wx1 * ar;
+        c0[0] += w00 * v; c0[1] += w00;
+        c0[2] += w01 * v; c0[3] += w01;
+        c1[0] += w10 * v; c1[1] += w10;
+        c1[2] += w11 * v; c1[3] += w11;
+    }
+}
 
 // One separable pass of the grid blur along an axis given by the strides: `lines` lines of
 // `n` cells, line l starting at line_start(l), cells `stride` floats apart. Zero outside.
@@ -96,24 +135,31 @@ std::vector<float> bilateral_exact(std::span<const float> plane, int width, int 
     return out;
 }
 
-std::vector<float> bilateral_grid(std::span<const float> plane, int width, int height,
-                                  const BilateralParams& params) {
-    std::vector<float> out(plane.begin(), plane.end());
-    if (width <= 0 || height <= 0) return out;
+void bilateral_grid(std::span<const float> plane, int width, int height, const BilateralParams& params,
+                    std::span<float> out) {
+    if (out.size() != plane.size())
+        throw std::logic_error("bilateral_grid: the output does not match the plane");
+    if (width <= 0 || height <= 0) return;
     // The value range of the finite samples (per-chunk partials, combined in chunk order).
-    const int chunks = row_chunk_count(height, width);
-    std::vector<float> lo(static_cast<std::size_t>(chunks), std::numeric_limits<float>::infinity());
-    std::vector<float> hi(static_cast<std::size_t>(chunks), -std::numeric_limits<float>::infinity());
-    parallel_for_rows(height, width, [&](const RowChunk& c) {
-        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < static_cast<std::size_t>(c.y1) * width; ++i)
-            if (std::isfinite(plane[i])) {
-                lo[static_cast<std::size_t>(c.index)] = std::min(lo[static_cast<std::size_t>(c.index)], plane[i]);
-                hi[static_cast<std::size_t>(c.index)] = std::max(hi[static_cast<std::size_t>(c.index)], plane[i]);
-            }
-    });
-    const float vmin = *std::min_element(lo.begin(), lo.end());
-    const float vmax = *std::max_element(hi.begin(), hi.end());
-    if (!(vmin <= vmax)) return out;  // no finite sample
+    struct Range {
+        float lo = std::numeric_limits<float>::infinity(), hi = -std::numeric_limits<float>::infinity();
+    };
+    const Range range = parallel_reduce_rows(height, width, Range{}, [&](const RowChunk& c) {
+        Range r;
+        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
+            const float v = plane[i];
+            const bool finite = std::isfinite(v);
+            r.lo = std::min(r.lo, finite ? v : r.lo);
+            r.hi = std::max(r.hi, finite ? v : r.hi);
+        }
+        return r;
+    }, [](Range a, const Range& b) { return Range{std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; });
+    const float vmin = range.lo, vmax = range.hi;
+    if (!(vmin <= vmax)) {  // no finite sample
+        std::copy(plane.begin(), plane.end(), out.begin());
+        return;
+    }
 
     Grid g;
     g.v0 = vmin;
@@ -127,38 +173,54 @@ std::vector<float> bilateral_grid(std::span<const float> plane, int width, int h
         if (static_cast<double>(g.nx) * g.ny * g.nr <= std::max(max_cells_per_pixel * pixels, min_cell_cap)) break;
         g.cell_s *= 1.25;
     }
-    g.data.assign(2 * static_cast<std::size_t>(g.nx) * g.ny * g.nr, 0.0f);
+    const std::size_t row_floats = 2 * static_cast<std::size_t>(g.nx) * g.nr;  // one grid row
+    g.data.resize(row_floats * static_cast<std::size_t>(g.ny));
+    const Axis ax = axis_positions(width, g.cell_s, g.nx);
+    const float v0 = static_cast<float>(g.v0), inv_cr = static_cast<float>(1.0 / g.cell_r);
+    const float inv_cs = static_cast<float>(1.0 / g.cell_s);
+    const int nr = g.nr;
 
-    // Splat: grid row gy gathers the pixel rows within one cell of it (hat weight in y), so
-    // each grid row has one writer.
-    const double inv_cs = 1.0 / g.cell_s, inv_cr = 1.0 / g.cell_r;
-    parallel_for(g.ny, [&](int gy) {
-        const int y0 = std::max(0, static_cast<int>(std::ceil((gy - 1) * g.cell_s)));
-        const int y1 = std::min(height - 1, static_cast<int>(std::floor((gy + 1) * g.cell_s)));
+    // Splat. Pixel row y lies between grid rows gy = floor(y / cell_s) and gy + 1 (hat weights
+    // 1 - t and t): the rows of one interval are one task, adding their share for gy into the
+    // grid and for gy + 1 into `upper` (row gy + 1), merged afterwards; each sum runs in row
+    // order, so the result does not depend on the thread count. With big cells, each pixel row
+    // is first splatted in x and range only into `line` (one grid row), which is then added to
+    // both grid rows (fewer scattered updates per pixel).
+    std::vector<float> upper(g.data.size());
+    const bool by_line = g.cell_s >= line_min_cell;
+    parallel_for(g.ny - 1, [&](int gy) {
+        float* lower_row = &g.data[row_floats * static_cast<std::size_t>(gy)];
+        float* upper_row = &upper[row_floats * static_cast<std::size_t>(gy + 1)];
+        std::fill_n(lower_row, row_floats, 0.0f);
+        std::fill_n(upper_row, row_floats, 0.0f);
+        std::vector<float> line(by_line ? row_floats : 0);
+        const int y0 = std::max(0, static_cast<int>(std::floor(gy * g.cell_s)) - 1);
+        const int y1 = std::min(height - 1, static_cast<int>(std::ceil((gy + 1) * g.cell_s)));
         for (int y = y0; y <= y1; ++y) {
-            const double wy = 1.0 - std::abs(y * inv_cs - gy);
-            if (wy <= 0) continue;
+            // The rows of this interval (a row exactly on grid row gy + 1 is the next one's).
+            const double fy = y / g.cell_s;
+            if (std::min(static_cast<int>(fy), g.ny - 2) != gy) continue;
+            const float t = static_cast<float>(fy - gy);
             const float* row = plane.data() + static_cast<std::size_t>(y) * width;
-            for (int x = 0; x < width; ++x) {
-                const float v = row[x];
-                if (!std::isfinite(v)) continue;
-                const double fx = x * inv_cs, fr = (v - g.v0) * inv_cr;
-                const int ix = std::min(static_cast<int>(fx), g.nx - 2);
-                const int ir = std::min(static_cast<int>(fr), g.nr - 2);
-                const double ax = fx - ix, ar = fr - ir;
-                const float w00 = static_cast<float>(wy * (1 - ax) * (1 - ar));
-                const float w01 = static_cast<float>(wy * (1 - ax) * ar);
-                const float w10 = static_cast<float>(wy * ax * (1 - ar));
-                const float w11 = static_cast<float>(wy * ax * ar);
-                float* c0 = &g.data[g.index(gy, ix, ir)];
-                float* c1 = &g.data[g.index(gy, ix + 1, ir)];
-                c0[0] += w00 * v; c0[1] += w00;
-                c0[2] += w01 * v; c0[3] += w01;
-                c1[0] += w10 * v; c1[1] += w10;
-                c1[2] += w11 * v; c1[3] += w11;
+            if (by_line) {
+                std::fill(line.begin(), line.end(), 0.0f);
+                splat_row(row, width, ax, v0, inv_cr, nr, 1.0f, line.data());
+                for (std::size_t i = 0; i < row_floats; ++i) {
+                    lower_row[i] += (1.0f - t) * line[i];
+                    upper_row[i] += t * line[i];
+                }
+            } else {
+                splat_row(row, width, ax, v0, inv_cr, nr, 1.0f - t, lower_row);
+                if (t > 0.0f) splat_row(row, width, ax, v0, inv_cr, nr, t, upper_row);
             }
         }
     });
+    std::fill_n(&g.data[row_floats * static_cast<std::size_t>(g.ny - 1)], row_floats, 0.0f);
+    parallel_for(g.ny - 1, [&](int l) {
+        const std::size_t o = row_floats * static_cast<std::size_t>(l + 1);
+        for (std::size_t i = 0; i < row_floats; ++i) g.data[o + i] += upper[o + i];
+    });
+    upper = {};
 
     // Blur: the splat and slice hats have added 2 cell^2 / 6 of variance per axis already.
     // Unit spatial cells sit on the pixels: there the hats add nothing.
@@ -169,41 +231,63 @@ std::vector<float> bilateral_grid(std::span<const float> plane, int width, int h
     };
     const std::vector<double> taps_s = grid_taps(params.sigma_spatial, g.cell_s, g.cell_s == 1.0);
     const std::vector<double> taps_r = grid_taps(params.sigma_range, g.cell_r, false);
-    const std::size_t nr = static_cast<std::size_t>(g.nr), nx = static_cast<std::size_t>(g.nx);
+    const std::size_t nrs = static_cast<std::size_t>(g.nr), nxs = static_cast<std::size_t>(g.nx);
     std::vector<float> tmp;
-    blur_axis(g.data, tmp, g.ny * g.nx, g.nr, 2, taps_r, [&](int l) { return 2 * nr * static_cast<std::size_t>(l); });
-    blur_axis(g.data, tmp, g.ny * g.nr, g.nx, 2 * nr, taps_s, [&](int l) {
-        return 2 * (static_cast<std::size_t>(l / g.nr) * nx * nr + static_cast<std::size_t>(l % g.nr));
+    blur_axis(g.data, tmp, g.ny * g.nx, g.nr, 2, taps_r, [&](int l) { return 2 * nrs * static_cast<std::size_t>(l); });
+    blur_axis(g.data, tmp, g.ny * g.nr, g.nx, 2 * nrs, taps_s, [&](int l) {
+        return 2 * (static_cast<std::size_t>(l / g.nr) * nxs * nrs + static_cast<std::size_t>(l % g.nr));
     });
-    blur_axis(g.data, tmp, g.nx * g.nr, g.ny, 2 * nr * nx, taps_s,
+    blur_axis(g.data, tmp, g.nx * g.nr, g.ny, 2 * nrs * nxs, taps_s,
               [&](int l) { return 2 * static_cast<std::size_t>(l); });
 
-    // Slice: trilinear interpolation of both sums at (x, y, v), then their ratio.
+    // Slice: trilinear interpolation of both sums at (x, y, v), then their ratio. With big
+    // cells, the two grid rows around pixel row y are first interpolated in y into `line`.
     parallel_for_rows(height, width, [&](const RowChunk& c) {
+        std::vector<float> line(by_line ? row_floats : 0);
         for (int y = c.y0; y < c.y1; ++y) {
-            const double fy = y * inv_cs;
+            const float fy = static_cast<float>(y) * inv_cs;
             const int iy = std::min(static_cast<int>(fy), g.ny - 2);
-            const double ay = fy - iy;
+            const float ay = fy - static_cast<float>(iy);
+            const float* row0 = &g.data[row_floats * static_cast<std::size_t>(iy)];
+            const float* row1 = row0 + row_floats;
+            if (by_line)
+                for (std::size_t i = 0; i < row_floats; ++i) line[i] = row0[i] + ay * (row1[i] - row0[i]);
+            const std::size_t k0 = static_cast<std::size_t>(y) * width;
             for (int x = 0; x < width; ++x) {
-                const std::size_t k = static_cast<std::size_t>(y) * width + x;
-                const float v = plane[k];
-                if (!std::isfinite(v)) continue;
-                const double fx = x * inv_cs, fr = (v - g.v0) * inv_cr;
-                const int ix = std::min(static_cast<int>(fx), g.nx - 2);
-                const int ir = std::min(static_cast<int>(fr), g.nr - 2);
-                const double ax = fx - ix, ar = fr - ir;
-                double num = 0, den = 0;
-                for (int dy = 0; dy < 2; ++dy)
-                    for (int dx = 0; dx < 2; ++dx) {
-                        const float* cell = &g.data[g.index(iy + dy, ix + dx, ir)];
-                        const double wxy = (dy ? ay : 1 - ay) * (dx ? ax : 1 - ax);
-                        num += wxy * ((1 - ar) * cell[0] + ar * cell[2]);
-                        den += wxy * ((1 - ar) * cell[1] + ar * cell[3]);
-                    }
-                out[k] = den > 0 ? static_cast<float>(num / den) : v;
+                const float v = plane[k0 + x];
+                if (!std::isfinite(v)) {
+                    out[k0 + x] = v;
+                    continue;
+                }
+                const float fr = (v - v0) * inv_cr;
+                const int ir = std::min(static_cast<int>(fr), nr - 2);
+                const float ar = fr - static_cast<float>(ir);
+                const std::size_t o = 2 * (static_cast<std::size_t>(ax.index[static_cast<std::size_t>(x)]) * nr + ir);
+                const std::size_t o1 = o + 2 * static_cast<std::size_t>(nr);
+                const float wx1 = ax.frac[static_cast<std::size_t>(x)], wx0 = 1.0f - wx1;
+                // (sum w v, sum w) in range, then in x, at one grid row; pairs side by side.
+                auto at = [&](const float* r, int j) {
+                    return wx0 * (r[o + j] + ar * (r[o + j + 2] - r[o + j])) +
+                           wx1 * (r[o1 + j] + ar * (r[o1 + j + 2] - r[o1 + j]));
+                };
+                float num, den;
+                if (by_line) {
+                    num = at(line.data(), 0);
+                    den = at(line.data(), 1);
+                } else {
+                    num = (1.0f - ay) * at(row0, 0) + ay * at(row1, 0);
+                    den = (1.0f - ay) * at(row0, 1) + ay * at(row1, 1);
+                }
+                out[k0 + x] = den > 0 ? num / den : v;
             }
         }
     });
+}
+
+std::vector<float> bilateral_grid(std::span<const float> plane, int width, int height,
+                                  const BilateralParams& params) {
+    std::vector<float> out(plane.size());
+    bilateral_grid(plane, width, height, params, out);
     return out;
 }
 

@@ -42,5 +42,9 @@ std::vector<float> bilateral_exact(std::span<const float> plane, int width, int 
 
 std::vector<float> bilateral_grid(std::span<const float> plane, int width, int height,
                                   const BilateralParams& params);
+// The same into `out` (plane.size() values, every one written; not overlapping `plane`): the
+// caller chooses the memory (a plane it already has, or one on huge pages).
+void bilateral_grid(std::span<const float> plane, int width, int height, const BilateralParams& params,
+                    std::span<float> out);
 
 }  // namespace hdrtone

@@ -6,14 +6,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/bilateral.hpp"
 #include "core/fast_math.hpp"
+#include "core/huge_pages.hpp"
 #include "core/map.hpp"
+#include "hdrtone/parallel.hpp"
 #include "tmo/color_transfer.hpp"
 #include "core/select.hpp"
-#include "tmo/luminance_stats.hpp"
 
 namespace hdrtone::tmo {
 
@@ -31,6 +33,24 @@ constexpr double output_white_quantile = 0.999;
 constexpr float log10_of_2 = 0.30102999566f;
 constexpr float log2_of_10 = 3.32192809489f;
 
+// The largest value of a luminance plane and its smallest positive one (+inf when none is).
+struct Extremes {
+    float max = 0.0f, min_positive = std::numeric_limits<float>::infinity();
+};
+Extremes extremes(std::span<const float> lum, int width, int height) {
+    return parallel_reduce_rows(height, width, Extremes{}, [&](const RowChunk& c) {
+        Extremes e;
+        const std::size_t end = static_cast<std::size_t>(c.y1) * width;
+        for (std::size_t i = static_cast<std::size_t>(c.y0) * width; i < end; ++i) {
+            const float l = lum[i];
+            e.max = std::max(e.max, l);
+            e.min_positive = std::min(e.min_positive, l > 0.0f ? l : e.min_positive);
+        }
+        return e;
+    }, [](Extremes a, const Extremes& b) {
+        return Extremes{std::max(a.max, b.max), std::min(a.min_positive, b.min_positive)};
+    });
+}
 
 }  // namespace
 
@@ -42,20 +62,21 @@ float durand02_sigma_spatial(const Durand02Params& p, int width, int height) {
 void durand02_luminance(std::span<float> lum, int width, int height, const Durand02Params& p,
                         std::vector<float>* contrast) {
     if (lum.empty()) return;
-    const LuminanceStats stats = luminance_stats(lum, width, height, 1e-6);
-    if (!(stats.max > 0.0)) {  // black stays black
+    const Extremes ext = extremes(lum, width, height);
+    if (!(ext.max > 0.0f)) {  // black stays black
         if (contrast) contrast->assign(lum.size(), 1.0f);
         return;
     }
     // Section 6: log10 luminance; zeros take the smallest positive value (the log of 0 has no
     // place in a bilateral filter).
-    const float floor_l = static_cast<float>(stats.min_positive);
+    const float floor_l = ext.min_positive;
     // fast_math.hpp's log2 and exp2 (relative error 2e-7 and 1e-7) vectorise; std:: is a call
     // per value.
     for_each_pixel(width, height, [&](std::size_t k) { lum[k] = fast_log2(std::max(lum[k], floor_l)) * log10_of_2; });
-    const std::vector<float> base =
-        bilateral_grid(lum, width, height,
-                       {.sigma_spatial = durand02_sigma_spatial(p, width, height), .sigma_range = p.sigma_range});
+    // Not zero-filled (the filter writes every value), on huge pages (fewer page faults).
+    std::vector<float, detail::HugePageAllocator<float>> base(lum.size());
+    bilateral_grid(lum, width, height,
+                   {.sigma_spatial = durand02_sigma_spatial(p, width, height), .sigma_range = p.sigma_range}, base);
     float b_range[2];
     const double b_qs[2] = {base_low_quantile, base_high_quantile};
     quantiles(base, b_qs, b_range);

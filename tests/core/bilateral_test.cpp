@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "tmo/color_transfer.hpp"
@@ -146,14 +148,35 @@ TEST(Bilateral, NonFiniteValuesPassThroughAndAreIgnored) {
 }
 
 TEST(Bilateral, BitIdenticalAtOneAndFourThreads) {
+    // sigma_s 6: cells of 3 pixels, splatted and sliced pixel by pixel; 24: cells of 12, by
+    // grid rows (bilateral.cpp's two paths).
     const Plane2 p = log_luminance("hdr/mpi_atrium_3.hdr", 2);
-    const BilateralParams bp{.sigma_spatial = 6, .sigma_range = 0.3};
-    set_thread_limit(1);
-    const auto a = bilateral_grid(p.v, p.width, p.height, bp);
-    set_thread_limit(4);
-    const auto b = bilateral_grid(p.v, p.width, p.height, bp);
-    set_thread_limit(0);
-    EXPECT_EQ(a, b);
+    for (double ss : {6.0, 24.0}) {
+        const BilateralParams bp{.sigma_spatial = ss, .sigma_range = 0.3};
+        set_thread_limit(1);
+        const auto a = bilateral_grid(p.v, p.width, p.height, bp);
+        set_thread_limit(4);
+        const auto b = bilateral_grid(p.v, p.width, p.height, bp);
+        set_thread_limit(3);
+        const auto c = bilateral_grid(p.v, p.width, p.height, bp);
+        set_thread_limit(0);
+        EXPECT_EQ(a, b) << ss;
+        EXPECT_EQ(a, c) << ss;
+    }
+}
+
+TEST(Bilateral, GridIntoACallersPlane) {
+    const Plane2 p = log_luminance("hdr/kiara_1_dawn_1k.hdr", 4);
+    const BilateralParams bp{.sigma_spatial = 10, .sigma_range = 0.3};
+    std::vector<float> out(p.v.size(), -7.0f);  // every value is written
+    bilateral_grid(p.v, p.width, p.height, bp, out);
+    EXPECT_EQ(out, bilateral_grid(p.v, p.width, p.height, bp));
+    std::vector<float> small(p.v.size() - 1);
+    EXPECT_THROW(bilateral_grid(p.v, p.width, p.height, bp, small), std::logic_error);
+    // No finite sample: the plane comes back as it is.
+    std::vector<float> nan(12, std::numeric_limits<float>::quiet_NaN()), nan_out(12, 0.0f);
+    bilateral_grid(nan, 4, 3, bp, nan_out);
+    for (float v : nan_out) EXPECT_TRUE(std::isnan(v));
 }
 
 }  // namespace
