@@ -174,25 +174,22 @@ void bilateral_grid(std::span<const float> plane, int width, int height, const B
         g.cell_s *= 1.25;
     }
     const std::size_t row_floats = 2 * static_cast<std::size_t>(g.nx) * g.nr;  // one grid row
-    g.data.resize(row_floats * static_cast<std::size_t>(g.ny));
+    g.data.assign(row_floats * static_cast<std::size_t>(g.ny), 0.0f);
     const Axis ax = axis_positions(width, g.cell_s, g.nx);
     const float v0 = static_cast<float>(g.v0), inv_cr = static_cast<float>(1.0 / g.cell_r);
     const float inv_cs = static_cast<float>(1.0 / g.cell_s);
     const int nr = g.nr;
 
     // Splat. Pixel row y lies between grid rows gy = floor(y / cell_s) and gy + 1 (hat weights
-    // 1 - t and t): the rows of one interval are one task, adding their share for gy into the
-    // grid and for gy + 1 into `upper` (row gy + 1), merged afterwards; each sum runs in row
-    // order, so the result does not depend on the thread count. With big cells, each pixel row
-    // is first splatted in x and range only into `line` (one grid row), which is then added to
-    // both grid rows (fewer scattered updates per pixel).
-    std::vector<float> upper(g.data.size());
+    // 1 - t and t): the rows of one such interval are one task, adding to those two grid rows.
+    // The even intervals run first (no two share a grid row), then the odd ones, so every sum
+    // runs in a fixed order whatever the thread count, and no grid row has two writers. With
+    // big cells, each pixel row is first splatted in x and range only into `line` (one grid
+    // row), which then goes to both grid rows (fewer scattered updates per pixel).
     const bool by_line = g.cell_s >= line_min_cell;
-    parallel_for(g.ny - 1, [&](int gy) {
+    auto splat_interval = [&](int gy) {
         float* lower_row = &g.data[row_floats * static_cast<std::size_t>(gy)];
-        float* upper_row = &upper[row_floats * static_cast<std::size_t>(gy + 1)];
-        std::fill_n(lower_row, row_floats, 0.0f);
-        std::fill_n(upper_row, row_floats, 0.0f);
+        float* upper_row = lower_row + row_floats;
         std::vector<float> line(by_line ? row_floats : 0);
         const int y0 = std::max(0, static_cast<int>(std::floor(gy * g.cell_s)) - 1);
         const int y1 = std::min(height - 1, static_cast<int>(std::ceil((gy + 1) * g.cell_s)));
@@ -214,13 +211,10 @@ void bilateral_grid(std::span<const float> plane, int width, int height, const B
                 if (t > 0.0f) splat_row(row, width, ax, v0, inv_cr, nr, t, upper_row);
             }
         }
-    });
-    std::fill_n(&g.data[row_floats * static_cast<std::size_t>(g.ny - 1)], row_floats, 0.0f);
-    parallel_for(g.ny - 1, [&](int l) {
-        const std::size_t o = row_floats * static_cast<std::size_t>(l + 1);
-        for (std::size_t i = 0; i < row_floats; ++i) g.data[o + i] += upper[o + i];
-    });
-    upper = {};
+    };
+    const int intervals = g.ny - 1;
+    for (int parity = 0; parity < 2; ++parity)
+        parallel_for((intervals - parity + 1) / 2, [&](int i) { splat_interval(2 * i + parity); });
 
     // Blur: the splat and slice hats have added 2 cell^2 / 6 of variance per axis already.
     // Unit spatial cells sit on the pixels: there the hats add nothing.
