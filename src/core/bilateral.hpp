@@ -18,7 +18,8 @@
 // weights) into a 3-D grid of (x / cell_s, y / cell_s, v / cell_r) cells holding (sum w v,
 // sum w), with cell_s = sigma_s / 2 pixels and cell_r = sigma_r / 2; the grid is blurred with
 // a separable 3-D Gaussian (zero outside the grid), and sliced back with trilinear
-// interpolation of both sums, then divided. The splat and slice hats each add a cell^2 / 6
+// interpolation of both sums, then divided. Splat, grid and slice are in float (the blur
+// sums in double); the float rounding is far below the grid's own error (the bound below). The splat and slice hats each add a cell^2 / 6
 // variance on every axis, so the grid blur uses sigma^2 - cell^2 / 3: the effective kernel is
 // the Gaussian's second moment, and its shape is a Gaussian convolved with two hats.
 // Cost O(N) + O(grid cells); the grid holds about N / cell_s^2 * (range / cell_r) cells, and
