@@ -21,13 +21,19 @@ void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks
     };
     constexpr int bins = 1 << 16;
     const std::size_t n = values.size();
-    const int chunks = static_cast<int>(std::clamp<std::size_t>(n / 65536, 1, 64));
+    // A chunk per thread at most (at least 256 Ki values each): each zero-fills a 256 KiB
+    // histogram. The counts are exact integers, so the result does not depend on the split.
+    const int chunks = static_cast<int>(
+        std::clamp<std::size_t>(n / (std::size_t{1} << 18), 1, static_cast<std::size_t>(std::max(1, thread_limit()))));
     std::vector<std::vector<std::uint32_t>> hist(chunks);
     parallel_for(chunks, [&](int c) {
         hist[c].assign(bins, 0);
         const std::size_t b = n * c / chunks, e = n * (c + 1) / chunks;
         for (std::size_t i = b; i < e; ++i) ++hist[c][key(values[i]) >> 16];
     });
+    std::vector<std::uint64_t> total(hist[0].begin(), hist[0].end());
+    for (int c = 1; c < chunks; ++c)
+        for (int b = 0; b < bins; ++b) total[b] += hist[c][b];
     // The bucket of each rank and the count below it.
     std::vector<std::uint32_t> bucket(ks.size());
     std::vector<std::size_t> below(ks.size());
@@ -35,10 +41,8 @@ void kth_smallest(std::span<const float> values, std::span<const std::size_t> ks
         std::size_t under = 0;
         std::uint32_t b = 0;
         for (; b < static_cast<std::uint32_t>(bins); ++b) {
-            std::size_t count = 0;
-            for (const auto& h : hist) count += h[b];
-            if (under + count > ks[j]) break;
-            under += count;
+            if (under + total[b] > ks[j]) break;
+            under += total[b];
         }
         bucket[j] = b;
         below[j] = under;
