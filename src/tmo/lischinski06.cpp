@@ -175,61 +175,115 @@ Block block_of(int cx, int cy, int factor, int width, int height) {
 // around the sun: measured 0.17 stops with the four bilinear taps).
 constexpr float upsample_sigma = 1.0f;  // stops of log2 luminance
 
-// sink(k, e) receives the exposure e of pixel k, once per pixel, from the row chunks in
-// parallel (so that the caller can apply it on the spot instead of keeping a plane of it).
-template <typename Sink>
+// The solve grid's cells seen from one pixel column or row: the cell first tapped (the one
+// before the pixel's own, clamped into the grid) and the tent weight of each of the 3 taps,
+// 0 for a tap outside the grid or at 1.5 cells or more (the taps that used to be skipped: a
+// weight of 0 adds exactly 0, so the sums are the same).
+struct Taps {
+    std::vector<int> index[3];  // per pixel and tap: the grid index (clamped into the grid)
+    std::vector<float> weight[3];
+};
+Taps taps_of(int pixels, int cells, int factor) {
+    Taps t;
+    const float inv_f = 1.0f / static_cast<float>(factor);
+    for (int i = 0; i < 3; ++i) {
+        t.index[i].resize(static_cast<std::size_t>(pixels));
+        t.weight[i].resize(static_cast<std::size_t>(pixels));
+    }
+    for (int x = 0; x < pixels; ++x) {
+        const int c = x / factor;
+        const float px = (x + 0.5f) * inv_f - 0.5f;  // position in cell units
+        for (int i = 0; i < 3; ++i) {
+            const int cell = c - 1 + i;
+            const float w = 1.5f - std::abs(px - static_cast<float>(cell));
+            const bool inside = cell >= 0 && cell < cells && w > 0;
+            t.index[i][static_cast<std::size_t>(x)] = std::clamp(cell, 0, cells - 1);
+            t.weight[i][static_cast<std::size_t>(x)] = inside ? w : 0.0f;
+        }
+    }
+    return t;
+}
+
+// row_sink(y, e) receives the exposures e of row y (width values), once per row, from the row
+// chunks in parallel (so that the caller can apply them on the spot instead of keeping a plane
+// of them). Per row of cells, the 9 taps' cell values are spread out to one row of pixels each,
+// so that the per-pixel loop reads them contiguously and vectorises; the arithmetic per pixel
+// and its order are those of the loop over the 3 x 3 cells it replaced (bit-identical).
+template <typename RowSink>
 void upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
                        const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
-                       int factor, Sink sink) {
-    const float inv_sigma = 1.0f / upsample_sigma, inv_f = 1.0f / static_cast<float>(factor);
+                       int factor, RowSink row_sink) {
+    const float inv_sigma = 1.0f / upsample_sigma;
     // The exposure of the cells in float once, not per tap (the same value the taps converted).
     Plane coarse_f(coarse.size());
     for_each_pixel(cw, ch, [&](std::size_t k) { coarse_f[k] = static_cast<float>(coarse[k]); });
+    const Taps tx = taps_of(width, cw, factor), ty = taps_of(height, ch, factor);
+    const std::size_t w = static_cast<std::size_t>(width);
     parallel_for_rows(height, width, [&](const RowChunk& c) {
+        // cell_l[3 j + i], cell_e[3 j + i]: log2 luminance and exposure of tap (i, j) per pixel
+        // of the row, for the row of cells `spread_cy` (rows of one cell row share them).
+        std::vector<float> cell_l(9 * w), cell_e(9 * w), l(w), e(w);
+        int spread_cy = -1;
         for (int y = c.y0; y < c.y1; ++y) {
             const int cy = y / factor;
-            const float py = (y + 0.5f) * inv_f - 0.5f;  // position in cell units
-            const int j0 = std::max(0, cy - 1), j1 = std::min(ch - 1, cy + 1);
-            for (int x = 0; x < width; ++x) {
-                const int cx = x / factor;
-                const float px = (x + 0.5f) * inv_f - 0.5f;
-                const std::size_t k = static_cast<std::size_t>(y) * width + x;
-                const float l = logl(lum[k]);
-                float sw = 0, se = 0;
-                for (int j = j0; j <= j1; ++j) {
-                    const float wy = 1.5f - std::abs(py - static_cast<float>(j));
-                    if (wy <= 0) continue;
-                    for (int i = std::max(0, cx - 1); i <= std::min(cw - 1, cx + 1); ++i) {
-                        const float wx = 1.5f - std::abs(px - static_cast<float>(i));
-                        if (wx <= 0) continue;
-                        const std::size_t kc = static_cast<std::size_t>(j) * cw + i;
-                        const float d = (l - coarse_logl[kc]) * inv_sigma;
-                        const float q = 1.0f + d * d;
-                        const float wgt = wx * wy * (1.0f / (q * q) + 1e-6f);
-                        sw += wgt;
-                        se += wgt * coarse_f[kc];
+            if (cy != spread_cy) {
+                spread_cy = cy;
+                for (int j = 0; j < 3; ++j) {
+                    const std::size_t row = static_cast<std::size_t>(
+                        ty.index[j][static_cast<std::size_t>(y)]) * cw;
+                    for (int i = 0; i < 3; ++i) {
+                        float* dl = cell_l.data() + (3 * j + i) * w;
+                        float* de = cell_e.data() + (3 * j + i) * w;
+                        const int* idx = tx.index[i].data();
+                        for (std::size_t x = 0; x < w; ++x) {
+                            dl[x] = coarse_logl[row + idx[x]];
+                            de[x] = coarse_f[row + idx[x]];
+                        }
                     }
                 }
-                sink(k, se / sw);
             }
+            const std::size_t k0 = static_cast<std::size_t>(y) * w;
+            for (std::size_t x = 0; x < w; ++x) l[x] = logl(lum[k0 + x]);
+            float wy[3];
+            for (int j = 0; j < 3; ++j) wy[j] = ty.weight[j][static_cast<std::size_t>(y)];
+            for (std::size_t x = 0; x < w; ++x) {
+                float sw = 0, se = 0;
+                for (int j = 0; j < 3; ++j)
+                    for (int i = 0; i < 3; ++i) {
+                        const std::size_t t = static_cast<std::size_t>(3 * j + i) * w + x;
+                        const float d = (l[x] - cell_l[t]) * inv_sigma;
+                        const float q = 1.0f + d * d;
+                        const float wgt = tx.weight[i][x] * wy[j] * (1.0f / (q * q) + 1e-6f);
+                        sw += wgt;
+                        se += wgt * cell_e[t];
+                    }
+                e[x] = se / sw;
+            }
+            row_sink(y, std::span<const float>(e));
         }
     });
 }
 
-// sink(k, e) for every pixel: the solve's exposure, upsampled when the grid is coarser.
-template <typename Sink>
-void lischinski06_for_each_exposure(std::span<const float> lum, int width, int height,
-                                    const Lischinski06Params& p, Sink sink) {
+// row_sink(y, e) for every row: the solve's exposure, upsampled when the grid is coarser.
+template <typename RowSink>
+void lischinski06_for_each_exposure_row(std::span<const float> lum, int width, int height,
+                                        const Lischinski06Params& p, RowSink row_sink) {
     const Lischinski06Solve s = lischinski06_solve(lum, width, height, p);
-    if (s.exposure.empty()) {
-        for_each_pixel(width, height, [&](std::size_t k) { sink(k, 0.0f); });
-    } else if (s.factor == 1) {
-        for_each_pixel(width, height,
-                       [&](std::size_t k) { sink(k, static_cast<float>(s.exposure[k])); });
-    } else {
+    if (s.factor > 1 && !s.exposure.empty()) {
         upsample_exposure(lum, width, height, LogLuminance{s.plan.floor}, s.exposure, s.mean_logl,
-                          s.width, s.height, s.factor, sink);
+                          s.width, s.height, s.factor, row_sink);
+        return;
     }
+    parallel_for_rows(height, width, [&](const RowChunk& c) {
+        std::vector<float> e(static_cast<std::size_t>(width), 0.0f);
+        for (int y = c.y0; y < c.y1; ++y) {
+            if (!s.exposure.empty())
+                for (int x = 0; x < width; ++x)
+                    e[static_cast<std::size_t>(x)] = static_cast<float>(
+                        s.exposure[static_cast<std::size_t>(y) * width + x]);
+            row_sink(y, std::span<const float>(e));
+        }
+    });
 }
 
 }  // namespace
@@ -313,17 +367,39 @@ Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int 
 std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
                                          const Lischinski06Params& p) {
     std::vector<float> e(lum.size());
-    lischinski06_for_each_exposure(lum, width, height, p,
-                                   [&](std::size_t k, float ek) { e[k] = ek; });
+    lischinski06_for_each_exposure_row(lum, width, height, p,
+                                       [&](int y, std::span<const float> ey) {
+                                           std::copy(ey.begin(), ey.end(),
+                                                     e.begin() + static_cast<std::ptrdiff_t>(y) * width);
+                                       });
     return e;
 }
 
 Image lischinski06(Image image, const Lischinski06Params& params) {
     Plane lum(image.pixel_count());  // filled in parallel, not zero-filled first
     fill_luminance_plane(image, lum);
-    // The exposure applied as it is computed: the upsampling reads lum[k] before writing it.
-    lischinski06_for_each_exposure(lum, image.width(), image.height(), params,
-                                   [&](std::size_t k, float e) { lum[k] *= std::exp2(e); });
+    const int w = image.width();
+    if (params.color.mode != ColorMode::mantiuk09 && params.color.saturation == 1.0f) {
+        // The colour put back as each row's exposure arrives: apply_color's plain ratio
+        // (detail::recolor with s = 1, L_in = lum, L_out = L_in 2^e) without a plane for L_out.
+        lischinski06_for_each_exposure_row(
+            lum, w, image.height(), params, [&](int y, std::span<const float> e) {
+                float* px = image.row(y).data();
+                const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
+                for (int x = 0; x < w; ++x)
+                    detail::recolor(px + 3 * x, ly[x], ly[x] * std::exp2(e[static_cast<std::size_t>(x)]),
+                                    1.0f);
+            });
+        return with_kind(std::move(image), ImageKind::display_linear);
+    }
+    // The exposure applied as it is computed: the upsampling reads a row of lum before its
+    // exposures are written back into it.
+    lischinski06_for_each_exposure_row(lum, w, image.height(), params,
+                                       [&](int y, std::span<const float> e) {
+                                           float* ly = lum.data() + static_cast<std::size_t>(y) * w;
+                                           for (int x = 0; x < w; ++x)
+                                               ly[x] *= std::exp2(e[static_cast<std::size_t>(x)]);
+                                       });
     return with_kind(apply_color(std::move(image), lum, params.color), ImageKind::display_linear);
 }
 
