@@ -57,8 +57,15 @@ float ZonePlan::target_of(double l) const {
     // Linear in l between the representatives of the non-empty zones, constant beyond.
     if (knot_l.empty()) return 0.0f;
     if (std::isnan(l)) return static_cast<float>(knot_g.back());
-    const auto i = static_cast<std::size_t>(
-        std::lower_bound(knot_l.begin(), knot_l.end(), l) - knot_l.begin());  // l <= knot_l[i]
+    // i = the first knot with l <= knot_l[i] (std::lower_bound), from the bucket one below l's
+    // (so that rounding in b cannot start past it).
+    std::size_t i = 0;
+    if (l > knot_l[0]) {
+        const double b = std::floor((l - knot_l[0]) * knot_buckets_per_stop) - 1;
+        const std::size_t last = knot_bucket.size() - 1;
+        i = knot_bucket[b > 0 ? std::min(last, static_cast<std::size_t>(b)) : 0];
+        while (i < knot_l.size() && knot_l[i] < l) ++i;
+    }
     if (i == 0) return static_cast<float>(knot_g[0]);
     if (i == knot_l.size()) return static_cast<float>(knot_g.back());
     const double prev_l = knot_l[i - 1], prev_g = knot_g[i - 1];
@@ -139,6 +146,18 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
         plan.knot_l.push_back(plan.log2_representative[zi]);
         plan.knot_g.push_back(plan.target[zi]);
     }
+    if (!plan.knot_l.empty()) {
+        const double span = plan.knot_l.back() - plan.knot_l[0];
+        const auto buckets = static_cast<std::size_t>(span * ZonePlan::knot_buckets_per_stop) + 2;
+        plan.knot_bucket.resize(buckets);
+        for (std::size_t b = 0; b < buckets; ++b) {
+            const double start =
+                plan.knot_l[0] + static_cast<double>(b) / ZonePlan::knot_buckets_per_stop;
+            plan.knot_bucket[b] = static_cast<std::uint32_t>(
+                std::lower_bound(plan.knot_l.begin(), plan.knot_l.end(), start) -
+                plan.knot_l.begin());
+        }
+    }
     plan.valid = true;
     return plan;
 }
@@ -156,15 +175,6 @@ struct Affinity {
         return lambda / ((alpha == 1.0f ? d : std::pow(d, alpha)) + eps);
     }
 };
-
-// The pixels of the solve grid's cell (cx, cy) at aggregation `factor`.
-struct Block {
-    int x0, x1, y0, y1;
-};
-Block block_of(int cx, int cy, int factor, int width, int height) {
-    return {cx * factor, std::min(width, (cx + 1) * factor), cy * factor,
-            std::min(height, (cy + 1) * factor)};
-}
 
 // Joint bilateral upsampling (Kopf et al. 2007) of the exposure of the solve grid: each pixel
 // averages the 3 x 3 cells around its own with a tent weight of 1.5 cells in x and y, each
@@ -314,30 +324,58 @@ GridSystem lischinski06_system(std::span<const float> lum, int width, int height
         if (mean_logl) mean_logl->resize(n);
     }
     if (b) b->resize(n);
-    auto at = [&](int x, int y) { return logl(lum[static_cast<std::size_t>(y) * width + x]); };
+    // Row by row through each row of blocks, every log2 luminance computed once (the row below
+    // a row of blocks is kept for the next one); each block's sums take its pixels in the same
+    // order as a walk over the block would (y, then x).
+    const std::size_t w = static_cast<std::size_t>(width), cw = static_cast<std::size_t>(a.width);
     parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
-        for (int cy = c.y0; cy < c.y1; ++cy)
-            for (int cx = 0; cx < a.width; ++cx) {
-                const Block blk = block_of(cx, cy, factor, width, height);
-                double sum_l = 0, sum_g = 0, east = 0, south = 0;
-                for (int y = blk.y0; y < blk.y1; ++y)
-                    for (int x = blk.x0; x < blk.x1; ++x) {
-                        const float l = at(x, y);
-                        sum_l += l;
-                        sum_g += plan.target_of(l);
+        std::vector<float> cur(w), below(w);
+        std::vector<double> sum_l(cw), sum_g(cw), east(cw), south(cw);
+        auto log_row = [&](int y, std::vector<float>& out) {
+            const float* l = lum.data() + static_cast<std::size_t>(y) * w;
+            for (std::size_t x = 0; x < w; ++x) out[x] = logl(l[x]);
+        };
+        log_row(c.y0 * factor, cur);
+        for (int cy = c.y0; cy < c.y1; ++cy) {
+            std::fill(sum_l.begin(), sum_l.end(), 0.0);
+            std::fill(sum_g.begin(), sum_g.end(), 0.0);
+            std::fill(east.begin(), east.end(), 0.0);
+            std::fill(south.begin(), south.end(), 0.0);
+            const int y0 = cy * factor, y1 = std::min(height, y0 + factor);
+            for (int y = y0; y < y1; ++y) {
+                const bool has_below = y + 1 < height;
+                if (has_below) log_row(y + 1, below);
+                const bool last_row = y == y1 - 1 && has_below;
+                for (std::size_t cx = 0; cx < cw; ++cx) {
+                    const std::size_t x0 = cx * factor, x1 = std::min(w, x0 + factor);
+                    double sl = sum_l[cx], sg = sum_g[cx], se = east[cx], ss = south[cx];
+                    for (std::size_t x = x0; x < x1; ++x) {
+                        const float l = cur[x];
+                        sl += l;
+                        sg += plan.target_of(l);
                         // P^T A P: the fine edges leaving the block to the right and below
                         // (the couplings inside it cancel).
-                        if (x == blk.x1 - 1 && x + 1 < width) east += affinity(at(x + 1, y) - l);
-                        if (y == blk.y1 - 1 && y + 1 < height) south += affinity(at(x, y + 1) - l);
+                        if (x == x1 - 1 && x + 1 < w) se += affinity(cur[x + 1] - l);
+                        if (last_row) ss += affinity(below[x] - l);
                     }
-                const std::size_t k = static_cast<std::size_t>(cy) * a.width + cx;
-                const double count = static_cast<double>(blk.x1 - blk.x0) * (blk.y1 - blk.y0);
-                a.east[k] = static_cast<float>(east);
-                a.south[k] = static_cast<float>(south);
-                if (factor > 1) a.data[k] = static_cast<float>(p.data_weight * count);
-                if (b) (*b)[k] = p.data_weight * sum_g;
-                if (factor > 1 && mean_logl) (*mean_logl)[k] = static_cast<float>(sum_l / count);
+                    sum_l[cx] = sl;
+                    sum_g[cx] = sg;
+                    east[cx] = se;
+                    south[cx] = ss;
+                }
+                std::swap(cur, below);
             }
+            for (std::size_t cx = 0; cx < cw; ++cx) {
+                const std::size_t k = static_cast<std::size_t>(cy) * cw + cx;
+                const std::size_t x0 = cx * factor, x1 = std::min(w, x0 + factor);
+                const double count = static_cast<double>(x1 - x0) * (y1 - y0);
+                a.east[k] = static_cast<float>(east[cx]);
+                a.south[k] = static_cast<float>(south[cx]);
+                if (factor > 1) a.data[k] = static_cast<float>(p.data_weight * count);
+                if (b) (*b)[k] = p.data_weight * sum_g[cx];
+                if (factor > 1 && mean_logl) (*mean_logl)[k] = static_cast<float>(sum_l[cx] / count);
+            }
+        }
     });
     return a;
 }

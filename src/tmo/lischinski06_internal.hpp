@@ -4,6 +4,7 @@
 // solve, so that the tests can check the solver against a dense direct solve of the same
 // equations and the residual of the output.
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct ZonePlan {
     // The non-empty zones' (log2 R_z, g_z), increasing: what target_of interpolates between
     // (filled by lischinski06_zones with the two vectors above).
     std::vector<double> knot_l, knot_g;
+    // knot_bucket[b]: the first knot at or above knot_l[0] + b / knot_buckets_per_stop, so that
+    // target_of finds its knot with a look-up and a step or two instead of a binary search.
+    static constexpr double knot_buckets_per_stop = 16;
+    std::vector<std::uint32_t> knot_bucket;
 
     // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
     int zone(double l) const;
