@@ -150,8 +150,9 @@ GridSystem coarsen(const GridSystem& a) {
 // Red-black Gauss-Seidel half sweep over the pixels of one colour ((x + y) % 2 == colour):
 // u_p = (f_p + sum_q c_pq u_q) / d_p. Pixels of one colour have no neighbours of that colour,
 // so the rows can run in parallel.
-// `diag` holds diagonal() of every pixel (computed once per level, not per sweep).
-void gauss_seidel(const GridSystem& a, std::span<const double> diag, std::span<const double> f,
+// `inv_diag` holds 1 / diagonal() of every pixel (computed once per level, not per sweep: a
+// product per pixel instead of a division).
+void gauss_seidel(const GridSystem& a, std::span<const double> inv_diag, std::span<const double> f,
                   std::span<double> u, int colour) {
     const std::size_t w = static_cast<std::size_t>(a.width);
     parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
@@ -165,7 +166,7 @@ void gauss_seidel(const GridSystem& a, std::span<const double> diag, std::span<c
                 if (in || x > 0) s += a.east[k - 1] * u[k - 1];
                 if (in || y + 1 < a.height) s += a.south[k] * u[k + w];
                 if (in || y > 0) s += a.south[k - w] * u[k - w];
-                u[k] = s / diag[k];
+                u[k] = s * inv_diag[k];
             });
         }
     });
@@ -191,8 +192,8 @@ class Multigrid {
             rhs_.emplace_back(n);
             u_.emplace_back(n);
         }
-        diag_.push_back(diagonals(a));
-        for (const GridSystem& c : coarse_) diag_.push_back(diagonals(c));
+        diag_.push_back(inverse_diagonals(a));
+        for (const GridSystem& c : coarse_) diag_.push_back(inverse_diagonals(c));
         scratch_.resize(static_cast<std::size_t>(a.width) * a.height);
     }
 
@@ -200,13 +201,13 @@ class Multigrid {
     void apply(std::span<const double> r, std::span<double> z) { cycle(0, fine_, r, z); }
 
   private:
-    static Vec diagonals(const GridSystem& a) {
+    static Vec inverse_diagonals(const GridSystem& a) {
         Vec d(static_cast<std::size_t>(a.width) * a.height);
         parallel_for_rows(a.height, a.width, [&](const RowChunk& c) {
             for (int y = c.y0; y < c.y1; ++y)
                 for (int x = 0; x < a.width; ++x) {
                     const std::size_t k = static_cast<std::size_t>(y) * a.width + x;
-                    d[k] = diagonal(a, k, x, y);
+                    d[k] = 1.0 / diagonal(a, k, x, y);
                 }
         });
         return d;
@@ -262,7 +263,7 @@ class Multigrid {
     const GridSystem& fine_;
     std::vector<GridSystem> coarse_;
     std::vector<Vec> rhs_, u_;
-    std::vector<Vec> diag_;  // per level, the fine grid first
+    std::vector<Vec> diag_;  // 1 / diagonal, per level, the fine grid first
     Vec scratch_;  // the fine residual (coarse levels use its first part)
 };
 
