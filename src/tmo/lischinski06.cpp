@@ -10,6 +10,7 @@
 #include <limits>
 #include <utility>
 
+#include "core/fast_math.hpp"
 #include "core/map.hpp"
 #include "tmo/color_transfer.hpp"
 #include "tmo/lischinski06_internal.hpp"
@@ -42,7 +43,6 @@ double hist_quantile(const std::vector<std::uint32_t>& hist, std::size_t first, 
 
 }  // namespace
 
-float LogLuminance::operator()(float l) const { return std::log2(std::max(l, floor)); }
 
 int ZonePlan::zone(double l) const {
     const double z = std::ceil(l - log2_min);
@@ -214,8 +214,8 @@ Taps taps_of(int pixels, int cells, int factor) {
     return t;
 }
 
-// row_sink(y, e) receives the exposures e of row y (width values), once per row, from the row
-// chunks in parallel (so that the caller can apply them on the spot instead of keeping a plane
+// row_sink(y, e) receives the exposures e of row y (width values; it may overwrite them), once
+// per row, from the row chunks in parallel (so that the caller can apply them on the spot instead of keeping a plane
 // of them). Per row of cells, the 9 taps' cell values are spread out to one row of pixels each,
 // so that the per-pixel loop reads them contiguously and vectorises; the arithmetic per pixel
 // and its order are those of the loop over the 3 x 3 cells it replaced (bit-identical).
@@ -269,7 +269,7 @@ void upsample_exposure(std::span<const float> lum, int width, int height, LogLum
                     }
                 e[x] = se / sw;
             }
-            row_sink(y, std::span<const float>(e));
+            row_sink(y, std::span<float>(e));
         }
     });
 }
@@ -285,13 +285,14 @@ void lischinski06_for_each_exposure_row(std::span<const float> lum, int width, i
         return;
     }
     parallel_for_rows(height, width, [&](const RowChunk& c) {
-        std::vector<float> e(static_cast<std::size_t>(width), 0.0f);
-        for (int y = c.y0; y < c.y1; ++y) {
-            if (!s.exposure.empty())
-                for (int x = 0; x < width; ++x)
-                    e[static_cast<std::size_t>(x)] = static_cast<float>(
-                        s.exposure[static_cast<std::size_t>(y) * width + x]);
-            row_sink(y, std::span<const float>(e));
+        std::vector<float> e(static_cast<std::size_t>(width));
+        for (int y = c.y0; y < c.y1; ++y) {  // (every row written: row_sink may change e)
+            for (int x = 0; x < width; ++x)
+                e[static_cast<std::size_t>(x)] =
+                    s.exposure.empty() ? 0.0f
+                                       : static_cast<float>(
+                                             s.exposure[static_cast<std::size_t>(y) * width + x]);
+            row_sink(y, std::span<float>(e));
         }
     });
 }
@@ -406,7 +407,7 @@ std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, 
                                          const Lischinski06Params& p) {
     std::vector<float> e(lum.size());
     lischinski06_for_each_exposure_row(lum, width, height, p,
-                                       [&](int y, std::span<const float> ey) {
+                                       [&](int y, std::span<float> ey) {
                                            std::copy(ey.begin(), ey.end(),
                                                      e.begin() + static_cast<std::ptrdiff_t>(y) * width);
                                        });
@@ -421,22 +422,22 @@ Image lischinski06(Image image, const Lischinski06Params& params) {
         // The colour put back as each row's exposure arrives: apply_color's plain ratio
         // (detail::recolor with s = 1, L_in = lum, L_out = L_in 2^e) without a plane for L_out.
         lischinski06_for_each_exposure_row(
-            lum, w, image.height(), params, [&](int y, std::span<const float> e) {
+            lum, w, image.height(), params, [&](int y, std::span<float> e) {
                 float* px = image.row(y).data();
                 const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
+                for (float& v : e) v = fast_exp2(v);  // vectorised, within 1.3 ulp of exp2
                 for (int x = 0; x < w; ++x)
-                    detail::recolor(px + 3 * x, ly[x], ly[x] * std::exp2(e[static_cast<std::size_t>(x)]),
-                                    1.0f);
+                    detail::recolor(px + 3 * x, ly[x], ly[x] * e[static_cast<std::size_t>(x)], 1.0f);
             });
         return with_kind(std::move(image), ImageKind::display_linear);
     }
     // The exposure applied as it is computed: the upsampling reads a row of lum before its
     // exposures are written back into it.
     lischinski06_for_each_exposure_row(lum, w, image.height(), params,
-                                       [&](int y, std::span<const float> e) {
+                                       [&](int y, std::span<float> e) {
                                            float* ly = lum.data() + static_cast<std::size_t>(y) * w;
                                            for (int x = 0; x < w; ++x)
-                                               ly[x] *= std::exp2(e[static_cast<std::size_t>(x)]);
+                                               ly[x] *= fast_exp2(e[static_cast<std::size_t>(x)]);
                                        });
     return with_kind(apply_color(std::move(image), lum, params.color), ImageKind::display_linear);
 }

@@ -4,10 +4,12 @@
 // solve, so that the tests can check the solver against a dense direct solve of the same
 // equations and the residual of the output.
 
+#include <algorithm>
 #include <cstdint>
 #include <span>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/grid_pcg.hpp"
 #include "hdrtone/tmo/lischinski06.hpp"
 
@@ -39,7 +41,9 @@ struct ZonePlan {
 // The log2 luminance the affinities see: L below the smallest positive value takes it.
 struct LogLuminance {
     float floor = 0;  // smallest positive luminance
-    float operator()(float l) const;
+    // fast_log2: within 3 ulp of log2, inline and branch-free, so that the per-row loops over
+    // it vectorise.
+    float operator()(float l) const { return fast_log2(std::max(l, floor)); }
 };
 
 ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
