@@ -68,8 +68,7 @@ float ZonePlan::target_of(double l) const {
     }
     if (i == 0) return static_cast<float>(knot_g[0]);
     if (i == knot_l.size()) return static_cast<float>(knot_g.back());
-    const double prev_l = knot_l[i - 1], prev_g = knot_g[i - 1];
-    return static_cast<float>(prev_g + (knot_g[i] - prev_g) * (l - prev_l) / (knot_l[i] - prev_l));
+    return static_cast<float>(knot_g[i - 1] + knot_slope[i] * (l - knot_l[i - 1]));
 }
 
 ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
@@ -146,6 +145,10 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
         plan.knot_l.push_back(plan.log2_representative[zi]);
         plan.knot_g.push_back(plan.target[zi]);
     }
+    plan.knot_slope.assign(plan.knot_l.size(), 0.0);
+    for (std::size_t i = 1; i < plan.knot_l.size(); ++i)
+        plan.knot_slope[i] = (plan.knot_g[i] - plan.knot_g[i - 1]) /
+                             (plan.knot_l[i] - plan.knot_l[i - 1]);
     if (!plan.knot_l.empty()) {
         const double span = plan.knot_l.back() - plan.knot_l[0];
         const auto buckets = static_cast<std::size_t>(span * ZonePlan::knot_buckets_per_stop) + 2;

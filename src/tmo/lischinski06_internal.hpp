@@ -27,6 +27,8 @@ struct ZonePlan {
     // The non-empty zones' (log2 R_z, g_z), increasing: what target_of interpolates between
     // (filled by lischinski06_zones with the two vectors above).
     std::vector<double> knot_l, knot_g;
+    // knot_slope[i]: (knot_g[i] - knot_g[i - 1]) / (knot_l[i] - knot_l[i - 1]), i >= 1.
+    std::vector<double> knot_slope;
     // knot_bucket[b]: the first knot at or above knot_l[0] + b / knot_buckets_per_stop, so that
     // target_of finds its knot with a look-up and a step or two instead of a binary search.
     static constexpr double knot_buckets_per_stop = 16;
