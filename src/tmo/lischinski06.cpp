@@ -57,17 +57,13 @@ float ZonePlan::target_of(double l) const {
     // Linear in l between the representatives of the non-empty zones, constant beyond.
     if (knot_l.empty()) return 0.0f;
     if (std::isnan(l)) return static_cast<float>(knot_g.back());
-    // i = the first knot with l <= knot_l[i] (std::lower_bound), from the bucket one below l's
-    // (so that rounding in b cannot start past it).
-    std::size_t i = 0;
-    if (l > knot_l[0]) {
-        const double b = std::floor((l - knot_l[0]) * knot_buckets_per_stop) - 1;
-        const std::size_t last = knot_bucket.size() - 1;
-        i = knot_bucket[b > 0 ? std::min(last, static_cast<std::size_t>(b)) : 0];
-        while (i < knot_l.size() && knot_l[i] < l) ++i;
-    }
-    if (i == 0) return static_cast<float>(knot_g[0]);
-    if (i == knot_l.size()) return static_cast<float>(knot_g.back());
+    if (!(l > knot_l[0])) return static_cast<float>(knot_g[0]);
+    if (!(l < knot_l.back())) return static_cast<float>(knot_g.back());
+    // The segment (knot_l[i - 1], knot_l[i]) from l's bucket, no search: the knots are bin
+    // centres of the 1/bins_per_stop histogram, so they fall on bucket boundaries (where the
+    // two segments meet and agree up to rounding).
+    const auto t = static_cast<std::size_t>((l - knot_l[0]) * bins_per_stop);
+    const std::size_t i = knot_segment[std::min(t, knot_segment.size() - 1)];
     return static_cast<float>(knot_g[i - 1] + knot_slope[i] * (l - knot_l[i - 1]));
 }
 
@@ -149,16 +145,17 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
     for (std::size_t i = 1; i < plan.knot_l.size(); ++i)
         plan.knot_slope[i] = (plan.knot_g[i] - plan.knot_g[i - 1]) /
                              (plan.knot_l[i] - plan.knot_l[i - 1]);
-    if (!plan.knot_l.empty()) {
-        const double span = plan.knot_l.back() - plan.knot_l[0];
-        const auto buckets = static_cast<std::size_t>(span * ZonePlan::knot_buckets_per_stop) + 2;
-        plan.knot_bucket.resize(buckets);
-        for (std::size_t b = 0; b < buckets; ++b) {
-            const double start =
-                plan.knot_l[0] + static_cast<double>(b) / ZonePlan::knot_buckets_per_stop;
-            plan.knot_bucket[b] = static_cast<std::uint32_t>(
-                std::lower_bound(plan.knot_l.begin(), plan.knot_l.end(), start) -
-                plan.knot_l.begin());
+    if (plan.knot_l.size() > 1) {
+        // knot_segment[t]: the i with knot_l[i - 1] <= m < knot_l[i] for the middle m of
+        // bucket t, [knot_l[0] + t / R, knot_l[0] + (t + 1) / R).
+        const auto buckets = static_cast<std::size_t>(
+                                 (plan.knot_l.back() - plan.knot_l[0]) * bins_per_stop) + 1;
+        plan.knot_segment.resize(buckets);
+        std::size_t i = 1;
+        for (std::size_t t = 0; t < buckets; ++t) {
+            const double m = plan.knot_l[0] + (static_cast<double>(t) + 0.5) / bins_per_stop;
+            while (i + 1 < plan.knot_l.size() && plan.knot_l[i] <= m) ++i;
+            plan.knot_segment[t] = static_cast<std::uint32_t>(i);
         }
     }
     plan.valid = true;

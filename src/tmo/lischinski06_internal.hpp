@@ -29,10 +29,10 @@ struct ZonePlan {
     std::vector<double> knot_l, knot_g;
     // knot_slope[i]: (knot_g[i] - knot_g[i - 1]) / (knot_l[i] - knot_l[i - 1]), i >= 1.
     std::vector<double> knot_slope;
-    // knot_bucket[b]: the first knot at or above knot_l[0] + b / knot_buckets_per_stop, so that
-    // target_of finds its knot with a look-up and a step or two instead of a binary search.
-    static constexpr double knot_buckets_per_stop = 16;
-    std::vector<std::uint32_t> knot_bucket;
+    // knot_segment[t]: the segment (knot_l[i - 1], knot_l[i]) holding l when
+    // t = floor((l - knot_l[0]) * 1024) (the histogram's bins per stop), so that target_of
+    // needs no search.
+    std::vector<std::uint32_t> knot_segment;
 
     // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
     int zone(double l) const;
