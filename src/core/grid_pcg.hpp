@@ -13,10 +13,10 @@
 //
 // The preconditioner is one V-cycle: red-black Gauss-Seidel (two sweeps of red then black
 // before the coarse correction, black then red after it, so that the cycle is a symmetric
-// operator, as CG needs), coarse grids by aggregating 2x2 blocks (again 5-point systems: data summed over the
-// block, couplings over the edges crossing between two blocks, scaled by 0.7: see grid_pcg.cpp),
-// piecewise-constant prolongation and its transpose as restriction, down to a few pixels.
-// The vectors (x, b and the working planes) are double, the system float (grid_pcg.cpp says
+// operator, as CG needs), coarse grids by aggregating 2x2 blocks (again 5-point systems: data
+// summed over the block, couplings over the edges crossing between two blocks, scaled by 0.7: see
+// grid_pcg.cpp), piecewise-constant prolongation and its transpose as restriction, down to a few
+// pixels. The vectors (x, b and the working planes) are double, the system float (grid_pcg.cpp says
 // why). Inner products are summed per row chunk, chunks in order, so the iterates are
 // bit-identical for every thread count.
 

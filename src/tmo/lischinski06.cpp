@@ -43,7 +43,6 @@ double hist_quantile(const std::vector<std::uint32_t>& hist, std::size_t first, 
 
 }  // namespace
 
-
 int ZonePlan::zone(double l) const {
     const double z = std::ceil(l - log2_min);
     if (!(z > 0)) return 0;  // also l = -inf
@@ -143,13 +142,13 @@ ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
     }
     plan.knot_slope.assign(plan.knot_l.size(), 0.0);
     for (std::size_t i = 1; i < plan.knot_l.size(); ++i)
-        plan.knot_slope[i] = (plan.knot_g[i] - plan.knot_g[i - 1]) /
-                             (plan.knot_l[i] - plan.knot_l[i - 1]);
+        plan.knot_slope[i] =
+            (plan.knot_g[i] - plan.knot_g[i - 1]) / (plan.knot_l[i] - plan.knot_l[i - 1]);
     if (plan.knot_l.size() > 1) {
         // knot_segment[t]: the i with knot_l[i - 1] <= m < knot_l[i] for the middle m of
         // bucket t, [knot_l[0] + t / R, knot_l[0] + (t + 1) / R).
-        const auto buckets = static_cast<std::size_t>(
-                                 (plan.knot_l.back() - plan.knot_l[0]) * bins_per_stop) + 1;
+        const auto buckets =
+            static_cast<std::size_t>((plan.knot_l.back() - plan.knot_l[0]) * bins_per_stop) + 1;
         plan.knot_segment.resize(buckets);
         std::size_t i = 1;
         for (std::size_t t = 0; t < buckets; ++t) {
@@ -215,10 +214,10 @@ Taps taps_of(int pixels, int cells, int factor) {
 }
 
 // row_sink(y, e) receives the exposures e of row y (width values; it may overwrite them), once
-// per row, from the row chunks in parallel (so that the caller can apply them on the spot instead of keeping a plane
-// of them). Per row of cells, the 9 taps' cell values are spread out to one row of pixels each,
-// so that the per-pixel loop reads them contiguously and vectorises; the arithmetic per pixel
-// and its order are those of the loop over the 3 x 3 cells it replaced (bit-identical).
+// per row, from the row chunks in parallel (so that the caller can apply them on the spot instead
+// of keeping a plane of them). Per row of cells, the 9 taps' cell values are spread out to one row
+// of pixels each, so that the per-pixel loop reads them contiguously and vectorises; the arithmetic
+// per pixel and its order are those of the loop over the 3 x 3 cells it replaced (bit-identical).
 template <typename RowSink>
 void upsample_exposure(std::span<const float> lum, int width, int height, LogLuminance logl,
                        const std::vector<double>& coarse, const Plane& coarse_logl, int cw, int ch,
@@ -239,8 +238,8 @@ void upsample_exposure(std::span<const float> lum, int width, int height, LogLum
             if (cy != spread_cy) {
                 spread_cy = cy;
                 for (int j = 0; j < 3; ++j) {
-                    const std::size_t row = static_cast<std::size_t>(
-                        ty.index[j][static_cast<std::size_t>(y)]) * cw;
+                    const std::size_t row =
+                        static_cast<std::size_t>(ty.index[j][static_cast<std::size_t>(y)]) * cw;
                     for (int i = 0; i < 3; ++i) {
                         float* dl = cell_l.data() + (3 * j + i) * w;
                         float* de = cell_e.data() + (3 * j + i) * w;
@@ -289,9 +288,9 @@ void lischinski06_for_each_exposure_row(std::span<const float> lum, int width, i
         for (int y = c.y0; y < c.y1; ++y) {  // (every row written: row_sink may change e)
             for (int x = 0; x < width; ++x)
                 e[static_cast<std::size_t>(x)] =
-                    s.exposure.empty() ? 0.0f
-                                       : static_cast<float>(
-                                             s.exposure[static_cast<std::size_t>(y) * width + x]);
+                    s.exposure.empty()
+                        ? 0.0f
+                        : static_cast<float>(s.exposure[static_cast<std::size_t>(y) * width + x]);
             row_sink(y, std::span<float>(e));
         }
     });
@@ -374,7 +373,8 @@ GridSystem lischinski06_system(std::span<const float> lum, int width, int height
                 a.south[k] = static_cast<float>(south[cx]);
                 if (factor > 1) a.data[k] = static_cast<float>(p.data_weight * count);
                 if (b) (*b)[k] = p.data_weight * sum_g[cx];
-                if (factor > 1 && mean_logl) (*mean_logl)[k] = static_cast<float>(sum_l[cx] / count);
+                if (factor > 1 && mean_logl)
+                    (*mean_logl)[k] = static_cast<float>(sum_l[cx] / count);
             }
         }
     });
@@ -395,10 +395,17 @@ Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int 
         lischinski06_system(lum, width, height, p, s.plan, s.factor, &b, &s.mean_logl);
     s.width = a.width;
     s.height = a.height;
-    // Initial guess: the targets themselves (b / data).
-    s.exposure.resize(b.size());
-    for (std::size_t k = 0; k < b.size(); ++k)
-        s.exposure[k] = b[k] / (a.data.empty() ? a.data_value : a.data[k]);
+    // Initial guess: the constant that best fits the targets (sum b / sum data; the smoothness
+    // term is 0 for it), whose residual is at most ||b||. The targets themselves (b / data) left
+    // one of 59 ||b|| on the forest tile, whose smoothness term is large; PCG iterations to the
+    // same tolerance, targets -> constant: forest tile 72 -> 63, kiara_1_dawn_1k 57 -> 46,
+    // mpi_atrium_3 46 -> 44, adams_place_bridge_1k 84 -> 83, MtTamWest 21 -> 22.
+    double sum_b = 0, sum_data = 0;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+        sum_b += b[k];
+        sum_data += a.data.empty() ? a.data_value : a.data[k];
+    }
+    s.exposure.assign(b.size(), sum_b / sum_data);
     s.result = grid_pcg(a, b, s.exposure, p.tolerance, p.max_iterations);
     return s;
 }
@@ -406,11 +413,9 @@ Lischinski06Solve lischinski06_solve(std::span<const float> lum, int width, int 
 std::vector<float> lischinski06_exposure(std::span<const float> lum, int width, int height,
                                          const Lischinski06Params& p) {
     std::vector<float> e(lum.size());
-    lischinski06_for_each_exposure_row(lum, width, height, p,
-                                       [&](int y, std::span<float> ey) {
-                                           std::copy(ey.begin(), ey.end(),
-                                                     e.begin() + static_cast<std::ptrdiff_t>(y) * width);
-                                       });
+    lischinski06_for_each_exposure_row(lum, width, height, p, [&](int y, std::span<float> ey) {
+        std::copy(ey.begin(), ey.end(), e.begin() + static_cast<std::ptrdiff_t>(y) * width);
+    });
     return e;
 }
 
@@ -427,7 +432,8 @@ Image lischinski06(Image image, const Lischinski06Params& params) {
                 const float* ly = lum.data() + static_cast<std::size_t>(y) * w;
                 for (float& v : e) v = fast_exp2(v);  // vectorised, within 1.3 ulp of exp2
                 for (int x = 0; x < w; ++x)
-                    detail::recolor(px + 3 * x, ly[x], ly[x] * e[static_cast<std::size_t>(x)], 1.0f);
+                    detail::recolor(px + 3 * x, ly[x], ly[x] * e[static_cast<std::size_t>(x)],
+                                    1.0f);
             });
         return with_kind(std::move(image), ImageKind::display_linear);
     }

@@ -15,12 +15,12 @@
 //   sum_p w (e_p - g_p)^2 + lambda sum_{p~q} (e_p - e_q)^2 / (|l_p - l_q|^alpha + eps),
 // 4-neighbours, w = 0.07, lambda = 0.4, alpha = 1, eps = 1e-4: the 5-point symmetric
 // positive definite system (w I + lambda L_g) e = w g, solved by multigrid-preconditioned
-// conjugate gradient (core/grid_pcg.hpp) from e = g until the relative residual
-// ||w g - A e|| / ||w g|| is at most `tolerance`. Images above solve_pixels are solved on
-// f x f blocks (the smallest f that fits): the Galerkin restriction of the same energy to
-// exposure maps constant on each block (the best such map in the energy norm), then brought
-// back to full resolution by joint bilateral upsampling guided by log2 L (Kopf et al. 2007),
-// which keeps the exposure from bleeding across edges. Output: L_out = L 2^e, colour by
+// conjugate gradient (core/grid_pcg.hpp) from the constant e that best fits g until the
+// relative residual ||w g - A e|| / ||w g|| is at most `tolerance`. Images above solve_pixels
+// are solved on f x f blocks (the smallest f that fits): the Galerkin restriction of the same
+// energy to exposure maps constant on each block (the best such map in the energy norm), then
+// brought back to full resolution by joint bilateral upsampling guided by log2 L (Kopf et al.
+// 2007), which keeps the exposure from bleeding across edges. Output: L_out = L 2^e, colour by
 // ratio^saturation; display-linear.
 // Targets: the paper's zones give g_p = g_zone(p), a step function of l. ZoneTargets::
 // interpolated (the default) interpolates g_z linearly in l between the zones' log2 R_z
