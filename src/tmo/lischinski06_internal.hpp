@@ -4,9 +4,12 @@
 // solve, so that the tests can check the solver against a dense direct solve of the same
 // equations and the residual of the output.
 
+#include <algorithm>
+#include <cstdint>
 #include <span>
 #include <vector>
 
+#include "core/fast_math.hpp"
 #include "core/grid_pcg.hpp"
 #include "hdrtone/tmo/lischinski06.hpp"
 
@@ -24,6 +27,12 @@ struct ZonePlan {
     // The non-empty zones' (log2 R_z, g_z), increasing: what target_of interpolates between
     // (filled by lischinski06_zones with the two vectors above).
     std::vector<double> knot_l, knot_g;
+    // knot_slope[i]: (knot_g[i] - knot_g[i - 1]) / (knot_l[i] - knot_l[i - 1]), i >= 1.
+    std::vector<double> knot_slope;
+    // knot_segment[t]: the segment (knot_l[i - 1], knot_l[i]) holding l when
+    // t = floor((l - knot_l[0]) * 1024) (the histogram's bins per stop), so that target_of
+    // needs no search.
+    std::vector<std::uint32_t> knot_segment;
 
     // The zone of a pixel of log2 luminance l (l = -inf for L = 0).
     int zone(double l) const;
@@ -34,7 +43,9 @@ struct ZonePlan {
 // The log2 luminance the affinities see: L below the smallest positive value takes it.
 struct LogLuminance {
     float floor = 0;  // smallest positive luminance
-    float operator()(float l) const;
+    // fast_log2: within 3 ulp of log2, inline and branch-free, so that the per-row loops over
+    // it vectorise.
+    float operator()(float l) const { return fast_log2(std::max(l, floor)); }
 };
 
 ZonePlan lischinski06_zones(std::span<const float> lum, int width, int height,
