@@ -47,7 +47,11 @@ int run_sequence(const OperatorSpec& op, std::string_view program, std::span<con
     if (extra.optional_number("jobs").value_or(1) > 1) throw UsageError("--sequence runs the frames one after another: drop --jobs");
     // Usage errors (an operator with nothing to smooth) before any work.
     SequenceToneMapper sequence(op, values, {.fps = values.number("fps"), .adapt_seconds = values.number("adapt-seconds")});
-    return run_batch_command(program, frames, extra, extension, values.flag("force"), read.max_memory, preset,
+    // The frames in order, one after another (the state carries from frame to frame), whatever
+    // the batch default of files at once.
+    ParamValues in_order = extra;
+    in_order.set_number("jobs", 1.0);
+    return run_batch_command(program, frames, in_order, extension, values.flag("force"), read.max_memory, preset,
                              [&](const BatchJob& job, std::uint64_t memory_limit) {
                                  ReadOptions r = read;
                                  r.max_memory = memory_limit;
