@@ -141,6 +141,9 @@ public:
     virtual bool next_pass() { return false; }
     // After the last pass: the numbers, one per OperatorSpec::stats entry, in its order.
     virtual std::vector<double> finish() = 0;
+    // The most the gatherer holds besides the bands it is handed, in bytes, when that grows with
+    // the width (mantiuk08's windows of rows); for memory limits (tone_map_file).
+    virtual std::uint64_t work_bytes() const { return 0; }
 };
 
 // Maps bands of rows (of any height) in place, from statistics fixed when it was built.
@@ -148,6 +151,9 @@ class RowMapper {
 public:
     virtual ~RowMapper() = default;
     virtual void map_rows(Image& band) const = 0;
+    // What the map adds to the report: operators with a tone curve (OperatorSpec::has_curve)
+    // describe it (ToneMapReport::curve_table, curve_plot).
+    virtual void describe(ToneMapReport&) const {}
 };
 
 // The rows of one chunk of the deterministic reductions for images `width` pixels wide.
@@ -258,6 +264,8 @@ public:
     // The operator and the encoding, in place; values as tone_map's result.
     void map(Image& band);
     const ToneMapReport& report() const { return report_; }
+    // StatsGatherer::work_bytes of the operator's gatherer (0 for pointwise operators).
+    std::uint64_t work_bytes() const;
 
 private:
     const OperatorSpec& op_;

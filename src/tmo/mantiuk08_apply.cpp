@@ -44,30 +44,38 @@ double ToneCurve::saturation_at(double x) const { return interpolate(saturation,
 
 namespace m08 {
 
-Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& display) {
-    // A fine table of log10 luminance -> (L_out, s) so the per-pixel work is one log10 and the
-    // colour powers; 32 entries per node keeps the error far below one 16-bit code value.
-    constexpr int per_node = 32;
-    constexpr int size = (node_count - 1) * per_node + 1;
-    std::vector<float> table_l(size), table_s(size);
-    for (int i = 0; i < size; ++i) {
+// A fine table of log10 luminance -> (L_out, s) so the per-pixel work is one log10 and the
+// colour powers; 32 entries per node keeps the error far below one 16-bit code value.
+constexpr int per_node = 32;
+constexpr int table_size = (node_count - 1) * per_node + 1;
+
+CurveMap::CurveMap(const ToneCurve& curve, const DisplayModel& display)
+    : table_l_(table_size),
+      table_s_(table_size),
+      offset_(static_cast<float>(display.black + display.reflected())),
+      gain_(static_cast<float>(1 / (display.peak - display.black))),
+      inv_gamma_(static_cast<float>(1 / display.gamma)) {
+    for (int i = 0; i < table_size; ++i) {
         const double x = log_min + node_step * i / per_node;
-        table_l[i] = static_cast<float>(std::pow(10.0, curve.log_display_at(x)));
-        table_s[i] = static_cast<float>(curve.saturation_at(x));
+        table_l_[i] = static_cast<float>(std::pow(10.0, curve.log_display_at(x)));
+        table_s_[i] = static_cast<float>(curve.saturation_at(x));
     }
-    const float offset = static_cast<float>(display.black + display.reflected());
-    const float gain = static_cast<float>(1 / (display.peak - display.black));
-    const float inv_gamma = static_cast<float>(1 / display.gamma);
+}
+
+void CurveMap::map_rows(Image& band) const {
     // DisplayModel::pixel_value in float: the display's relative drive (l - offset) * gain,
     // clamped to [0, 1], then its gamma over the whole row (fast_pow_in_place keeps 0 and 1
     // exact and is within 0.55 ulp of pow in double).
+    const float offset = offset_, gain = gain_;
     auto drive = [&](float l) {
         const float v = (l - offset) * gain;
         return v > 0 ? (v < 1 ? v : 1.0f) : 0.0f;  // NaN -> 0
     };
     constexpr float floor_value = static_cast<float>(luminance_floor);
-    const int w = image.width();
-    map_rows_in_place(image, [&](std::span<float> row) {
+    const int w = band.width();
+    const std::vector<float>& table_l = table_l_;
+    const std::vector<float>& table_s = table_s_;
+    map_rows_in_place(band, [&](std::span<float> row) {
         for (int x = 0; x < w; ++x) {
             float* px = row.data() + 3 * x;
             const float l = std::max(luminance(px[0], px[1], px[2]), floor_value);  // NaN -> floor
@@ -77,7 +85,7 @@ Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& 
             if (!(t > 0)) {
                 l_out = table_l.front();
                 s = table_s.front();
-            } else if (t >= size - 1) {
+            } else if (t >= table_size - 1) {
                 l_out = table_l.back();
                 s = table_s.back();
             } else {
@@ -91,8 +99,12 @@ Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& 
                 px[ch] = drive(std::pow(ratio, s) * l_out);
             }
         }
-        fast_pow_in_place(row, inv_gamma);
+        fast_pow_in_place(row, inv_gamma_);
     });
+}
+
+Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& display) {
+    CurveMap(curve, display).map_rows(image);
     return with_kind(std::move(image), ImageKind::display_encoded);
 }
 

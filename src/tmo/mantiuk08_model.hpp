@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Internals of Mantiuk 2008 (include/hdrtone/tmo/mantiuk08.hpp), one file per stage:
-// mantiuk08_stats.cpp (image statistics), mantiuk08_visual.cpp (transducer and CSF),
+// mantiuk08_stats.cpp (image statistics; mantiuk08_stats_rows.cpp the same from rows),
+// mantiuk08_visual.cpp (transducer and CSF),
 // mantiuk08_curve.cpp (the quadratic program), mantiuk08_display.cpp (display model),
 // mantiuk08_apply.cpp (curve and colour applied to the pixels), mantiuk08_plot.cpp (table, plot).
 
+#include <cstdint>
 #include <vector>
 
+#include "core/plane.hpp"
 #include "hdrtone/image.hpp"
 #include "hdrtone/tmo/mantiuk08.hpp"
 
@@ -55,6 +58,40 @@ struct ConditionalDensity {
 // Statistics of the luminance of `image` over an a-trous stack of low-pass images.
 ConditionalDensity conditional_density(const Image& image, double pixels_per_degree,
                                        bool pfstmo_statistics);
+// The statistics of an empty image: every count 0.
+ConditionalDensity empty_density(double pixels_per_degree, bool pfstmo_statistics);
+
+// conditional_density's counts from the rows of a width x height image, top to bottom in bands
+// of any height, read twice: the smallest positive luminance (add_floor_rows), then the
+// counts (add_rows), the same bits as conditional_density. Band f's low-pass image is made
+// row by row from a window of 4 * 2^f + 1 rows of band f - 1's (rows, then columns), so the
+// memory is O(width * 2^bands) rows, whatever the height; images shorter than a window are
+// filtered whole (the window is the image), where the mirrored taps may loop.
+class DensityRows {
+public:
+    DensityRows(int width, int height, double pixels_per_degree, bool pfstmo_statistics);
+    ~DensityRows();
+    DensityRows(DensityRows&&) noexcept;
+    DensityRows& operator=(DensityRows&&) noexcept;
+
+    void add_floor_rows(const Image& band);  // first read
+    void add_rows(const Image& band);        // second read
+    ConditionalDensity finish();             // after the second read
+    // The bytes the windows hold during the second read (allocated at its first band).
+    std::uint64_t work_bytes() const;
+
+private:
+    struct Level;
+    void start();
+    void push(int f, const float* rows, int count);
+    int width_, height_;
+    int block_;  // rows per step through the levels
+    ConditionalDensity density_;
+    float smallest_;
+    int floor_rows_ = 0, rows_ = 0;
+    Plane input_;  // a block of log10 luminance, band 0's input
+    std::vector<Level> levels_;
+};
 
 // Contrast transducer (paper eq. 6, fitted to the Mantiuk 2006 transducer): the response to a
 // log10 contrast G seen with sensitivity S.
@@ -65,6 +102,18 @@ double csf(double frequency, double adaptation_luminance);
 
 // The quadratic program of section 5, iterated until the curve stops changing.
 ToneCurve optimise_tone_curve(const ConditionalDensity& density, const Mantiuk08Params& params);
+
+// The curve with the colour correction and the inverse display model, as tables built once,
+// mapping bands of rows in place (apply_tone_curve; the split's RowMapper).
+class CurveMap {
+public:
+    CurveMap(const ToneCurve& curve, const DisplayModel& display);
+    void map_rows(Image& band) const;
+
+private:
+    std::vector<float> table_l_, table_s_;  // L_out and s per 1/32 node of log10 luminance
+    float offset_, gain_, inv_gamma_;
+};
 
 // Maps every pixel through the curve with the colour correction and the inverse display model.
 Image apply_tone_curve(Image image, const ToneCurve& curve, const DisplayModel& display);

@@ -2,7 +2,8 @@
 // Registry entry of Mantiuk 2008. Defaults come from Mantiuk08Params and DisplayModel, so they
 // are written once. On the command line a display is a preset with optional overrides, which
 // Mantiuk08Options holds; the tone curve leaves through the ToneMapReport (the command line
-// prints it with --print-curve and draws it with --plot-curve FILE).
+// prints it with --print-curve and draws it with --plot-curve FILE). It splits into statistics
+// and a row map (mantiuk08_split.cpp), so it streams.
 
 #include <algorithm>
 #include <array>
@@ -12,6 +13,7 @@
 
 #include "hdrtone/error.hpp"
 #include "hdrtone/tmo/mantiuk08.hpp"
+#include "tmo/mantiuk08_model.hpp"
 #include "tmo/spec_helpers.hpp"
 #include "tmo/specs.hpp"
 
@@ -96,7 +98,9 @@ const std::array<ParamSpec, 14>& mantiuk08_params() {
 
 constexpr std::array mantiuk08_tunables{TunableParam{"contrast", 0.5, 2.0, true}};
 
-tmo::Mantiuk08Params library_params(const Image& image, const O& o) {
+// The parameters for an image `height` rows tall (--viewing-distance with --screen-height sets
+// the pixels per degree from it).
+tmo::Mantiuk08Params library_params(int height, const O& o) {
     tmo::Mantiuk08Params p;
     p.display = tmo::display_preset(tmo::display_preset_names()[o.display]);
     if (o.display_gamma) p.display.gamma = *o.display_gamma;
@@ -112,7 +116,7 @@ tmo::Mantiuk08Params library_params(const Image& image, const O& o) {
         throw UsageError("mantiuk08: --viewing-distance and --screen-height go together");
     p.pixels_per_degree =
         o.viewing_distance
-            ? tmo::pixels_per_degree(std::max(image.height(), 1), *o.screen_height, *o.viewing_distance)
+            ? tmo::pixels_per_degree(std::max(height, 1), *o.screen_height, *o.viewing_distance)
             : o.ppd;
     p.contrast = o.contrast;
     p.saturation = o.saturation;
@@ -123,7 +127,7 @@ tmo::Mantiuk08Params library_params(const Image& image, const O& o) {
 }
 
 Image run(Image image, const O& o, ToneMapReport& report) {
-    const tmo::Mantiuk08Params params = library_params(image, o);
+    const tmo::Mantiuk08Params params = library_params(image.height(), o);
     tmo::Mantiuk08Result result = tmo::mantiuk08_with_curve(std::move(image), params);
     report.curve_table = tmo::tone_curve_table(result.curve, params.display);
     report.curve_plot = [curve = std::move(result.curve), display = params.display](int w, int h) {
@@ -132,9 +136,26 @@ Image run(Image image, const O& o, ToneMapReport& report) {
     return std::move(result.image);
 }
 
+// The split's statistics (mantiuk08_split.cpp): the tone curve, node by node.
+constexpr int nodes = tmo::m08::node_count;
+constexpr auto display_names = numbered_names<nodes>("log_display_");
+constexpr auto exponent_names = numbered_names<nodes>("saturation_");
+constexpr auto mantiuk08_stats = [] {
+    std::array<StatSpec, tmo::mantiuk08_stat_count> specs{};
+    for (int i = 0; i < nodes; ++i) {
+        specs[i] = {.name = display_names[i],
+                    .help = "the tone curve: log10 display luminance at node i (log10 scene luminance -8 + 0.1 i)"};
+        specs[nodes + i] = {.name = exponent_names[i], .help = "the colour exponent s from node i to the next"};
+    }
+    specs[2 * nodes] = {.name = "first_used", .help = "the first node of the image's range"};
+    specs[2 * nodes + 1] = {.name = "last_used", .help = "the last node of the image's range"};
+    specs[2 * nodes + 2] = {.name = "iterations", .help = "iterations of the curve optimisation"};
+    return specs;
+}();
+
 }  // namespace
 
-const OperatorSpec mantiuk08 = typed_operator<Mantiuk08Options>({
+const OperatorSpec mantiuk08 = typed_split<Mantiuk08Options>(typed_operator<Mantiuk08Options>({
     .name = "mantiuk08",
     .summary = "display adaptive tone mapping (Mantiuk, Daly, Kerofsky 2008)",
     .description =
@@ -152,6 +173,11 @@ const OperatorSpec mantiuk08 = typed_operator<Mantiuk08Options>({
     .has_curve = true,
     .params = mantiuk08_params(),
     .tunables = mantiuk08_tunables,
-}, [](Image img, const Mantiuk08Options& o, ToneMapReport& report) { return run(std::move(img), o, report); });
+    .stats = mantiuk08_stats,
+}, [](Image img, const Mantiuk08Options& o, ToneMapReport& report) { return run(std::move(img), o, report); }),
+    [](const Mantiuk08Options& o, int w, int h) { return tmo::mantiuk08_gatherer(library_params(h, o), w, h); },
+    [](std::span<const double> s, const Mantiuk08Options& o) {
+        return tmo::mantiuk08_mapper(s, library_params(1, o).display);
+    });
 
 }  // namespace hdrtone::specs

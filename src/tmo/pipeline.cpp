@@ -162,10 +162,15 @@ bool ToneMapPasses::end_pass() {
 
 std::vector<double>& ToneMapPasses::stats() { return stats_; }
 
+std::uint64_t ToneMapPasses::work_bytes() const { return gatherer_ ? gatherer_->work_bytes() : 0; }
+
 void ToneMapPasses::map(Image& band) {
     if (!done_) throw std::logic_error("ToneMapPasses::map before the last statistics pass");
     if (gatherer_) {
-        if (!mapper_) mapper_ = op_.mapper(stats_, values_, op_.params);
+        if (!mapper_) {
+            mapper_ = op_.mapper(stats_, values_, op_.params);
+            mapper_->describe(report_);
+        }
         mapper_->map_rows(band);
     } else {
         band = op_.apply(std::move(band), values_, op_.params, report_);

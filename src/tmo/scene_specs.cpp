@@ -87,23 +87,11 @@ constexpr std::array pattanaik00_params{
 
 // mai11's statistics: the histogram, one count per bin, named "bin_0" .. "bin_149".
 constexpr int mai11_bins = tmo::Mai11Curve::bins;
-constexpr auto mai11_bin_names = [] {
-    std::array<std::array<char, 8>, mai11_bins> names{};
-    for (int k = 0; k < mai11_bins; ++k) {
-        auto& n = names[k];
-        n[0] = 'b', n[1] = 'i', n[2] = 'n', n[3] = '_';
-        int at = 4;
-        if (k >= 100) n[at++] = static_cast<char>('0' + k / 100);
-        if (k >= 10) n[at++] = static_cast<char>('0' + k / 10 % 10);
-        n[at] = static_cast<char>('0' + k % 10);
-    }
-    return names;
-}();
+constexpr auto mai11_bin_names = numbered_names<mai11_bins>("bin_");
 constexpr auto mai11_stats = [] {
     std::array<StatSpec, mai11_bins> specs{};
     for (int k = 0; k < mai11_bins; ++k) {
-        const auto& n = mai11_bin_names[k];
-        specs[k] = {.name = std::string_view(n.data(), k >= 100 ? 7 : k >= 10 ? 6 : 5),
+        specs[k] = {.name = mai11_bin_names[k],
                     .help = "pixels whose log10 luminance falls in this 0.1-decade bin, from -6"};
     }
     return specs;

@@ -4,6 +4,7 @@
 // operators, declared once with one meaning and one range for every operator that has them.
 
 #include <array>
+#include <cstddef>
 #include <string_view>
 
 #include "core/param_decl.hpp"
@@ -36,6 +37,30 @@ constexpr ParamSpec color_param() {
                 "contrast compression, times --saturation)",
         .choices = color_mode_names,
     });
+}
+
+// Names "<prefix>0" .. "<prefix>N-1" in fixed storage, for statistics that are one number per
+// bin or node (StatSpec::name views them): constexpr auto names = numbered_names<150>("bin_").
+template <std::size_t N, std::size_t Size = 24>
+struct NumberedNames {
+    std::array<std::array<char, Size>, N> text{};
+    std::array<std::size_t, N> length{};
+    constexpr std::string_view operator[](std::size_t k) const { return {text[k].data(), length[k]}; }
+};
+template <std::size_t N, std::size_t Size = 24>
+constexpr NumberedNames<N, Size> numbered_names(std::string_view prefix) {
+    NumberedNames<N, Size> names;
+    for (std::size_t k = 0; k < N; ++k) {
+        auto& n = names.text[k];
+        std::size_t at = 0;
+        for (char c : prefix) n[at++] = c;
+        char digits[20]{};
+        std::size_t count = 0;
+        for (std::size_t v = k; count == 0 || v > 0; v /= 10) digits[count++] = static_cast<char>('0' + v % 10);
+        while (count > 0) n[at++] = digits[--count];
+        names.length[k] = at;
+    }
+    return names;
 }
 
 // The statistics of luminance_gatherer (tmo/luminance_stats.hpp), in its order.

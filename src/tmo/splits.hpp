@@ -16,6 +16,7 @@
 #include "hdrtone/tmo/ferwerda96.hpp"
 #include "hdrtone/tmo/kimkautz08.hpp"
 #include "hdrtone/tmo/mai11.hpp"
+#include "hdrtone/tmo/mantiuk08.hpp"
 #include "hdrtone/tmo/pattanaik00.hpp"
 #include "hdrtone/tmo/reinhard02.hpp"
 #include "hdrtone/tmo/reinhard05.hpp"
@@ -68,6 +69,14 @@ std::unique_ptr<RowMapper> mai11_mapper(std::span<const double> stats);
 // the exact 1st and 99th percentiles of the curve's L_d.
 std::unique_ptr<StatsGatherer> kimkautz08_gatherer(const KimKautz08Params& params);
 std::unique_ptr<RowMapper> kimkautz08_mapper(std::span<const double> stats, const KimKautz08Params& params);
+
+// mantiuk08_split.cpp: two reads for the statistics (the smallest positive luminance, then the
+// a-trous counts, in windows of rows), then the tone curve as its numbers: log10 display
+// luminance at each of the 161 nodes, the colour exponent at each, the first and last node
+// used, the optimisation's iterations. The map reads only the display.
+inline constexpr std::size_t mantiuk08_stat_count = 2 * 161 + 3;
+std::unique_ptr<StatsGatherer> mantiuk08_gatherer(const Mantiuk08Params& params, int width, int height);
+std::unique_ptr<RowMapper> mantiuk08_mapper(std::span<const double> stats, const DisplayModel& display);
 
 // vanhateren06.cpp: the luminance statistics (delta 0; the map reads max and min_positive).
 std::unique_ptr<StatsGatherer> vanhateren06_gatherer();

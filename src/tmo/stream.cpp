@@ -82,7 +82,9 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
     StreamResult result;
     result.width = probe->width();
     result.height = probe->height();
-    const std::uint64_t need = stream_bytes(result.width);
+    // The operator's passes first: their windows of rows (mantiuk08's) count against the limit.
+    const std::unique_ptr<ToneMapPasses> passes = make(result.width, result.height);
+    const std::uint64_t need = stream_bytes(result.width) + (passes ? passes->work_bytes() : 0);
     if (read.max_memory != 0 && need > read.max_memory) {
         // A small image may fit in memory whole where the streaming buffers do not; and where
         // neither fits but streaming saves nothing, the in-memory path words the refusal (the
@@ -104,7 +106,6 @@ std::optional<StreamResult> stream_file(const std::function<std::unique_ptr<Tone
         if (!writer) return std::nullopt;  // e.g. PFM to a FIFO: the sink leaves nothing behind
     }
 
-    const std::unique_ptr<ToneMapPasses> passes = make(result.width, result.height);
     auto prepare_and_map = [&](Image& band) {
         if (!passes) return;
         passes->prepare(band);

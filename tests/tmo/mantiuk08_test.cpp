@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "hdrtone/color.hpp"
 #include "hdrtone/error.hpp"
@@ -205,6 +206,28 @@ TEST(Mantiuk08Registry, EntryRunsReturnsTheCurveAndChecksOptions) {
     set_param(*op, inverted, "display-black", "300");
     EXPECT_THROW(tone_map(*op, img, inverted), UsageError);
     EXPECT_THROW(set_param(*op, v, "display", "oled"), UsageError);
+}
+
+// The registry runs the split (statistics from windows of rows, then a row map, as streaming
+// does): the bits of the whole-image computation (conditional_density, apply_tone_curve).
+TEST(Mantiuk08Registry, SplitGivesTheBitsOfTheWholeImageComputation) {
+    const OperatorSpec& op = *find_operator("mantiuk08");
+    for (const Image* img : {&atrium(), &kiara()}) {
+        for (const char* ppd : {"30", "60", "200", "1600"}) {
+            for (bool pfstmo : {false, true}) {
+                ParamValues v = default_values(op);
+                set_param(op, v, "ppd", ppd);
+                if (pfstmo) set_param(op, v, "pfstmo-statistics", "");
+                ASSERT_TRUE(splits(op, v));
+                ToneMapReport report;
+                const Image out = tone_map(op, *img, v, &report);
+                const Mantiuk08Result direct =
+                    mantiuk08_with_curve(*img, {.pixels_per_degree = std::stod(ppd), .pfstmo_statistics = pfstmo});
+                EXPECT_TRUE(out == direct.image) << "ppd " << ppd << (pfstmo ? " pfstmo" : "");
+                EXPECT_EQ(report.curve_table, tone_curve_table(direct.curve, DisplayModel{})) << ppd;
+            }
+        }
+    }
 }
 
 }  // namespace

@@ -116,6 +116,10 @@ TEST(Split, NonDefaultParametersToo) {
         {"pattanaik00", {{"cone", "10"}, {"rod", "0.5"}}},
         {"kimkautz08", {{"c1", "0.7"}, {"c2", "1.3"}, {"exposure", "-4"}}},
         {"kimkautz08", {{"c1", "8"}, {"c2", "0.2"}}},
+        {"mantiuk08", {{"ppd", "60"}, {"display", "crt"}, {"exposure", "2"}}},
+        {"mantiuk08", {{"ppd", "1600"}, {"pfstmo-statistics", ""}}},
+        {"mantiuk08", {{"viewing-distance", "3"}, {"screen-height", "0.4"}, {"white-y", "5"}}},
+        {"mantiuk08", {{"contrast", "1.4"}, {"saturation", "0.5"}, {"display-peak", "500"}}},
     };
     for (const auto& [name, params] : cases) {
         const OperatorSpec* op = find_operator(name);

@@ -140,7 +140,8 @@ void write_in_bands(const std::filesystem::path& path, const Format& format, con
 }
 
 // Under `ulimit -v 60000` (KiB) the whole image (144 MB of floats for the PNG, 72 MB for the
-// P3) cannot be held: the streamed runs succeed where the in-memory one fails.
+// P3) cannot be held: the streamed runs succeed where the in-memory one fails. mantiuk08 too
+// (two statistics reads, its band-pass stack in windows of rows).
 TEST(StreamCli, BigPngAndP3StreamInBoundedMemory) {
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "ulimit -v does not work with AddressSanitizer's shadow memory";
@@ -160,6 +161,11 @@ TEST(StreamCli, BigPngAndP3StreamInBoundedMemory) {
             << in << " to " << out << ": " << test::read_bytes(dir / "err.txt");
         std::filesystem::remove(dir / out);
     }
+    EXPECT_EQ(limited("mantiuk08 '" + (dir / "big.png").string() + "' '" + (dir / "o.bmp").string() + "'"), 0)
+        << "mantiuk08: " << test::read_bytes(dir / "err.txt");
+    EXPECT_EQ(read_image(dir / "o.bmp").image.height(), 3000);
+    EXPECT_NE(limited("mantiuk08 - '" + (dir / "m.bmp").string() + "' <'" + (dir / "big.png").string() + "'"), 0)
+        << "mantiuk08: the in-memory path fits: the limit proves nothing";
     EXPECT_NE(limited("gamma - '" + (dir / "m.bmp").string() + "' <'" + (dir / "big.png").string() + "'"), 0)
         << "the in-memory path fits: the limit proves nothing";
 #endif
