@@ -39,7 +39,8 @@ std::uint64_t stream_bytes(int width);
 // Streams `in` to `out` through `op` with `values` when it can; nullopt (nothing read past the
 // header, nothing written) when it cannot, and the caller takes the in-memory path, which also
 // words the errors of files the row readers leave to it. read.max_pixels does not apply (the
-// memory does not grow with the image); read.max_memory does, against stream_bytes(width)
+// memory does not grow with the image); read.max_memory does, against stream_bytes(width) plus
+// the operator's windows of rows (ToneMapPasses::work_bytes: mantiuk08's band-pass stack)
 // (nullopt when that is more but the whole image, at read.bytes_per_pixel, fits).
 // Errors as read_image's and write_image's; a failed run leaves no output file.
 std::optional<StreamResult> tone_map_file(const OperatorSpec& op, const ParamValues& values,
