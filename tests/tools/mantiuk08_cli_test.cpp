@@ -24,6 +24,23 @@ TEST(Mantiuk08Cli, PrintCurveGoesToStderrWhenTheImageGoesToStdout) {
     EXPECT_EQ(r.out.find("Mantiuk08"), std::string::npos);
 }
 
+// Streamed (a file to a file), --print-curve prints the table of the in-memory path (standard
+// input is read whole). --max-memory 40M proves the streaming: the whole image needs more.
+TEST(Mantiuk08Cli, PrintCurveWhenStreamedIsTheInMemoryTable) {
+    TempDir dir;
+    const std::string in = data_file("hdr/mpi_atrium_3.hdr").string();
+    const std::string streamed = (dir / "s.ppm").string(), memory = (dir / "m.ppm").string();
+    RunResult s = run_tool("hdrtone", {"mantiuk08", in, streamed, "--binary", "--print-curve", "--max-memory", "40M"});
+    ASSERT_EQ(s.status, 0) << s.err;
+    RunResult m = run_tool("hdrtone", {"mantiuk08", "-", memory, "--format", "ppm", "--binary", "--print-curve"}, in);
+    ASSERT_EQ(m.status, 0) << m.err;
+    EXPECT_NE(s.err.find("# Mantiuk08 tone curve"), std::string::npos) << s.err;
+    EXPECT_EQ(s.err, m.err);
+    EXPECT_TRUE(read_bytes(streamed) == read_bytes(memory));
+    RunResult whole = run_tool("hdrtone", {"mantiuk08", "-", memory, "--format", "ppm", "--force", "--max-memory", "40M"}, in);
+    EXPECT_EQ(whole.status, 1) << "the whole image fits in 40M: the limit proves nothing";
+}
+
 TEST(Mantiuk08Cli, OwnExecutableWritesImageAndPlot) {
     TempDir dir;
     const std::string in = data_file("ppm/mpi_atrium_3.ppm").string();

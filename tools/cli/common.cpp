@@ -298,6 +298,13 @@ void warn_invalid_inputs(std::string_view program, const std::string& in, const 
                       std::to_string(found.negative) + " negative input values were treated as 0");
 }
 
+void print_curve(const OperatorSpec& op, const ParamValues& values, const ToneMapReport& found) {
+    if (!op.has_curve || !values.flag("print-curve") || found.curve_table.empty()) return;
+    std::string_view table = found.curve_table;
+    if (table.back() == '\n') table.remove_suffix(1);
+    diagnostic(table);
+}
+
 int guarded(std::string_view program, const std::function<int()>& body) {
     try {
         return body();

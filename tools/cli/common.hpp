@@ -64,6 +64,9 @@ void warn(std::string_view program, std::string_view message);
 // The warning about the NaN, infinite and negative input values tone_map treated as 0 (none: no
 // warning), for the in-memory, streamed and sequence paths.
 void warn_invalid_inputs(std::string_view program, const std::string& in, const ToneMapReport& found);
+// --print-curve: the report's curve table as a diagnostic, when the operator has a curve and
+// the flag is on (in-memory and streamed paths).
+void print_curve(const OperatorSpec& op, const ParamValues& values, const ToneMapReport& found);
 // Diagnostics (warn(), --print-curve's table): one or more lines, without the last newline.
 // They go to stderr, or to the sink while one is set (a batch's progress line, which keeps
 // them from garbling it); set_diagnostic_sink(nullptr) restores stderr.

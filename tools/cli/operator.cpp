@@ -89,11 +89,7 @@ std::uint64_t tone_map_file(const OperatorSpec& op, std::string_view program, co
                                  " (see --max-memory)");
     }
     warn_invalid_inputs(program, in_path, found);
-    if (op.has_curve && values.flag("print-curve") && !found.curve_table.empty()) {
-        std::string_view table = found.curve_table;
-        if (table.back() == '\n') table.remove_suffix(1);
-        diagnostic(table);
-    }
+    print_curve(op, values, found);
     save(out_path, result, out_options, values, in_path, program);
     if (!plot.empty() && found.curve_plot)
         save(plot, found.curve_plot(640, 480), plot_options, values, in_path, program);

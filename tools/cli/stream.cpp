@@ -13,7 +13,8 @@ std::optional<std::uint64_t> stream_operator(const OperatorSpec& op, const Param
                                              std::string_view program) {
     if (in == "-" || out == "-") return std::nullopt;  // standard input is read into memory as before
     if (!op.tunables.empty() && values.flag("auto")) return std::nullopt;  // tunes on the whole image
-    if (op.has_curve && (!values.text("plot-curve").empty() || values.flag("print-curve"))) return std::nullopt;
+    // The plot is written by the in-memory path; the table comes with the streamed report too.
+    if (op.has_curve && !values.text("plot-curve").empty()) return std::nullopt;
     if (!splits(op, values)) return std::nullopt;
     std::optional<StreamResult> done;
     try {
@@ -24,6 +25,7 @@ std::optional<std::uint64_t> stream_operator(const OperatorSpec& op, const Param
     if (!done) return std::nullopt;
     for (const std::string& w : done->read_warnings) warn(program, w);
     warn_invalid_inputs(program, in, done->report);
+    print_curve(op, values, done->report);
     for (const std::string& w : done->write.warnings) warn(program, quote_name(out) + ": " + w);
     return static_cast<std::uint64_t>(done->width) * static_cast<std::uint64_t>(done->height);
 }

@@ -14,7 +14,7 @@ namespace hdrtone::cli {
 
 // Tone-maps IN to OUT in bands of rows when the job allows it (files, not - ; no --auto, no
 // --plot-curve; an operator that splits with these values; formats with row readers and
-// writers), printing its warnings, and returns the number of pixels; nullopt when it does not,
+// writers), printing its warnings and --print-curve's table, and returns the number of pixels; nullopt when it does not,
 // with nothing read or written. OUT has passed the output checks.
 std::optional<std::uint64_t> stream_operator(const OperatorSpec& op, const ParamValues& values,
                                              const std::string& in, const std::string& out,
