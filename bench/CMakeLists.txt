@@ -24,7 +24,7 @@ target_link_libraries(hdrtone_deflate_bench PRIVATE hdrtone::hdrtone)
 target_include_directories(hdrtone_deflate_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(hdrtone_deflate_bench PRIVATE -Wall -Wextra)
 # mantiuk06 -e against pfstmo_mantiuk06 -e: pfstmo's equalised targets and CG on our system
-# (bench/results/2026-12-19_mantiuk06_equalization.md); internal headers of src/tmo.
+# (bench/results/2026-12-18_mantiuk06_equalization_pfstmo_bug.md); internal headers of src/tmo.
 add_executable(hdrtone_m06_evidence micro/m06_evidence.cpp)
 target_link_libraries(hdrtone_m06_evidence PRIVATE hdrtone::hdrtone)
 target_include_directories(hdrtone_m06_evidence PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,7 +1,7 @@
 #!/bin/sh
 # SPDX-License-Identifier: MIT
 # mantiuk06 --contrast-equalization against pfstmo_mantiuk06 -e 0.1, and why they differ
-# (bench/results/2026-12-19_mantiuk06_equalization.md). Needs pfstools + pfstmo, /usr/bin/python3
+# (bench/results/2026-12-18_mantiuk06_equalization_pfstmo_bug.md). Needs pfstools + pfstmo, /usr/bin/python3
 # with numpy, and a build with -DHDRTONE_BUILD_BENCH=ON (hdrtone, hdrtone_m06_evidence).
 #
 #   bench/m06_equalization_evidence.sh [BUILD_DIR] [WORK_DIR] [IMAGE...]

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: MIT
 """Two checks of pfstmo_mantiuk06 -e against mantiuk06 --contrast-equalization that need only the
-binaries (bench/results/2026-12-19_mantiuk06_equalization.md).
+binaries (bench/results/2026-12-18_mantiuk06_equalization_pfstmo_bug.md).
 
 usage: m06_pfstmo_artefacts.py HDRTONE_BIN WORK_DIR [IMAGE.hdr ...]
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // hdrtone_m06_evidence: a bench-only experiment on mantiuk06's contrast equalisation against
-// pfstmo_mantiuk06 -e (bench/results/2026-12-19_mantiuk06_equalization.md). Not part of the
+// pfstmo_mantiuk06 -e (bench/results/2026-12-18_mantiuk06_equalization_pfstmo_bug.md). Not part of the
 // library or the CLI.
 //
 //   hdrtone_m06_evidence IN.hdr [--targets paper|pfstmo|pfstmo-border] [--solver ours|plain-cg]

@@ -55,7 +55,7 @@ namespace {
 // factor^2 / 4 pixels^2 between them (a box of f: (f^2 - 1) / 12; the bilinear weights, over
 // the f phases: (2 f^2 + 1) / 12), so the coarse blur takes sigma_c = sqrt(sigma^2 - f^2 / 4) / f
 // and the result is a Gaussian of sigma to within the interpolation's error, which shrinks as
-// 1 / sigma^2 (measurements in bench/results/2026-12-19_ashikhmin02.md).
+// 1 / sigma^2 (measurements in bench/results/2026-12-18_ashikhmin02.md).
 // From sigma 4 at 1/2 and from 8 at 1/4 (coarse sigma >= 1.9); sigma 1-3 stay at full
 // resolution, where a coarse plane would have to carry most of the blur in the box and the
 // interpolation. Planes under 16 coarse pixels a side stay at full resolution too.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Mantiuk et al. 2006 contrast equalisation: two properties of the paper's method that
-// pfstmo_mantiuk06 -e 2.2.0 does not have (bench/results/2026-12-19_mantiuk06_equalization.md).
+// pfstmo_mantiuk06 -e 2.2.0 does not have (bench/results/2026-12-18_mantiuk06_equalization_pfstmo_bug.md).
 // pfstmo scales a zero response vector by cdf / 0 and turns the NaN into a 4-decade target:
 // a flat patch becomes a 1.9-decade ramp, and every level's bottom-right corner (both of its
 // gradients are the missing edge beyond the border) injects a term into b that drags the

@@ -324,7 +324,7 @@ function m08Saturation(c) {
 // The shader's uniforms: the curve per node as vec4s (y, s of node 2k, y, s of node 2k + 1) and
 // the inverse display model's offset, gain and 1 / gamma, in float as mantiuk08_apply.cpp has
 // them. Statistics and curves are kept per exposure and parameters; the solve time of the last
-// curve is in m08Timing (bench/results/2026-12-19_view_mantiuk08.md).
+// curve is in m08Timing (bench/results/2026-12-18_view_mantiuk08.md).
 const m08Timing = {};
 function mantiuk08Uniforms(p, img, scale) {
     const P = m08Params(p);
