@@ -263,7 +263,6 @@ private:
         return false;
     }
 
-private:
     int slice_count() const { return static_cast<int>(hist_.size() / (static_cast<std::size_t>(bins) * tables_)); }
 
     // One histogram pass over n luminances of slice s (rows in reading order).
